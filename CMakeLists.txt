@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.22)
+project(synergy VERSION 0.1.0 DESCRIPTION "Learning and synthesising arm joint synergies" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SYNERGY_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+option(SYNERGY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SYNERGY_BUILD_BENCHMARKS "Build the Google Benchmark executable synergy_bench" ON)
+set(SYNERGY_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SynergyWarnings)
+
+# Third-party packages, all from Debian (see scripts/setup-debian.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(pagmo REQUIRED)
+
+if(SYNERGY_SANITIZE)
+  string(REPLACE ";" "," _san "${SYNERGY_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_san})
+endif()
+
+# Git provenance for archives: commit and dirty flag at configure time.
+include(SynergyVersion)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(search)
+add_subdirectory(apps)
+
+if(SYNERGY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  find_package(orocos_kdl REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(SYNERGY_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  find_package(orocos_kdl REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,42 @@
+// synergy: the command-line tool. Subcommands are defined in cmd_*.cpp.
+// Errors in usage or input print one line on stderr and exit with code 2.
+#include <iostream>
+
+#include <synergy/build_info.hpp>
+
+#include "apps/cli_common.hpp"
+#include "io/text_file.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"synergy: learn how people coordinate their arm joints, and reproduce it"};
+  app.set_version_flag("--version", std::string("synergy ") + synergy::build_info::kVersion + " (" +
+                                        synergy::build_info::kGitCommit +
+                                        (synergy::build_info::kGitDirty ? ", modified" : "") + ")");
+  app.require_subcommand(1);
+  synergy::cli::add_synthesize_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "synergy: " << e.what() << " (run 'synergy --help')\n";
+    return 2;
+  } catch (const synergy::cli::UsageError& e) {
+    std::cerr << "synergy: " << e.what() << "\n";
+    return 2;
+  } catch (const synergy::io::IoError& e) {
+    std::cerr << "synergy: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "synergy: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "synergy: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

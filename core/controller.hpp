@@ -1,0 +1,120 @@
+// The motion controller: an iterative IK loop that synthesises one frame per iteration.
+//
+// Time and the update law. Frame k is at t = k·dt, dt = 1/f, where k counts frames since the
+// current sub-movement began (t resets when the task switches target). Frame 0 is the initial
+// posture Θ_0. For every frame k the controller computes FK at Θ_k, then
+//     ΔX_k  = target − x_ee(Θ_k)
+//     ΔΘ_k  = dt · S(t_k, Θ_k, O(J(Θ_k), ΔX_k))       S(t, Θ, v)_i = φ_i(t)·(M·v)_i
+//     Θ_k+1 = clamp(Θ_k + ΔΘ_k)                        clamp into the joint limits (clamp rule)
+// Task switches: a sub-movement with a begin frame starts at that frame; one without starts on
+// the frame after the previous target is reached (‖ΔX‖ ≤ reach_tolerance).
+//
+// Free mode stops on reaching the last target, a stall, or the frame limit. Scoring mode
+// synthesises exactly N frames (the captured motion's count and rate) and, under the hold rule,
+// keeps Θ fixed once the last target is reached, so no parameter vector can shorten a comparison.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/chain.hpp"
+#include "core/ik_optimiser.hpp"
+#include "core/kinematics.hpp"
+#include "core/motion.hpp"
+#include "core/synergy_model.hpp"
+
+namespace synergy {
+
+/// One target of a task; begin_frame schedules the switch to it (scoring against captured
+/// segments), −1 switches on reach. The first sub-movement always begins at frame 0.
+struct SubMovement {
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  int begin_frame = -1;
+};
+
+/// A sequence of targets, e.g. reach then return to rest.
+struct Task {
+  std::vector<SubMovement> targets;
+  /// Empty when valid; begin frames must increase.
+  std::string validate() const;
+};
+
+struct ControllerOptions {
+  double rate_hz = 100.0;          ///< f; dt = 1/f (s)
+  double reach_tolerance = 0.005;  ///< a target is reached when ‖ΔX‖ ≤ this (m)
+  bool clamp_limits = true;        ///< clamp Θ into the joint limits after every update
+  bool hold_on_reach = true;       ///< scoring mode: hold Θ once the last target is reached
+  int max_frames = 2000;           ///< free mode: frame limit (frames after frame 0)
+  double stall_speed = 0.001;      ///< free mode: stall when the hand moves slower (m/s) …
+  int stall_frames = 25;           ///< … for this many consecutive frames, after the first second
+
+  /// Empty when valid, otherwise "field: value: reason".
+  std::string validate() const;
+};
+
+enum class StopReason {
+  Reached,          ///< free mode: last target reached
+  Stalled,          ///< free mode: hand speed stayed below stall_speed
+  FrameLimit,       ///< free mode: max_frames synthesised
+  FramesComplete,   ///< scoring mode: all N frames synthesised
+  NumericalFailure  ///< the optimiser or model produced a non-finite update
+};
+std::string_view stop_reason_name(StopReason reason);
+
+struct SynthesisSummary {
+  StopReason stop = StopReason::FramesComplete;
+  int frames = 0;               ///< frames in the motion, frame 0 included
+  int sub_movements_begun = 0;  ///< how many targets the controller moved towards
+  int held_from_frame = -1;     ///< scoring mode: first held frame, −1 if never held
+  double final_error = 0.0;     ///< ‖ΔX‖ to the last active target at the last frame (m)
+  std::string message;
+};
+
+/// Receives every synthesised frame (posture and its kinematics). Implementations must not
+/// allocate in frame() when used for scoring.
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  virtual void frame(int k, const VectorQ& theta, const KinematicsWorkspace& ws) = 0;
+};
+
+/// Runs the loop for one chain; holds the preallocated workspace, so keep one per thread.
+class Controller {
+ public:
+  explicit Controller(const Chain& chain);
+
+  const Chain& chain() const { return *chain_; }
+  /// frames > 0: scoring mode with exactly that many frames; frames ≤ 0: free mode.
+  SynthesisSummary run(const VectorQ& theta0, const Task& task, IkOptimiser& optimiser,
+                       const SynergyModel& model, const Params& params,
+                       const ControllerOptions& options, int frames, FrameSink& sink);
+
+ private:
+  const Chain* chain_;
+  KinematicsWorkspace ws_;
+};
+
+/// Free mode: synthesise until the last target is reached, a stall or the frame limit.
+Motion synthesize(const Chain& chain, const VectorQ& theta0, const Task& task,
+                  IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
+                  const ControllerOptions& options = {}, SynthesisSummary* summary = nullptr);
+
+/// Scoring mode: exactly `frames` frames (hold rule applies).
+Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& task,
+                         IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
+                         const ControllerOptions& options, int frames,
+                         SynthesisSummary* summary = nullptr);
+
+/// Scoring mode against a captured motion, streaming: synthesises captured.frames() frames at
+/// captured.rate_hz (options.rate_hz is overridden) and returns the paper's distance (m) without
+/// storing the synthesised motion. Allocation-free after the first call on this controller.
+/// Returns +inf on a numerical failure.
+double score_against(Controller& controller, const Motion& captured, const VectorQ& theta0,
+                     const Task& task, IkOptimiser& optimiser, const SynergyModel& model,
+                     const Params& params, const ControllerOptions& options,
+                     SynthesisSummary* summary = nullptr);
+
+}  // namespace synergy

@@ -1,0 +1,156 @@
+#include "core/ik_optimiser.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace synergy {
+namespace {
+
+std::string bad(const char* field, double value, const char* why) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  return std::string(field) + ": " + buf + ": " + why;
+}
+
+bool finish(VectorQ& v) {
+  if (v.allFinite()) return true;
+  v.setZero();
+  return false;
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, IkFactory, std::less<>> factories;
+  Registry() {
+    factories["JT"] = [](const IkOptions& o) { return std::make_unique<JacobianTranspose>(o.jt_gain); };
+    factories["NJT"] = [](const IkOptions& o) { return std::make_unique<NormalisedTranspose>(o.njt_speed); };
+    factories["SVD"] = [](const IkOptions& o) {
+      return std::make_unique<PseudoInverse>(o.svd_gain, o.svd_min_singular);
+    };
+    factories["DLS"] = [](const IkOptions& o) {
+      return std::make_unique<DampedLeastSquares>(o.dls_gain, o.dls_damping);
+    };
+  }
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+}  // namespace
+
+std::string IkOptions::validate() const {
+  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  if (!positive(jt_gain)) return bad("jt_gain", jt_gain, "must be finite and > 0");
+  if (!positive(njt_speed)) return bad("njt_speed", njt_speed, "must be finite and > 0");
+  if (!positive(svd_gain)) return bad("svd_gain", svd_gain, "must be finite and > 0");
+  if (!std::isfinite(svd_min_singular) || svd_min_singular < 0.0)
+    return bad("svd_min_singular", svd_min_singular, "must be finite and >= 0");
+  if (!positive(dls_gain)) return bad("dls_gain", dls_gain, "must be finite and > 0");
+  if (!std::isfinite(dls_damping) || dls_damping < 0.0)
+    return bad("dls_damping", dls_damping, "must be finite and >= 0");
+  return {};
+}
+
+bool JacobianTranspose::velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) {
+  v.noalias() = gain_ * (jacobian.transpose() * dx);
+  return finish(v);
+}
+
+bool NormalisedTranspose::velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) {
+  v.noalias() = jacobian.transpose() * dx;
+  const double norm = v.norm();
+  // At the target (or a singular pose where JᵀΔX vanishes) the direction is undefined: stand still.
+  if (!(norm > 1e-300)) {
+    v.setZero();
+    return std::isfinite(norm);
+  }
+  v *= speed_ / norm;
+  return finish(v);
+}
+
+bool PseudoInverse::velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) {
+  // J⁺ΔX = Jᵀ (JJᵀ)⁺ ΔX, exactly the SVD pseudo-inverse: JJᵀ = U Σ² Uᵀ shares U with J = U Σ Vᵀ.
+  const Eigen::Matrix3d gram = jacobian * jacobian.transpose();
+  const double min_sq = min_singular_ * min_singular_;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(gram, Eigen::EigenvaluesOnly);
+  Eigen::Vector3d y;
+  // computeDirect's eigenvalues decide only which route to take; the solve itself is exact.
+  if (eig.eigenvalues().minCoeff() > 4.0 * min_sq) {
+    Eigen::LLT<Eigen::Matrix3d> llt(gram);
+    if (llt.info() != Eigen::Success) {
+      v.setZero();
+      return false;
+    }
+    y = llt.solve(dx);
+  } else {
+    // Near a singularity: truncate singular values below σ_min (1/σ² → 0), as a truncated SVD.
+    eig.compute(gram);
+    const Eigen::Vector3d lambda = eig.eigenvalues();
+    Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i)
+      if (lambda[i] >= min_sq && lambda[i] > 0.0) inv[i] = 1.0 / lambda[i];
+    const Eigen::Matrix3d& u = eig.eigenvectors();
+    y.noalias() = u * inv.asDiagonal() * (u.transpose() * dx);
+  }
+  v.noalias() = gain_ * (jacobian.transpose() * y);
+  return finish(v);
+}
+
+bool DampedLeastSquares::velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) {
+  Eigen::Matrix3d gram = jacobian * jacobian.transpose();
+  gram.diagonal().array() += damping_ * damping_;
+  Eigen::LLT<Eigen::Matrix3d> llt(gram);
+  if (llt.info() != Eigen::Success) {
+    v.setZero();
+    return false;
+  }
+  const Eigen::Vector3d y = llt.solve(dx);
+  v.noalias() = gain_ * (jacobian.transpose() * y);
+  return finish(v);
+}
+
+void register_ik_optimiser(const std::string& name, IkFactory factory) {
+  if (name.empty()) throw std::invalid_argument("register_ik_optimiser: empty name");
+  if (!factory) throw std::invalid_argument("register_ik_optimiser: '" + name + "': empty factory");
+  auto& r = registry();
+  std::lock_guard lock(r.mutex);
+  r.factories[name] = std::move(factory);
+}
+
+std::vector<std::string> ik_optimiser_names() {
+  auto& r = registry();
+  std::lock_guard lock(r.mutex);
+  std::vector<std::string> names;
+  for (const auto& [name, _] : r.factories) names.push_back(name);
+  return names;
+}
+
+std::unique_ptr<IkOptimiser> make_ik_optimiser(std::string_view name, const IkOptions& options) {
+  if (const std::string err = options.validate(); !err.empty())
+    throw std::invalid_argument("IK options: " + err);
+  IkFactory factory;
+  {
+    auto& r = registry();
+    std::lock_guard lock(r.mutex);
+    const auto it = r.factories.find(name);
+    if (it == r.factories.end()) {
+      std::string known;
+      for (const auto& [n, _] : r.factories) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("unknown IK optimiser '" + std::string(name) + "' (known: " + known + ")");
+    }
+    factory = it->second;
+  }
+  return factory(options);
+}
+
+}  // namespace synergy

@@ -1,0 +1,100 @@
+// IK optimisers O(J, ΔX): joint velocities that move the end effector towards ΔX = target − x_ee.
+// The controller integrates ΔΘ = dt · φ(t) ⊙ (M · O(J, ΔX)). Built in (paper section 2):
+//   JT   λ·JᵀΔX                      Jacobian transpose
+//   NJT  ω·JᵀΔX / ‖JᵀΔX‖              normalised transpose: fixed joint-space speed ω (rad/s)
+//   SVD  λ·J⁺ΔX                      pseudo-inverse, singular values below σ_min truncated
+//   DLS  λ·Jᵀ(JJᵀ + μ²I)⁻¹ΔX          damped least squares
+// Users add optimisers by subclassing IkOptimiser and registering a factory under a name.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/types.hpp"
+
+namespace synergy {
+
+/// Every option that changes an optimiser's trajectory. Defaults make SA with g = 1 cover about
+/// 95% of a 0.4 m reach in about 1 s with each built-in optimiser (tests/core/controller_test.cpp).
+struct IkOptions {
+  double jt_gain = 14.0;            ///< JT λ (1/(s·m²)·m: rad/s per metre of error per metre of lever)
+  double njt_speed = 0.75;          ///< NJT ω: joint-space speed in rad/s
+  double svd_gain = 3.0;            ///< SVD λ (1/s): task-space error decays as e^(−λt)
+  double svd_min_singular = 1e-3;   ///< SVD truncation: σ_i < σ_min are treated as zero (m/rad)
+  double dls_gain = 3.0;            ///< DLS λ (1/s)
+  double dls_damping = 0.02;        ///< DLS μ (metres)
+
+  /// Empty when valid, otherwise "field: value: reason".
+  std::string validate() const;
+};
+
+/// Interface of an IK optimiser. Implementations must be stateless during velocities() apart from
+/// preallocated members, so one instance per thread is enough and calls never allocate.
+class IkOptimiser {
+ public:
+  virtual ~IkOptimiser() = default;
+  virtual std::string name() const = 0;
+  /// Joint velocities v (size J.cols()) for Jacobian J and task-space error dx. Returns false on
+  /// a numerical failure (non-finite result); v is then zero.
+  virtual bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) = 0;
+};
+
+class JacobianTranspose final : public IkOptimiser {
+ public:
+  explicit JacobianTranspose(double gain) : gain_(gain) {}
+  std::string name() const override { return "JT"; }
+  bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+
+ private:
+  double gain_;
+};
+
+class NormalisedTranspose final : public IkOptimiser {
+ public:
+  explicit NormalisedTranspose(double speed) : speed_(speed) {}
+  std::string name() const override { return "NJT"; }
+  bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+
+ private:
+  double speed_;
+};
+
+/// λ·J⁺ΔX through the 3×3 Gram matrix JJᵀ = U Σ² Uᵀ: J⁺ΔX = Jᵀ U Σ⁻² Uᵀ ΔX, which equals the
+/// SVD pseudo-inverse exactly; when every σ_i ≥ σ_min it is computed as Jᵀ (JJᵀ)⁻¹ΔX by Cholesky.
+class PseudoInverse final : public IkOptimiser {
+ public:
+  PseudoInverse(double gain, double min_singular) : gain_(gain), min_singular_(min_singular) {}
+  std::string name() const override { return "SVD"; }
+  bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+
+ private:
+  double gain_;
+  double min_singular_;
+};
+
+class DampedLeastSquares final : public IkOptimiser {
+ public:
+  DampedLeastSquares(double gain, double damping) : gain_(gain), damping_(damping) {}
+  std::string name() const override { return "DLS"; }
+  bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+
+ private:
+  double gain_;
+  double damping_;
+};
+
+using IkFactory = std::function<std::unique_ptr<IkOptimiser>(const IkOptions&)>;
+
+/// Registers an optimiser under `name` (case-sensitive). Re-registering a name replaces it.
+void register_ik_optimiser(const std::string& name, IkFactory factory);
+/// Names of every registered optimiser, sorted.
+std::vector<std::string> ik_optimiser_names();
+/// Creates a registered optimiser; throws std::invalid_argument naming unknown names or bad options.
+std::unique_ptr<IkOptimiser> make_ik_optimiser(std::string_view name, const IkOptions& options = {});
+
+}  // namespace synergy

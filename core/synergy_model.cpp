@@ -1,0 +1,203 @@
+#include "core/synergy_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+namespace synergy {
+namespace {
+
+struct Registry {
+  std::mutex mutex;
+  std::map<std::string, ModelFactory, std::less<>> factories;
+};
+
+Registry& registry() {
+  static Registry r;
+  return r;
+}
+
+std::optional<GainKind> parse_gain(std::string_view s) {
+  if (s == "MA") return GainKind::Shared;
+  if (s == "MB") return GainKind::PerDof;
+  if (s == "MF") return GainKind::Full;
+  return std::nullopt;
+}
+
+std::optional<TimeKind> parse_time(std::string_view s) {
+  if (s == "phiA") return TimeKind::Constant;
+  if (s == "phiB") return TimeKind::SharedSigmoid;
+  if (s == "phiC") return TimeKind::PerDofSigmoid;
+  return std::nullopt;
+}
+
+}  // namespace
+
+double paper_sigmoid(double x) {
+  // 1/(1+eˣ); for large x use e^(−x)/(1+e^(−x)) so nothing overflows.
+  if (x > 0.0) {
+    const double e = std::exp(-x);
+    return e / (1.0 + e);
+  }
+  return 1.0 / (1.0 + std::exp(x));
+}
+
+ComposedModel::ComposedModel(std::string name, GainKind gain, TimeKind time, ModelBounds bounds)
+    : name_(std::move(name)), gain_(gain), time_(time), bounds_(bounds) {
+  if (!(bounds_.gain_min <= bounds_.gain_max) || !(bounds_.offset_min <= bounds_.offset_max) ||
+      !(bounds_.slope_min <= bounds_.slope_max))
+    throw std::invalid_argument("model '" + name_ + "': bounds must be ordered");
+}
+
+int ComposedModel::gain_count(int n) const {
+  switch (gain_) {
+    case GainKind::Shared: return 1;
+    case GainKind::PerDof: return n;
+    case GainKind::Full: return n * n;
+  }
+  return 0;
+}
+
+int ComposedModel::time_count(int n) const {
+  switch (time_) {
+    case TimeKind::Constant: return 0;
+    case TimeKind::SharedSigmoid: return 2;
+    case TimeKind::PerDofSigmoid: return 2 * n;
+  }
+  return 0;
+}
+
+int ComposedModel::parameter_count(int n) const { return gain_count(n) + time_count(n); }
+
+void ComposedModel::bounds(int n, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  const int g = gain_count(n), h = time_count(n) / 2;
+  lower.resize(g + 2 * h);
+  upper.resize(g + 2 * h);
+  lower.head(g).setConstant(bounds_.gain_min);
+  upper.head(g).setConstant(bounds_.gain_max);
+  lower.segment(g, h).setConstant(bounds_.offset_min);
+  upper.segment(g, h).setConstant(bounds_.offset_max);
+  lower.tail(h).setConstant(bounds_.slope_min);
+  upper.tail(h).setConstant(bounds_.slope_max);
+}
+
+std::vector<std::string> ComposedModel::parameter_names(int n) const {
+  std::vector<std::string> names;
+  switch (gain_) {
+    case GainKind::Shared: names.push_back("g"); break;
+    case GainKind::PerDof:
+      for (int i = 1; i <= n; ++i) names.push_back("g" + std::to_string(i));
+      break;
+    case GainKind::Full:
+      for (int i = 1; i <= n; ++i)
+        for (int j = 1; j <= n; ++j) names.push_back("m" + std::to_string(i) + "_" + std::to_string(j));
+      break;
+  }
+  if (time_ == TimeKind::SharedSigmoid) {
+    names.push_back("o");
+    names.push_back("s");
+  } else if (time_ == TimeKind::PerDofSigmoid) {
+    for (int i = 1; i <= n; ++i) names.push_back("o" + std::to_string(i));
+    for (int i = 1; i <= n; ++i) names.push_back("s" + std::to_string(i));
+  }
+  return names;
+}
+
+Params ComposedModel::neutral(int n) const {
+  const int g = gain_count(n), h = time_count(n) / 2;
+  Params p(g + 2 * h);
+  if (gain_ == GainKind::Full) {
+    p.head(g).setZero();
+    for (int i = 0; i < n; ++i) p[i * n + i] = 1.0;
+  } else {
+    p.head(g).setOnes();
+  }
+  // The sigmoid closest to φ = 1: smallest offset, steepest slope (φ(0) = ½, φ(0.5 s) ≈ 0.99).
+  p.segment(g, h).setConstant(bounds_.offset_min);
+  p.tail(h).setConstant(bounds_.slope_max);
+  return p;
+}
+
+void ComposedModel::apply(double t, const VectorQ& /*theta*/, const VectorQ& dtheta, const Params& p,
+                          VectorQ& out) const {
+  const Eigen::Index n = dtheta.size();
+  const int ni = static_cast<int>(n);
+  const int g = gain_count(ni);
+  switch (gain_) {
+    case GainKind::Shared: out = p[0] * dtheta; break;
+    case GainKind::PerDof: out = p.head(n).cwiseProduct(dtheta); break;
+    case GainKind::Full: {
+      VectorQ tmp(n);
+      for (Eigen::Index i = 0; i < n; ++i) tmp[i] = p.segment(i * n, n).dot(dtheta);
+      out = tmp;
+      break;
+    }
+  }
+  switch (time_) {
+    case TimeKind::Constant: break;
+    case TimeKind::SharedSigmoid: out *= paper_sigmoid(-p[g + 1] * t + p[g]); break;
+    case TimeKind::PerDofSigmoid:
+      for (Eigen::Index i = 0; i < n; ++i) out[i] *= paper_sigmoid(-p[g + n + i] * t + p[g + i]);
+      break;
+  }
+}
+
+void register_synergy_model(const std::string& name, ModelFactory factory) {
+  if (name.empty()) throw std::invalid_argument("register_synergy_model: empty name");
+  if (!factory) throw std::invalid_argument("register_synergy_model: '" + name + "': empty factory");
+  auto& r = registry();
+  std::lock_guard lock(r.mutex);
+  r.factories[name] = std::move(factory);
+}
+
+std::vector<std::string> synergy_model_names() {
+  std::vector<std::string> names{"SA", "SB", "SC", "SD"};
+  {
+    auto& r = registry();
+    std::lock_guard lock(r.mutex);
+    for (const auto& [name, _] : r.factories)
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name) {
+  {
+    auto& r = registry();
+    std::lock_guard lock(r.mutex);
+    if (const auto it = r.factories.find(name); it != r.factories.end()) return it->second();
+  }
+  const std::string s(name);
+  if (s == "SA") return std::make_unique<ComposedModel>("SA", GainKind::Shared, TimeKind::Constant);
+  if (s == "SB") return std::make_unique<ComposedModel>("SB", GainKind::PerDof, TimeKind::Constant);
+  if (s == "SC") return std::make_unique<ComposedModel>("SC", GainKind::PerDof, TimeKind::SharedSigmoid);
+  if (s == "SD") return std::make_unique<ComposedModel>("SD", GainKind::PerDof, TimeKind::PerDofSigmoid);
+  if (const size_t dash = s.find('-'); dash != std::string::npos) {
+    const auto gain = parse_gain(std::string_view(s).substr(0, dash));
+    const auto time = parse_time(std::string_view(s).substr(dash + 1));
+    if (gain && time) return std::make_unique<ComposedModel>(s, *gain, *time);
+  }
+  throw std::invalid_argument("unknown synergy model '" + s +
+                              "' (SA, SB, SC, SD, a registered model, or GAIN-TIME with GAIN in "
+                              "MA|MB|MF and TIME in phiA|phiB|phiC, e.g. MA-phiB)");
+}
+
+void check_parameters(const SynergyModel& model, int n, const Params& p) {
+  const int want = model.parameter_count(n);
+  if (p.size() != want)
+    throw std::invalid_argument("model " + model.name() + " takes " + std::to_string(want) +
+                                " parameters for " + std::to_string(n) + " DoFs, got " +
+                                std::to_string(p.size()));
+  if (!p.allFinite()) throw std::invalid_argument("model " + model.name() + ": parameters must be finite");
+}
+
+void clamp_parameters(const SynergyModel& model, int n, Params& p) {
+  Eigen::VectorXd lo, hi;
+  model.bounds(n, lo, hi);
+  p = p.cwiseMax(lo).cwiseMin(hi);
+}
+
+}  // namespace synergy

@@ -1,0 +1,23 @@
+# GoogleTest suites, one executable per library, mirroring the sources (tests/core/chain_test.cpp
+# tests core/chain.*). Tests that read ../shared/mocap skip cleanly when it is absent.
+include(GoogleTest)
+
+# Location of the shared real captures; tests skip when it does not exist.
+set(SYNERGY_MOCAP_DIR "${PROJECT_SOURCE_DIR}/../shared/mocap" CACHE PATH "Real motion captures for tests")
+
+# synergy_add_test(name LABELS l1 [l2…] SOURCES s1 … LIBS l1 …)
+function(synergy_add_test name)
+  cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SYNERGY_MOCAP_DIR="${SYNERGY_MOCAP_DIR}"
+                                             SYNERGY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  synergy_target_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(search)
+add_subdirectory(cli)

@@ -1,0 +1,1 @@
+# Tests of search/ (see tests/CMakeLists.txt for synergy_add_test).

@@ -1,0 +1,27 @@
+// Helpers shared by the test suites: where the shared captures are, and skipping without them.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace synergy::testing {
+
+/// ../shared/mocap (overridable with the SYNERGY_MOCAP_DIR environment variable).
+inline std::filesystem::path mocap_dir() {
+  if (const char* env = std::getenv("SYNERGY_MOCAP_DIR")) return env;
+  return SYNERGY_MOCAP_DIR;
+}
+
+inline std::filesystem::path source_dir() { return SYNERGY_SOURCE_DIR; }
+
+}  // namespace synergy::testing
+
+/// Skips the current test when a shared capture file or folder is missing.
+#define SYNERGY_REQUIRE_MOCAP(relative)                                                        \
+  do {                                                                                         \
+    if (!std::filesystem::exists(::synergy::testing::mocap_dir() / (relative)))                \
+      GTEST_SKIP() << "shared mocap data not found: " << (::synergy::testing::mocap_dir() / (relative)) \
+                   << " (set SYNERGY_MOCAP_DIR)";                                              \
+  } while (0)
