@@ -22,10 +22,10 @@ namespace synergy {
 /// Every option that changes an optimiser's trajectory. Defaults make SA with g = 1 cover about
 /// 95% of a 0.4 m reach in about 1 s with each built-in optimiser (tests/core/controller_test.cpp).
 struct IkOptions {
-  double jt_gain = 14.0;            ///< JT λ (1/(s·m²)·m: rad/s per metre of error per metre of lever)
-  double njt_speed = 0.75;          ///< NJT ω: joint-space speed in rad/s
+  double jt_gain = 18.0;            ///< JT λ in 1/(s·m²), so λ·JᵀΔX is in rad/s
+  double njt_speed = 0.8;           ///< NJT ω: joint-space speed in rad/s
   double svd_gain = 3.0;            ///< SVD λ (1/s): task-space error decays as e^(−λt)
-  double svd_min_singular = 1e-3;   ///< SVD truncation: σ_i < σ_min are treated as zero (m/rad)
+  double svd_min_singular = 1e-2;   ///< SVD truncation: σ_i < σ_min are treated as zero (m/rad)
   double dls_gain = 3.0;            ///< DLS λ (1/s)
   double dls_damping = 0.02;        ///< DLS μ (metres)
 

@@ -1,1 +1,8 @@
-# Tests of cli/ (see tests/CMakeLists.txt for synergy_add_test).
+# Tests of the synergy command line, run as a user would run it.
+synergy_add_test(synergy_cli_tests
+  LABELS cli
+  SOURCES
+    cli_test.cpp
+  LIBS core io)
+target_compile_definitions(synergy_cli_tests PRIVATE SYNERGY_EXE="$<TARGET_FILE:synergy>")
+add_dependencies(synergy_cli_tests synergy)

@@ -1,1 +1,18 @@
-# Tests of core/.
+# Tests of core/: kinematics against finite differences and Orocos KDL, optimisers against
+# JacobiSVD, hand-computed models and distances, the controller's time and stop rules.
+synergy_add_test(synergy_core_tests
+  LABELS core
+  SOURCES
+    chain_test.cpp
+    kinematics_test.cpp
+    ik_optimiser_test.cpp
+    synergy_model_test.cpp
+    controller_test.cpp
+    distance_test.cpp
+  LIBS core orocos-kdl)
+
+# A separate binary: it replaces the global operator new to count allocations.
+synergy_add_test(synergy_alloc_tests
+  LABELS core
+  SOURCES allocation_test.cpp
+  LIBS core)

@@ -1,0 +1,122 @@
+// Core hot paths on the default 7-DoF arm: one IK iteration per optimiser, KDL's pseudo-inverse
+// velocity solver as the reference, a 150-frame synthesis and a 150-frame distance.
+#include <benchmark/benchmark.h>
+
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+
+#include "core/controller.hpp"
+#include "core/distance.hpp"
+#include "tests/kdl_reference.hpp"
+
+namespace synergy {
+namespace {
+
+VectorQ start_posture() {
+  VectorQ q(7);
+  q << 0.05, 0.02, 0.2, 0.15, 0.1, 1.4, 0.05;
+  return q;
+}
+
+const Eigen::Vector3d kTarget(0.4, -0.15, 0.05);
+
+Params sc_params() {
+  Params p(9);
+  p << 1.2, 0.8, 1.5, 1.0, 0.6, 2.0, 0.4, 2.0, 6.0;
+  return p;
+}
+
+/// One controller iteration: FK + Jacobian, O(J, ΔX), model SC, integrate and clamp.
+void BM_IkIteration(benchmark::State& state, const char* name) {
+  const Chain chain = default_arm_chain();
+  KinematicsWorkspace ws(chain);
+  auto ik = make_ik_optimiser(name);
+  const auto sc = make_synergy_model("SC");
+  const Params p = sc_params();
+  const VectorQ q0 = start_posture();
+  VectorQ q = q0, v(7);
+  int k = 0;
+  for (auto _ : state) {
+    forward_kinematics_and_jacobian(chain, ws, q);
+    const Eigen::Vector3d dx = kTarget - ws.end_effector;
+    ik->velocities(ws.jacobian, dx, v);
+    sc->apply(k * 0.01, q, v, p, v);
+    q.noalias() += 0.01 * v;
+    chain.clamp(q);
+    if (++k == 150) {  // restart the reach so every iteration does real work
+      k = 0;
+      q = q0;
+    }
+    benchmark::DoNotOptimize(q.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_IkIteration, JT, "JT");
+BENCHMARK_CAPTURE(BM_IkIteration, NJT, "NJT");
+BENCHMARK_CAPTURE(BM_IkIteration, SVD, "SVD");
+BENCHMARK_CAPTURE(BM_IkIteration, DLS, "DLS");
+
+/// The same iteration with Orocos KDL: FK for ΔX, then ChainIkSolverVel_pinv (its own Jacobian
+/// and SVD), integrated the same way.
+void BM_KdlPinvIteration(benchmark::State& state) {
+  const Chain chain = default_arm_chain();
+  const KDL::Chain kdl = testing::to_kdl(chain);
+  KDL::ChainFkSolverPos_recursive fk(kdl);
+  KDL::ChainIkSolverVel_pinv pinv(kdl);
+  const VectorQ q0 = start_posture();
+  KDL::JntArray q = testing::to_kdl(q0), qdot(7);
+  int k = 0;
+  for (auto _ : state) {
+    KDL::Frame tip;
+    fk.JntToCart(q, tip);
+    const KDL::Twist twist(KDL::Vector(3.0 * (kTarget.x() - tip.p.x()), 3.0 * (kTarget.y() - tip.p.y()),
+                                       3.0 * (kTarget.z() - tip.p.z())),
+                           KDL::Vector::Zero());
+    pinv.CartToJnt(q, twist, qdot);
+    for (unsigned i = 0; i < 7; ++i) q(i) += 0.01 * qdot(i);
+    if (++k == 150) {
+      k = 0;
+      q = testing::to_kdl(q0);
+    }
+    benchmark::DoNotOptimize(q.data.data());
+  }
+}
+BENCHMARK(BM_KdlPinvIteration);
+
+class NullSink final : public FrameSink {
+ public:
+  void frame(int, const VectorQ& theta, const KinematicsWorkspace&) override { benchmark::DoNotOptimize(theta.data()); }
+};
+
+/// Exactly 150 frames of SC/JT (scoring mode, hold rule off so no frame is skipped).
+void BM_Synthesize(benchmark::State& state) {
+  const Chain chain = default_arm_chain();
+  Controller controller(chain);
+  auto jt = make_ik_optimiser("JT");
+  const auto sc = make_synergy_model("SC");
+  const Params p = sc_params();
+  ControllerOptions opt;
+  opt.hold_on_reach = false;
+  const Task task{{SubMovement{kTarget, -1}}};
+  NullSink sink;
+  for (auto _ : state) {
+    const SynthesisSummary s = controller.run(start_posture(), task, *jt, *sc, p, opt, 150, sink);
+    benchmark::DoNotOptimize(s.final_error);
+  }
+  state.counters["frames"] = 150;
+}
+BENCHMARK(BM_Synthesize)->Name("BM_Synthesize/SC/JT");
+
+/// The paper's distance between two 150-frame, 5-point motions.
+void BM_Distance(benchmark::State& state) {
+  const Chain chain = default_arm_chain();
+  auto jt = make_ik_optimiser("JT");
+  const auto sc = make_synergy_model("SC");
+  const Task task{{SubMovement{kTarget, -1}}};
+  const Motion a = synthesize_frames(chain, start_posture(), task, *jt, *sc, sc_params(), {}, 150);
+  const Motion b = synthesize_frames(chain, start_posture(), task, *jt, *sc, sc->neutral(7), {}, 150);
+  for (auto _ : state) benchmark::DoNotOptimize(distance(a, b));
+}
+BENCHMARK(BM_Distance);
+
+}  // namespace
+}  // namespace synergy

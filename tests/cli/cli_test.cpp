@@ -1,0 +1,89 @@
+// The synergy command line as a user meets it: help, version, errors as one line with exit 2.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+#include "core/chain.hpp"
+#include "io/text_file.hpp"
+#include "tests/test_support.hpp"
+
+namespace synergy {
+namespace {
+
+using testing::run_synergy;
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (const char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(Cli, HelpAndVersion) {
+  auto r = run_synergy("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("synthesize"), std::string::npos);
+  r = run_synergy("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("synergy 0."), std::string::npos);
+  r = run_synergy("synthesize --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--target"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
+  for (const std::string args : {"", "nonsense", "synthesize", "synthesize --target 1,2",
+                                 "synthesize --target 0.3,-0.2,0 --model SX",
+                                 "synthesize --target 0.3,-0.2,0 --ik FOO",
+                                 "synthesize --target 0.3,-0.2,0 --start-deg 1,2,3",
+                                 "synthesize --target 0.3,-0.2,0 --params 1,2",
+                                 "synthesize --target 0.3,-0.2,0 --rate -5",
+                                 "synthesize --target 0.3,-0.2,x",
+                                 "synthesize --target 0.3,-0.2,0 --chain /nonexistent.chain"}) {
+    const auto r = run_synergy(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("synergy: ", 0), 0u) << r.err;
+  }
+}
+
+TEST(Cli, BadChainFileNamesFileAndLine) {
+  const std::string path = std::string(::testing::TempDir()) + "bad.chain";
+  std::ofstream(path) << "chain x\njoint s role shoulder offset 0 0 0\n  dof f axis 0 1 zz limits 0 1\n";
+  const auto r = run_synergy("synthesize --target 0.3,-0.2,0 --chain " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(path + ":3: bad axis 'zz'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, SynthesizeWritesACsvOfJointPositionsAndAJsonSummary) {
+  const std::string out = std::string(::testing::TempDir()) + "reach.csv";
+  const auto r = run_synergy("synthesize --chain " + (testing::source_dir() / "datasets/example/arm.chain").string() +
+                             " --start-deg 0,0,10,10,0,80,0 --target 0.45,-0.15,0.05 --ik SVD --model SC"
+                             " --params 1.2,0.8,1.5,1,0.6,2,0.4,3,8 --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"stop\":\"reached\""), std::string::npos) << r.out;
+  const std::string csv = io::read_text_file(out);
+  EXPECT_EQ(csv.rfind("frame,time_s,clavicle_x", 0), 0u);
+  EXPECT_GT(lines(csv), 50);
+  // Scoring mode: exactly the requested frame count (header + 120 rows).
+  const auto f = run_synergy("synthesize --target 0.45,-0.15,0.05 --start-deg 0,0,10,10,0,80,0 --frames 120 --out " + out);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  EXPECT_EQ(lines(io::read_text_file(out)), 121);
+}
+
+TEST(Cli, TheCommittedExampleChainIsThePapersArm) {
+  const std::string path = (testing::source_dir() / "datasets/example/arm.chain").string();
+  const Chain example = parse_chain(io::read_text_file(path), path);
+  const Chain paper = default_arm_chain();
+  ASSERT_EQ(example.num_dofs(), paper.num_dofs());
+  for (int k = 0; k < paper.num_dofs(); ++k) {
+    EXPECT_EQ(example.axis(k), paper.axis(k));
+    EXPECT_NEAR(example.lower()[k], paper.lower()[k], 1e-15);
+    EXPECT_NEAR(example.upper()[k], paper.upper()[k], 1e-15);
+  }
+  for (int j = 0; j < paper.num_joints(); ++j) EXPECT_EQ(example.joint(j).offset, paper.joint(j).offset);
+  EXPECT_EQ(example.end_offset(), paper.end_offset());
+}
+
+}  // namespace
+}  // namespace synergy
