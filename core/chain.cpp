@@ -86,6 +86,10 @@ Chain::Chain(std::string name, std::vector<Joint> joints, Eigen::Vector3d end_of
         throw ChainError(dwhere + ": limits [" + fmt(dof.lower) + ", " + fmt(dof.upper) +
                          "] are not finite and ordered");
       axes_.push_back(dof.axis);
+      int aligned = -1;
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(dof.axis[c]) == 1.0 && dof.axis[(c + 1) % 3] == 0.0 && dof.axis[(c + 2) % 3] == 0.0) aligned = c;
+      aligned_.push_back(aligned);
       joint_of_dof_.push_back(static_cast<int>(j));
       ++num_dofs_;
     }

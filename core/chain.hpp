@@ -74,6 +74,8 @@ class Chain {
 
   /// Unit axes and their outer products, flattened per DoF, for forward kinematics.
   const Eigen::Vector3d& axis(int dof) const { return axes_[static_cast<size_t>(dof)]; }
+  /// 0, 1 or 2 when DoF k turns about ±x, ±y or ±z exactly (a fast path in FK), −1 otherwise.
+  int aligned_axis(int dof) const { return aligned_[static_cast<size_t>(dof)]; }
 
   /// Points of the chain in output order: one per joint, then the end effector.
   int num_points() const { return num_joints() + 1; }
@@ -90,6 +92,7 @@ class Chain {
   std::vector<int> first_dof_;
   std::vector<int> joint_of_dof_;
   std::vector<Eigen::Vector3d> axes_;
+  std::vector<int> aligned_;
   VectorQ lower_, upper_;
 };
 

@@ -34,10 +34,22 @@ void forward_kinematics(const Chain& chain, KinematicsWorkspace& ws, const Vecto
     ws.joint_position[static_cast<size_t>(j)] = pos;
     for (size_t d = 0; d < joint.dofs.size(); ++d, ++k) {
       const Eigen::Vector3d& a = chain.axis(k);
-      ws.dof_axis[static_cast<size_t>(k)].noalias() = rot * a;
-      const Eigen::Matrix3d step = axis_angle(a, theta[k]);
-      const Eigen::Matrix3d next = rot * step;
-      rot = next;
+      const int i = chain.aligned_axis(k);
+      if (i >= 0) {
+        // Rotation about ±e_i: rot·R_i(θ) mixes only the two other columns of rot.
+        const double sign = a[i];
+        ws.dof_axis[static_cast<size_t>(k)] = sign * rot.col(i);
+        const double c = std::cos(theta[k]), s = sign * std::sin(theta[k]);
+        const int u = (i + 1) % 3, l = (i + 2) % 3;
+        const Eigen::Vector3d cu = rot.col(u), cl = rot.col(l);
+        rot.col(u) = c * cu + s * cl;
+        rot.col(l) = c * cl - s * cu;
+      } else {
+        ws.dof_axis[static_cast<size_t>(k)].noalias() = rot * a;
+        const Eigen::Matrix3d step = axis_angle(a, theta[k]);
+        const Eigen::Matrix3d next = rot * step;
+        rot = next;
+      }
     }
     ws.joint_rotation[static_cast<size_t>(j)] = rot;
   }
