@@ -1,0 +1,25 @@
+// Options shared by the commands that read captured motion files (inspect, convert): the ASF of an
+// AMC, which arm, explicit joint names, and the BVH length unit, mapped onto io::LoadOptions.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "io/load_motion.hpp"
+
+namespace synergy::cli {
+
+struct CaptureArgs {
+  std::string skeleton;
+  bool left = false;
+  std::vector<std::string> joints;  // "role=JointName"
+  std::string trunk;
+  double bvh_metres_per_unit = 0.0;
+
+  void add(CLI::App& app);
+  io::LoadOptions options() const;
+};
+
+}  // namespace synergy::cli

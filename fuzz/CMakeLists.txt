@@ -1,0 +1,8 @@
+# libFuzzer harnesses, one per text parser (configure with -DSYNERGY_FUZZ=ON and clang; the whole
+# build is then instrumented with -fsanitize=fuzzer-no-link,address). Run them with scripts/fuzz.sh.
+foreach(parser bvh asf amc)
+  add_executable(fuzz_${parser} fuzz_${parser}.cpp)
+  target_include_directories(fuzz_${parser} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_${parser} PRIVATE io)
+  target_link_options(fuzz_${parser} PRIVATE -fsanitize=fuzzer,address)
+endforeach()
