@@ -1,0 +1,203 @@
+#include "search/annealer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "search/parallel.hpp"
+
+#include "search/random.hpp"
+
+namespace synergy::search {
+namespace {
+
+std::string bad(const char* field, double value, const char* why) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  return std::string(field) + ": " + buf + ": " + why;
+}
+
+bool in_open_closed(double x, double lo, double hi) { return std::isfinite(x) && x > lo && x <= hi; }
+
+}  // namespace
+
+std::string AnnealerOptions::validate() const {
+  if (population < 1 || population > 100000) return bad("population", population, "must be in [1, 100000]");
+  if (max_evaluations < 1) return bad("max_evaluations", static_cast<double>(max_evaluations), "must be >= 1");
+  if (max_generations < 0) return bad("max_generations", max_generations, "must be >= 0");
+  if (!in_open_closed(initial_step, 0.0, 1.0)) return bad("initial_step", initial_step, "must be in (0, 1]");
+  if (!in_open_closed(step_decay, 0.0, 1.0)) return bad("step_decay", step_decay, "must be in (0, 1]");
+  if (!in_open_closed(final_step, 0.0, initial_step)) return bad("final_step", final_step, "must be in (0, initial_step]");
+  if (!in_open_closed(perturb_probability, 0.0, 1.0))
+    return bad("perturb_probability", perturb_probability, "must be in (0, 1]");
+  if (!std::isfinite(min_step) || min_step < 0.0 || min_step > initial_step)
+    return bad("min_step", min_step, "must be in [0, initial_step]");
+  if (stable_window < 1) return bad("stable_window", stable_window, "must be >= 1");
+  if (!std::isfinite(stable_tolerance) || stable_tolerance < 0.0)
+    return bad("stable_tolerance", stable_tolerance, "must be finite and >= 0");
+  if (acceptance == Acceptance::Metropolis) {
+    if (!std::isfinite(initial_temperature) || initial_temperature <= 0.0)
+      return bad("initial_temperature", initial_temperature, "must be finite and > 0");
+    if (!in_open_closed(cooling, 0.0, 1.0)) return bad("cooling", cooling, "must be in (0, 1]");
+  }
+  return {};
+}
+
+FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,
+                  std::uint64_t cell) {
+  if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument("anneal options: " + e);
+  const auto start = std::chrono::steady_clock::now();
+  const Objective& objective = evaluator.objective();
+  const int P = options.population;
+  const int R = objective.num_references();
+  const int d = objective.dimension();
+  const std::int64_t per_generation = static_cast<std::int64_t>(P) * R;
+  if (options.max_evaluations < per_generation)
+    throw std::invalid_argument("anneal: max_evaluations: " + std::to_string(options.max_evaluations) +
+                                ": below one generation (population " + std::to_string(P) + " x " +
+                                std::to_string(R) + " training motions = " + std::to_string(per_generation) + ")");
+  const Eigen::VectorXd& lo = objective.lower();
+  const Eigen::VectorXd& hi = objective.upper();
+  const Eigen::VectorXd width = hi - lo;
+
+  // Everything a generation touches is allocated here, once.
+  std::vector<Params> x(static_cast<size_t>(P), Params(d)), trial(static_cast<size_t>(P), Params(d));
+  std::vector<double> score(static_cast<size_t>(P)), trial_score(static_cast<size_t>(P));
+  std::vector<char> accepted(static_cast<size_t>(P), 0);
+  std::vector<double> member_step(static_cast<size_t>(P), options.initial_step);
+  const bool one_fifth = options.schedule == StepSchedule::OneFifth;
+  const double grow = std::exp(1.0 / 3.0), shrink = std::exp(-1.0 / 12.0);
+  std::vector<double> per_ref(static_cast<size_t>(P) * static_cast<size_t>(R));
+
+  FitSummary summary;
+  summary.searcher = "anneal";
+  summary.seed = seed;
+  Params best(d);
+  double best_score = std::numeric_limits<double>::infinity();
+
+  auto record = [&](double step, double acceptance) {
+    GenerationRecord rec;
+    rec.best = best_score;
+    rec.worst = -std::numeric_limits<double>::infinity();
+    double sum = 0.0;
+    for (const double s : score) {
+      sum += s;
+      rec.worst = std::max(rec.worst, s);
+    }
+    rec.mean = sum / P;
+    rec.acceptance = acceptance;
+    rec.step = step;
+    rec.evaluations = summary.evaluations;
+    summary.history.push_back(rec);
+  };
+  auto update_best = [&](const Params& p, double s) {
+    if (s < best_score) {
+      best_score = s;
+      best = p;
+    }
+  };
+
+  engine.execute([&] {
+    parallel_indices(P, [&](int m) {
+      Rng rng(stream_key(seed, cell, static_cast<std::uint64_t>(m), 0));
+      Params& xm = x[static_cast<size_t>(m)];
+      for (int j = 0; j < d; ++j) xm[j] = rng.uniform(lo[j], hi[j]);
+      score[static_cast<size_t>(m)] = evaluator.score(xm, &per_ref[static_cast<size_t>(m) * static_cast<size_t>(R)]);
+    });
+  });
+  summary.evaluations = per_generation;
+  for (int m = 0; m < P; ++m) update_best(x[static_cast<size_t>(m)], score[static_cast<size_t>(m)]);
+  record(0.0, 0.0);
+
+  summary.stop = FitStop::MaxGenerations;
+  const bool metropolis = options.acceptance == Acceptance::Metropolis;
+  for (int g = 1;; ++g) {
+    if (g > options.max_generations) {
+      summary.stop = FitStop::MaxGenerations;
+      break;
+    }
+    if (summary.evaluations + per_generation > options.max_evaluations) {
+      summary.stop = FitStop::Budget;
+      break;
+    }
+    const double planned = static_cast<double>(options.max_evaluations / per_generation - 1);
+    const double decay = options.schedule == StepSchedule::Geometric
+                             ? std::pow(options.step_decay, g - 1)
+                             : std::pow(options.final_step / options.initial_step,
+                                        planned > 1.0 ? std::min(1.0, (g - 1) / (planned - 1.0)) : 1.0);
+    const double step = std::max(options.min_step, options.initial_step * decay);  // unless one_fifth
+    const double temperature = options.initial_temperature * std::pow(options.cooling, g - 1);
+    engine.execute([&] {
+      parallel_indices(P, [&](int m) {
+        const size_t i = static_cast<size_t>(m);
+        Rng rng(stream_key(seed, cell, i, static_cast<std::uint64_t>(g)));
+        Params& t = trial[i];
+        const double sigma = one_fifth ? member_step[i] : step;
+        if (options.perturb_probability >= 1.0) {
+          for (int j = 0; j < d; ++j) t[j] = std::clamp(x[i][j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
+        } else {
+          t = x[i];
+          bool any = false;
+          for (int j = 0; j < d; ++j)
+            if (rng.uniform() < options.perturb_probability) {
+              t[j] = std::clamp(x[i][j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
+              any = true;
+            }
+          if (!any) {
+            const int j = std::min(d - 1, static_cast<int>(rng.uniform() * d));
+            t[j] = std::clamp(x[i][j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
+          }
+        }
+        const double s = evaluator.score(t, &per_ref[i * static_cast<size_t>(R)]);
+        trial_score[i] = s;
+        bool keep = s < score[i];
+        if (!keep && metropolis && std::isfinite(s)) keep = rng.uniform() < std::exp(-(s - score[i]) / temperature);
+        accepted[i] = keep ? 1 : 0;
+      });
+    });
+    summary.evaluations += per_generation;
+    int kept = 0;
+    double step_sum = 0.0;
+    for (int m = 0; m < P; ++m) {
+      const size_t i = static_cast<size_t>(m);
+      step_sum += member_step[i];
+      if (one_fifth)
+        member_step[i] = std::clamp(member_step[i] * (accepted[i] ? grow : shrink), options.min_step, options.initial_step);
+      update_best(trial[i], trial_score[i]);
+      if (accepted[i]) {
+        x[i] = trial[i];
+        score[i] = trial_score[i];
+        ++kept;
+      }
+    }
+    summary.generations = g;
+    record(one_fifth ? step_sum / P : step, static_cast<double>(kept) / P);
+    const size_t h = summary.history.size() - 1;
+    if (g >= options.stable_window) {
+      const double before = summary.history[h - static_cast<size_t>(options.stable_window)].mean;
+      const double now = summary.history[h].mean;
+      if (std::isfinite(before) && std::abs(before - now) <= options.stable_tolerance * std::abs(before)) {
+        summary.stop = FitStop::Stable;
+        break;
+      }
+    }
+  }
+  summary.best_params = best;
+  summary.best_score = best_score;
+  summary.best_distance = best_score / R;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+FitSummary AnnealSearcher::fit(Engine& engine, Evaluator& evaluator, const SearchSettings& settings) {
+  AnnealerOptions o = options_;
+  o.max_evaluations = settings.budget;
+  if (settings.population > 0) o.population = settings.population;
+  return anneal(engine, evaluator, o, settings.seed, settings.cell);
+}
+
+}  // namespace synergy::search

@@ -1,0 +1,58 @@
+#include "search/engine.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <oneapi/tbb/info.h>
+#include "search/parallel.hpp"
+
+#include "search/searcher.hpp"
+
+namespace synergy::search {
+
+Engine::Engine(int threads) {
+  if (threads > 1024) throw std::invalid_argument("threads: " + std::to_string(threads) + ": must be <= 1024");
+  threads_ = threads > 0 ? threads : oneapi::tbb::info::default_concurrency();
+  if (threads_ > oneapi::tbb::info::default_concurrency())
+    limit_ = std::make_unique<oneapi::tbb::global_control>(oneapi::tbb::global_control::max_allowed_parallelism,
+                                                           static_cast<size_t>(threads_));
+  arena_ = std::make_unique<oneapi::tbb::task_arena>(threads_);
+}
+
+Evaluator::Evaluator(const Objective& objective)
+    : objective_(&objective), workspaces_([&objective] { return Objective::Workspace(objective); }) {}
+
+double Evaluator::score(const Params& p, double* per_reference) {
+  const int refs = objective_->num_references();
+  if (refs == 1) {
+    per_reference[0] = objective_->evaluate(local(), p, 0);
+  } else {
+    parallel_indices(refs, [&](int r) { per_reference[r] = objective_->evaluate(local(), p, r); });
+  }
+  double total = 0.0;
+  for (int r = 0; r < refs; ++r) total += per_reference[r];
+  return total;
+}
+
+std::vector<CellResult> run_cells(Engine& engine, const std::vector<Cell>& cells) {
+  std::vector<CellResult> results(cells.size());
+  engine.execute([&] {
+    parallel_indices(cells.size(), [&](size_t i) {
+      const Cell& cell = cells[i];
+      CellResult& out = results[i];
+      out.label = cell.label;
+      try {
+        if (!cell.problem) throw std::invalid_argument("cell '" + cell.label + "': no problem");
+        SearchSettings settings = cell.settings;
+        out.summary = fit(engine, *cell.problem, cell.searcher, settings);
+        out.ok = true;
+      } catch (const std::exception& e) {
+        out.ok = false;
+        out.error = e.what();
+      }
+    });
+  });
+  return results;
+}
+
+}  // namespace synergy::search

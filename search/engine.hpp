@@ -1,0 +1,79 @@
+// The task-parallel engine: one oneTBB arena (a --threads limit) in which every level with work
+// runs as tasks — cells (independent fits), population members, training motions — nested inside
+// that one arena, so levels never oversubscribe. Each thread evaluates through its own workspace
+// (tbb::enumerable_thread_specific, used only by leaf evaluations), so the hot path takes no lock.
+// Results never depend on the thread count: every reduction is written per index and summed in a
+// fixed order, and random streams are keyed by (seed, cell, member, generation).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include "search/fit_summary.hpp"
+#include "search/objective.hpp"
+
+namespace synergy::search {
+
+/// A thread-limited arena. Everything that runs in parallel must be called through execute().
+class Engine {
+ public:
+  /// threads ≤ 0: all hardware threads. More threads than the hardware has are allowed (a
+  /// tbb::global_control raises oneTBB's worker limit while this engine lives). Throws
+  /// std::invalid_argument for more than 1024.
+  explicit Engine(int threads = 0);
+  int threads() const { return threads_; }
+  template <class F>
+  decltype(auto) execute(F&& f) {
+    return arena_->execute(std::forward<F>(f));
+  }
+
+ private:
+  int threads_;
+  std::unique_ptr<oneapi::tbb::global_control> limit_;
+  std::unique_ptr<oneapi::tbb::task_arena> arena_;
+};
+
+/// Scores parameter vectors against one objective, one workspace per thread.
+class Evaluator {
+ public:
+  explicit Evaluator(const Objective& objective);
+  const Objective& objective() const { return *objective_; }
+  /// Σ_r d_r: the training motions run as parallel tasks, d_r goes to per_reference[r] (size
+  /// num_references()) and the sum is taken in reference order, so it is bit-identical for any
+  /// thread count. Call from inside Engine::execute.
+  double score(const Params& p, double* per_reference);
+  /// The calling thread's workspace.
+  Objective::Workspace& local() { return workspaces_.local(); }
+
+ private:
+  const Objective* objective_;
+  oneapi::tbb::enumerable_thread_specific<Objective::Workspace> workspaces_;
+};
+
+/// One independent fit of a study: model × optimiser × training set (the FitProblem) × searcher ×
+/// seed.
+struct Cell {
+  std::string label;
+  std::shared_ptr<const FitProblem> problem;
+  std::string searcher = "anneal";
+  SearchSettings settings;
+};
+
+struct CellResult {
+  std::string label;
+  bool ok = false;
+  std::string error;  ///< why the fit failed, when !ok
+  FitSummary summary;
+};
+
+/// Runs every cell as a task in the engine's arena (cells, members and motions nest). A failing
+/// cell is recorded with its message and the others carry on.
+std::vector<CellResult> run_cells(Engine& engine, const std::vector<Cell>& cells);
+
+}  // namespace synergy::search

@@ -1,0 +1,87 @@
+#include "search/objective.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+namespace synergy::search {
+
+std::string FitProblem::validate() const {
+  if (!chain) return "chain: missing";
+  if (references.empty()) return "references: no training motions";
+  if (const std::string e = ik_options.validate(); !e.empty()) return "ik_options: " + e;
+  if (const std::string e = controller.validate(); !e.empty()) return "controller: " + e;
+  try {
+    (void)make_synergy_model(model);
+    (void)make_ik_optimiser(ik, ik_options);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  const int n = chain->num_dofs();
+  for (size_t r = 0; r < references.size(); ++r) {
+    const Reference& ref = references[r];
+    const std::string who = "references[" + std::to_string(r) + "] ('" + ref.captured.name + "'): ";
+    if (ref.captured.frames() < 1) return who + "captured motion has no frames";
+    if (const std::string e = ref.captured.validate(); !e.empty()) return who + e;
+    if (ref.theta0.size() != n)
+      return who + "theta0 has " + std::to_string(ref.theta0.size()) + " angles, chain has " + std::to_string(n) +
+             " DoFs";
+    if (!ref.theta0.allFinite()) return who + "theta0 is not finite";
+    if (const std::string e = ref.task.validate(); !e.empty()) return who + "task: " + e;
+    bool shared = false;
+    for (int p = 0; p < chain->num_points(); ++p) shared = shared || ref.captured.has_role(chain->point_role(p));
+    if (!shared) return who + "captured motion shares no point role with chain '" + chain->name() + "'";
+  }
+  return {};
+}
+
+Reference reference_from_motion(const Chain& chain, Motion captured, const Eigen::Vector3d& target) {
+  if (captured.frames() < 1) throw std::invalid_argument("motion '" + captured.name + "': no frames");
+  if (captured.angles.rows() != chain.num_dofs() || captured.angles.cols() < 1)
+    throw std::invalid_argument("motion '" + captured.name + "': needs joint angles for the " +
+                                std::to_string(chain.num_dofs()) + " DoFs of chain '" + chain.name() +
+                                "' to take the initial posture, has " + std::to_string(captured.angles.rows()));
+  Reference ref;
+  ref.theta0 = captured.angles.col(0);
+  ref.task.targets.push_back({target, -1});
+  ref.captured = std::move(captured);
+  return ref;
+}
+
+Objective::Objective(FitProblem problem) : problem_(std::move(problem)) {
+  if (const std::string e = problem_.validate(); !e.empty()) throw std::invalid_argument("fit problem: " + e);
+  model_ = make_synergy_model(problem_.model);
+  model_->bounds(problem_.chain->num_dofs(), lower_, upper_);
+}
+
+Objective::Workspace::Workspace(const Objective& objective)
+    : controller(objective.chain()),
+      optimiser(make_ik_optimiser(objective.problem().ik, objective.problem().ik_options)),
+      clamped(objective.lower()) {}
+
+std::vector<std::string> Objective::parameter_names() const { return model_->parameter_names(chain().num_dofs()); }
+
+Params Objective::clamp(const Params& p) const {
+  Params c = p;
+  clamp_parameters(*model_, chain().num_dofs(), c);
+  return c;
+}
+
+double Objective::evaluate(Workspace& ws, const Params& p, int reference) const {
+  if (p.size() != lower_.size())
+    throw std::invalid_argument("objective: model " + model_->name() + " takes " + std::to_string(lower_.size()) +
+                                " parameters, got " + std::to_string(p.size()));
+  // Same rule as core::clamp_parameters, against the cached bounds so nothing allocates.
+  ws.clamped = p.cwiseMax(lower_).cwiseMin(upper_);
+  if (!ws.clamped.allFinite()) return std::numeric_limits<double>::infinity();
+  const Reference& ref = problem_.references[static_cast<size_t>(reference)];
+  return score_against(ws.controller, ref.captured, ref.theta0, ref.task, *ws.optimiser, *model_, ws.clamped,
+                       problem_.controller);
+}
+
+double Objective::score(Workspace& ws, const Params& p) const {
+  double total = 0.0;
+  for (int r = 0; r < num_references(); ++r) total += evaluate(ws, p, r);
+  return total;
+}
+
+}  // namespace synergy::search

@@ -1,0 +1,87 @@
+// The fitting objective (paper section 4): the score of a parameter vector p is
+//   E(p) = Σ_r d(M_r, synth(Θ0_r, task_r; p))
+// summed over the training motions r in their fixed order, where one *evaluation* is one
+// scoring-mode synthesis of one training motion plus its distance (core::score_against).
+// Budgets are counted in evaluations. Parameters outside the model's bounds are clamped into them
+// first (the rule of core::clamp_parameters), so searchers may propose any finite vector.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/chain.hpp"
+#include "core/controller.hpp"
+#include "core/ik_optimiser.hpp"
+#include "core/motion.hpp"
+#include "core/synergy_model.hpp"
+
+namespace synergy::search {
+
+/// One training motion: the captured motion, the initial posture Θ0 and the task it performed.
+struct Reference {
+  Motion captured;
+  VectorQ theta0;
+  Task task;
+};
+
+/// Everything a fit needs apart from the searcher: the arm, the model and optimiser by name, the
+/// controller options and the training motions.
+struct FitProblem {
+  std::shared_ptr<const Chain> chain;
+  std::string model = "SC";
+  std::string ik = "JT";
+  IkOptions ik_options;
+  ControllerOptions controller;
+  std::vector<Reference> references;
+
+  /// Empty when valid, otherwise the first problem, naming the field (and reference) and value.
+  std::string validate() const;
+};
+
+/// A reference for a captured motion that stores joint angles: Θ0 is its first frame (the chain
+/// must have as many DoFs) and the task is one reach to `target` starting at frame 0.
+/// Throws std::invalid_argument naming the motion when it has no usable angles.
+Reference reference_from_motion(const Chain& chain, Motion captured, const Eigen::Vector3d& target);
+
+/// The immutable objective: a validated FitProblem plus the model instance and its bounds.
+/// Shared read-only by every thread; each thread evaluates through its own Workspace.
+class Objective {
+ public:
+  /// Throws std::invalid_argument (message from FitProblem::validate) on a bad problem.
+  explicit Objective(FitProblem problem);
+
+  /// Per-thread mutable state: a controller, an optimiser and a parameter buffer.
+  struct Workspace {
+    explicit Workspace(const Objective& objective);
+    Controller controller;
+    std::unique_ptr<IkOptimiser> optimiser;
+    Params clamped;
+  };
+
+  const FitProblem& problem() const { return problem_; }
+  const Chain& chain() const { return *problem_.chain; }
+  const SynergyModel& model() const { return *model_; }
+  int dimension() const { return static_cast<int>(lower_.size()); }
+  int num_references() const { return static_cast<int>(problem_.references.size()); }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  std::vector<std::string> parameter_names() const;
+
+  /// p clamped into the bounds (allocates; not for the hot path).
+  Params clamp(const Params& p) const;
+  /// One evaluation: d(captured_r, synthesised) in metres for p clamped into the bounds; +inf on
+  /// a numerical failure. Allocation-free after the workspace's first call.
+  double evaluate(Workspace& ws, const Params& p, int reference) const;
+  /// Serial score: Σ_r evaluate(ws, p, r) in reference order (num_references() evaluations).
+  double score(Workspace& ws, const Params& p) const;
+
+ private:
+  FitProblem problem_;
+  std::unique_ptr<SynergyModel> model_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+}  // namespace synergy::search
