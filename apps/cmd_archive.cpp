@@ -1,0 +1,136 @@
+// synergy archive list|merge: inspect a run archive and consolidate committed run folders into it.
+#include <cstdio>
+#include <iostream>
+
+#include "apps/cli_common.hpp"
+#include "apps/json.hpp"
+#include "io/archive.hpp"
+
+namespace synergy::cli {
+namespace {
+
+struct ListArgs {
+  std::string archive;
+  bool json = false;
+};
+
+struct MergeArgs {
+  std::string archive;
+  std::vector<std::string> from;
+  bool no_sync = false;
+  bool json = false;
+};
+
+std::string cell_json(const io::CellCoordinates& c) {
+  JsonObject o;
+  o.str("model", c.model).str("ik", c.ik).str("searcher", c.searcher).str("training_set", c.training_set);
+  o.integer("seed", static_cast<long long>(c.seed));
+  for (const auto& [k, v] : c.extra) o.str(k, v);
+  return o.dump();
+}
+
+void list(const ListArgs& a) {
+  const io::ArchiveReader reader(a.archive);
+  const std::vector<std::string> ids = reader.run_ids();
+  if (a.json) {
+    std::string runs = "[";
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const io::RunSummary s = reader.summary(ids[i]);
+      runs += (i ? "," : "") + JsonObject()
+                                   .str("run_id", s.run_id)
+                                   .raw("cell", cell_json(s.cell))
+                                   .str("status", io::run_status_name(s.status))
+                                   .str("message", s.message)
+                                   .str("stop_reason", s.stop_reason)
+                                   .num("best_distance_m", s.best_distance)
+                                   .num("wall_time_s", s.wall_time_s)
+                                   .integer("evaluations", s.evaluations)
+                                   .str("source", s.source)
+                                   .dump();
+    }
+    runs += "]";
+    JsonObject out;
+    out.str("archive", a.archive);
+    if (reader.has_provenance()) {
+      const io::Provenance& p = reader.provenance();
+      out.raw("provenance", JsonObject()
+                                .integer("format_version", p.format_version)
+                                .str("program_version", p.program_version)
+                                .str("git_commit", p.git_commit)
+                                .boolean("git_dirty", p.git_dirty)
+                                .str("host", p.host)
+                                .str("start_time", p.start_time)
+                                .str("end_time", p.end_time)
+                                .integer("master_seed", static_cast<long long>(p.master_seed))
+                                .dump());
+    }
+    out.integer("motions", static_cast<long long>(reader.motion_ids().size()));
+    std::cout << out.raw("runs", runs).dump() << "\n";
+    return;
+  }
+  if (reader.has_provenance()) {
+    const io::Provenance& p = reader.provenance();
+    std::cout << "# " << a.archive << ": synergy " << p.program_version << " (" << p.git_commit
+              << (p.git_dirty ? ", modified" : "") << "), host " << p.host << ", " << p.start_time << " to "
+              << (p.end_time.empty() ? "unfinished" : p.end_time) << ", seed " << p.master_seed << "\n";
+  }
+  std::cout << "# " << ids.size() << " runs, " << reader.motion_ids().size() << " motions\n";
+  std::printf("%-32s %-8s %-5s %-12s %-20s %20s %-7s %14s %9s\n", "run", "model", "ik", "searcher", "training_set",
+              "seed", "status", "distance_m", "wall_s");
+  for (const std::string& id : ids) {
+    const io::RunSummary s = reader.summary(id);
+    std::printf("%-32s %-8s %-5s %-12s %-20s %20llu %-7s %14.8g %9.3f\n", s.run_id.c_str(), s.cell.model.c_str(),
+                s.cell.ik.c_str(), s.cell.searcher.c_str(), s.cell.training_set.c_str(),
+                static_cast<unsigned long long>(s.cell.seed), std::string(io::run_status_name(s.status)).c_str(),
+                s.best_distance, s.wall_time_s);
+  }
+}
+
+void merge(const MergeArgs& a) {
+  io::CommitOptions options;
+  options.sync = !a.no_sync;
+  const io::MergeSummary s = io::merge_archive(a.archive, a.from, options);
+  if (a.json) {
+    std::string sources = "[";
+    for (size_t i = 0; i < s.sources.size(); ++i) sources += (i ? "," : "") + json_string(s.sources[i]);
+    std::cout << JsonObject()
+                     .str("archive", s.path)
+                     .integer("runs", s.runs)
+                     .integer("motions", s.motions)
+                     .integer("duplicate_runs", s.duplicate_runs)
+                     .raw("sources", sources + "]")
+                     .num("seconds", s.seconds)
+                     .dump()
+              << "\n";
+    return;
+  }
+  std::cout << s.path << ": " << s.runs << " runs, " << s.motions << " motions from " << s.sources.size() << " sources";
+  if (s.duplicate_runs > 0) std::cout << " (" << s.duplicate_runs << " duplicate runs skipped)";
+  std::cout << "\n";
+}
+
+}  // namespace
+
+void add_archive_command(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("archive", "Inspect and consolidate run archives (HDF5)");
+  cmd->require_subcommand(1);
+
+  auto l = std::make_shared<ListArgs>();
+  CLI::App* list_cmd = cmd->add_subcommand("list", "List the runs of an archive: cell, status, best distance");
+  list_cmd->add_option("ARCHIVE", l->archive, "Archive file (its ARCHIVE.runs folder is read too) or a runs folder")
+      ->required();
+  list_cmd->add_flag("--json", l->json, "Print JSON instead of a table");
+  list_cmd->callback([l] { list(*l); });
+
+  auto m = std::make_shared<MergeArgs>();
+  CLI::App* merge_cmd =
+      cmd->add_subcommand("merge", "Consolidate ARCHIVE.runs/ and other run folders into the archive file");
+  merge_cmd->add_option("ARCHIVE", m->archive, "Archive file to write (its current content is kept)")->required();
+  merge_cmd->add_option("--from", m->from, "Further folders of committed runs (other processes or machines)")
+      ->check(CLI::ExistingDirectory);
+  merge_cmd->add_flag("--no-sync", m->no_sync, "Skip fsync (faster; not crash-safe)");
+  merge_cmd->add_flag("--json", m->json, "Print a JSON summary");
+  merge_cmd->callback([m] { merge(*m); });
+}
+
+}  // namespace synergy::cli

@@ -1,0 +1,96 @@
+// synergy replay ARCHIVE RUN: recompute a run's synthesised motions from what the archive stores
+// and compare them with the stored ones (bit-identical on the same build).
+#include <cstdio>
+#include <iostream>
+
+#include "apps/cli_common.hpp"
+#include "apps/json.hpp"
+#include "io/archive.hpp"
+#include "io/motion_csv.hpp"
+#include "io/replay.hpp"
+
+namespace synergy::cli {
+namespace {
+
+struct ReplayArgs {
+  std::string archive;
+  std::string run;
+  double tolerance = 1e-9;
+  std::string out;
+  bool json = false;
+};
+
+void replay(const ReplayArgs& a) {
+  const io::ArchiveReader reader(a.archive);
+  const io::RunRecord run = reader.run(a.run);
+  if (run.syntheses.empty())
+    throw UsageError("run '" + a.run + "' stores no synthesised motion (status " +
+                     std::string(io::run_status_name(run.status)) + (run.message.empty() ? "" : ": " + run.message) +
+                     ")");
+  std::map<std::string, io::ReferenceMotion> captured;
+  for (const io::SynthesisRecord& s : run.syntheses)
+    if (!captured.count(s.motion_id) && reader.has_motion(s.motion_id))
+      captured.emplace(s.motion_id, reader.motion(s.motion_id));
+  const io::ReplayResult r = io::replay_run(run, [&](const std::string& id) -> const Motion* {
+    const auto it = captured.find(id);
+    return it == captured.end() ? nullptr : &it->second.motion;
+  });
+  if (!a.out.empty()) io::write_motion_csv(a.out, io::resynthesize(run, 0));
+  if (a.json) {
+    std::string items = "[";
+    for (size_t i = 0; i < r.syntheses.size(); ++i) {
+      const io::SynthesisReplay& s = r.syntheses[i];
+      items += (i ? "," : "") + JsonObject()
+                                    .str("motion_id", s.motion_id)
+                                    .integer("frames", s.frames)
+                                    .integer("stored_frames", s.stored_frames)
+                                    .num("max_position_diff_m", s.max_position_diff)
+                                    .num("max_angle_diff_rad", s.max_angle_diff)
+                                    .boolean("bit_identical", s.bit_identical)
+                                    .str("stop_reason", s.stop_reason)
+                                    .num("stored_distance_m", s.stored_distance)
+                                    .raw("distance_m", s.distance < 0 ? "null" : json_number(s.distance))
+                                    .dump();
+    }
+    std::cout << JsonObject()
+                     .str("run_id", r.run_id)
+                     .num("max_position_diff_m", r.max_position_diff)
+                     .num("max_angle_diff_rad", r.max_angle_diff)
+                     .boolean("bit_identical", r.bit_identical)
+                     .num("tolerance_m", a.tolerance)
+                     .boolean("ok", r.within(a.tolerance))
+                     .raw("syntheses", items + "]")
+                     .dump()
+              << "\n";
+  } else {
+    for (const io::SynthesisReplay& s : r.syntheses) {
+      std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %.9g m (stored %.9g m)\n",
+                  run.run_id.c_str(), s.motion_id.c_str(), s.frames, s.max_position_diff, s.max_angle_diff,
+                  s.bit_identical ? "bit-identical" : "differs", s.distance, s.stored_distance);
+    }
+  }
+  if (!r.within(a.tolerance)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "replay of run '%s' differs from the stored motion by %.3g m (tolerance %.3g m)",
+                  run.run_id.c_str(), r.max_position_diff, a.tolerance);
+    throw std::runtime_error(buf);
+  }
+}
+
+}  // namespace
+
+void add_replay_command(CLI::App& app) {
+  auto args = std::make_shared<ReplayArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "replay", "Recompute a run's synthesised motion from the archive alone and compare it with the stored one");
+  cmd->add_option("ARCHIVE", args->archive, "Archive file (or its runs folder)")->required();
+  cmd->add_option("RUN", args->run, "Run id (see 'synergy archive list')")->required();
+  cmd->add_option("--tolerance", args->tolerance, "Largest accepted position difference in metres")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--out", args->out, "Also write the replayed motion (first synthesis) as CSV");
+  cmd->add_flag("--json", args->json, "Print a JSON summary");
+  cmd->callback([args] { replay(*args); });
+}
+
+}  // namespace synergy::cli

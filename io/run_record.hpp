@@ -1,0 +1,118 @@
+// RunRecord: everything the archive stores about one run of a sweep, in plain structs that a
+// search or sweep fills from its Summary: the cell it belongs to, status, why the search stopped,
+// the best parameters and distance, the per-generation history, and, per captured motion it was
+// fitted on, everything an independent implementation needs to recompute the synthesised motion
+// (chain arrays, Θ0, task, optimiser and controller options, model, frames) plus that motion.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/chain.hpp"
+#include "core/controller.hpp"
+#include "core/ik_optimiser.hpp"
+#include "core/motion.hpp"
+
+namespace synergy::io {
+
+/// Where a run sits in the sweep. `extra` holds any further axis ("group" → "subject 3", …).
+struct CellCoordinates {
+  std::string model;         ///< synergy model name ("SA", "MB-phiC", …)
+  std::string ik;            ///< IK optimiser name ("JT", …)
+  std::string searcher;      ///< searcher name ("annealer", "pagmo-de", …)
+  std::string training_set;  ///< id of the motions the run was fitted on
+  std::uint64_t seed = 0;    ///< the run's own seed (derived from the study seed by hashing)
+  std::map<std::string, std::string> extra;
+};
+
+enum class RunStatus { Ok, Failed };
+std::string_view run_status_name(RunStatus status);
+
+/// One generation (iteration) of a searcher. Distances in metres; step_size in the searcher's
+/// parameter units (NaN where the searcher has none); acceptance_rate in [0, 1] (NaN if n/a).
+struct GenerationRecord {
+  std::int64_t generation = 0;
+  std::int64_t evaluations = 0;  ///< cumulative objective evaluations at the end of the generation
+  double best = 0.0;             ///< best distance so far
+  double mean = 0.0;             ///< mean distance of the generation's population or proposals
+  double worst = 0.0;            ///< worst distance of the generation
+  double acceptance_rate = 0.0;
+  double step_size = 0.0;
+};
+
+/// A chain as plain arrays (what an independent implementation reads) plus core::format_chain's
+/// text. Joint j has dofs with dof_joint[k] == j, in order.
+struct ChainRecord {
+  std::string name;
+  std::vector<std::string> joint_names;
+  std::vector<std::string> joint_roles;        ///< core role names ("shoulder", …)
+  std::vector<Eigen::Vector3d> joint_offsets;  ///< metres, parent frame
+  std::vector<std::int64_t> dof_joint;         ///< joint index of each DoF
+  std::vector<std::string> dof_names;
+  std::vector<Eigen::Vector3d> dof_axes;                 ///< unit axes in the joint frame
+  std::vector<double> dof_lower, dof_upper;              ///< radians
+  Eigen::Vector3d end_offset = Eigen::Vector3d::Zero();  ///< metres, last joint frame
+  std::string text;                                      ///< core::format_chain(chain)
+};
+
+ChainRecord chain_record(const Chain& chain);
+/// Rebuilds the chain from the arrays (not the text); throws ChainError / std::invalid_argument.
+Chain rebuild_chain(const ChainRecord& record);
+
+/// One synthesis of a run: the run's best parameters applied to one captured motion's task.
+struct SynthesisRecord {
+  std::string motion_id;  ///< the captured motion, stored once under /motions/<id>
+  ChainRecord chain;
+  Eigen::VectorXd theta0;   ///< Θ0, radians
+  Task task;                ///< targets (m) and begin frames
+  int frames = 0;           ///< N: scoring-mode frame count (the captured motion's)
+  double distance = 0.0;    ///< d(synthesised, captured), metres
+  std::string stop_reason;  ///< core stop_reason_name of the synthesis
+  int held_from_frame = -1;
+  double final_error = 0.0;  ///< metres
+  /// The synthesised motion (positions per role and frame, Θ per frame); its rate_hz is
+  /// the controller's rate.
+  Motion motion;
+};
+
+/// Everything one run stores.
+struct RunRecord {
+  std::string run_id;  ///< unique in the study; letters, digits and ". _ - +" only
+  CellCoordinates cell;
+  RunStatus status = RunStatus::Ok;
+  std::string message;      ///< why it failed, or a searcher's note
+  std::string stop_reason;  ///< why the search stopped ("budget", "converged", …)
+  double wall_time_s = 0.0;
+  std::int64_t evaluations = 0;
+
+  std::string model;  ///< synergy model name, as make_synergy_model takes it
+  Eigen::VectorXd best_parameters;
+  std::vector<std::string> parameter_names;
+  Eigen::VectorXd parameter_lower, parameter_upper;
+  double best_distance = 0.0;  ///< metres (the objective; mean over syntheses for a group fit)
+
+  std::vector<GenerationRecord> history;
+
+  std::string ik;  ///< IK optimiser name, as make_ik_optimiser takes it
+  IkOptions ik_options;
+  ControllerOptions controller;
+
+  std::vector<SynthesisRecord> syntheses;
+};
+
+/// Empty when `id` is a valid run or motion id, otherwise the reason.
+std::string validate_id(const std::string& id);
+
+/// Empty when the record is self-consistent (valid id, sizes of parameters, history, syntheses).
+std::string validate(const RunRecord& run);
+
+/// A captured motion stored once under /motions/<id>.
+struct ReferenceMotion {
+  std::string id;
+  Motion motion;
+};
+
+}  // namespace synergy::io

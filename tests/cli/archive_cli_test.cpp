@@ -1,0 +1,111 @@
+// synergy archive list|merge and synergy replay on archives written through the io API.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "cli_support.hpp"
+#include "io/archive.hpp"
+#include "io/hdf5.hpp"
+#include "tests/io/archive_fixtures.hpp"
+
+namespace synergy {
+namespace {
+
+using testing::run_synergy;
+using testing::TempDir;
+
+/// An archive with one fitted run, one failed run and the captured motion, consolidated.
+std::string make_archive(const TempDir& dir, const std::string& name, bool tamper) {
+  const std::string archive = dir.file(name);
+  const std::string folder = io::runs_folder(archive);
+  io::Provenance p = io::current_provenance();
+  p.master_seed = 5;
+  io::commit_provenance(folder, p, testing::no_sync());
+  io::commit_motion(folder, {"captured-1", testing::captured_motion(1, 120)}, testing::no_sync());
+  io::RunRecord ok = testing::real_run("SC.DLS.annealer.captured-1.s1", 1, 120, 6);
+  if (tamper) ok.syntheses[0].motion.positions(0, 40) += 1e-7;
+  io::commit_run(folder, ok, testing::no_sync());
+  io::RunRecord failed;
+  failed.run_id = "SD.JT.annealer.captured-1.s1";
+  failed.cell = {"SD", "JT", "annealer", "captured-1", 1, {}};
+  failed.status = io::RunStatus::Failed;
+  failed.message = "numerical failure at frame 3";
+  failed.model = "SD";
+  failed.ik = "JT";
+  io::commit_run(folder, failed, testing::no_sync());
+  io::merge_archive(archive, {}, testing::no_sync());
+  return archive;
+}
+
+TEST(CliArchive, ListShowsEveryRunWithCellStatusAndDistance) {
+  TempDir dir("cli-list");
+  const std::string archive = make_archive(dir, "a.h5", false);
+  auto r = run_synergy("archive list " + archive);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("SC.DLS.annealer.captured-1.s1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("failed"), std::string::npos);
+  EXPECT_NE(r.out.find("# 2 runs, 1 motions"), std::string::npos) << r.out;
+  r = run_synergy("archive list --json " + archive);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"run_id\":\"SD.JT.annealer.captured-1.s1\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"status\":\"failed\""), std::string::npos);
+  EXPECT_NE(r.out.find("\"master_seed\":5"), std::string::npos);
+  r = run_synergy("archive list " + dir.file("absent.h5"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no archive"), std::string::npos) << r.err;
+}
+
+TEST(CliArchive, ReplayIsBitIdenticalAndFailsOnADifference) {
+  TempDir dir("cli-replay");
+  auto r = run_synergy("replay " + make_archive(dir, "a.h5", false) + " SC.DLS.annealer.captured-1.s1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("bit-identical"), std::string::npos) << r.out;
+  r = run_synergy("replay --json " + dir.file("a.h5") + " SC.DLS.annealer.captured-1.s1");
+  EXPECT_NE(r.out.find("\"max_position_diff_m\":0,"), std::string::npos) << r.out;
+  r = run_synergy("replay " + make_archive(dir, "t.h5", true) + " SC.DLS.annealer.captured-1.s1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("differs from the stored motion by 1e-07 m"), std::string::npos) << r.err;
+  r = run_synergy("replay " + dir.file("a.h5") + " SD.JT.annealer.captured-1.s1");
+  EXPECT_EQ(r.exit_code, 2);  // a failed run stores no motion
+  EXPECT_NE(r.err.find("numerical failure at frame 3"), std::string::npos) << r.err;
+  r = run_synergy("replay " + dir.file("a.h5") + " nope");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(CliArchive, MergeTakesFoldersFromOtherMachines) {
+  TempDir dir("cli-merge");
+  const std::string archive = make_archive(dir, "a.h5", false);
+  const std::string other = dir.file("other.runs");
+  io::commit_run(other, testing::real_run("extra-run", 0, 40, 2), testing::no_sync());
+  auto r = run_synergy("archive merge " + archive + " --from " + other);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 runs, 1 motions"), std::string::npos) << r.out;
+  EXPECT_EQ(io::ArchiveReader(archive).run_ids().size(), 3u);
+  r = run_synergy("archive merge " + archive + " --from " + dir.file("missing.runs"));
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(CliArchive, MergeKilledBeforeItsRenameLeavesTheOldArchiveIntact) {
+  TempDir dir("cli-kill");
+  const std::string archive = make_archive(dir, "a.h5", false);
+  io::commit_run(io::runs_folder(archive), testing::real_run("late-run", 0, 40, 2), testing::no_sync());
+  // The environment hook makes the process SIGKILL itself between writing and renaming.
+  const std::string cmd = "env SYNERGY_ARCHIVE_KILL_AT=merge:written:1 " + std::string(SYNERGY_EXE) +
+                          " archive merge " + archive + " 2>/dev/null";
+  const int status = std::system(cmd.c_str());
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the merge was not interrupted";
+  {
+    const io::h5::File f = io::h5::File::open_read(archive);  // still the previous, complete archive
+    EXPECT_EQ(f.open_group("runs").children().size(), 2u);
+  }
+  auto r = run_synergy("archive merge " + archive);  // removes the dead merge's temporary file
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 runs"), std::string::npos) << r.out;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_NE(e.path().filename().string().rfind(".tmp~", 0), 0u) << e.path();
+}
+
+}  // namespace
+}  // namespace synergy

@@ -1,0 +1,459 @@
+#include "io/archive.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "archive_fixtures.hpp"
+#include "io/hdf5.hpp"
+#include "io/replay.hpp"
+#include "tests/test_support.hpp"
+
+namespace synergy::io {
+namespace {
+
+using synergy::testing::TempDir;
+namespace fs = std::filesystem;
+
+// ---- the HDF5 layer ------------------------------------------------------------------------------
+
+TEST(Hdf5, AttributesAndArraysRoundTripExactly) {
+  TempDir dir("h5");
+  const std::string path = dir.file("t.h5");
+  const std::string big_text(200 * 1024, 'x');  // beyond HDF5's 64 KiB compact-attribute limit
+  std::vector<double> ramp(20000);
+  for (size_t i = 0; i < ramp.size(); ++i) ramp[i] = 0.001 * static_cast<double>(i % 100);
+  {
+    h5::File f = h5::File::create(path);
+    f.set_attr("text", "Θ₀ in radians");
+    f.set_attr("big", big_text);
+    f.set_attr("pi", 3.141592653589793);
+    f.set_attr("tiny", 5e-324);
+    f.set_attr("count", std::int64_t{-42});
+    f.set_attr("seed", std::uint64_t{18446744073709551615u});
+    f.set_attr("flag", true);
+    f.set_attr("vec", std::vector<double>{1.0, -2.5});
+    f.set_attr("empty_vec", std::vector<double>{});
+    f.set_attr("pi", 3.0);                      // replacing an attribute keeps one copy with the new value
+    const h5::Group g = f.create_group("a/b");  // intermediate groups are created
+    const std::vector<double> m{1, 2, 3, 4, 5, 6};
+    g.write_doubles("m23", m.data(), {2, 3}).set_attr("units", "m");
+    g.write_doubles("c", m.data(), {1, 2, 3});
+    g.write_doubles("ramp", ramp);
+    g.write_doubles("none", std::vector<double>{});
+    g.write_ints("ints", std::vector<std::int64_t>{-1, 0, 1LL << 40});
+    g.write_strings("names", {"shoulder", "", "ελ"});
+    f.close();
+  }
+  const h5::File f = h5::File::open_read(path);
+  EXPECT_EQ(f.attr_string("text"), "Θ₀ in radians");
+  EXPECT_EQ(f.attr_string("big"), big_text);
+  EXPECT_EQ(f.attr_double("pi"), 3.0);
+  EXPECT_EQ(f.attr_double("tiny"), 5e-324);
+  EXPECT_EQ(f.attr_int("count"), -42);
+  EXPECT_EQ(f.attr_uint("seed"), 18446744073709551615u);
+  EXPECT_TRUE(f.attr_bool("flag"));
+  EXPECT_EQ(f.attr_doubles("vec"), (std::vector<double>{1.0, -2.5}));
+  EXPECT_TRUE(f.attr_doubles("empty_vec").empty());
+  EXPECT_EQ(f.attr_names().size(), 9u);
+  EXPECT_TRUE(f.has_group("a"));
+  const h5::Group g = f.open_group("a").open_group("b");
+  EXPECT_EQ(g.path(), "/a/b");
+  EXPECT_EQ(g.children(), (std::vector<std::string>{"c", "ints", "m23", "names", "none", "ramp"}));
+  const auto m23 = g.read_doubles("m23");
+  EXPECT_EQ(m23.shape, (std::vector<size_t>{2, 3}));
+  EXPECT_EQ(m23.data, (std::vector<double>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(g.open_dataset("m23").attr_string("units"), "m");
+  EXPECT_EQ(g.read_doubles("c").shape, (std::vector<size_t>{1, 2, 3}));
+  EXPECT_EQ(g.read_doubles("ramp").data, ramp);
+  EXPECT_TRUE(g.read_doubles("none").data.empty());
+  EXPECT_EQ(g.read_ints("ints").data, (std::vector<std::int64_t>{-1, 0, 1LL << 40}));
+  EXPECT_EQ(g.read_strings("names"), (std::vector<std::string>{"shoulder", "", "ελ"}));
+  // 160 kB of repetitive doubles are chunked and deflated: the file is much smaller.
+  EXPECT_LT(fs::file_size(path), 60'000u + big_text.size());
+}
+
+TEST(Hdf5, ErrorsNameTheFileTheObjectAndTheProblem) {
+  TempDir dir("h5err");
+  const std::string path = dir.file("t.h5");
+  {
+    h5::File f = h5::File::create(path);
+    f.create_group("g").set_attr("s", "text");
+    f.close();
+  }
+  EXPECT_THROW(h5::File::create(path), h5::Hdf5Error);  // exists, no overwrite
+  const h5::File f = h5::File::open_read(path);
+  try {
+    (void)f.open_group("g").attr_double("missing");
+    FAIL() << "no exception";
+  } catch (const h5::Hdf5Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":/g: missing attribute 'missing'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)f.open_group("g").attr_double("s"), h5::Hdf5Error);  // a string is not a number
+  EXPECT_THROW((void)f.open_group("nope"), h5::Hdf5Error);
+  EXPECT_THROW((void)f.read_doubles("nope"), h5::Hdf5Error);
+  EXPECT_THROW(f.create_group("x"), h5::Hdf5Error);  // read-only
+  const std::string text = dir.file("not.h5");
+  std::ofstream(text) << "not hdf5\n";
+  EXPECT_FALSE(h5::is_hdf5_file(text));
+  EXPECT_TRUE(h5::is_hdf5_file(path));
+  EXPECT_THROW(h5::File::open_read(text), h5::Hdf5Error);
+  EXPECT_THROW(h5::File::open_read(dir.file("absent.h5")), h5::Hdf5Error);
+}
+
+// ---- records -------------------------------------------------------------------------------------
+
+TEST(RunRecord, ChainArraysRebuildTheSameChain) {
+  ArmDimensions dims;
+  dims.right = false;
+  dims.upper_arm = 0.31;
+  const Chain chain = default_arm_chain(dims);
+  const ChainRecord r = chain_record(chain);
+  EXPECT_EQ(r.dof_names.size(), 7u);
+  EXPECT_EQ(r.text, format_chain(chain));
+  const Chain back = rebuild_chain(r);
+  EXPECT_EQ(format_chain(back), r.text);
+  EXPECT_TRUE(synergy::testing::same_array(back.lower(), chain.lower()));
+  EXPECT_TRUE(synergy::testing::same_array(back.upper(), chain.upper()));
+  for (int k = 0; k < chain.num_dofs(); ++k) EXPECT_TRUE(synergy::testing::same_array(back.axis(k), chain.axis(k)));
+  ChainRecord bad = r;
+  bad.dof_joint[0] = 3;  // DoFs out of joint order
+  EXPECT_THROW(rebuild_chain(bad), std::invalid_argument);
+  bad = r;
+  bad.joint_roles[1] = "knee";
+  EXPECT_THROW(rebuild_chain(bad), std::invalid_argument);
+}
+
+TEST(RunRecord, ValidationNamesTheProblem) {
+  RunRecord r = synergy::testing::real_run("ok-1", 0, 20, 3);
+  EXPECT_EQ(validate(r), "");
+  r.run_id = "a/b";
+  EXPECT_NE(validate(r).find("'/'"), std::string::npos) << validate(r);
+  r.run_id = ".hidden";
+  EXPECT_NE(validate(r), "");
+  r.run_id = "ok";
+  r.cell.extra["seed"] = "3";
+  EXPECT_NE(validate(r).find("clashes"), std::string::npos);
+  r.cell.extra.erase("seed");
+  r.parameter_names.pop_back();
+  EXPECT_NE(validate(r).find("parameter_names"), std::string::npos);
+  r = synergy::testing::real_run("ok-1", 0, 20, 3);
+  r.syntheses[0].theta0.resize(3);
+  EXPECT_NE(validate(r).find("theta0"), std::string::npos);
+  TempDir dir("val");
+  EXPECT_THROW(commit_run(dir.file("a.runs"), r, {}), IoError);
+  EXPECT_TRUE(committed_run_ids(dir.file("a.runs")).empty());
+}
+
+TEST(Archive, CommittedRunReadsBackFieldByField) {
+  TempDir dir("rt");
+  const std::string archive = dir.file("study.h5");
+  const RunRecord run = synergy::testing::real_run("SC.DLS.annealer.m0.s1", 0);
+  const ReferenceMotion captured{"captured-0", synergy::testing::captured_motion(0, 150)};
+  Provenance p = current_provenance();
+  p.study_file = "[study]\nname = \"t\"\n";
+  p.resolved_config = "{\"seed\": 7}";
+  p.master_seed = 7;
+  commit_provenance(runs_folder(archive), p, synergy::testing::no_sync());
+  commit_motion(runs_folder(archive), captured, synergy::testing::no_sync());
+  commit_run(runs_folder(archive), run, synergy::testing::no_sync());
+  EXPECT_EQ(committed_run_ids(runs_folder(archive)), std::vector<std::string>{run.run_id});
+  EXPECT_EQ(committed_motion_ids(runs_folder(archive)), std::vector<std::string>{"captured-0"});
+
+  // Readable before and after consolidation, with the same content.
+  for (int pass = 0; pass < 2; ++pass) {
+    SCOPED_TRACE(pass == 0 ? "from the folder" : "from the merged file");
+    const ArchiveReader reader(archive);
+    ASSERT_TRUE(reader.has_provenance());
+    EXPECT_EQ(reader.provenance().study_file, p.study_file);
+    EXPECT_EQ(reader.provenance().master_seed, 7u);
+    EXPECT_EQ(reader.provenance().git_commit, p.git_commit);
+    EXPECT_FALSE(reader.provenance().git_commit.empty());
+    EXPECT_EQ(reader.run_ids(), std::vector<std::string>{run.run_id});
+    synergy::testing::expect_same_run(reader.run(run.run_id), run);
+    synergy::testing::expect_same_motion(reader.motion("captured-0").motion, captured.motion);
+    const RunSummary s = reader.summary(run.run_id);
+    EXPECT_EQ(s.cell.training_set, "captured-0");
+    EXPECT_EQ(s.best_distance, run.best_distance);
+    EXPECT_THROW((void)reader.run("absent"), IoError);
+    if (pass == 0) {
+      const MergeSummary m = merge_archive(archive, {}, synergy::testing::no_sync());
+      EXPECT_EQ(m.runs, 1);
+      EXPECT_EQ(m.motions, 1);
+      EXPECT_TRUE(h5::is_hdf5_file(archive));
+      fs::remove_all(runs_folder(archive));  // the merged file alone now holds everything
+    }
+  }
+}
+
+TEST(Archive, FailedRunIsStoredWithItsMessage) {
+  TempDir dir("fail");
+  RunRecord r;
+  r.run_id = "SD.JT.de.m3.s2";
+  r.cell = {"SD", "JT", "pagmo-de", "m3", 2, {}};
+  r.status = RunStatus::Failed;
+  r.message = "motion m3: frame 12 is not finite";
+  r.model = "SD";
+  r.ik = "JT";
+  commit_run(dir.file("f.runs"), r, synergy::testing::no_sync());
+  const ArchiveReader reader(dir.file("f.runs"));
+  const RunRecord back = reader.run(r.run_id);
+  EXPECT_EQ(back.status, RunStatus::Failed);
+  EXPECT_EQ(back.message, r.message);
+  EXPECT_TRUE(back.syntheses.empty());
+  EXPECT_EQ(reader.summary(r.run_id).status, RunStatus::Failed);
+}
+
+// ---- replay ------------------------------------------------------------------------------------
+
+TEST(Replay, StoredRunReplaysBitIdentically) {
+  TempDir dir("replay");
+  const std::string archive = dir.file("r.h5");
+  const RunRecord run = synergy::testing::real_run("r1", 2, 200);
+  ASSERT_EQ(run.syntheses[0].motion.frames(), 200);
+  commit_provenance(runs_folder(archive), current_provenance(), synergy::testing::no_sync());
+  commit_motion(runs_folder(archive), {"captured-2", synergy::testing::captured_motion(2, 200)},
+                synergy::testing::no_sync());
+  commit_run(runs_folder(archive), run, synergy::testing::no_sync());
+  merge_archive(archive, {}, synergy::testing::no_sync());
+  fs::remove_all(runs_folder(archive));
+  const ArchiveReader reader(archive);
+  const RunRecord stored = reader.run("r1");
+  const ReferenceMotion captured = reader.motion("captured-2");
+  const ReplayResult r =
+      replay_run(stored, [&](const std::string& id) { return id == captured.id ? &captured.motion : nullptr; });
+  ASSERT_EQ(r.syntheses.size(), 1u);
+  EXPECT_TRUE(r.bit_identical);
+  EXPECT_EQ(r.max_position_diff, 0.0);
+  EXPECT_EQ(r.max_angle_diff, 0.0);
+  EXPECT_EQ(r.syntheses[0].frames, 200);
+  EXPECT_EQ(r.syntheses[0].distance, stored.syntheses[0].distance);
+  EXPECT_GT(r.syntheses[0].distance, 1e-4);  // the fit is not the captured motion itself
+}
+
+TEST(Replay, DetectsAStoredMotionThatDoesNotMatchItsInputs) {
+  const RunRecord run = synergy::testing::real_run("r2", 1, 120);
+  RunRecord tampered = run;
+  tampered.syntheses[0].motion.positions(2, 5 * 60 + 4) += 1e-6;
+  ReplayResult r = replay_run(tampered);
+  EXPECT_FALSE(r.bit_identical);
+  EXPECT_NEAR(r.max_position_diff, 1e-6, 1e-12);
+  EXPECT_FALSE(r.within(1e-9));
+  // Every stored input matters: a different switch frame, rate, damping, start posture or
+  // parameter changes the motion.
+  for (int change = 0; change < 5; ++change) {
+    RunRecord c = run;
+    if (change == 0) c.syntheses[0].task.targets[1].begin_frame = 80;
+    if (change == 1) c.controller.rate_hz = 120.0;
+    if (change == 2) c.ik_options.dls_damping = 0.05;
+    if (change == 3) c.syntheses[0].theta0[5] += 0.01;
+    if (change == 4) c.best_parameters[0] += 0.01;
+    EXPECT_GT(replay_run(c).max_position_diff, 1e-9) << "change " << change;
+  }
+  // The reach tolerance and hold rule: a looser tolerance holds Θ earlier on a long motion.
+  RunRecord held = synergy::testing::real_run("r3", 1, 400, 2);
+  ASSERT_EQ(replay_run(held).max_position_diff, 0.0);
+  held.controller.reach_tolerance = 0.02;
+  EXPECT_GT(replay_run(held).max_position_diff, 1e-9);
+  held.controller.hold_on_reach = false;
+  EXPECT_GT(replay_run(held).max_position_diff, 1e-9);
+  RunRecord wrong = run;
+  wrong.syntheses[0].frames = 100;
+  EXPECT_EQ(replay_run(wrong).max_position_diff, std::numeric_limits<double>::infinity());
+  wrong = run;
+  wrong.ik = "NoSuchOptimiser";
+  EXPECT_THROW(replay_run(wrong), std::invalid_argument);
+}
+
+// docs/archive_replay.py re-implements chain, optimisers, models and controller in numpy from the
+// documented layout alone; it must reproduce every optimiser × model kind to 1e-9 m.
+TEST(Replay, IndependentPythonImplementationAgrees) {
+  if (std::system("/usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 with h5py and numpy not available";
+  TempDir dir("pyreplay");
+  const std::string archive = dir.file("p.h5");
+  const std::string folder = runs_folder(archive);
+  commit_provenance(folder, current_provenance(), synergy::testing::no_sync());
+  int i = 0;
+  for (const char* model_name : {"SD", "MF-phiB"})
+    for (const char* ik : {"JT", "NJT", "SVD", "DLS"}) {
+      RunRecord r = synergy::testing::real_run("py" + std::to_string(i), i % 3, 100, 2);
+      const auto model = make_synergy_model(model_name);
+      const int n = static_cast<int>(r.syntheses[0].chain.dof_names.size());
+      r.model = model_name;
+      r.ik = ik;
+      r.best_parameters = model->neutral(n);
+      for (Eigen::Index k = 0; k < r.best_parameters.size(); ++k)
+        r.best_parameters[k] *= 0.9 + 0.05 * static_cast<double>((k + i) % 4);
+      if (r.model == "MF-phiB") r.best_parameters[1] = 0.2;  // couple two DoFs
+      r.parameter_names = model->parameter_names(n);
+      model->bounds(n, r.parameter_lower, r.parameter_upper);
+      r.controller.clamp_limits = i % 2 == 0;
+      if (i % 3 == 0) r.syntheses[0].task.targets[1].begin_frame = -1;  // switch on reach
+      r.syntheses[0].motion = resynthesize(r, 0);
+      commit_run(folder, r, synergy::testing::no_sync());
+      ++i;
+    }
+  RunRecord tampered = synergy::testing::real_run("tampered", 0, 100, 2);
+  tampered.syntheses[0].motion.positions(1, 100) += 1e-8;
+  commit_run(folder, tampered, synergy::testing::no_sync());
+  merge_archive(archive, {}, synergy::testing::no_sync());
+  const std::string script = (synergy::testing::source_dir() / "docs/archive_replay.py").string();
+  const std::string out = dir.file("out.txt");
+  std::string runs;
+  for (int k = 0; k < i; ++k) runs += " py" + std::to_string(k);
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + archive + runs + " > " + out).c_str()), 0);
+  std::ifstream in(out);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) lines += line.find("max |dx|") != std::string::npos;
+  EXPECT_EQ(lines, i);
+  const int status = std::system(("/usr/bin/python3 " + script + " " + archive + " tampered > /dev/null").c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);
+}
+
+// ---- writer, resume, merge -------------------------------------------------------------------------
+
+TEST(ArchiveWriter, WorkerThreadsFeedOneWriter) {
+  TempDir dir("writer");
+  const std::string archive = dir.file("w.h5");
+  constexpr int kThreads = 4, kPerThread = 6;
+  std::vector<RunRecord> expected;
+  for (int i = 0; i < kThreads * kPerThread; ++i)
+    expected.push_back(synergy::testing::real_run("run-" + std::to_string(100 + i), i % 4, 60, 10));
+  {
+    ArchiveWriterOptions options;
+    options.commit = synergy::testing::no_sync();
+    ArchiveWriter writer(archive, current_provenance(), options);
+    std::vector<std::thread> workers;
+    for (int t = 0; t < kThreads; ++t)
+      workers.emplace_back([&, t] {
+        for (int i = t; i < kThreads * kPerThread; i += kThreads) {
+          writer.add_motion({"captured-" + std::to_string(i % 4), synergy::testing::captured_motion(i % 4, 60)});
+          writer.submit(expected[static_cast<size_t>(i)]);
+        }
+      });
+    for (auto& w : workers) w.join();
+    const MergeSummary m = writer.finish();
+    EXPECT_EQ(m.runs, kThreads * kPerThread);
+    EXPECT_EQ(m.motions, 4);
+    EXPECT_EQ(writer.stats().runs, kThreads * kPerThread);
+    EXPECT_EQ(writer.stats().motions, 4);
+    EXPECT_EQ(writer.committed_runs().size(), static_cast<size_t>(kThreads * kPerThread));
+    EXPECT_THROW(writer.submit(expected[0]), std::logic_error);
+  }
+  // Merging again (the folder is kept) changes nothing and reports no duplicates.
+  const MergeSummary remerged = merge_archive(archive, {}, synergy::testing::no_sync());
+  EXPECT_EQ(remerged.runs, kThreads * kPerThread);
+  EXPECT_EQ(remerged.duplicate_runs, 0);
+  const ArchiveReader reader(archive);
+  EXPECT_FALSE(reader.provenance().end_time.empty());
+  ASSERT_EQ(reader.run_ids().size(), expected.size());
+  for (const RunRecord& r : expected) synergy::testing::expect_same_run(reader.run(r.run_id), r);
+  // A second study into the same output is refused unless it resumes.
+  EXPECT_THROW(ArchiveWriter(archive, current_provenance(), {}), IoError);
+  ArchiveWriterOptions resume;
+  resume.resume = true;
+  ArchiveWriter again(archive, current_provenance(), resume);
+  EXPECT_EQ(again.committed_runs().size(), expected.size());
+  EXPECT_TRUE(again.is_committed("run-100"));
+}
+
+TEST(ArchiveWriter, InvalidRecordsAreRejectedAtSubmit) {
+  TempDir dir("inv");
+  ArchiveWriter writer(dir.file("i.h5"), current_provenance(), {});
+  RunRecord r = synergy::testing::real_run("bad id", 0, 20, 2);
+  EXPECT_THROW(writer.submit(r), IoError);
+  r.run_id = "good";
+  writer.submit(r);
+  writer.flush();
+  EXPECT_TRUE(writer.is_committed("good"));
+}
+
+TEST(Archive, MergeCombinesFoldersFromSeveralMachines) {
+  TempDir dir("merge");
+  const std::string archive = dir.file("study.h5");
+  // Two "machines" each committed part of the study into their own folders.
+  const std::string a = dir.file("machine-a.runs"), b = dir.file("machine-b.runs");
+  Provenance pa = current_provenance();
+  pa.host = "machine-a";
+  pa.master_seed = 11;
+  commit_provenance(a, pa, synergy::testing::no_sync());
+  Provenance pb = pa;
+  pb.host = "machine-b";
+  commit_provenance(b, pb, synergy::testing::no_sync());
+  for (int i = 0; i < 3; ++i)
+    commit_run(a, synergy::testing::real_run("a" + std::to_string(i), i, 40, 4), synergy::testing::no_sync());
+  for (int i = 0; i < 2; ++i)
+    commit_run(b, synergy::testing::real_run("b" + std::to_string(i), i, 40, 4), synergy::testing::no_sync());
+  commit_run(b, synergy::testing::real_run("a0", 0, 40, 4), synergy::testing::no_sync());  // the same run done twice
+  commit_motion(a, {"captured-0", synergy::testing::captured_motion(0, 40)}, synergy::testing::no_sync());
+  commit_motion(b, {"captured-0", synergy::testing::captured_motion(0, 40)}, synergy::testing::no_sync());
+  EXPECT_THROW(merge_archive(archive, {}), IoError);  // nothing there yet
+  MergeSummary m = merge_archive(archive, {a, b}, synergy::testing::no_sync());
+  EXPECT_EQ(m.runs, 5);
+  EXPECT_EQ(m.motions, 1);
+  EXPECT_EQ(m.duplicate_runs, 1);
+  {
+    const ArchiveReader reader(archive);
+    EXPECT_EQ(reader.run_ids(), (std::vector<std::string>{"a0", "a1", "a2", "b0", "b1"}));
+    EXPECT_EQ(reader.provenance().host, "machine-a");
+    synergy::testing::expect_same_run(reader.run("b1"), synergy::testing::real_run("b1", 1, 40, 4));
+  }
+  // Merging again adds to what the archive holds.
+  const std::string c = dir.file("machine-c.runs");
+  commit_run(c, synergy::testing::real_run("c0", 3, 40, 4), synergy::testing::no_sync());
+  m = merge_archive(archive, {c}, synergy::testing::no_sync());
+  EXPECT_EQ(m.runs, 6);
+  EXPECT_EQ(ArchiveReader(archive).run_ids().size(), 6u);
+}
+
+TEST(Archive, StaleTemporariesOfDeadProcessesAreRemoved) {
+  TempDir dir("stale");
+  const std::string folder = dir.file("s.runs");
+  commit_run(folder, synergy::testing::real_run("x", 0, 20, 2), synergy::testing::no_sync());
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  // pid 2^22 + 1 is above Linux's default pid_max, so no live process has it.
+  const std::string stale = folder + "/.tmp~" + host + "~4194305~0~run-y.h5";
+  const std::string live = folder + "/.tmp~" + host + "~1~0~run-z.h5";  // init is alive
+  std::ofstream(stale) << "partial";
+  std::ofstream(live) << "partial";
+  EXPECT_EQ(committed_run_ids(folder), std::vector<std::string>{"x"});  // temporaries are never runs
+  EXPECT_EQ(remove_stale_temporaries(folder), 1);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+}
+
+// Figures for the report: bytes per run and time to commit one run (with fsync), printed.
+TEST(Archive, SizeAndCommitTimePerRun) {
+  TempDir dir("figures");
+  const std::string folder = dir.file("f.runs");
+  // A typical fit: a 3 s captured motion at 100 Hz, 7 DoFs, 200 generations.
+  const RunRecord run = synergy::testing::real_run("fig", 0, 300, 200);
+  constexpr int kRuns = 10;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < kRuns; ++i) {
+    RunRecord r = run;
+    r.run_id = "fig-" + std::to_string(i);
+    commit_run(folder, r);
+  }
+  const double per_run = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / kRuns;
+  const auto bytes = fs::file_size(folder + "/run-fig-0.h5");
+  commit_provenance(folder, current_provenance());
+  const std::string archive = dir.file("f.h5");
+  const MergeSummary m = merge_archive(archive, {folder});
+  const double merged_per_run = static_cast<double>(fs::file_size(archive)) / kRuns;
+  std::cout << "[figures] per-run file " << bytes << " B, merged archive " << merged_per_run << " B/run, commit "
+            << per_run * 1e3 << " ms/run (fsync on), merge " << m.seconds * 1e3 << " ms for " << kRuns << " runs\n";
+  EXPECT_LT(bytes, 200'000u);
+  EXPECT_EQ(m.runs, kRuns);
+}
+
+}  // namespace
+}  // namespace synergy::io
