@@ -13,6 +13,7 @@ option(SYNERGY_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(SYNERGY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SYNERGY_BUILD_BENCHMARKS "Build the Google Benchmark executable synergy_bench" ON)
 set(SYNERGY_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;undefined' or 'thread'")
+option(SYNERGY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SynergyWarnings)
@@ -31,6 +32,14 @@ if(SYNERGY_SANITIZE)
   add_link_options(-fsanitize=${_san})
 endif()
 
+if(SYNERGY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SYNERGY_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address)
+endif()
+
 # Git provenance for archives: commit and dirty flag at configure time.
 include(SynergyVersion)
 
@@ -38,6 +47,9 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(search)
 add_subdirectory(apps)
+if(SYNERGY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(SYNERGY_BUILD_TESTS)
   enable_testing()

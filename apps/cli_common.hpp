@@ -41,5 +41,14 @@ struct IkArgs {
 
 /// Registration of each subcommand (defined in cmd_<name>.cpp).
 void add_synthesize_command(CLI::App& app);
+void add_archive_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_dataset_command(CLI::App& app);
+void add_fit_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_report_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace synergy::cli

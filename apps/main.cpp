@@ -14,6 +14,15 @@ int main(int argc, char** argv) {
                                         (synergy::build_info::kGitDirty ? ", modified" : "") + ")");
   app.require_subcommand(1);
   synergy::cli::add_synthesize_command(app);
+  synergy::cli::add_archive_command(app);
+  synergy::cli::add_replay_command(app);
+  synergy::cli::add_inspect_command(app);
+  synergy::cli::add_convert_command(app);
+  synergy::cli::add_dataset_command(app);
+  synergy::cli::add_fit_command(app);
+  synergy::cli::add_sweep_command(app);
+  synergy::cli::add_report_command(app);
+  synergy::cli::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -26,6 +35,9 @@ int main(int argc, char** argv) {
     std::cerr << "synergy: " << e.what() << " (run 'synergy --help')\n";
     return 2;
   } catch (const synergy::cli::UsageError& e) {
+    std::cerr << "synergy: " << e.what() << "\n";
+    return 2;
+  } catch (const synergy::ChainError& e) {
     std::cerr << "synergy: " << e.what() << "\n";
     return 2;
   } catch (const synergy::io::IoError& e) {

@@ -9,15 +9,18 @@ set(SYNERGY_MOCAP_DIR "${PROJECT_SOURCE_DIR}/../shared/mocap" CACHE PATH "Real m
 function(synergy_add_test name)
   cmake_parse_arguments(T "" "" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SYNERGY_MOCAP_DIR="${SYNERGY_MOCAP_DIR}"
                                              SYNERGY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   synergy_target_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # Escape the list so several labels survive gtest_discover_tests' argument parsing.
+  string(REPLACE ";" "\\;" labels "${T_LABELS}")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(search)
+add_subdirectory(apps)
 add_subdirectory(cli)

@@ -3,6 +3,9 @@ synergy_add_test(synergy_cli_tests
   LABELS cli
   SOURCES
     cli_test.cpp
+    sweep_cli_test.cpp
+    archive_cli_test.cpp
+    fit_cli_test.cpp
   LIBS core io)
 target_compile_definitions(synergy_cli_tests PRIVATE SYNERGY_EXE="$<TARGET_FILE:synergy>")
 add_dependencies(synergy_cli_tests synergy)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace synergy::testing {
 
@@ -15,10 +16,12 @@ struct CommandResult {
   std::string err;  ///< stderr
 };
 
-/// Runs `synergy ARGS` through the shell (arguments are passed verbatim, quote them yourself).
-inline CommandResult run_synergy(const std::string& args) {
-  const std::string err_file = std::string(::testing::TempDir()) + "synergy_cli_stderr.txt";
-  const std::string cmd = std::string(SYNERGY_EXE) + " " + args + " 2>" + err_file;
+/// Runs `synergy ARGS` through the shell (arguments are passed verbatim, quote them yourself),
+/// with `env` ("NAME=value …") prepended. A process killed by a signal has exit_code −1.
+inline CommandResult run_synergy(const std::string& args, const std::string& env = "") {
+  const std::string err_file = std::string(::testing::TempDir()) + "synergy_cli_stderr_" + std::to_string(::getpid()) + ".txt";
+  const std::string cmd =
+      "exec " + (env.empty() ? std::string() : "env " + env + " ") + std::string(SYNERGY_EXE) + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (!pipe) return r;

@@ -1,1 +1,35 @@
 # Tests of io/ (see tests/CMakeLists.txt for synergy_add_test).
+
+# Read-back of the motion CSV (io/motion_csv.hpp).
+synergy_add_test(synergy_motion_csv_tests
+  LABELS io
+  SOURCES motion_csv_read_test.cpp
+  LIBS io)
+
+# Readers, writers, retargeting and task extraction (real-data tests skip without ../shared/mocap).
+synergy_add_test(synergy_io_tests
+  LABELS io
+  SOURCES
+    bvh_test.cpp
+    asf_amc_test.cpp
+    arm_extraction_test.cpp
+    bvh_writer_test.cpp
+    malformed_test.cpp
+    hugmp_test.cpp
+    board_test.cpp
+    retarget_test.cpp
+    task_extraction_test.cpp
+    dataset_test.cpp
+  LIBS io)
+
+# The HDF5 archive: layer, records, writer, merge, replay, and kills of a writing child process.
+synergy_add_test(synergy_archive_tests
+  LABELS io
+  SOURCES archive_test.cpp archive_kill_test.cpp
+  LIBS io)
+
+# Study files (io/study.hpp): parsing, errors with lines and keys, resolution into training groups.
+synergy_add_test(synergy_study_file_tests
+  LABELS io
+  SOURCES study_test.cpp
+  LIBS io)

@@ -1,0 +1,98 @@
+// synergy sweep: run a study file's sweep on the engine and store every run in the HDF5 archive.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include <unistd.h>
+
+#include "apps/cli_common.hpp"
+#include "apps/sweep.hpp"
+
+namespace synergy::cli {
+namespace {
+
+struct SweepArgs {
+  std::string study;
+  std::string out;
+  std::string data_root;
+  int threads = 0;
+  bool resume = false;
+  bool no_archive = false;
+  bool quiet = false;
+};
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[32];
+  if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
+  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
+  return buf;
+}
+
+std::string progress_line(const app::SweepProgress& p) {
+  const int todo = p.total - p.skipped;
+  const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
+  const double eta = rate > 0 ? (todo - p.done) / rate : NAN;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "runs %d/%d%s, %.2f runs/s, ETA %s, best %s cm%s", p.done + p.skipped, p.total,
+                p.skipped ? (" (" + std::to_string(p.skipped) + " resumed)").c_str() : "", rate, duration(eta).c_str(),
+                std::isfinite(p.best_distance) ? std::to_string(p.best_distance * 100).substr(0, 6).c_str() : "-",
+                p.failed ? (", " + std::to_string(p.failed) + " failed").c_str() : "");
+  return buf;
+}
+
+void run(const SweepArgs& a) {
+  io::StudyConfig study = io::read_study(a.study, a.data_root);
+  if (!a.out.empty()) study.output = a.out;
+  std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
+  const auto groups = io::resolve_training_groups(study);
+  size_t motions = 0;
+  for (const auto& g : groups) motions += g.motions.size();
+  const auto cells = app::plan_sweep(study, groups);
+  std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("
+            << io::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
+            << " evaluations each\n";
+  app::SweepOptions opt;
+  opt.threads = a.threads;
+  opt.resume = a.resume;
+  opt.write_archive = !a.no_archive;
+  const bool tty = ::isatty(STDERR_FILENO);
+  double last_plain = -1e9;
+  if (!a.quiet) {
+    opt.progress_interval = tty ? 0.5 : 1.0;
+    opt.progress = [tty, &last_plain](const app::SweepProgress& p) {
+      if (tty) {
+        std::fprintf(stderr, "\r\033[Ksweep: %s", progress_line(p).c_str());
+        std::fflush(stderr);
+      } else if (p.seconds - last_plain >= 10.0 || p.done + p.skipped == p.total) {
+        last_plain = p.seconds;
+        std::fprintf(stderr, "sweep: %s\n", progress_line(p).c_str());
+      }
+    };
+  }
+  const app::SweepResult r = app::run_sweep(study, groups, opt);
+  if (tty && !a.quiet) std::fprintf(stderr, "\n");
+  std::cerr << "sweep: " << r.progress.done << " runs in " << duration(r.progress.seconds) << " ("
+            << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";
+  if (!a.no_archive)
+    std::cout << "archive: " << r.merge.path << " (" << r.merge.runs << " runs, " << r.merge.motions
+              << " motions); see: synergy report " << r.merge.path << "\n";
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* cmd = app.add_subcommand("sweep", "Run a study's sweep (models x optimisers x searchers x motions x seeds)");
+  cmd->add_option("study", args->study, "Study file (TOML, see docs/study.md)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "Archive to write (default: the study's [study] output)");
+  cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to (overrides [data] root)");
+  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_flag("--resume", args->resume, "Continue an interrupted sweep: redo only runs not yet committed");
+  cmd->add_flag("--no-archive", args->no_archive, "Run without writing an archive (timing)");
+  cmd->add_flag("--quiet", args->quiet, "No progress output");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace synergy::cli

@@ -1,0 +1,312 @@
+#include "apps/sweep.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include "core/controller.hpp"
+#include "core/distance.hpp"
+#include "search/annealer.hpp"
+#include "search/objective.hpp"
+#include "search/pagmo_searchers.hpp"
+
+namespace synergy::app {
+namespace {
+
+/// FNV-1a: a run's random streams are keyed by its id, so they do not depend on the plan's order.
+std::uint64_t hash_id(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string sanitise(std::string s) {
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-' && ch != '+') ch = '_';
+  return s;
+}
+
+using Setter = std::function<void(double)>;
+
+void apply_options(const std::string& searcher, const io::SearcherOptionMap& options,
+                   const std::map<std::string, Setter>& setters) {
+  const std::string prefix = searcher + ".";
+  for (const auto& [key, value] : options) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const std::string name = key.substr(prefix.size());
+    const auto it = setters.find(name);
+    if (it == setters.end()) {
+      std::string known;
+      for (const auto& [k, _] : setters) known += (known.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("searcher." + key + ": unknown option of searcher '" + searcher + "' (known: " + known + ")");
+    }
+    it->second(value);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const io::SearcherOptionMap& options) {
+  const auto as_int = [](double v) { return static_cast<int>(std::llround(v)); };
+  if (name == "anneal") {
+    search::AnnealerOptions o;
+    apply_options(name, options,
+                  {{"initial_step", [&](double v) { o.initial_step = v; }},
+                   {"final_step", [&](double v) { o.final_step = v; }},
+                   {"step_decay", [&](double v) { o.step_decay = v; }},
+                   {"min_step", [&](double v) { o.min_step = v; }},
+                   {"perturb_probability", [&](double v) { o.perturb_probability = v; }},
+                   {"stable_window", [&](double v) { o.stable_window = as_int(v); }},
+                   {"stable_tolerance", [&](double v) { o.stable_tolerance = v; }},
+                   {"max_generations", [&](double v) { o.max_generations = as_int(v); }},
+                   {"metropolis", [&](double v) { o.acceptance = v != 0 ? search::Acceptance::Metropolis : search::Acceptance::Greedy; }},
+                   {"initial_temperature", [&](double v) { o.initial_temperature = v; }},
+                   {"cooling", [&](double v) { o.cooling = v; }},
+                   {"schedule", [&](double v) { o.schedule = static_cast<search::StepSchedule>(as_int(v)); }}});
+    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("searcher.anneal: " + e);
+    return std::make_unique<search::AnnealSearcher>(o);
+  }
+  const std::map<std::string, search::PagmoKind> pagmo{{"cmaes", search::PagmoKind::Cmaes},
+                                                       {"de", search::PagmoKind::De},
+                                                       {"xnes", search::PagmoKind::Xnes},
+                                                       {"pagmo_sa", search::PagmoKind::SimulatedAnnealing}};
+  if (const auto it = pagmo.find(name); it != pagmo.end()) {
+    search::PagmoOptions o;
+    apply_options(name, options,
+                  {{"population", [&](double v) { o.population = as_int(v); }},
+                   {"sigma0", [&](double v) { o.sigma0 = v; }},
+                   {"de_f", [&](double v) { o.de_f = v; }},
+                   {"de_cr", [&](double v) { o.de_cr = v; }},
+                   {"sa_t_start", [&](double v) { o.sa_t_start = v; }},
+                   {"sa_t_final", [&](double v) { o.sa_t_final = v; }},
+                   {"sa_temperature_steps", [&](double v) { o.sa_temperature_steps = as_int(v); }},
+                   {"sa_start_range", [&](double v) { o.sa_start_range = v; }},
+                   {"restarts", [&](double v) { o.restarts = v != 0; }}});
+    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("searcher." + name + ": " + e);
+    return std::make_unique<search::PagmoSearcher>(it->second, o);
+  }
+  // A user-registered searcher takes no study options.
+  apply_options(name, options, {});
+  return search::make_searcher(name);
+}
+
+std::vector<SweepCell> plan_sweep(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups) {
+  for (const std::string& s : study.searchers) make_study_searcher(s, study.searcher_options);  // validate early
+  std::vector<SweepCell> cells;
+  std::set<std::string> ids;
+  for (const io::TrainingGroup& g : groups)
+    for (const std::string& model : study.models)
+      for (const std::string& ik : study.iks)
+        for (const std::string& searcher : study.searchers)
+          for (const std::uint64_t seed : study.seeds) {
+            SweepCell c;
+            c.group = &g;
+            c.model = model;
+            c.ik = ik;
+            c.searcher = searcher;
+            c.seed_axis = seed;
+            c.run_id = sanitise(g.id + "." + model + "." + ik + "." + searcher + ".s" + std::to_string(seed));
+            if (!ids.insert(c.run_id).second) throw std::invalid_argument("two cells share the run id '" + c.run_id + "'");
+            c.coordinates.model = model;
+            c.coordinates.ik = ik;
+            c.coordinates.searcher = searcher;
+            c.coordinates.training_set = g.id;
+            c.coordinates.seed = seed;
+            c.coordinates.extra["grouping"] = std::string(io::grouping_name(study.grouping));
+            c.coordinates.extra["group"] = g.label;
+            c.coordinates.extra["motions"] = std::to_string(g.motions.size());
+            if (!g.motions.empty()) {
+              c.coordinates.extra["subject"] = g.motions.front().subject;
+              c.coordinates.extra["target"] = g.motions.front().target;
+            }
+            c.settings.budget = study.budget;
+            c.settings.seed = study.seed ^ (seed * 0x9E3779B97F4A7C15ull);
+            c.settings.cell = hash_id(c.run_id);
+            c.settings.population = study.population;
+            cells.push_back(std::move(c));
+          }
+  return cells;
+}
+
+io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell) {
+  io::RunRecord r;
+  r.run_id = cell.run_id;
+  r.cell = cell.coordinates;
+  r.model = cell.model;
+  r.ik = cell.ik;
+  r.ik_options = study.ik;
+  r.controller = study.controller;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const io::TrainingGroup& g = *cell.group;
+    search::FitProblem problem;
+    problem.chain = g.chain;
+    problem.model = cell.model;
+    problem.ik = cell.ik;
+    problem.ik_options = study.ik;
+    problem.controller = study.controller;
+    for (const io::TrainingMotion& m : g.motions) problem.references.push_back({m.captured, m.theta0, m.task});
+    const search::Objective objective(problem);
+    search::Evaluator evaluator(objective);
+    auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
+    const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
+    r.status = io::RunStatus::Ok;
+    r.message = s.message;
+    r.stop_reason = std::string(search::fit_stop_name(s.stop));
+    r.evaluations = s.evaluations;
+    r.best_parameters = s.best_params;
+    r.parameter_names = objective.parameter_names();
+    r.parameter_lower = objective.lower();
+    r.parameter_upper = objective.upper();
+    r.best_distance = s.best_distance;
+    r.cell.extra["pagmo_seed"] = std::to_string(s.pagmo_seed);
+    for (size_t i = 0; i < s.history.size(); ++i) {
+      const search::GenerationRecord& h = s.history[i];
+      r.history.push_back({static_cast<std::int64_t>(i), h.evaluations, h.best, h.mean, h.worst, h.acceptance, h.step});
+    }
+    // The best parameters replayed on every training motion, stored beside the captured motion.
+    const auto model = make_synergy_model(cell.model);
+    auto ik = make_ik_optimiser(cell.ik, study.ik);
+    for (const io::TrainingMotion& m : g.motions) {
+      io::SynthesisRecord sr;
+      sr.motion_id = m.id;
+      sr.chain = io::chain_record(*g.chain);
+      sr.theta0 = Eigen::VectorXd(m.theta0);
+      sr.task = m.task;
+      sr.frames = m.captured.frames();
+      ControllerOptions opt = study.controller;
+      opt.rate_hz = m.captured.rate_hz;
+      SynthesisSummary ss;
+      sr.motion = synthesize_frames(*g.chain, m.theta0, m.task, *ik, *model, s.best_params, opt, sr.frames, &ss);
+      sr.motion.name = m.id + "@" + cell.run_id;
+      sr.distance = ss.stop == StopReason::NumericalFailure ? std::numeric_limits<double>::infinity()
+                                                            : distance(m.captured, sr.motion);
+      sr.stop_reason = std::string(stop_reason_name(ss.stop));
+      sr.held_from_frame = ss.held_from_frame;
+      sr.final_error = ss.final_error;
+      r.syntheses.push_back(std::move(sr));
+    }
+  } catch (const std::exception& e) {
+    r.status = io::RunStatus::Failed;
+    r.message = e.what();
+    r.stop_reason = "failed";
+    r.best_parameters.resize(0);
+    r.parameter_names.clear();
+    r.parameter_lower.resize(0);
+    r.parameter_upper.resize(0);
+    r.history.clear();
+    r.syntheses.clear();
+    r.best_distance = std::numeric_limits<double>::quiet_NaN();
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+io::Provenance study_provenance(const io::StudyConfig& study) {
+  io::Provenance p = io::current_provenance();
+  p.study_file = study.text;
+  p.resolved_config = study.resolved_toml();
+  p.master_seed = study.seed;
+  return p;
+}
+
+SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
+                      const SweepOptions& options) {
+  const std::vector<SweepCell> cells = plan_sweep(study, groups);
+  search::Engine engine(options.threads);
+  std::unique_ptr<io::ArchiveWriter> writer;
+  if (options.write_archive) {
+    io::ArchiveWriterOptions wo;
+    wo.resume = options.resume;
+    writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
+  }
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < cells.size(); ++i)
+    if (!writer || !writer->is_committed(cells[i].run_id)) todo.push_back(i);
+
+  SweepResult result;
+  result.progress.total = static_cast<int>(cells.size());
+  result.progress.skipped = static_cast<int>(cells.size() - todo.size());
+  std::atomic<int> done{0}, failed{0};
+  std::mutex best_mutex;
+  double best = std::numeric_limits<double>::infinity();
+  const auto start = std::chrono::steady_clock::now();
+  const auto snapshot = [&] {
+    SweepProgress p = result.progress;
+    p.done = done.load();
+    p.failed = failed.load();
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::lock_guard lock(best_mutex);
+    p.best_distance = best;
+    return p;
+  };
+
+  // The monitor reports progress while the workers run.
+  std::mutex monitor_mutex;
+  std::condition_variable monitor_cv;
+  bool finished = false;
+  std::thread monitor;
+  if (options.progress)
+    monitor = std::thread([&] {
+      std::unique_lock lock(monitor_mutex);
+      while (!monitor_cv.wait_for(lock, std::chrono::duration<double>(options.progress_interval), [&] { return finished; }))
+        options.progress(snapshot());
+    });
+
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  try {
+    if (writer)
+      for (const io::TrainingGroup& g : groups)
+        for (const io::TrainingMotion& m : g.motions) writer->add_motion({m.id, m.captured});
+    engine.execute([&] {
+      oneapi::tbb::parallel_for(size_t{0}, todo.size(), [&](size_t k) {
+        io::RunRecord record = run_cell(engine, study, cells[todo[k]]);
+        if (record.status == io::RunStatus::Failed) failed.fetch_add(1);
+        else {
+          std::lock_guard lock(best_mutex);
+          best = std::min(best, record.best_distance);
+        }
+        try {
+          if (writer) writer->submit(std::move(record));
+        } catch (...) {
+          std::lock_guard lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+        done.fetch_add(1);
+      });
+    });
+  } catch (...) {
+    std::lock_guard lock(error_mutex);
+    if (!error) error = std::current_exception();
+  }
+  if (monitor.joinable()) {
+    {
+      std::lock_guard lock(monitor_mutex);
+      finished = true;
+    }
+    monitor_cv.notify_all();
+    monitor.join();
+  }
+  if (error) std::rethrow_exception(error);
+  if (writer) {
+    result.merge = writer->finish();
+    result.archive_seconds = writer->stats().commit_seconds;
+  }
+  result.progress = snapshot();
+  if (options.progress) options.progress(result.progress);
+  return result;
+}
+
+}  // namespace synergy::app

@@ -1,0 +1,72 @@
+// The study runner: plans a sweep (training groups × models × optimisers × searchers × seeds, one
+// independent cell each), runs the cells as tasks on the search engine, turns each finished cell
+// into an archive RunRecord (with the best synthesised motion of every training motion beside its
+// captured one) and hands it to the single archive writer, which commits it as its own file.
+// Cells are independent and keyed by their run id (seeds derive from it), so a resumed or split
+// sweep gives the same results as one uninterrupted run.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "io/archive.hpp"
+#include "io/run_record.hpp"
+#include "io/study.hpp"
+#include "search/engine.hpp"
+#include "search/searcher.hpp"
+
+namespace synergy::app {
+
+/// One cell of the sweep.
+struct SweepCell {
+  std::string run_id;
+  io::CellCoordinates coordinates;
+  const io::TrainingGroup* group = nullptr;
+  std::string model, ik, searcher;
+  std::uint64_t seed_axis = 0;  ///< the value on the seeds axis
+  search::SearchSettings settings;
+};
+
+/// Every cell of the study, in a fixed order (groups, then models, optimisers, searchers, seeds).
+std::vector<SweepCell> plan_sweep(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups);
+
+/// A searcher configured from the study's [searcher] options (unknown option names are errors).
+std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const io::SearcherOptionMap& options);
+
+/// Runs one cell: the fit and the best syntheses. Never throws: a failure becomes a failed record.
+io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell);
+
+struct SweepProgress {
+  int total = 0;        ///< cells in the study
+  int skipped = 0;      ///< already committed (resume)
+  int done = 0;         ///< finished in this process
+  int failed = 0;
+  double seconds = 0;   ///< since the sweep began
+  double best_distance = 0;  ///< best distance among finished runs (m), +inf when none
+};
+
+struct SweepOptions {
+  int threads = 0;            ///< 0 = all cores
+  bool resume = false;        ///< keep committed runs, redo only the missing ones
+  bool write_archive = true;  ///< false: run without an archive (for overhead measurements)
+  /// Called from a monitor thread about every `progress_interval` seconds and once at the end.
+  std::function<void(const SweepProgress&)> progress;
+  double progress_interval = 0.5;
+};
+
+struct SweepResult {
+  SweepProgress progress;
+  io::MergeSummary merge;
+  double archive_seconds = 0.0;  ///< time the writer spent committing runs
+};
+
+/// Runs the study. Throws IoError for archive problems (an existing archive without --resume, …).
+SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
+                      const SweepOptions& options);
+
+/// Provenance of a sweep of this study (program, commit, host, start time, study text, config).
+io::Provenance study_provenance(const io::StudyConfig& study);
+
+}  // namespace synergy::app

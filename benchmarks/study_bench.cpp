@@ -1,0 +1,71 @@
+// The study runner: the same small sweep with and without the HDF5 archive, so the archive's
+// overhead is a ratio measured in one run (BM_Sweep/archive vs BM_Sweep/no_archive).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "apps/sweep.hpp"
+#include "io/synthetic_reaching.hpp"
+
+namespace synergy {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Twelve fits (4 reaches × SA, SB, SC; budget 1200 each) on a synthetic subject.
+struct SweepData {
+  fs::path dir;
+  io::StudyConfig study;
+  std::vector<io::TrainingGroup> groups;
+  SweepData() {
+    dir = fs::temp_directory_path() / ("synergy_bench_sweep_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    io::SyntheticReachingOptions o;
+    o.subjects = 1;
+    {
+      std::ofstream out(dir / "reaching.csv");
+      io::write_synthetic_reaching_csv(out, io::generate_synthetic_reaching(o), o);
+    }
+    const fs::path file = dir / "study.toml";
+    std::ofstream(file) << "[study]\nname = \"bench\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
+                           "targets = [1, 4, 9, 12]\n[fit]\nbudget = 1200\npopulation = 16\n"
+                           "[sweep]\nmodels = [\"SA\", \"SB\", \"SC\"]\n";
+    study = io::read_study(file.string());
+    groups = io::resolve_training_groups(study);
+  }
+  ~SweepData() { fs::remove_all(dir); }
+};
+
+SweepData& data() {
+  static SweepData d;
+  return d;
+}
+
+void BM_Sweep(benchmark::State& state, bool archive) {
+  SweepData& d = data();
+  int i = 0;
+  std::uintmax_t bytes = 0;
+  int runs = 0;
+  for (auto _ : state) {
+    io::StudyConfig s = d.study;
+    s.output = (d.dir / ("bench_" + std::to_string(i++) + ".h5")).string();
+    app::SweepOptions opt;
+    opt.threads = 1;
+    opt.write_archive = archive;
+    const app::SweepResult r = app::run_sweep(s, d.groups, opt);
+    runs = r.progress.done;
+    if (archive) {
+      bytes = fs::file_size(s.output);
+      fs::remove(s.output);
+      fs::remove_all(io::runs_folder(s.output));
+    }
+  }
+  state.counters["runs"] = runs;
+  if (archive) state.counters["archive_bytes_per_run"] = static_cast<double>(bytes) / runs;
+}
+BENCHMARK_CAPTURE(BM_Sweep, no_archive, false)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_Sweep, archive, true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+}  // namespace
+}  // namespace synergy

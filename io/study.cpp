@@ -1,0 +1,597 @@
+#include "io/study.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "io/hugmp.hpp"
+#include "io/load_motion.hpp"
+#include "io/synthetic_reaching.hpp"
+#include "io/task_extraction.hpp"
+#include "io/text_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace synergy::io {
+namespace {
+
+/// Reads one TOML table, remembering which keys were used so unknown ones become errors.
+class Table {
+ public:
+  Table(const toml::table& table, std::string file, std::string prefix)
+      : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {}
+
+  [[noreturn]] void fail(const toml::node& node, const std::string& key, const std::string& what) const {
+    throw IoError(where(file_, static_cast<long>(node.source().begin.line), qualified(key) + ": " + what));
+  }
+  [[noreturn]] void fail_here(const std::string& what) const {
+    throw IoError(where(file_, static_cast<long>(table_.source().begin.line), what));
+  }
+  std::string qualified(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+  const toml::node* get(const std::string& key) {
+    used_.insert(key);
+    return table_.get(key);
+  }
+
+  std::optional<std::string> string(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail(*n, key, "expected a string");
+    return std::string(*n->value<std::string>());
+  }
+  std::optional<double> number(const std::string& key, double lo, double hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    double v = 0.0;
+    if (n->is_integer()) v = static_cast<double>(*n->value<std::int64_t>());
+    else if (n->is_floating_point()) v = *n->value<double>();
+    else fail(*n, key, "expected a number");
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream msg;
+      msg << v << " is outside [" << lo << ", " << hi << "]";
+      fail(*n, key, msg.str());
+    }
+    return v;
+  }
+  std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_integer()) fail(*n, key, "expected an integer");
+    const std::int64_t v = *n->value<std::int64_t>();
+    if (v < lo || v > hi) fail(*n, key, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  std::optional<bool> boolean(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail(*n, key, "expected true or false");
+    return *n->value<bool>();
+  }
+  /// A string or an array of strings.
+  std::optional<std::vector<std::string>> strings(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    std::vector<std::string> out;
+    if (n->is_string()) return std::vector<std::string>{std::string(*n->value<std::string>())};
+    const toml::array* a = n->as_array();
+    if (!a) fail(*n, key, "expected a string or an array of strings");
+    for (const toml::node& e : *a) {
+      if (!e.is_string()) fail(e, key, "expected an array of strings");
+      out.emplace_back(*e.value<std::string>());
+    }
+    return out;
+  }
+  /// An integer or an array of integers in [lo, hi].
+  std::optional<std::vector<std::int64_t>> integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    std::vector<std::int64_t> out;
+    const auto take = [&](const toml::node& e) {
+      if (!e.is_integer()) fail(e, key, "expected an integer or an array of integers");
+      const std::int64_t v = *e.value<std::int64_t>();
+      if (v < lo || v > hi) fail(e, key, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out.push_back(v);
+    };
+    if (const toml::array* a = n->as_array()) {
+      for (const toml::node& e : *a) take(e);
+    } else {
+      take(*n);
+    }
+    return out;
+  }
+  /// Integers or strings, as strings ("targets = [1, 3]" or ["R"]).
+  std::optional<std::vector<std::string>> codes(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    std::vector<std::string> out;
+    const auto take = [&](const toml::node& e) {
+      if (e.is_integer()) out.push_back(std::to_string(*e.value<std::int64_t>()));
+      else if (e.is_string()) out.emplace_back(*e.value<std::string>());
+      else fail(e, key, "expected integers or strings");
+    };
+    if (const toml::array* a = n->as_array()) {
+      for (const toml::node& e : *a) take(e);
+    } else {
+      take(*n);
+    }
+    return out;
+  }
+  const toml::table* table(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(*n, key, "expected a table");
+    return n->as_table();
+  }
+  /// Every key not read is an error.
+  void finish() const {
+    for (auto&& [k, v] : table_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) fail(v, key, "unknown key");
+    }
+  }
+  const toml::table& raw() const { return table_; }
+
+ private:
+  const toml::table& table_;
+  std::string file_, prefix_;
+  std::set<std::string> used_;
+};
+
+std::string resolve_path(const std::string& base, const std::string& p) {
+  if (p.empty()) return p;
+  const fs::path path(p);
+  return (path.is_absolute() ? path : fs::path(base) / path).lexically_normal().string();
+}
+
+template <class T>
+void check_names(Table& t, const toml::node* node, const std::string& key, const std::vector<std::string>& values,
+                 const std::vector<std::string>& known, const char* what) {
+  for (const std::string& v : values)
+    if (std::find(known.begin(), known.end(), v) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      t.fail(*node, key, std::string("unknown ") + what + " '" + v + "' (known: " + list + ")");
+    }
+}
+
+void parse_ik(Table t, IkOptions& o) {
+  if (auto v = t.number("jt_gain", 1e-9, 1e9)) o.jt_gain = *v;
+  if (auto v = t.number("njt_speed", 1e-9, 1e3)) o.njt_speed = *v;
+  if (auto v = t.number("svd_gain", 1e-9, 1e6)) o.svd_gain = *v;
+  if (auto v = t.number("svd_min_singular", 0, 10)) o.svd_min_singular = *v;
+  if (auto v = t.number("dls_gain", 1e-9, 1e6)) o.dls_gain = *v;
+  if (auto v = t.number("dls_damping", 0, 10)) o.dls_damping = *v;
+  t.finish();
+}
+
+void parse_controller(Table t, ControllerOptions& o) {
+  if (auto v = t.number("reach_tolerance", 0, 1)) o.reach_tolerance = *v;
+  if (auto v = t.boolean("clamp_limits")) o.clamp_limits = *v;
+  if (auto v = t.boolean("hold_on_reach")) o.hold_on_reach = *v;
+  t.finish();
+}
+
+void parse_arm(Table t, ArmDimensions& a) {
+  if (auto v = t.number("clavicle", 0, 2)) a.clavicle = *v;
+  if (auto v = t.number("upper_arm", 1e-3, 2)) a.upper_arm = *v;
+  if (auto v = t.number("forearm", 1e-3, 2)) a.forearm = *v;
+  if (auto v = t.number("hand", 0, 2)) a.hand = *v;
+  t.finish();
+}
+
+MotionSource parse_source(Table t, const std::string& data_root) {
+  MotionSource s;
+  s.line = static_cast<long>(t.raw().source().begin.line);
+  const auto format = t.string("format");
+  if (!format) t.fail_here(t.qualified("format") + ": missing (hugmp, synthetic, amc or bvh)");
+  s.format = *format;
+  if (s.format != "hugmp" && s.format != "synthetic" && s.format != "amc" && s.format != "bvh")
+    t.fail(*t.get("format"), "format", "unknown format '" + s.format + "' (hugmp, synthetic, amc or bvh)");
+  const auto path = t.string("path");
+  if (!path) t.fail_here(t.qualified("path") + ": missing");
+  s.path = resolve_path(data_root, *path);
+  if (auto v = t.string("skeleton")) s.skeleton = resolve_path(data_root, *v);
+  if (auto v = t.string("arm")) {
+    if (*v != "right" && *v != "left") t.fail(*t.get("arm"), "arm", "expected \"right\" or \"left\"");
+    s.right_arm = *v == "right";
+  }
+  if (auto v = t.strings("subjects")) s.select.subjects = *v;
+  if (auto v = t.integers("tasks", 1, 1000)) s.select.tasks.assign(v->begin(), v->end());
+  if (auto v = t.integers("repetitions", 1, 100000)) s.select.repetitions.assign(v->begin(), v->end());
+  if (auto v = t.integers("motion_ids", 1, 100000)) s.select.motion_ids.assign(v->begin(), v->end());
+  if (auto v = t.strings("kinds")) s.select.kinds = *v;
+  if (auto v = t.codes("targets")) s.select.targets = *v;
+  if (auto v = t.boolean("pair_with_return")) s.select.pair_with_return = *v;
+  if (auto v = t.string("segment")) {
+    if (*v != "all" && *v != "reach") t.fail(*t.get("segment"), "segment", "expected \"all\" or \"reach\"");
+    s.select.segment = *v;
+  }
+  if (auto v = t.integer("limit", 0, 1'000'000)) s.select.limit = static_cast<int>(*v);
+  if (s.select.pair_with_return && s.format != "hugmp")
+    t.fail(*t.get("pair_with_return"), "pair_with_return", "only hugmp sources pair reaches with returns");
+  t.finish();
+  return s;
+}
+
+}  // namespace
+
+std::string_view grouping_name(Grouping grouping) {
+  switch (grouping) {
+    case Grouping::Motion: return "motion";
+    case Grouping::Subject: return "subject";
+    case Grouping::Target: return "target";
+    case Grouping::All: return "all";
+  }
+  return "unknown";
+}
+
+StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
+  StudyConfig c;
+  c.file = file;
+  c.text = text;
+  c.base_dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw IoError(where(file, static_cast<long>(e.source().begin.line), std::string(e.description())));
+  }
+  Table top(root, file, "");
+  // [study]
+  if (const toml::table* t = top.table("study")) {
+    Table s(*t, file, "study");
+    if (auto v = s.string("name")) c.name = *v;
+    if (auto v = s.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) c.seed = static_cast<std::uint64_t>(*v);
+    if (auto v = s.string("output")) c.output = *v;
+    s.finish();
+  } else {
+    throw IoError(where(file, 0, "missing [study] table"));
+  }
+  if (c.name.empty()) c.name = fs::path(file).stem().string();
+  // [data]
+  std::string root_dir = c.base_dir;
+  if (const toml::table* t = top.table("data")) {
+    Table d(*t, file, "data");
+    if (auto v = d.string("root")) root_dir = resolve_path(c.base_dir, *v);
+    d.finish();
+  }
+  c.data_root = data_root.empty() ? root_dir : fs::absolute(data_root).lexically_normal().string();
+  c.output = resolve_path(c.base_dir, c.output.empty() ? c.name + ".h5" : c.output);
+  // [[sources]]
+  const toml::node* sources = top.get("sources");
+  if (!sources) throw IoError(where(file, 0, "missing [[sources]]: a study needs at least one motion source"));
+  const toml::array* arr = sources->as_array();
+  if (!arr || arr->empty()) top.fail(*sources, "sources", "expected one or more [[sources]] tables");
+  for (const toml::node& n : *arr) {
+    if (!n.is_table()) top.fail(n, "sources", "expected [[sources]] tables");
+    c.sources.push_back(parse_source(Table(*n.as_table(), file, "sources"), c.data_root));
+  }
+  // [fit]
+  if (const toml::table* t = top.table("fit")) {
+    Table f(*t, file, "fit");
+    if (auto v = f.string("grouping")) {
+      if (*v == "motion") c.grouping = Grouping::Motion;
+      else if (*v == "subject") c.grouping = Grouping::Subject;
+      else if (*v == "target") c.grouping = Grouping::Target;
+      else if (*v == "all") c.grouping = Grouping::All;
+      else f.fail(*f.get("grouping"), "grouping", "expected motion, subject, target or all, got '" + *v + "'");
+    }
+    if (auto v = f.integer("budget", 1, 1'000'000'000)) c.budget = *v;
+    if (auto v = f.integer("population", 0, 100000)) c.population = static_cast<int>(*v);
+    f.finish();
+  }
+  // [sweep]
+  if (const toml::table* t = top.table("sweep")) {
+    Table s(*t, file, "sweep");
+    if (auto v = s.strings("models")) {
+      for (const auto& m : *v) try {
+          make_synergy_model(m);
+        } catch (const std::invalid_argument& e) {
+          s.fail(*s.get("models"), "models", e.what());
+        }
+      c.models = *v;
+    }
+    if (auto v = s.strings("ik")) {
+      check_names<int>(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
+      c.iks = *v;
+    }
+    if (auto v = s.strings("searchers")) c.searchers = *v;  // checked by the sweep (search's registry)
+    if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
+    for (const auto* list : {&c.models, &c.iks, &c.searchers})
+      if (list->empty()) s.fail_here("sweep: an axis is empty");
+    if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
+    s.finish();
+  }
+  // [searcher.NAME]: numeric options of each searcher ("anneal.initial_step"), checked by the sweep.
+  if (const toml::table* t = top.table("searcher")) {
+    for (auto&& [name, sub] : *t) {
+      const std::string searcher(name.str());
+      const toml::table* options = sub.as_table();
+      if (!options)
+        throw IoError(where(file, static_cast<long>(sub.source().begin.line),
+                            "searcher." + searcher + ": expected a table [searcher." + searcher + "] of options"));
+      for (auto&& [k, v] : *options) {
+        const std::string key = searcher + "." + std::string(k.str());
+        double value = 0;
+        if (v.is_integer()) value = static_cast<double>(*v.value<std::int64_t>());
+        else if (v.is_floating_point()) value = *v.value<double>();
+        else if (v.is_boolean()) value = *v.value<bool>() ? 1.0 : 0.0;
+        else throw IoError(where(file, static_cast<long>(v.source().begin.line), "searcher." + key + ": expected a number"));
+        c.searcher_options[key] = value;
+        c.searcher_option_lines[key] = static_cast<long>(v.source().begin.line);
+      }
+    }
+  }
+  if (const toml::table* t = top.table("ik")) parse_ik(Table(*t, file, "ik"), c.ik);
+  if (const toml::table* t = top.table("controller")) parse_controller(Table(*t, file, "controller"), c.controller);
+  if (const toml::table* t = top.table("arm")) parse_arm(Table(*t, file, "arm"), c.arm_defaults);
+  top.finish();
+  if (const std::string e = c.ik.validate(); !e.empty()) throw IoError(where(file, 0, "ik." + e));
+  return c;
+}
+
+StudyConfig read_study(const std::string& path, const std::string& data_root) {
+  return parse_study(read_text_file(path, 1u << 20), path, data_root);
+}
+
+std::string StudyConfig::resolved_toml() const {
+  std::ostringstream o;
+  const auto list = [](const auto& v) {
+    std::ostringstream s;
+    s << "[";
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (i) s << ", ";
+      if constexpr (std::is_same_v<std::decay_t<decltype(v[0])>, std::string>) s << toml::value<std::string>(v[i]);
+      else s << v[i];
+    }
+    s << "]";
+    return s.str();
+  };
+  o.precision(17);
+  o << "[study]\nname = " << toml::value<std::string>(name) << "\nseed = " << seed
+    << "\noutput = " << toml::value<std::string>(output) << "\n\n[data]\nroot = " << toml::value<std::string>(data_root)
+    << "\n\n";
+  for (const MotionSource& s : sources) {
+    o << "[[sources]]\nformat = " << toml::value<std::string>(s.format) << "\npath = " << toml::value<std::string>(s.path)
+      << "\n";
+    if (!s.skeleton.empty()) o << "skeleton = " << toml::value<std::string>(s.skeleton) << "\n";
+    o << "arm = \"" << (s.right_arm ? "right" : "left") << "\"\nsubjects = " << list(s.select.subjects)
+      << "\ntasks = " << list(s.select.tasks) << "\nrepetitions = " << list(s.select.repetitions)
+      << "\nmotion_ids = " << list(s.select.motion_ids) << "\nkinds = " << list(s.select.kinds)
+      << "\ntargets = " << list(s.select.targets) << "\npair_with_return = " << (s.select.pair_with_return ? "true" : "false")
+      << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n\n";
+  }
+  o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
+    << "\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
+    << "\nseeds = " << list(seeds) << "\n";
+  std::string current;
+  for (const auto& [k, v] : searcher_options) {
+    const std::string table = k.substr(0, k.find('.')), key = k.substr(k.find('.') + 1);
+    if (table != current) o << "\n[searcher." << (current = table) << "]\n";
+    o << key << " = " << v << "\n";
+  }
+  o << "\n[ik]\njt_gain = " << ik.jt_gain << "\nnjt_speed = " << ik.njt_speed << "\nsvd_gain = " << ik.svd_gain
+    << "\nsvd_min_singular = " << ik.svd_min_singular << "\ndls_gain = " << ik.dls_gain << "\ndls_damping = " << ik.dls_damping
+    << "\n\n[controller]\nreach_tolerance = " << controller.reach_tolerance
+    << "\nclamp_limits = " << (controller.clamp_limits ? "true" : "false")
+    << "\nhold_on_reach = " << (controller.hold_on_reach ? "true" : "false") << "\n\n[arm]\nclavicle = " << arm_defaults.clavicle
+    << "\nupper_arm = " << arm_defaults.upper_arm << "\nforearm = " << arm_defaults.forearm << "\nhand = " << arm_defaults.hand
+    << "\n";
+  return o.str();
+}
+
+// ---- resolution ------------------------------------------------------------------------------
+
+namespace {
+
+bool in(const std::vector<std::string>& list, const std::string& v) {
+  return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
+}
+bool in(const std::vector<int>& list, int v) { return list.empty() || std::find(list.begin(), list.end(), v) != list.end(); }
+
+std::string tag(const Motion& m, const std::string& key) {
+  const auto it = m.tags.find(key);
+  return it == m.tags.end() ? std::string() : it->second;
+}
+
+/// Characters an archive id accepts.
+std::string sanitise_id(std::string s) {
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-' && ch != '+') ch = '_';
+  return s;
+}
+
+struct Loaded {
+  SegmentedMotion sm;
+  std::string subject, target;
+};
+
+[[noreturn]] void source_fail(const StudyConfig& study, const MotionSource& s, const std::string& what) {
+  throw IoError(where(study.file, s.line, "source '" + s.path + "': " + what));
+}
+
+std::vector<Loaded> load_hugmp(const StudyConfig& study, const MotionSource& s) {
+  std::vector<Motion> all;
+  if (fs::is_directory(s.path)) all = read_hugmp_dir(s.path);
+  else all = read_hugmp_csv(s.path);
+  std::vector<Loaded> out;
+  for (const Motion& m : all) {
+    const std::string subject = tag(m, "subject");
+    int task = 0, rep = 0, id = 0;
+    try {
+      task = hugmp_int_tag(m, "task");
+      rep = hugmp_int_tag(m, "repetition");
+      id = hugmp_int_tag(m, "motion_id");
+    } catch (const std::invalid_argument& e) {
+      source_fail(study, s, e.what());
+    }
+    const std::string kind = tag(m, "kind"), to = tag(m, "to");
+    if (!in(s.select.subjects, subject) || !in(s.select.tasks, task) || !in(s.select.repetitions, rep) ||
+        !in(s.select.motion_ids, id) || !in(s.select.kinds, kind) || !in(s.select.targets, to))
+      continue;
+    if (s.select.pair_with_return) {
+      if (kind != "reach") continue;
+      try {
+        Loaded l{hugmp_reach_and_return(all, subject, task, rep, id), subject, to};
+        out.push_back(std::move(l));
+      } catch (const std::invalid_argument& e) {
+        continue;  // a reach whose return was not kept (e.g. a partial repetition)
+      }
+    } else {
+      out.push_back({SegmentedMotion{m, extract_task(m)}, subject, to});
+    }
+  }
+  return out;
+}
+
+std::vector<Loaded> load_synthetic(const StudyConfig& study, const MotionSource& s) {
+  (void)study;
+  std::vector<Loaded> out;
+  for (SegmentedMotion& sm : read_synthetic_reaching_csv(s.path)) {
+    const std::string subject = tag(sm.motion, "subject"), target = tag(sm.motion, "target");
+    if (!in(s.select.subjects, subject) || !in(s.select.targets, target)) continue;
+    out.push_back({std::move(sm), subject, target});
+  }
+  return out;
+}
+
+std::vector<Loaded> load_capture_files(const MotionSource& s) {
+  std::vector<std::string> files;
+  const std::string ext = s.format == "amc" ? ".amc" : ".bvh";
+  if (fs::is_directory(s.path)) {
+    for (const auto& e : fs::directory_iterator(s.path))
+      if (e.is_regular_file() && file_extension(e.path().string()) == ext) files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(s.path);
+  }
+  LoadOptions options;
+  options.skeleton = s.skeleton;
+  options.arm.side = s.right_arm ? Side::Right : Side::Left;
+  std::vector<Loaded> out;
+  for (const std::string& f : files) {
+    for (Motion& m : load_any_motion(f, options)) {
+      std::string subject = tag(m, "subject");
+      if (subject.empty()) {
+        // HDM05 names: HDM_<actor>_<class>_<nnn>_<rate>.amc
+        const std::string stem = fs::path(f).stem().string();
+        const size_t a = stem.find('_'), b = a == std::string::npos ? a : stem.find('_', a + 1);
+        subject = (a != std::string::npos && b != std::string::npos) ? stem.substr(a + 1, b - a - 1) : stem;
+      }
+      if (!in(s.select.subjects, subject)) continue;
+      if (m.name.empty()) m.name = fs::path(f).stem().string();
+      Task task;
+      if (s.select.segment == "reach") {
+        const auto segments = segment_by_speed(m);
+        const auto it = std::find_if(segments.begin(), segments.end(),
+                                     [](const HandSegment& h) { return h.kind == SegmentKind::Reach; });
+        if (it == segments.end()) continue;  // no reach in this clip
+        Motion reach = m.slice(it->first, it->last);
+        reach.name = m.name + "_reach";
+        task = task_of_single_segment(reach);
+        out.push_back({SegmentedMotion{std::move(reach), task}, subject, "reach"});
+      } else {
+        task = extract_task(m);
+        if (task.targets.empty()) continue;
+        out.push_back({SegmentedMotion{std::move(m), task}, subject, "all"});
+      }
+    }
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
+  std::vector<Loaded> loaded;
+  for (const MotionSource& s : study.sources) {
+    if (!fs::exists(s.path)) source_fail(study, s, "not found (set [data] root or --data-root)");
+    std::vector<Loaded> got;
+    if (s.format == "hugmp") got = load_hugmp(study, s);
+    else if (s.format == "synthetic") got = load_synthetic(study, s);
+    else got = load_capture_files(s);
+    if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
+    if (got.empty()) source_fail(study, s, "the selection matches no motion");
+    for (Loaded& l : got) loaded.push_back(std::move(l));
+  }
+  // Group keys in first-appearance order.
+  std::vector<std::string> keys;
+  std::vector<std::vector<size_t>> members;
+  for (size_t i = 0; i < loaded.size(); ++i) {
+    std::string key;
+    switch (study.grouping) {
+      case Grouping::Motion: key = "motion " + loaded[i].sm.motion.name; break;
+      case Grouping::Subject: key = "subject " + loaded[i].subject; break;
+      case Grouping::Target: key = "target " + loaded[i].target; break;
+      case Grouping::All: key = "all"; break;
+    }
+    const auto it = std::find(keys.begin(), keys.end(), key);
+    if (it == keys.end()) {
+      keys.push_back(key);
+      members.push_back({i});
+    } else {
+      members[static_cast<size_t>(it - keys.begin())].push_back(i);
+    }
+  }
+  std::set<std::string> used_ids;
+  std::vector<TrainingGroup> groups;
+  for (size_t g = 0; g < keys.size(); ++g) {
+    TrainingGroup group;
+    group.label = keys[g];
+    group.id = sanitise_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
+    if (group.id.empty()) group.id = "group" + std::to_string(g);
+    // One chain per group: median segment lengths over its motions.
+    std::vector<double> clav, upper, fore, hand, elbow_ee;
+    for (const size_t i : members[g]) {
+      const SegmentLengths l = measure_segment_lengths(loaded[i].sm.motion);
+      clav.push_back(l.clavicle);
+      upper.push_back(l.upper_arm);
+      fore.push_back(l.forearm);
+      hand.push_back(l.hand);
+      elbow_ee.push_back(l.elbow_to_end_effector);
+    }
+    SegmentLengths med;
+    med.clavicle = median(clav);
+    med.upper_arm = median(upper);
+    med.forearm = median(fore);
+    med.hand = median(hand);
+    med.elbow_to_end_effector = median(elbow_ee);
+    ArmDimensions defaults = study.arm_defaults;
+    defaults.right = study.sources.empty() || study.sources.front().right_arm;
+    group.dimensions = arm_dimensions_from(med, defaults);
+    auto chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
+    group.chain = chain;
+    for (const size_t i : members[g]) {
+      Loaded& l = loaded[i];
+      TrainingMotion t;
+      t.subject = l.subject;
+      t.target = l.target;
+      std::string id = sanitise_id(l.sm.motion.name);
+      for (int k = 2; !used_ids.insert(id).second; ++k) id = sanitise_id(l.sm.motion.name) + "." + std::to_string(k);
+      t.id = id;
+      t.fit = fit_initial_posture(*chain, l.sm.motion, group.dimensions, study.retarget);
+      t.theta0 = t.fit.theta0;
+      t.captured = to_chain_frame(l.sm.motion, t.fit.root);
+      t.captured.name = id;
+      t.task = l.sm.task;
+      for (SubMovement& sub : t.task.targets) sub.target -= t.fit.root;
+      group.motions.push_back(std::move(t));
+    }
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+}  // namespace synergy::io

@@ -1,0 +1,261 @@
+#!/usr/bin/python3
+"""Figures of a synergy study from its HDF5 archive (layout: docs/archive.md).
+
+    /usr/bin/python3 scripts/plot_results.py ARCHIVE OUTDIR [--versus SC] [--ik JT]
+
+Writes PNG files into OUTDIR:
+  fig3_models.png       mean distance per synergy model with min-max range (paper Fig. 3)
+  fig4_optimisers.png   each IK optimiser raw (SA) against the chosen model (Fig. 4)
+  fig5_speed.png        hand speed over time: captured, SA and the chosen model, four motions (Fig. 5)
+  fig6_skeleton.png     captured and synthesised arm at a few frames, side and front views (Fig. 6)
+and speed_profiles.csv: per motion, correlation of each model's hand speed profile with the
+captured one and the time and height of each speed peak.
+
+Debian's python3-h5py, python3-matplotlib and python3-numpy live under /usr/bin/python3; use that
+interpreter (another python3 may come first on PATH). Figures whose runs are missing are skipped.
+"""
+import argparse
+import glob
+import os
+import sys
+
+import h5py
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PAPER_ORDER = ["SA", "SB", "SC", "SD"]
+
+
+def model_key(m):
+    return (PAPER_ORDER.index(m) if m in PAPER_ORDER else 100, m)
+
+
+def text(value):
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
+class Archive:
+    """Runs and motions from a consolidated archive or its .runs folder (or both)."""
+
+    def __init__(self, path):
+        self.files = []
+        if os.path.isfile(path):
+            self.files.append(h5py.File(path, "r"))
+        folder = path if os.path.isdir(path) else path + ".runs"
+        if os.path.isdir(folder):
+            for f in sorted(glob.glob(os.path.join(folder, "*.h5"))):
+                self.files.append(h5py.File(f, "r"))
+        if not self.files:
+            sys.exit(f"plot_results: {path}: no archive file or runs folder")
+        self.runs, self.motions = {}, {}
+        for f in self.files:
+            for rid in f.get("runs", {}):
+                self.runs.setdefault(rid, f["runs"][rid])
+            for mid in f.get("motions", {}):
+                self.motions.setdefault(mid, f["motions"][mid])
+
+    def ok_runs(self):
+        for rid, g in sorted(self.runs.items()):
+            if text(g.attrs["status"]) == "ok":
+                yield rid, g
+
+
+def cell(g, key):
+    return text(g["cell"].attrs[key])
+
+
+def end_effector(motion_group):
+    roles = [text(r) for r in motion_group["roles"][()]]
+    pos = motion_group["positions"][()]
+    return pos[:, roles.index("end_effector"), :], float(motion_group.attrs["rate_hz"])
+
+
+def speed(points, rate):
+    """Central differences (one-sided at the ends), m/s, as core::end_effector_speed."""
+    n = len(points)
+    v = np.zeros(n)
+    for f in range(n):
+        a, b = max(f - 1, 0), min(f + 1, n - 1)
+        if b > a:
+            v[f] = np.linalg.norm(points[b] - points[a]) * rate / (b - a)
+    return v
+
+
+def fig_models(arc, ik, out):
+    by_model = {}
+    for _, g in arc.ok_runs():
+        if cell(g, "ik") == ik:
+            by_model.setdefault(cell(g, "model"), []).append(100 * float(g.attrs["best_distance_m"]))
+    if not by_model:
+        return None
+    models = sorted(by_model, key=model_key)
+    means = [np.mean(by_model[m]) for m in models]
+    lo = [means[i] - min(by_model[m]) for i, m in enumerate(models)]
+    hi = [max(by_model[m]) - means[i] for i, m in enumerate(models)]
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.bar(models, means, yerr=[lo, hi], capsize=5, color="#4c72b0")
+    ax.set_ylabel("distance to the captured motion (cm)")
+    ax.set_title(f"Synergy models ({ik}): mean, min-max over {len(by_model[models[0]])} fits")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def fig_optimisers(arc, versus, out):
+    table = {}
+    for _, g in arc.ok_runs():
+        m = cell(g, "model")
+        if m in ("SA", versus):
+            table.setdefault(cell(g, "ik"), {}).setdefault(m, []).append(100 * float(g.attrs["best_distance_m"]))
+    iks = [ik for ik in sorted(table) if "SA" in table[ik] and versus in table[ik]]
+    if not iks:
+        return None
+    x = np.arange(len(iks))
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    raw = [np.mean(table[ik]["SA"]) for ik in iks]
+    syn = [np.mean(table[ik][versus]) for ik in iks]
+    ax.bar(x - 0.2, raw, 0.4, label="raw IK (SA)", color="#999999")
+    ax.bar(x + 0.2, syn, 0.4, label=f"with {versus}", color="#dd8452")
+    for i in range(len(iks)):
+        ax.text(x[i] + 0.2, syn[i], f"{100 * (1 - syn[i] / raw[i]):+.0f}%".replace("+", "-", 1)
+                if syn[i] < raw[i] else f"+{100 * (syn[i] / raw[i] - 1):.0f}%", ha="center", va="bottom")
+    ax.set_xticks(x, iks)
+    ax.set_ylabel("mean distance (cm)")
+    ax.set_title(f"IK optimisers, raw and with {versus}")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def synthesis_motion(run_group):
+    s = run_group["syntheses"]["0"]
+    return text(s.attrs["motion_id"]), s["motion"]
+
+
+def speed_profiles(arc, ik, versus):
+    """{training_set: {"captured": (t, v), "SA": (t, v), versus: (t, v)}}"""
+    sets = {}
+    for _, g in arc.ok_runs():
+        m = cell(g, "model")
+        if cell(g, "ik") != ik or m not in ("SA", versus):
+            continue
+        mid, motion = synthesis_motion(g)
+        if mid not in arc.motions:
+            continue
+        entry = sets.setdefault(cell(g, "training_set"), {})
+        if "captured" not in entry:
+            ee, rate = end_effector(arc.motions[mid])
+            entry["captured"] = (np.arange(len(ee)) / rate, speed(ee, rate))
+            entry["id"] = mid
+        ee, rate = end_effector(motion)
+        entry[m] = (np.arange(len(ee)) / rate, speed(ee, rate))
+    return {k: v for k, v in sets.items() if "SA" in v and versus in v}
+
+
+def write_speed_table(profiles, versus, out):
+    rows = ["training_set,model,correlation_with_captured,peak_time_s,peak_speed_m_s,captured_peak_time_s,captured_peak_speed_m_s"]
+    closer = 0
+    for key, p in sorted(profiles.items()):
+        tc, vc = p["captured"]
+        corr = {}
+        for m in ("SA", versus):
+            t, v = p[m]
+            n = min(len(v), len(vc))
+            corr[m] = float(np.corrcoef(v[:n], vc[:n])[0, 1]) if np.std(v[:n]) > 0 else float("nan")
+            rows.append(f"{key},{m},{corr[m]:.6f},{t[np.argmax(v)]:.4f},{v.max():.6f},{tc[np.argmax(vc)]:.4f},{vc.max():.6f}")
+        closer += corr[versus] > corr["SA"]
+    with open(out, "w") as f:
+        f.write("\n".join(rows) + "\n")
+    return closer, len(profiles)
+
+
+def fig_speed(profiles, versus, out):
+    if not profiles:
+        return None
+    keys = sorted(profiles)[:4]
+    fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3), squeeze=False)
+    for ax, key in zip(axes[0], keys):
+        p = profiles[key]
+        ax.plot(*p["captured"], "k-", label="captured")
+        ax.plot(*p["SA"], color="#999999", label="SA (raw IK)")
+        ax.plot(*p[versus], color="#dd8452", label=versus)
+        ax.set_title(key[:28], fontsize=8)
+        ax.set_xlabel("time (s)")
+    axes[0][0].set_ylabel("hand speed (m/s)")
+    axes[0][0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def fig_skeleton(arc, ik, versus, out):
+    for _, g in arc.ok_runs():
+        if cell(g, "ik") != ik or cell(g, "model") != versus:
+            continue
+        mid, motion = synthesis_motion(g)
+        if mid not in arc.motions:
+            continue
+        cap = arc.motions[mid]
+        roles_c = [text(r) for r in cap["roles"][()]]
+        roles_s = [text(r) for r in motion["roles"][()]]
+        pc, ps = cap["positions"][()], motion["positions"][()]
+        n = min(len(pc), len(ps))
+        frames = np.linspace(0, n - 1, 5).astype(int)
+        fig, axes = plt.subplots(1, 2, figsize=(8, 4))
+        for ax, (i, j, name) in zip(axes, [(0, 2, "side view (x forward, z up)"), (1, 2, "front view (y left, z up)")]):
+            for k, f in enumerate(frames):
+                shade = 0.3 + 0.7 * k / (len(frames) - 1)
+                ax.plot(pc[f, :, i], pc[f, :, j], "o-", color=(0, 0, 0, shade), label="captured" if k == 0 else None)
+                ax.plot(ps[f, :, i], ps[f, :, j], "s--", color=(0.87, 0.52, 0.32, shade),
+                        label=f"synthesised ({versus})" if k == 0 else None)
+            ax.set_title(name, fontsize=9)
+            ax.set_aspect("equal")
+        axes[0].legend(fontsize=7)
+        fig.suptitle(f"{mid}: frames {', '.join(map(str, frames))} (darker = later)", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(out, dpi=120)
+        plt.close(fig)
+        del roles_c, roles_s
+        return out
+    return None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("archive")
+    ap.add_argument("outdir")
+    ap.add_argument("--versus", default="SC", help="synergy model compared with raw SA (default SC)")
+    ap.add_argument("--ik", default="JT", help="optimiser of the model and speed figures (default JT)")
+    a = ap.parse_args()
+    os.makedirs(a.outdir, exist_ok=True)
+    arc = Archive(a.archive)
+    written = []
+    for f in (fig_models(arc, a.ik, os.path.join(a.outdir, "fig3_models.png")),
+              fig_optimisers(arc, a.versus, os.path.join(a.outdir, "fig4_optimisers.png"))):
+        if f:
+            written.append(f)
+    profiles = speed_profiles(arc, a.ik, a.versus)
+    if profiles:
+        closer, total = write_speed_table(profiles, a.versus, os.path.join(a.outdir, "speed_profiles.csv"))
+        written.append(os.path.join(a.outdir, "speed_profiles.csv"))
+        print(f"speed profiles: {a.versus} closer to the captured profile than SA in {closer} of {total} motions")
+        written.append(fig_speed(profiles, a.versus, os.path.join(a.outdir, "fig5_speed.png")))
+    f = fig_skeleton(arc, a.ik, a.versus, os.path.join(a.outdir, "fig6_skeleton.png"))
+    if f:
+        written.append(f)
+    for w in written:
+        print("wrote", w)
+    if not written:
+        sys.exit("plot_results: no runs to plot")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,5 @@
+# Tests of the study runner (apps/sweep.*, apps/report.*).
+synergy_add_test(synergy_study_tests
+  LABELS study
+  SOURCES sweep_test.cpp
+  LIBS study)

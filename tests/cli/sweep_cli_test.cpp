@@ -1,0 +1,156 @@
+// synergy sweep / report / export as a user runs them, including SIGKILLs at injected commit
+// points and at random moments, each followed by --resume: the finished archive must hold the same
+// results as an uninterrupted sweep.
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "cli_support.hpp"
+#include "io/archive.hpp"
+#include "io/synthetic_reaching.hpp"
+
+namespace synergy {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_synergy;
+
+class SweepCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::path(::testing::TempDir()) / ("sweep_cli_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    io::SyntheticReachingOptions o;
+    o.subjects = 1;
+    {
+      std::ofstream out(dir_ / "reaching.csv");
+      write_synthetic_reaching_csv(out, io::generate_synthetic_reaching(o), o);
+    }
+    std::ofstream(dir_ / "study.toml") << "[study]\nname = \"kill\"\nseed = 3\n[[sources]]\nformat = \"synthetic\"\n"
+                                          "path = \"reaching.csv\"\ntargets = [1, 4, 9, 12]\n[fit]\nbudget = 160\n"
+                                          "population = 8\n[sweep]\nmodels = [\"SA\", \"SB\", \"SC\"]\n";
+    // The reference: one uninterrupted sweep.
+    const auto r = run_synergy("sweep " + study() + " --out " + (dir_ / "full.h5").string() + " --threads 2");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string study() { return (dir_ / "study.toml").string(); }
+
+  /// Every run of `path` equals the uninterrupted sweep's (timings and provenance aside).
+  static void expect_same_as_full(const std::string& path) {
+    const io::ArchiveReader full((dir_ / "full.h5").string()), got(path);
+    ASSERT_EQ(got.run_ids(), full.run_ids());
+    ASSERT_EQ(got.motion_ids(), full.motion_ids());
+    for (const std::string& id : full.run_ids()) {
+      const io::RunRecord a = full.run(id), b = got.run(id);
+      EXPECT_EQ(a.best_distance, b.best_distance) << id;
+      EXPECT_EQ(a.best_parameters, b.best_parameters) << id;
+      EXPECT_EQ(a.evaluations, b.evaluations) << id;
+      ASSERT_EQ(a.syntheses.size(), b.syntheses.size());
+      for (size_t i = 0; i < a.syntheses.size(); ++i)
+        EXPECT_EQ(a.syntheses[i].motion.positions, b.syntheses[i].motion.positions) << id;
+    }
+  }
+
+  static inline fs::path dir_;
+};
+
+TEST_F(SweepCli, PrintsPlainProgressLinesWhenNotOnATerminal) {
+  const auto r = run_synergy("sweep " + study() + " --out " + (dir_ / "progress.h5").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("sweep: runs 12/12"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);  // no terminal control codes in a log
+  EXPECT_NE(r.out.find("archive: "), std::string::npos);
+}
+
+TEST_F(SweepCli, KilledAtEachCommitStepThenResumedGivesTheSameArchive) {
+  for (const std::string step : {"run:begin", "run:written", "run:synced", "run:renamed", "run:committed",
+                                 "motion:written", "merge:written", "merge:renamed"}) {
+    const std::string out = (dir_ / ("killed_" + step.substr(0, step.find(':')) + "_" + step.substr(step.find(':') + 1) + ".h5")).string();
+    const std::string n = step.rfind("merge", 0) == 0 || step.rfind("motion", 0) == 0 ? "1" : "5";
+    const auto killed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet", "SYNERGY_ARCHIVE_KILL_AT=" + step + ":" + n);
+    EXPECT_EQ(killed.exit_code, -1) << step << ": expected a SIGKILL\n" << killed.err;
+    // Whatever survived opens, and holds only complete runs.
+    const io::ArchiveReader partial(fs::exists(out) ? out : io::runs_folder(out));
+    for (const auto& id : partial.run_ids()) EXPECT_NO_THROW(partial.run(id)) << step << " " << id;
+    const auto resumed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << step << "\n" << resumed.err;
+    expect_same_as_full(out);
+  }
+}
+
+TEST_F(SweepCli, KilledAtRandomMomentsThenResumedGivesTheSameArchive) {
+  std::mt19937_64 rng(12345);
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::string out = (dir_ / ("random_" + std::to_string(trial) + ".h5")).string();
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execl(SYNERGY_EXE, SYNERGY_EXE, "sweep", study().c_str(), "--out", out.c_str(), "--threads", "2", "--quiet",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50 + static_cast<int>(rng() % 700)));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const auto resumed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet --resume");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    expect_same_as_full(out);
+  }
+}
+
+TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
+  const std::string full = (dir_ / "full.h5").string();
+  auto r = run_synergy("report " + full);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("distance per model and optimiser (cm)"), std::string::npos);
+  EXPECT_NE(r.out.find("JT (anneal): SA -> SC"), std::string::npos) << r.out;
+  r = run_synergy("report " + full + " --csv");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("table,model,ik", 0), 0u);
+  EXPECT_NE(r.out.find("raw_vs_model,,JT,"), std::string::npos);
+  r = run_synergy("report " + full + " --json");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("\"reduction_percent\":"), std::string::npos);
+  r = run_synergy("report /nonexistent.h5");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_synergy("report " + full + " --csv --json");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(SweepCli, ExportWritesTheSynthesisedMotionAsBvh) {
+  const io::ArchiveReader full((dir_ / "full.h5").string());
+  const std::string run = full.run_ids().front();
+  const std::string bvh = (dir_ / "run.bvh").string();
+  auto r = run_synergy("export " + (dir_ / "full.h5").string() + " " + run + " --bvh " + bvh);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(bvh));
+  r = run_synergy("inspect " + bvh);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_synergy("export " + (dir_ / "full.h5").string() + " no_such_run --bvh " + bvh);
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(SweepCli, BadStudyFilesAreOneLineErrorsWithExitCode2) {
+  const std::string bad = (dir_ / "bad.toml").string();
+  std::ofstream(bad) << "[study]\nname = \"x\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n[fit]\nbudgte = 1\n";
+  const auto r = run_synergy("sweep " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.toml:7: fit.budgte: unknown key"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace synergy
