@@ -13,7 +13,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Twelve fits (4 reaches × SA, SB, SC; budget 1200 each) on a synthetic subject.
+/// Twelve fits (4 reaches × SA, SB, SC) on a synthetic subject; the budget per fit is the
+/// benchmark's argument (1200: short runs, the archive's worst case; 4000: the bundled example's).
 struct SweepData {
   fs::path dir;
   io::StudyConfig study;
@@ -44,6 +45,7 @@ SweepData& data() {
 
 void BM_Sweep(benchmark::State& state, bool archive) {
   SweepData& d = data();
+  d.study.budget = state.range(0);
   int i = 0;
   std::uintmax_t bytes = 0;
   int runs = 0;
@@ -64,8 +66,11 @@ void BM_Sweep(benchmark::State& state, bool archive) {
   state.counters["runs"] = runs;
   if (archive) state.counters["archive_bytes_per_run"] = static_cast<double>(bytes) / runs;
 }
-BENCHMARK_CAPTURE(BM_Sweep, no_archive, false)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK_CAPTURE(BM_Sweep, archive, true)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+// Interleaved so both variants of one budget run back to back.
+BENCHMARK_CAPTURE(BM_Sweep, no_archive, false)->Arg(1200)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_Sweep, archive, true)->Arg(1200)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_Sweep, no_archive, false)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_CAPTURE(BM_Sweep, archive, true)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 }  // namespace synergy
