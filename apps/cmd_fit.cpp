@@ -14,6 +14,8 @@
 #include <optional>
 
 #include "apps/cli_common.hpp"
+#include "apps/sweep.hpp"
+#include "io/archive.hpp"
 #include "apps/json.hpp"
 #include "core/synergy_model.hpp"
 #include "io/hugmp.hpp"
@@ -44,6 +46,7 @@ struct FitArgs {
   std::int64_t budget = 20000;
   int population = 0;
   bool json = false;
+  std::string archive;
 };
 
 std::string first_line(const std::string& path) {
@@ -88,6 +91,48 @@ bool has_chain_angles(const Chain& chain, const Motion& m) {
     if (static_cast<size_t>(k) >= m.dof_names.size() || m.dof_names[static_cast<size_t>(k)] != chain.dof_label(k))
       return false;
   return true;
+}
+
+/// Letters, digits and ". _ - +" only (archive ids).
+std::string id_part(std::string s) {
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-' && c != '+') c = '_';
+  return s;
+}
+
+/// Stores the fit as one run of `a.archive` (created, or extended when it exists) and returns its id.
+std::string archive_fit(const FitArgs& a, const search::FitProblem& problem, const search::FitSummary& s) {
+  io::Provenance p = io::current_provenance();
+  std::string command = "synergy fit";
+  for (const std::string& m : a.motions) command += " --motion " + m;
+  command += " --model " + a.model + " --ik " + a.ik.name + " --searcher " + a.searcher + " --seed " +
+             std::to_string(a.seed) + " --budget " + std::to_string(a.budget);
+  p.study_file = command;
+  p.resolved_config = command;
+  p.master_seed = a.seed;
+  io::ArchiveWriterOptions wo;
+  wo.resume = true;  // add to an existing archive
+  io::ArchiveWriter writer(a.archive, p, wo);
+  std::vector<std::string> ids;
+  for (const search::Reference& r : problem.references) {
+    std::string id = id_part(r.captured.name.empty() ? "motion" : r.captured.name);
+    for (int k = 2; std::find(ids.begin(), ids.end(), id) != ids.end(); ++k) id = id_part(r.captured.name) + "." + std::to_string(k);
+    ids.push_back(id);
+    writer.add_motion({id, r.captured});
+  }
+  const std::string base = "fit." + id_part(a.model) + "." + id_part(a.ik.name) + "." + id_part(a.searcher) + ".s" +
+                           std::to_string(a.seed);
+  std::string run_id = base;
+  for (int k = 2; writer.is_committed(run_id); ++k) run_id = base + "." + std::to_string(k);
+  io::CellCoordinates cell;
+  cell.model = a.model;
+  cell.ik = a.ik.name;
+  cell.searcher = a.searcher;
+  cell.training_set = ids.size() == 1 ? ids.front() : "fit_" + std::to_string(ids.size()) + "_motions";
+  cell.seed = a.seed;
+  writer.submit(app::make_run_record(run_id, cell, problem, s, ids));
+  writer.finish();
+  return run_id;
 }
 
 void run(const FitArgs& a) {
@@ -159,6 +204,8 @@ void run(const FitArgs& a) {
   settings.population = a.population;
   if (const std::string e = settings.validate(); !e.empty()) throw UsageError(e);
   const search::FitSummary s = search::fit(engine, problem, a.searcher, settings);
+  std::string run_id;
+  if (!a.archive.empty()) run_id = archive_fit(a, problem, s);
   const auto model = make_synergy_model(a.model);
   const std::vector<std::string> names = model->parameter_names(chain->num_dofs());
   const std::vector<double> params(s.best_params.data(), s.best_params.data() + s.best_params.size());
@@ -187,6 +234,8 @@ void run(const FitArgs& a) {
                      .str("stop", search::fit_stop_name(s.stop))
                      .str("message", s.message)
                      .num("initial_best", s.history.empty() ? s.best_score : s.history.front().best)
+                     .str("archive", a.archive)
+                     .str("run_id", run_id)
                      .dump()
               << "\n";
     return;
@@ -198,6 +247,7 @@ void run(const FitArgs& a) {
               s.best_distance * 1000.0, s.best_score, static_cast<long long>(s.evaluations),
               static_cast<long long>(a.budget), s.generations, s.seconds, std::string(search::fit_stop_name(s.stop)).c_str());
   if (s.pagmo_seed >= 0) std::printf("pagmo seed %lld (%s)\n", static_cast<long long>(s.pagmo_seed), s.message.c_str());
+  if (!run_id.empty()) std::printf("archived as run %s in %s\n", run_id.c_str(), a.archive.c_str());
   std::printf("parameters:");
   for (size_t i = 0; i < params.size(); ++i) std::printf(" %s=%.6g", names[i].c_str(), params[i]);
   std::printf("\n");
@@ -234,6 +284,8 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--population", a->population, "Population size (0 = the searcher's default)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", a->json, "Print a JSON summary");
+  cmd->add_option("--archive", a->archive,
+                  "Also store the run in this HDF5 archive (created or extended; see docs/archive.md)");
   cmd->callback([a] { run(*a); });
 }
 

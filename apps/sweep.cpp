@@ -139,15 +139,61 @@ std::vector<SweepCell> plan_sweep(const io::StudyConfig& study, const std::vecto
   return cells;
 }
 
-io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell) {
+io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
+                              const search::FitProblem& problem, const search::FitSummary& s,
+                              const std::vector<std::string>& motion_ids) {
+  if (motion_ids.size() != problem.references.size())
+    throw std::invalid_argument("make_run_record: one motion id per training motion is needed");
   io::RunRecord r;
-  r.run_id = cell.run_id;
-  r.cell = cell.coordinates;
-  r.model = cell.model;
-  r.ik = cell.ik;
-  r.ik_options = study.ik;
-  r.controller = study.controller;
+  r.run_id = run_id;
+  r.cell = cell;
+  r.model = problem.model;
+  r.ik = problem.ik;
+  r.ik_options = problem.ik_options;
+  r.controller = problem.controller;
+  r.status = io::RunStatus::Ok;
+  r.message = s.message;
+  r.stop_reason = std::string(search::fit_stop_name(s.stop));
+  r.evaluations = s.evaluations;
+  r.wall_time_s = s.seconds;
+  r.best_parameters = s.best_params;
+  const auto model = make_synergy_model(problem.model);
+  const int n = problem.chain->num_dofs();
+  r.parameter_names = model->parameter_names(n);
+  model->bounds(n, r.parameter_lower, r.parameter_upper);
+  r.best_distance = s.best_distance;
+  r.cell.extra["pagmo_seed"] = std::to_string(s.pagmo_seed);
+  for (size_t i = 0; i < s.history.size(); ++i) {
+    const search::GenerationRecord& h = s.history[i];
+    r.history.push_back({static_cast<std::int64_t>(i), h.evaluations, h.best, h.mean, h.worst, h.acceptance, h.step});
+  }
+  auto ik = make_ik_optimiser(problem.ik, problem.ik_options);
+  for (size_t i = 0; i < problem.references.size(); ++i) {
+    const search::Reference& ref = problem.references[i];
+    io::SynthesisRecord sr;
+    sr.motion_id = motion_ids[i];
+    sr.chain = io::chain_record(*problem.chain);
+    sr.theta0 = Eigen::VectorXd(ref.theta0);
+    sr.task = ref.task;
+    sr.frames = ref.captured.frames();
+    ControllerOptions opt = problem.controller;
+    opt.rate_hz = ref.captured.rate_hz;
+    SynthesisSummary ss;
+    sr.motion = synthesize_frames(*problem.chain, ref.theta0, ref.task, *ik, *model, s.best_params, opt, sr.frames, &ss);
+    sr.motion.name = motion_ids[i] + "@" + run_id;
+    sr.distance = ss.stop == StopReason::NumericalFailure ? std::numeric_limits<double>::infinity()
+                                                          : distance(ref.captured, sr.motion);
+    sr.stop_reason = std::string(stop_reason_name(ss.stop));
+    sr.held_from_frame = ss.held_from_frame;
+    sr.final_error = ss.final_error;
+    r.syntheses.push_back(std::move(sr));
+  }
+  return r;
+}
+
+io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell) {
   const auto start = std::chrono::steady_clock::now();
+  io::RunRecord r;
   try {
     const io::TrainingGroup& g = *cell.group;
     search::FitProblem problem;
@@ -156,57 +202,27 @@ io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, con
     problem.ik = cell.ik;
     problem.ik_options = study.ik;
     problem.controller = study.controller;
-    for (const io::TrainingMotion& m : g.motions) problem.references.push_back({m.captured, m.theta0, m.task});
+    std::vector<std::string> ids;
+    for (const io::TrainingMotion& m : g.motions) {
+      problem.references.push_back({m.captured, m.theta0, m.task});
+      ids.push_back(m.id);
+    }
     const search::Objective objective(problem);
     search::Evaluator evaluator(objective);
     auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
     const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
-    r.status = io::RunStatus::Ok;
-    r.message = s.message;
-    r.stop_reason = std::string(search::fit_stop_name(s.stop));
-    r.evaluations = s.evaluations;
-    r.best_parameters = s.best_params;
-    r.parameter_names = objective.parameter_names();
-    r.parameter_lower = objective.lower();
-    r.parameter_upper = objective.upper();
-    r.best_distance = s.best_distance;
-    r.cell.extra["pagmo_seed"] = std::to_string(s.pagmo_seed);
-    for (size_t i = 0; i < s.history.size(); ++i) {
-      const search::GenerationRecord& h = s.history[i];
-      r.history.push_back({static_cast<std::int64_t>(i), h.evaluations, h.best, h.mean, h.worst, h.acceptance, h.step});
-    }
-    // The best parameters replayed on every training motion, stored beside the captured motion.
-    const auto model = make_synergy_model(cell.model);
-    auto ik = make_ik_optimiser(cell.ik, study.ik);
-    for (const io::TrainingMotion& m : g.motions) {
-      io::SynthesisRecord sr;
-      sr.motion_id = m.id;
-      sr.chain = io::chain_record(*g.chain);
-      sr.theta0 = Eigen::VectorXd(m.theta0);
-      sr.task = m.task;
-      sr.frames = m.captured.frames();
-      ControllerOptions opt = study.controller;
-      opt.rate_hz = m.captured.rate_hz;
-      SynthesisSummary ss;
-      sr.motion = synthesize_frames(*g.chain, m.theta0, m.task, *ik, *model, s.best_params, opt, sr.frames, &ss);
-      sr.motion.name = m.id + "@" + cell.run_id;
-      sr.distance = ss.stop == StopReason::NumericalFailure ? std::numeric_limits<double>::infinity()
-                                                            : distance(m.captured, sr.motion);
-      sr.stop_reason = std::string(stop_reason_name(ss.stop));
-      sr.held_from_frame = ss.held_from_frame;
-      sr.final_error = ss.final_error;
-      r.syntheses.push_back(std::move(sr));
-    }
+    r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids);
   } catch (const std::exception& e) {
+    r = io::RunRecord{};
+    r.run_id = cell.run_id;
+    r.cell = cell.coordinates;
+    r.model = cell.model;
+    r.ik = cell.ik;
+    r.ik_options = study.ik;
+    r.controller = study.controller;
     r.status = io::RunStatus::Failed;
     r.message = e.what();
     r.stop_reason = "failed";
-    r.best_parameters.resize(0);
-    r.parameter_names.clear();
-    r.parameter_lower.resize(0);
-    r.parameter_upper.resize(0);
-    r.history.clear();
-    r.syntheses.clear();
     r.best_distance = std::numeric_limits<double>::quiet_NaN();
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

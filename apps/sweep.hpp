@@ -35,6 +35,12 @@ std::vector<SweepCell> plan_sweep(const io::StudyConfig& study, const std::vecto
 /// A searcher configured from the study's [searcher] options (unknown option names are errors).
 std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const io::SearcherOptionMap& options);
 
+/// The archive record of a finished fit: its summary, and the best parameters replayed on every
+/// training motion (stored beside the captured motion, whose id is `motion_ids[r]`).
+io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
+                              const search::FitProblem& problem, const search::FitSummary& summary,
+                              const std::vector<std::string>& motion_ids);
+
 /// Runs one cell: the fit and the best syntheses. Never throws: a failure becomes a failed record.
 io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell);
 

@@ -148,7 +148,6 @@ std::string resolve_path(const std::string& base, const std::string& p) {
   return (path.is_absolute() ? path : fs::path(base) / path).lexically_normal().string();
 }
 
-template <class T>
 void check_names(Table& t, const toml::node* node, const std::string& key, const std::vector<std::string>& values,
                  const std::vector<std::string>& known, const char* what) {
   for (const std::string& v : values)
@@ -297,7 +296,7 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       c.models = *v;
     }
     if (auto v = s.strings("ik")) {
-      check_names<int>(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
+      check_names(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
       c.iks = *v;
     }
     if (auto v = s.strings("searchers")) c.searchers = *v;  // checked by the sweep (search's registry)

@@ -1,5 +1,6 @@
 // synergy fit, end to end: synthesise a motion with known SC parameters, write it as CSV, fit it back.
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -64,6 +65,28 @@ TEST_F(FitCli, BadInputIsOneLineAndExitCode2) {
   EXPECT_EQ(damaged.exit_code, 2);
   EXPECT_NE(damaged.err.find(bad + ":3:"), std::string::npos) << damaged.err;
   std::remove(bad.c_str());
+}
+
+TEST_F(FitCli, ArchiveStoresEachFitAsAReplayableRun) {
+  const std::string archive = csv_ + ".fits.h5";
+  std::filesystem::remove(archive);
+  std::filesystem::remove_all(archive + ".runs");
+  for (int i = 0; i < 2; ++i) {
+    const CommandResult r = run_synergy("fit --motion " + csv_ + " --target 0.35,-0.2,-0.1 --model SC --budget 640 --json"
+                                        " --archive " + archive);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find(i == 0 ? "\"run_id\":\"fit.SC.JT.anneal.s1\"" : "\"run_id\":\"fit.SC.JT.anneal.s1.2\""),
+              std::string::npos)
+        << r.out;
+  }
+  const CommandResult list = run_synergy("archive list " + archive);
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("# 2 runs, 1 motions"), std::string::npos) << list.out;
+  const CommandResult replay = run_synergy("replay " + archive + " fit.SC.JT.anneal.s1.2");
+  EXPECT_EQ(replay.exit_code, 0) << replay.err << replay.out;
+  EXPECT_NE(replay.out.find("bit-identical"), std::string::npos) << replay.out;
+  std::filesystem::remove(archive);
+  std::filesystem::remove_all(archive + ".runs");
 }
 
 }  // namespace
