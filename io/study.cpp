@@ -486,7 +486,11 @@ std::vector<Loaded> load_capture_files(const MotionSource& s) {
       if (m.name.empty()) m.name = fs::path(f).stem().string();
       Task task;
       if (s.select.segment == "reach") {
-        const auto segments = segment_by_speed(m);
+        // Segment on the hand in the capture's world frame (as SOURCES.md's ranges were found):
+        // the trunk-frame arm hides the hand's travel when the subject steps toward the shelf.
+        const auto capture = load_capture(f, options);
+        const auto segments = capture ? segment_by_speed(world_hand_motion(capture->capture, capture->arm))
+                                      : segment_by_speed(m);
         const auto it = std::find_if(segments.begin(), segments.end(),
                                      [](const HandSegment& h) { return h.kind == SegmentKind::Reach; });
         if (it == segments.end()) continue;  // no reach in this clip
