@@ -93,12 +93,6 @@ bool has_chain_angles(const Chain& chain, const Motion& m) {
   return true;
 }
 
-/// Letters, digits and ". _ - +" only (archive ids).
-std::string id_part(std::string s) {
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-' && c != '+') c = '_';
-  return s;
-}
 
 /// Stores the fit as one run of `a.archive` (created, or extended when it exists) and returns its id.
 std::string archive_fit(const FitArgs& a, const search::FitProblem& problem, const search::FitSummary& s) {
@@ -115,12 +109,12 @@ std::string archive_fit(const FitArgs& a, const search::FitProblem& problem, con
   io::ArchiveWriter writer(a.archive, p, wo);
   std::vector<std::string> ids;
   for (const search::Reference& r : problem.references) {
-    std::string id = id_part(r.captured.name.empty() ? "motion" : r.captured.name);
-    for (int k = 2; std::find(ids.begin(), ids.end(), id) != ids.end(); ++k) id = id_part(r.captured.name) + "." + std::to_string(k);
+    std::string id = io::sanitize_id(r.captured.name.empty() ? "motion" : r.captured.name);
+    for (int k = 2; std::find(ids.begin(), ids.end(), id) != ids.end(); ++k) id = io::sanitize_id(r.captured.name) + "." + std::to_string(k);
     ids.push_back(id);
     writer.add_motion({id, r.captured});
   }
-  const std::string base = "fit." + id_part(a.model) + "." + id_part(a.ik.name) + "." + id_part(a.searcher) + ".s" +
+  const std::string base = "fit." + io::sanitize_id(a.model) + "." + io::sanitize_id(a.ik.name) + "." + io::sanitize_id(a.searcher) + ".s" +
                            std::to_string(a.seed);
   std::string run_id = base;
   for (int k = 2; writer.is_committed(run_id); ++k) run_id = base + "." + std::to_string(k);

@@ -31,11 +31,6 @@ std::uint64_t hash_id(const std::string& s) {
   return h;
 }
 
-std::string sanitise(std::string s) {
-  for (char& ch : s)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-' && ch != '+') ch = '_';
-  return s;
-}
 
 using Setter = std::function<void(double)>;
 
@@ -116,7 +111,7 @@ std::vector<SweepCell> plan_sweep(const io::StudyConfig& study, const std::vecto
             c.ik = ik;
             c.searcher = searcher;
             c.seed_axis = seed;
-            c.run_id = sanitise(g.id + "." + model + "." + ik + "." + searcher + ".s" + std::to_string(seed));
+            c.run_id = io::sanitize_id(g.id + "." + model + "." + ik + "." + searcher + ".s" + std::to_string(seed));
             if (!ids.insert(c.run_id).second) throw std::invalid_argument("two cells share the run id '" + c.run_id + "'");
             c.coordinates.model = model;
             c.coordinates.ik = ik;

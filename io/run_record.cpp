@@ -1,5 +1,6 @@
 #include "io/run_record.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 
@@ -66,6 +67,12 @@ std::string validate_id(const std::string& id) {
     if (!ok) return "id '" + id + "' has '" + std::string(1, c) + "' (allowed: letters, digits, . _ - +)";
   }
   return {};
+}
+
+std::string sanitize_id(std::string text) {
+  for (char& c : text)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-' && c != '+') c = '_';
+  return text;
 }
 
 std::string validate(const RunRecord& run) {

@@ -105,6 +105,8 @@ struct RunRecord {
 
 /// Empty when `id` is a valid run or motion id, otherwise the reason.
 std::string validate_id(const std::string& id);
+/// `text` with every character an id does not accept replaced by '_'.
+std::string sanitize_id(std::string text);
 
 /// Empty when the record is self-consistent (valid id, sizes of parameters, history, syntheses).
 std::string validate(const RunRecord& run);

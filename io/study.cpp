@@ -10,6 +10,7 @@
 
 #include "io/hugmp.hpp"
 #include "io/load_motion.hpp"
+#include "io/run_record.hpp"
 #include "io/synthetic_reaching.hpp"
 #include "io/task_extraction.hpp"
 #include "io/text_file.hpp"
@@ -398,12 +399,6 @@ std::string tag(const Motion& m, const std::string& key) {
   return it == m.tags.end() ? std::string() : it->second;
 }
 
-/// Characters an archive id accepts.
-std::string sanitise_id(std::string s) {
-  for (char& ch : s)
-    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-' && ch != '+') ch = '_';
-  return s;
-}
 
 struct Loaded {
   SegmentedMotion sm;
@@ -553,7 +548,7 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
   for (size_t g = 0; g < keys.size(); ++g) {
     TrainingGroup group;
     group.label = keys[g];
-    group.id = sanitise_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
+    group.id = sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
     if (group.id.empty()) group.id = "group" + std::to_string(g);
     // One chain per group: median segment lengths over its motions.
     std::vector<double> clav, upper, fore, hand, elbow_ee;
@@ -581,8 +576,8 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
       TrainingMotion t;
       t.subject = l.subject;
       t.target = l.target;
-      std::string id = sanitise_id(l.sm.motion.name);
-      for (int k = 2; !used_ids.insert(id).second; ++k) id = sanitise_id(l.sm.motion.name) + "." + std::to_string(k);
+      std::string id = sanitize_id(l.sm.motion.name);
+      for (int k = 2; !used_ids.insert(id).second; ++k) id = sanitize_id(l.sm.motion.name) + "." + std::to_string(k);
       t.id = id;
       t.fit = fit_initial_posture(*chain, l.sm.motion, group.dimensions, study.retarget);
       t.theta0 = t.fit.theta0;
