@@ -1,5 +1,11 @@
 // Proves that the hot loop allocates nothing: this binary replaces the global operator new with a
 // counting one (Eigen's malloc guard cannot see code compiled into the library).
+// The replacements below pair operator new with malloc and delete with free, which is correct;
+// GCC's -Wmismatched-new-delete misreads them once gtest's new/delete calls are inlined (-O1+).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
