@@ -10,12 +10,12 @@
 #include <stdexcept>
 #include <thread>
 
-#include <oneapi/tbb/parallel_for.h>
 
 #include "core/controller.hpp"
 #include "core/distance.hpp"
 #include "search/annealer.hpp"
 #include "search/objective.hpp"
+#include "search/parallel.hpp"
 #include "search/pagmo_searchers.hpp"
 
 namespace synergy::app {
@@ -282,7 +282,7 @@ SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::Traini
       for (const io::TrainingGroup& g : groups)
         for (const io::TrainingMotion& m : g.motions) writer->add_motion({m.id, m.captured});
     engine.execute([&] {
-      oneapi::tbb::parallel_for(size_t{0}, todo.size(), [&](size_t k) {
+      search::parallel_indices(todo.size(), [&](size_t k) {
         io::RunRecord record = run_cell(engine, study, cells[todo[k]]);
         if (record.status == io::RunStatus::Failed) failed.fetch_add(1);
         else {
