@@ -29,6 +29,11 @@ find_package(pagmo REQUIRED)
 if(SYNERGY_SANITIZE)
   string(REPLACE ";" "," _san "${SYNERGY_SANITIZE}")
   add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # The sanitizers' instrumentation makes GCC 12 report -Wmaybe-uninitialized inside libstdc++
+  # (std::regex, std::function) that the normal build does not: keep them warnings there.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=${_san})
 endif()
 
