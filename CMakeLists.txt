@@ -34,6 +34,11 @@ if(SYNERGY_SANITIZE)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-error=maybe-uninitialized)
   endif()
+  # Under ASan Eigen stops trusting malloc's alignment and switches to its own aligned allocator,
+  # which breaks objects shared with uninstrumented libraries built with Eigen (pagmo2's CMA-ES
+  # frees in our code what libpagmo allocated). ASan's malloc is 16-byte aligned on x86-64, as
+  # glibc's is, so keep Eigen's normal allocator.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=${_san})
 endif()
 
