@@ -186,18 +186,6 @@ ArmMapping find_arm(const Skeleton& s, const ArmOptions& o) {
   // this one), both fixed in the trunk joint's frame.
   SkeletonPose rest;
   evaluate_rest_pose(s, rest);
-  // Skeletons whose joints carry translation channels (our own BVH export) collapse at zero
-  // channels, since the channels replace the offsets: their rest pose is the offsets alone.
-  bool translated = false;
-  for (int j = 0; j < s.num_joints(); ++j)
-    if (s.joint(j).parent >= 0)
-      for (const Channel& c : s.joint(j).channels) translated = translated || !is_rotation(c.type);
-  if (translated)
-    for (int j = 0; j < s.num_joints(); ++j) {
-      const SkeletonJoint& jj = s.joint(j);
-      rest.position[static_cast<std::size_t>(j)] =
-          jj.parent < 0 ? jj.offset : Eigen::Vector3d(rest.position[static_cast<std::size_t>(jj.parent)] + jj.offset);
-    }
   const auto P = [&](int j) { return rest.position[static_cast<std::size_t>(j)]; };
   const Eigen::Vector3d up = Eigen::Vector3d::Unit(s.up_axis());
   Eigen::Vector3d left;

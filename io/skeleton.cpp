@@ -105,8 +105,13 @@ void evaluate_pose(const Skeleton& skeleton, std::span<const double> values, Ske
 }
 
 void evaluate_rest_pose(const Skeleton& skeleton, SkeletonPose& pose) {
-  std::vector<double> zeros(static_cast<std::size_t>(skeleton.channel_count()), 0.0);
-  evaluate_pose(skeleton, zeros, pose);
+  // Rotations at zero; translation channels (which replace the offset's axis) at the offset's
+  // value, so a skeleton animated by translations (our BVH export) does not collapse to a point.
+  std::vector<double> rest(static_cast<std::size_t>(skeleton.channel_count()), 0.0);
+  for (const SkeletonJoint& j : skeleton.joints())
+    for (const Channel& c : j.channels)
+      if (!is_rotation(c.type)) rest[static_cast<std::size_t>(c.index)] = j.offset[channel_axis(c.type)];
+  evaluate_pose(skeleton, rest, pose);
 }
 
 void unwrap_rotations(const Skeleton& skeleton, SkeletonMotion& motion) {
