@@ -1,6 +1,7 @@
 # The study runner (sweeps and reports), on top of io and search; a library so tests can drive it.
 add_library(study
   sweep.cpp
+  generalise.cpp
   report.cpp)
 target_include_directories(study PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(study PUBLIC core io search)

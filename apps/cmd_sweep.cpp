@@ -1,11 +1,13 @@
 // synergy sweep: run a study file's sweep on the engine and store every run in the HDF5 archive.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 
 #include <unistd.h>
 
 #include "apps/cli_common.hpp"
+#include "apps/generalise.hpp"
 #include "apps/sweep.hpp"
 
 namespace synergy::cli {
@@ -16,6 +18,8 @@ struct SweepArgs {
   std::string out;
   std::string data_root;
   int threads = 0;
+  std::int64_t budget = 0;
+  int limit = 0;
   bool resume = false;
   bool no_archive = false;
   bool quiet = false;
@@ -45,14 +49,24 @@ std::string progress_line(const app::SweepProgress& p) {
 void run(const SweepArgs& a) {
   io::StudyConfig study = io::read_study(a.study, a.data_root);
   if (!a.out.empty()) study.output = a.out;
+  if (a.budget > 0) study.budget = a.budget;
+  if (a.limit > 0)
+    for (io::MotionSource& s : study.sources) s.select.limit = a.limit;
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
   const auto groups = io::resolve_training_groups(study);
   size_t motions = 0;
   for (const auto& g : groups) motions += g.motions.size();
-  const auto cells = app::plan_sweep(study, groups);
-  std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("
-            << io::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
-            << " evaluations each\n";
+  if (study.generalise.empty()) {
+    const auto cells = app::plan_sweep(study, groups);
+    std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("
+              << io::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
+              << " evaluations each\n";
+  } else {
+    const auto plan = app::plan_generalisation(study, groups);
+    std::cerr << "sweep: generalisation over " << motions << " motions: " << plan.motion_fits.size()
+              << " per-motion fits (budget " << study.budget << "), " << plan.folds.size() << " folds with "
+              << plan.fold_fits.size() << " fold fits, then " << plan.transfers.size() << " transfers\n";
+  }
   app::SweepOptions opt;
   opt.threads = a.threads;
   opt.resume = a.resume;
@@ -89,6 +103,10 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "Archive to write (default: the study's [study] output)");
   cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to (overrides [data] root)");
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--budget", args->budget, "Evaluations per fit (overrides [fit] budget)")->check(CLI::Range(1, 1000000000));
+  cmd->add_option("--limit", args->limit,
+                  "Keep the first N motions of every source (overrides each source's limit; for quick looks)")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--resume", args->resume, "Continue an interrupted sweep: redo only runs not yet committed");
   cmd->add_flag("--no-archive", args->no_archive, "Run without writing an archive (timing)");
   cmd->add_flag("--quiet", args->quiet, "No progress output");

@@ -73,9 +73,32 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
   std::map<Key, int> failures;
   std::map<Key, std::map<std::string, double>> by_set;  // mean over seeds per training set
   std::map<Key, std::map<std::string, int>> by_set_n;
+  using TKey = std::tuple<std::string, std::string, std::string, std::string>;  // scheme, model, ik, searcher
+  std::map<TKey, std::map<std::string, std::pair<double, int>>> transfer_sets;
+  std::map<TKey, int> transfer_failures;
   for (const io::RunSummary& r : runs) {
     const Key key{r.cell.model, r.cell.ik, r.cell.searcher};
     ++rep.runs;
+    const auto role = r.cell.extra.find("role");
+    if (role != r.cell.extra.end() && role->second == "fold") {
+      ++rep.fold_fits;
+      if (r.status != io::RunStatus::Ok) ++rep.failed;
+      continue;
+    }
+    if (role != r.cell.extra.end() && role->second == "transfer") {
+      const auto scheme = r.cell.extra.find("scheme");
+      const TKey tk{scheme == r.cell.extra.end() ? "?" : scheme->second, r.cell.model, r.cell.ik, r.cell.searcher};
+      if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
+        ++transfer_failures[tk];
+        ++rep.failed;
+        transfer_sets[tk];
+        continue;
+      }
+      auto& [total, n] = transfer_sets[tk][r.cell.training_set];
+      total += r.best_distance;
+      ++n;
+      continue;
+    }
     if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
       ++failures[key];
       ++rep.failed;
@@ -124,6 +147,37 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
         rep.model_sequence.push_back(*r);
       }
   }
+  for (const auto& [tk, sets] : transfer_sets) {
+    TransferStats t;
+    std::tie(t.scheme, t.model, t.ik, t.searcher) = tk;
+    t.failed = transfer_failures[tk];
+    const auto ceiling = by_set.find({t.model, t.ik, t.searcher}), floor = by_set.find({"SA", t.ik, t.searcher});
+    double st = 0, sc = 0, sf = 0;
+    if (ceiling != by_set.end() && floor != by_set.end())
+      for (const auto& [set, v] : sets) {
+        const auto c = ceiling->second.find(set), f = floor->second.find(set);
+        if (c == ceiling->second.end() || f == floor->second.end()) continue;
+        st += v.first / v.second;
+        sc += c->second;
+        sf += f->second;
+        ++t.paired;
+      }
+    if (t.paired > 0) {
+      t.transfer = st / t.paired;
+      t.ceiling = sc / t.paired;
+      t.floor = sf / t.paired;
+      t.vs_floor_percent = t.floor > 0 ? 100.0 * (1.0 - t.transfer / t.floor) : std::nan("");
+      t.gain_kept_percent =
+          t.floor - t.ceiling > 1e-12 ? 100.0 * (t.floor - t.transfer) / (t.floor - t.ceiling) : std::nan("");
+    }
+    rep.transfers.push_back(t);
+  }
+  std::sort(rep.transfers.begin(), rep.transfers.end(), [](const TransferStats& a, const TransferStats& b) {
+    if (a.searcher != b.searcher) return a.searcher < b.searcher;
+    if (a.ik != b.ik) return a.ik < b.ik;
+    if (a.scheme != b.scheme) return a.scheme < b.scheme;
+    return model_less(a.model, b.model);
+  });
   return rep;
 }
 
@@ -151,6 +205,24 @@ void write_report_text(std::ostream& out, const Report& rep) {
   };
   table("raw IK (SA) against the synergy model", rep.raw_vs_model);
   table("each model against the previous one", rep.model_sequence);
+  if (!rep.transfers.empty()) {
+    out << "\ngeneralisation: parameters applied to held-out motions (cm; " << rep.fold_fits
+        << " fold fits)\n  ceiling = each motion's own fit of the model, floor = its own fit of SA;"
+           " kept = (floor - transfer) / (floor - ceiling)\n";
+    std::snprintf(line, sizeof line, "  %-22s %-8s %-5s %-8s %5s %9s %9s %9s %9s %7s\n", "scheme", "model", "ik",
+                  "searcher", "n", "transfer", "ceiling", "floor", "vs floor", "kept");
+    out << line;
+    for (const TransferStats& t : rep.transfers) {
+      char kept[32];
+      if (std::isfinite(t.gain_kept_percent)) std::snprintf(kept, sizeof kept, "%.0f%%", t.gain_kept_percent);
+      else std::snprintf(kept, sizeof kept, "-");
+      std::snprintf(line, sizeof line, "  %-22s %-8s %-5s %-8s %5d %9s %9s %9s %9s %7s%s\n", t.scheme.c_str(),
+                    t.model.c_str(), t.ik.c_str(), t.searcher.c_str(), t.paired, cm(t.transfer).c_str(),
+                    cm(t.ceiling).c_str(), cm(t.floor).c_str(), pct(t.vs_floor_percent).c_str(), kept,
+                    t.failed ? (" (" + std::to_string(t.failed) + " failed)").c_str() : "");
+      out << line;
+    }
+  }
 }
 
 void write_report_csv(std::ostream& out, const Report& rep) {
@@ -165,6 +237,13 @@ void write_report_csv(std::ostream& out, const Report& rep) {
   };
   rows("raw_vs_model", rep.raw_vs_model);
   rows("model_sequence", rep.model_sequence);
+  if (!rep.transfers.empty()) {
+    out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,vs_floor_percent,gain_kept_percent\n";
+    for (const TransferStats& t : rep.transfers)
+      out << "transfer," << t.scheme << ',' << t.model << ',' << t.ik << ',' << t.searcher << ',' << t.paired << ','
+          << t.failed << ',' << json_number(t.transfer) << ',' << json_number(t.ceiling) << ',' << json_number(t.floor)
+          << ',' << json_number(t.vs_floor_percent) << ',' << json_number(t.gain_kept_percent) << '\n';
+  }
 }
 
 void write_report_json(std::ostream& out, const Report& rep) {
@@ -197,12 +276,31 @@ void write_report_json(std::ostream& out, const Report& rep) {
   };
   list(raw, rep.raw_vs_model);
   list(seq, rep.model_sequence);
+  std::string transfers = "[";
+  for (size_t i = 0; i < rep.transfers.size(); ++i) {
+    const TransferStats& t = rep.transfers[i];
+    transfers += (i ? "," : "") + JsonObject()
+                                      .str("scheme", t.scheme)
+                                      .str("model", t.model)
+                                      .str("ik", t.ik)
+                                      .str("searcher", t.searcher)
+                                      .integer("paired", t.paired)
+                                      .integer("failed", t.failed)
+                                      .num("transfer_m", t.transfer)
+                                      .num("ceiling_m", t.ceiling)
+                                      .num("floor_m", t.floor)
+                                      .num("vs_floor_percent", t.vs_floor_percent)
+                                      .num("gain_kept_percent", t.gain_kept_percent)
+                                      .dump();
+  }
   out << JsonObject()
              .integer("runs", rep.runs)
              .integer("failed", rep.failed)
              .raw("distances", cells + "]")
              .raw("raw_vs_model", raw + "]")
              .raw("model_sequence", seq + "]")
+             .integer("fold_fits", rep.fold_fits)
+             .raw("transfers", transfers + "]")
              .dump()
       << "\n";
 }

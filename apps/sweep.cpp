@@ -11,6 +11,7 @@
 #include <thread>
 
 
+#include "apps/generalise.hpp"
 #include "core/controller.hpp"
 #include "core/distance.hpp"
 #include "search/annealer.hpp"
@@ -232,9 +233,32 @@ io::Provenance study_provenance(const io::StudyConfig& study) {
   return p;
 }
 
+std::vector<SweepJob> sweep_jobs(const io::StudyConfig& study, const std::vector<SweepCell>& cells) {
+  std::vector<SweepJob> jobs;
+  jobs.reserve(cells.size());
+  for (const SweepCell& cell : cells)
+    jobs.push_back({cell.run_id, 0, [&study, &cell](search::Engine& engine, const FinishedRuns&) {
+                      return run_cell(engine, study, cell);
+                    }});
+  return jobs;
+}
+
 SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
                       const SweepOptions& options) {
+  if (!study.generalise.empty()) return run_generalisation(study, groups, options);
   const std::vector<SweepCell> cells = plan_sweep(study, groups);
+  std::vector<const io::TrainingGroup*> group_ptrs;
+  for (const io::TrainingGroup& g : groups) group_ptrs.push_back(&g);
+  return run_jobs(study, group_ptrs, sweep_jobs(study, cells), options);
+}
+
+SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::TrainingGroup*>& groups,
+                     const std::vector<SweepJob>& jobs, const SweepOptions& options) {
+  {
+    std::set<std::string> ids;
+    for (const SweepJob& j : jobs)
+      if (!ids.insert(j.run_id).second) throw std::invalid_argument("two jobs share the run id '" + j.run_id + "'");
+  }
   search::Engine engine(options.threads);
   std::unique_ptr<io::ArchiveWriter> writer;
   if (options.write_archive) {
@@ -242,16 +266,22 @@ SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::Traini
     wo.resume = options.resume;
     writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
   }
-  std::vector<size_t> todo;
-  for (size_t i = 0; i < cells.size(); ++i)
-    if (!writer || !writer->is_committed(cells[i].run_id)) todo.push_back(i);
+  int phases = 0;
+  for (const SweepJob& j : jobs) phases = std::max(phases, j.phase + 1);
+  std::vector<std::vector<size_t>> todo(static_cast<size_t>(phases));
+  std::vector<std::string> skipped_ids;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    if (writer && writer->is_committed(jobs[i].run_id)) skipped_ids.push_back(jobs[i].run_id);
+    else todo[static_cast<size_t>(jobs[i].phase)].push_back(i);
+  }
 
   SweepResult result;
-  result.progress.total = static_cast<int>(cells.size());
-  result.progress.skipped = static_cast<int>(cells.size() - todo.size());
+  result.progress.total = static_cast<int>(jobs.size());
+  result.progress.skipped = static_cast<int>(skipped_ids.size());
   std::atomic<int> done{0}, failed{0};
-  std::mutex best_mutex;
+  std::mutex best_mutex;  // guards `best` and `finished_runs`
   double best = std::numeric_limits<double>::infinity();
+  FinishedRuns finished_runs;
   const auto start = std::chrono::steady_clock::now();
   const auto snapshot = [&] {
     SweepProgress p = result.progress;
@@ -279,25 +309,42 @@ SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::Traini
   std::mutex error_mutex;
   try {
     if (writer)
-      for (const io::TrainingGroup& g : groups)
-        for (const io::TrainingMotion& m : g.motions) writer->add_motion({m.id, m.captured});
-    engine.execute([&] {
-      search::parallel_indices(todo.size(), [&](size_t k) {
-        io::RunRecord record = run_cell(engine, study, cells[todo[k]]);
-        if (record.status == io::RunStatus::Failed) failed.fetch_add(1);
-        else {
-          std::lock_guard lock(best_mutex);
-          best = std::min(best, record.best_distance);
-        }
-        try {
-          if (writer) writer->submit(std::move(record));
-        } catch (...) {
-          std::lock_guard lock(error_mutex);
-          if (!error) error = std::current_exception();
-        }
-        done.fetch_add(1);
+      for (const io::TrainingGroup* g : groups)
+        for (const io::TrainingMotion& m : g->motions) writer->add_motion({m.id, m.captured});
+    for (size_t phase = 0; phase < todo.size(); ++phase) {
+      if (phase > 0 && !skipped_ids.empty() && writer) {
+        // Runs committed before this process (--resume) are read back once for later phases.
+        writer->flush();
+        const io::ArchiveReader reader(study.output);
+        for (const std::string& id : skipped_ids)
+          if (!finished_runs.count(id)) {
+            const io::RunRecord r = reader.run(id);
+            finished_runs[id] = {r.status == io::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters,
+                                 r.best_distance};
+          }
+      }
+      const std::vector<size_t>& list = todo[phase];
+      engine.execute([&] {
+        search::parallel_indices(list.size(), [&](size_t k) {
+          io::RunRecord record = jobs[list[k]].run(engine, finished_runs);
+          const bool ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
+          if (!ok) failed.fetch_add(1);
+          {
+            std::lock_guard lock(best_mutex);
+            if (ok && record.cell.extra.count("role") == 0) best = std::min(best, record.best_distance);
+            if (phase + 1 < todo.size()) finished_runs[record.run_id] = {ok, record.best_parameters, record.best_distance};
+          }
+          try {
+            if (writer) writer->submit(std::move(record));
+          } catch (...) {
+            std::lock_guard lock(error_mutex);
+            if (!error) error = std::current_exception();
+          }
+          done.fetch_add(1);
+        });
       });
-    });
+      if (error) break;
+    }
   } catch (...) {
     std::lock_guard lock(error_mutex);
     if (!error) error = std::current_exception();

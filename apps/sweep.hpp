@@ -8,8 +8,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "io/archive.hpp"
 #include "io/run_record.hpp"
@@ -68,7 +71,34 @@ struct SweepResult {
   double archive_seconds = 0.0;  ///< time the writer spent committing runs
 };
 
-/// Runs the study. Throws IoError for archive problems (an existing archive without --resume, …).
+/// What a later phase of a sweep needs from a finished run.
+struct FinishedRun {
+  bool ok = false;
+  Eigen::VectorXd parameters;  ///< best parameters (empty when the run failed)
+  double distance = 0.0;       ///< best distance, metres
+};
+using FinishedRuns = std::map<std::string, FinishedRun>;
+
+/// A unit of work of a sweep: its run id and how to compute its record (never throwing). Jobs of
+/// phase k start once every job of phase k−1 has finished, and see all earlier runs (those done
+/// in this process and, on --resume, those already committed).
+struct SweepJob {
+  std::string run_id;
+  int phase = 0;
+  std::function<io::RunRecord(search::Engine&, const FinishedRuns&)> run;
+};
+
+/// The jobs of a plain sweep (one phase: every cell of plan_sweep).
+std::vector<SweepJob> sweep_jobs(const io::StudyConfig& study, const std::vector<SweepCell>& cells);
+
+/// Runs jobs on one engine, phase by phase, committing every record to the study's archive (the
+/// captured motions of `groups` are stored first). Throws IoError for archive problems.
+SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::TrainingGroup*>& groups,
+                     const std::vector<SweepJob>& jobs, const SweepOptions& options);
+
+/// Runs the study: a plain sweep, or a generalisation study when it has a [generalise] table
+/// (apps/generalise.hpp). Throws IoError for archive problems (an existing archive without
+/// --resume, …).
 SweepResult run_sweep(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
                       const SweepOptions& options);
 

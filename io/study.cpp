@@ -230,6 +230,19 @@ std::string_view grouping_name(Grouping grouping) {
   return "unknown";
 }
 
+std::string_view transfer_scheme_name(TransferScheme scheme) {
+  switch (scheme) {
+    case TransferScheme::LeaveOneTargetOut: return "leave_one_target_out";
+    case TransferScheme::LeaveOneSubjectOut: return "leave_one_subject_out";
+    case TransferScheme::NearestTarget: return "nearest_target";
+  }
+  return "unknown";
+}
+
+std::vector<TransferScheme> transfer_schemes() {
+  return {TransferScheme::LeaveOneTargetOut, TransferScheme::LeaveOneSubjectOut, TransferScheme::NearestTarget};
+}
+
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
   StudyConfig c;
   c.file = file;
@@ -327,6 +340,27 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       }
     }
   }
+  // [generalise]
+  if (const toml::table* t = top.table("generalise")) {
+    Table g(*t, file, "generalise");
+    if (auto v = g.strings("schemes")) {
+      std::vector<std::string> known;
+      for (const TransferScheme k : transfer_schemes()) known.emplace_back(transfer_scheme_name(k));
+      check_names(g, g.get("schemes"), "schemes", *v, known, "scheme");
+      for (const std::string& name : *v)
+        for (const TransferScheme k : transfer_schemes())
+          if (name == transfer_scheme_name(k) && std::find(c.generalise.begin(), c.generalise.end(), k) == c.generalise.end())
+            c.generalise.push_back(k);
+      if (c.generalise.empty()) g.fail(*g.get("schemes"), "schemes", "empty (name at least one scheme)");
+    } else {
+      g.fail_here("generalise.schemes: missing (leave_one_target_out, leave_one_subject_out, nearest_target)");
+    }
+    if (auto v = g.integer("fold_budget_per_motion", 1, 1'000'000'000)) c.fold_budget_per_motion = *v;
+    g.finish();
+    if (c.grouping != Grouping::Motion)
+      throw IoError(where(file, static_cast<long>(t->source().begin.line),
+                          "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
+  }
   if (const toml::table* t = top.table("ik")) parse_ik(Table(*t, file, "ik"), c.ik);
   if (const toml::table* t = top.table("controller")) parse_controller(Table(*t, file, "controller"), c.controller);
   if (const toml::table* t = top.table("arm")) parse_arm(Table(*t, file, "arm"), c.arm_defaults);
@@ -369,6 +403,11 @@ std::string StudyConfig::resolved_toml() const {
   o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
     << "\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
     << "\nseeds = " << list(seeds) << "\n";
+  if (!generalise.empty()) {
+    o << "\n[generalise]\nschemes = [";
+    for (size_t i = 0; i < generalise.size(); ++i) o << (i ? ", \"" : "\"") << transfer_scheme_name(generalise[i]) << "\"";
+    o << "]\nfold_budget_per_motion = " << (fold_budget_per_motion > 0 ? fold_budget_per_motion : budget) << "\n";
+  }
   std::string current;
   for (const auto& [k, v] : searcher_options) {
     const std::string table = k.substr(0, k.find('.')), key = k.substr(k.find('.') + 1);
@@ -510,6 +549,45 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+/// One chain per group: median segment lengths over its motions.
+ArmDimensions group_dimensions(const StudyConfig& study, const std::vector<const Motion*>& motions) {
+  std::vector<double> clav, upper, fore, hand, elbow_ee;
+  for (const Motion* m : motions) {
+    const SegmentLengths l = measure_segment_lengths(*m);
+    clav.push_back(l.clavicle);
+    upper.push_back(l.upper_arm);
+    fore.push_back(l.forearm);
+    hand.push_back(l.hand);
+    elbow_ee.push_back(l.elbow_to_end_effector);
+  }
+  SegmentLengths med;
+  med.clavicle = median(clav);
+  med.upper_arm = median(upper);
+  med.forearm = median(fore);
+  med.hand = median(hand);
+  med.elbow_to_end_effector = median(elbow_ee);
+  ArmDimensions defaults = study.arm_defaults;
+  defaults.right = study.sources.empty() || study.sources.front().right_arm;
+  return arm_dimensions_from(med, defaults);
+}
+
+/// `motion` (capture frame, or a previous chain frame) retargeted onto `chain`.
+TrainingMotion retarget_motion(const StudyConfig& study, const Chain& chain, const ArmDimensions& dimensions,
+                               const Motion& motion, const Task& task, std::string id, std::string subject,
+                               std::string target) {
+  TrainingMotion t;
+  t.subject = std::move(subject);
+  t.target = std::move(target);
+  t.id = std::move(id);
+  t.fit = fit_initial_posture(chain, motion, dimensions, study.retarget);
+  t.theta0 = t.fit.theta0;
+  t.captured = to_chain_frame(motion, t.fit.root);
+  t.captured.name = t.id;
+  t.task = task;
+  for (SubMovement& sub : t.task.targets) sub.target -= t.fit.root;
+  return t;
+}
+
 }  // namespace
 
 std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
@@ -550,46 +628,40 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
     group.label = keys[g];
     group.id = sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
     if (group.id.empty()) group.id = "group" + std::to_string(g);
-    // One chain per group: median segment lengths over its motions.
-    std::vector<double> clav, upper, fore, hand, elbow_ee;
-    for (const size_t i : members[g]) {
-      const SegmentLengths l = measure_segment_lengths(loaded[i].sm.motion);
-      clav.push_back(l.clavicle);
-      upper.push_back(l.upper_arm);
-      fore.push_back(l.forearm);
-      hand.push_back(l.hand);
-      elbow_ee.push_back(l.elbow_to_end_effector);
-    }
-    SegmentLengths med;
-    med.clavicle = median(clav);
-    med.upper_arm = median(upper);
-    med.forearm = median(fore);
-    med.hand = median(hand);
-    med.elbow_to_end_effector = median(elbow_ee);
-    ArmDimensions defaults = study.arm_defaults;
-    defaults.right = study.sources.empty() || study.sources.front().right_arm;
-    group.dimensions = arm_dimensions_from(med, defaults);
+    std::vector<const Motion*> captured;
+    for (const size_t i : members[g]) captured.push_back(&loaded[i].sm.motion);
+    group.dimensions = group_dimensions(study, captured);
     auto chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
     group.chain = chain;
     for (const size_t i : members[g]) {
       Loaded& l = loaded[i];
-      TrainingMotion t;
-      t.subject = l.subject;
-      t.target = l.target;
       std::string id = sanitize_id(l.sm.motion.name);
       for (int k = 2; !used_ids.insert(id).second; ++k) id = sanitize_id(l.sm.motion.name) + "." + std::to_string(k);
-      t.id = id;
-      t.fit = fit_initial_posture(*chain, l.sm.motion, group.dimensions, study.retarget);
-      t.theta0 = t.fit.theta0;
-      t.captured = to_chain_frame(l.sm.motion, t.fit.root);
-      t.captured.name = id;
-      t.task = l.sm.task;
-      for (SubMovement& sub : t.task.targets) sub.target -= t.fit.root;
-      group.motions.push_back(std::move(t));
+      group.motions.push_back(retarget_motion(study, *chain, group.dimensions, l.sm.motion, l.sm.task, id, l.subject, l.target));
     }
     groups.push_back(std::move(group));
   }
   return groups;
+}
+
+TrainingGroup regroup(const StudyConfig& study, std::string id, std::string label,
+                      const std::vector<const TrainingMotion*>& motions) {
+  if (motions.empty()) throw std::invalid_argument("regroup: group '" + label + "' has no motion");
+  TrainingGroup group;
+  group.id = std::move(id);
+  group.label = std::move(label);
+  std::vector<const Motion*> captured;
+  for (const TrainingMotion* m : motions) captured.push_back(&m->captured);
+  group.dimensions = group_dimensions(study, captured);
+  auto chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
+  group.chain = chain;
+  for (const TrainingMotion* m : motions) {
+    TrainingMotion t = retarget_motion(study, *chain, group.dimensions, m->captured, m->task, m->id, m->subject, m->target);
+    // A motion that moved in the new chain frame is a different captured motion: its own id.
+    if (t.fit.root.norm() > 1e-12) t.captured.name = t.id = sanitize_id(m->id + "." + group.id);
+    group.motions.push_back(std::move(t));
+  }
+  return group;
 }
 
 }  // namespace synergy::io

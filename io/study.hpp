@@ -46,6 +46,16 @@ struct MotionSource {
 enum class Grouping { Motion, Subject, Target, All };
 std::string_view grouping_name(Grouping grouping);
 
+/// Generalisation schemes of a [generalise] table (docs/study.md): how parameters fitted on some
+/// motions are transferred to held-out ones.
+enum class TransferScheme {
+  LeaveOneTargetOut,   ///< per subject and target T: fit on the subject's other targets, score on T
+  LeaveOneSubjectOut,  ///< per target T and subject s: fit on the other subjects' reaches to T, score s's
+  NearestTarget,       ///< per motion: the per-motion fit of the same subject's nearest other target
+};
+std::string_view transfer_scheme_name(TransferScheme scheme);
+std::vector<TransferScheme> transfer_schemes();
+
 /// Searcher options from the [searcher.NAME] tables, keyed "NAME.option" (checked by the sweep).
 using SearcherOptionMap = std::map<std::string, double>;
 
@@ -66,6 +76,11 @@ struct StudyConfig {
   std::int64_t budget = 3000;  ///< evaluations per fit
   int population = 0;          ///< 0 = the searcher's default
   SearcherOptionMap searcher_options;
+  /// [generalise] schemes; empty = a plain sweep. A generalisation study fits per motion.
+  std::vector<TransferScheme> generalise;
+  /// Evaluations of a fold fit per training motion (0 = the [fit] budget): a fold fit on n
+  /// motions gets n times this, so every candidate gets as many scores as in a per-motion fit.
+  std::int64_t fold_budget_per_motion = 0;
   std::map<std::string, long> searcher_option_lines;  ///< where each option was given
   IkOptions ik;
   ControllerOptions controller;
@@ -103,5 +118,13 @@ struct TrainingGroup {
 /// Loads every source, applies the selections, groups and retargets. Throws IoError naming the
 /// study file and the source's line when a source cannot be read or selects nothing.
 std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study);
+
+/// A new group of already-resolved motions (for instance the training set of a generalisation
+/// fold): one chain from the median segment lengths of `motions`, each motion retargeted onto it
+/// again (Θ0 refitted, positions and targets moved into the new chain frame). Ids are kept,
+/// except for a motion whose chain frame moved (its root is not at the origin of its old frame):
+/// it becomes "ID.GROUP", since it is no longer the same captured motion.
+TrainingGroup regroup(const StudyConfig& study, std::string id, std::string label,
+                      const std::vector<const TrainingMotion*>& motions);
 
 }  // namespace synergy::io

@@ -1,0 +1,241 @@
+#include "apps/generalise.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "core/synergy_model.hpp"
+#include "search/objective.hpp"
+
+namespace synergy::app {
+namespace {
+
+std::string short_name(io::TransferScheme scheme) {
+  switch (scheme) {
+    case io::TransferScheme::LeaveOneTargetOut: return "loto";
+    case io::TransferScheme::LeaveOneSubjectOut: return "loso";
+    case io::TransferScheme::NearestTarget: return "nn";
+  }
+  return "x";
+}
+
+/// Distinct values in first-appearance order.
+template <typename F>
+std::vector<std::string> distinct(const std::vector<io::TrainingGroup>& groups, F value) {
+  std::vector<std::string> out;
+  for (const io::TrainingGroup& g : groups)
+    if (std::find(out.begin(), out.end(), value(g)) == out.end()) out.push_back(value(g));
+  return out;
+}
+
+const io::TrainingMotion& only(const io::TrainingGroup& g) { return g.motions.front(); }
+
+std::string cell_key(const std::string& group, const std::string& model, const std::string& ik,
+                     const std::string& searcher, std::uint64_t seed) {
+  return group + "|" + model + "|" + ik + "|" + searcher + "|" + std::to_string(seed);
+}
+
+io::RunRecord failed_transfer(const io::StudyConfig& study, const TransferJob& job, const std::string& message) {
+  io::RunRecord r;
+  r.run_id = job.run_id;
+  r.cell = job.coordinates;
+  r.model = job.model;
+  r.ik = job.ik;
+  r.ik_options = study.ik;
+  r.controller = study.controller;
+  r.status = io::RunStatus::Failed;
+  r.message = message;
+  r.stop_reason = "failed";
+  r.best_distance = std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
+}  // namespace
+
+GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups) {
+  if (study.generalise.empty()) throw std::invalid_argument("generalise: the study has no [generalise] table");
+  for (const io::TrainingGroup& g : groups)
+    if (g.motions.size() != 1)
+      throw std::invalid_argument("generalise: group '" + g.label + "' holds " + std::to_string(g.motions.size()) +
+                                  " motions; a generalisation study fits one motion per group");
+  GeneralisationPlan plan;
+  plan.motion_fits = plan_sweep(study, groups);
+  std::map<std::string, std::string> run_of;  // cell_key -> run id
+  for (const SweepCell& c : plan.motion_fits)
+    run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
+
+  const auto subjects = distinct(groups, [](const io::TrainingGroup& g) { return only(g).subject; });
+  const auto targets = distinct(groups, [](const io::TrainingGroup& g) { return only(g).target; });
+  const auto add_fold = [&](io::TransferScheme scheme, const std::string& subject, const std::string& target,
+                            bool train_on_subject) {
+    // train_on_subject: the subject's other targets (LOTO); otherwise the other subjects' reaches
+    // to the target (LOSO).
+    std::vector<const io::TrainingMotion*> train;
+    std::vector<const io::TrainingGroup*> test;
+    for (const io::TrainingGroup& g : groups) {
+      const io::TrainingMotion& m = only(g);
+      if (m.subject == subject && m.target == target) test.push_back(&g);
+      else if (train_on_subject ? m.subject == subject : m.target == target) train.push_back(&m);
+    }
+    if (train.empty() || test.empty()) return;
+    TransferFold f;
+    f.scheme = scheme;
+    f.id = io::sanitize_id(short_name(scheme) + "." + subject + ".t" + target);
+    f.label = "subject " + subject + ", target " + target + " held out";
+    f.train = plan.fold_groups.size();
+    f.test = std::move(test);
+    plan.fold_groups.push_back(io::regroup(study, f.id, "fold " + f.id, train));
+    plan.folds.push_back(std::move(f));
+  };
+  for (const io::TransferScheme scheme : study.generalise) {
+    const size_t before = plan.folds.size();
+    if (scheme == io::TransferScheme::LeaveOneTargetOut) {
+      for (const std::string& s : subjects)
+        for (const std::string& t : targets) add_fold(scheme, s, t, true);
+      if (plan.folds.size() == before)
+        throw std::invalid_argument("generalise: leave_one_target_out needs a subject with reaches to two targets or more");
+    } else if (scheme == io::TransferScheme::LeaveOneSubjectOut) {
+      for (const std::string& t : targets)
+        for (const std::string& s : subjects) add_fold(scheme, s, t, false);
+      if (plan.folds.size() == before)
+        throw std::invalid_argument("generalise: leave_one_subject_out needs two subjects or more reaching the same target");
+    }
+  }
+
+  // Fold fits: a fold on n motions gets n times the per-motion budget, so that every candidate
+  // gets as many scores as in a per-motion fit.
+  plan.fold_fits = plan_sweep(study, plan.fold_groups);
+  const std::int64_t per_motion = study.fold_budget_per_motion > 0 ? study.fold_budget_per_motion : study.budget;
+  std::map<std::string, const TransferFold*> fold_of;
+  for (const TransferFold& f : plan.folds) fold_of[f.id] = &f;
+  for (SweepCell& c : plan.fold_fits) {
+    const TransferFold& f = *fold_of.at(c.group->id);
+    c.settings.budget = per_motion * static_cast<std::int64_t>(c.group->motions.size());
+    c.coordinates.extra["role"] = "fold";
+    c.coordinates.extra["scheme"] = std::string(io::transfer_scheme_name(f.scheme));
+    c.coordinates.extra["fold"] = f.id;
+    c.coordinates.extra["held_out"] = f.label;
+    c.coordinates.extra["grouping"] = "fold";
+    c.coordinates.extra["target"] = only(*f.test.front()).target;
+    c.coordinates.extra["subject"] = only(*f.test.front()).subject;
+    run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
+  }
+
+  const auto add_transfer = [&](io::TransferScheme scheme, const std::string& fold, const std::string& source_group,
+                                const io::TrainingGroup& test) {
+    for (const std::string& model : study.models)
+      for (const std::string& ik : study.iks)
+        for (const std::string& searcher : study.searchers)
+          for (const std::uint64_t seed : study.seeds) {
+            TransferJob j;
+            j.scheme = scheme;
+            j.fold = fold;
+            j.source_run = run_of.at(cell_key(source_group, model, ik, searcher, seed));
+            j.test = &test;
+            j.model = model;
+            j.ik = ik;
+            j.searcher = searcher;
+            j.seed_axis = seed;
+            j.run_id = io::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + model + "." + ik + "." +
+                                       searcher + ".s" + std::to_string(seed));
+            io::CellCoordinates& c = j.coordinates;
+            c.model = model;
+            c.ik = ik;
+            c.searcher = searcher;
+            c.training_set = test.id;  // pairs with the held-out motion's own per-motion fit
+            c.seed = seed;
+            c.extra["role"] = "transfer";
+            c.extra["scheme"] = std::string(io::transfer_scheme_name(scheme));
+            c.extra["fold"] = fold;
+            c.extra["source_run"] = j.source_run;
+            c.extra["grouping"] = "motion";
+            c.extra["group"] = test.label;
+            c.extra["subject"] = only(test).subject;
+            c.extra["target"] = only(test).target;
+            plan.transfers.push_back(std::move(j));
+          }
+  };
+  for (const TransferFold& f : plan.folds)
+    for (const io::TrainingGroup* t : f.test) add_transfer(f.scheme, f.id, plan.fold_groups[f.train].id, *t);
+  if (std::find(study.generalise.begin(), study.generalise.end(), io::TransferScheme::NearestTarget) !=
+      study.generalise.end()) {
+    const size_t before = plan.transfers.size();
+    for (const io::TrainingGroup& g : groups) {
+      const io::TrainingMotion& m = only(g);
+      if (m.task.targets.empty()) continue;
+      const io::TrainingGroup* nearest = nullptr;
+      double best = std::numeric_limits<double>::infinity();
+      for (const io::TrainingGroup& h : groups) {
+        const io::TrainingMotion& c = only(h);
+        if (c.subject != m.subject || c.target == m.target || c.task.targets.empty()) continue;
+        const double d = (c.task.targets.front().target - m.task.targets.front().target).norm();
+        if (d < best) {
+          best = d;
+          nearest = &h;
+        }
+      }
+      if (nearest) add_transfer(io::TransferScheme::NearestTarget, nearest->id, nearest->id, g);
+    }
+    if (plan.transfers.size() == before)
+      throw std::invalid_argument("generalise: nearest_target needs a subject with reaches to two targets or more");
+  }
+  return plan;
+}
+
+io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters) {
+  const auto start = std::chrono::steady_clock::now();
+  io::RunRecord r;
+  try {
+    const io::TrainingGroup& g = *job.test;
+    search::FitProblem problem;
+    problem.chain = g.chain;
+    problem.model = job.model;
+    problem.ik = job.ik;
+    problem.ik_options = study.ik;
+    problem.controller = study.controller;
+    for (const io::TrainingMotion& m : g.motions) problem.references.push_back({m.captured, m.theta0, m.task});
+    const search::Objective objective(problem);  // validates the problem
+    if (parameters.size() != objective.dimension())
+      throw std::invalid_argument("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +
+                                  " parameters, model " + job.model + " on this chain needs " +
+                                  std::to_string(objective.dimension()));
+    search::FitSummary s;
+    s.searcher = job.searcher;
+    s.best_params = parameters;
+    s.evaluations = static_cast<std::int64_t>(problem.references.size());
+    r = make_run_record(job.run_id, job.coordinates, problem, s, {g.motions.front().id});
+    double total = 0;
+    for (const io::SynthesisRecord& sr : r.syntheses) total += sr.distance;
+    r.best_distance = total / static_cast<double>(r.syntheses.size());
+    r.stop_reason = "transfer";
+    r.message = "parameters of run " + job.source_run;
+  } catch (const std::exception& e) {
+    r = failed_transfer(study, job, e.what());
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+SweepResult run_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
+                               const SweepOptions& options) {
+  const GeneralisationPlan plan = plan_generalisation(study, groups);
+  std::vector<SweepJob> jobs = sweep_jobs(study, plan.motion_fits);
+  for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
+  for (const TransferJob& t : plan.transfers)
+    jobs.push_back({t.run_id, 1, [&study, &t](search::Engine&, const FinishedRuns& finished) {
+                      const auto it = finished.find(t.source_run);
+                      if (it == finished.end() || !it->second.ok)
+                        return failed_transfer(study, t,
+                                               "source run " + t.source_run + (it == finished.end() ? " is missing" : " failed"));
+                      return run_transfer(study, t, it->second.parameters);
+                    }});
+  std::vector<const io::TrainingGroup*> stored;
+  for (const io::TrainingGroup& g : groups) stored.push_back(&g);
+  for (const io::TrainingGroup& g : plan.fold_groups) stored.push_back(&g);
+  return run_jobs(study, stored, jobs, options);
+}
+
+}  // namespace synergy::app

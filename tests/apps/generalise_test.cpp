@@ -1,0 +1,258 @@
+#include "apps/generalise.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "apps/report.hpp"
+#include "io/synthetic_reaching.hpp"
+#include "search/objective.hpp"
+
+namespace synergy::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two synthetic subjects reaching three targets once each: 6 motions.
+class GeneraliseFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("generalise_" + std::to_string(::getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    io::SyntheticReachingOptions o;
+    o.subjects = 2;
+    std::ofstream out(dir_ / "reaching.csv");
+    write_synthetic_reaching_csv(out, io::generate_synthetic_reaching(o), o);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  io::StudyConfig study(const std::string& schemes, const std::string& output = "out.h5",
+                        const std::string& models = "[\"SA\", \"SC\"]") {
+    const std::string text = "[study]\nname = \"g\"\nseed = 3\noutput = \"" + output +
+                             "\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1, 4, 10]\n"
+                             "[fit]\nbudget = 80\npopulation = 8\n[generalise]\nschemes = " + schemes +
+                             "\nfold_budget_per_motion = 40\n[sweep]\nmodels = " + models + "\n";
+    const fs::path p = dir_ / "study.toml";
+    std::ofstream(p) << text;
+    return io::read_study(p.string());
+  }
+  fs::path dir_;
+};
+
+const std::string kAll = "[\"leave_one_target_out\", \"leave_one_subject_out\", \"nearest_target\"]";
+
+TEST_F(GeneraliseFixture, FoldsHoldOutExactlyTheirTargetOrSubject) {
+  const io::StudyConfig s = study(kAll);
+  const auto groups = io::resolve_training_groups(s);
+  ASSERT_EQ(groups.size(), 6u);
+  const GeneralisationPlan plan = plan_generalisation(s, groups);
+  EXPECT_EQ(plan.motion_fits.size(), 12u);  // 6 motions × 2 models
+  // LOTO: 2 subjects × 3 targets, each trained on the subject's 2 other targets; LOSO: 3 targets
+  // × 2 subjects, each trained on the other subject's reach to the target.
+  ASSERT_EQ(plan.folds.size(), 12u);
+  int loto = 0, loso = 0;
+  for (const TransferFold& f : plan.folds) {
+    const io::TrainingGroup& train = plan.fold_groups[f.train];
+    ASSERT_EQ(f.test.size(), 1u);
+    const io::TrainingMotion& held = f.test.front()->motions.front();
+    for (const io::TrainingMotion& m : train.motions) {
+      EXPECT_NE(m.id, held.id);
+      if (f.scheme == io::TransferScheme::LeaveOneTargetOut) {
+        EXPECT_EQ(m.subject, held.subject) << f.id;
+        EXPECT_NE(m.target, held.target) << f.id;
+      } else {
+        EXPECT_NE(m.subject, held.subject) << f.id;
+        EXPECT_EQ(m.target, held.target) << f.id;
+      }
+    }
+    if (f.scheme == io::TransferScheme::LeaveOneTargetOut) {
+      ++loto;
+      EXPECT_EQ(train.motions.size(), 2u);
+    } else {
+      ++loso;
+      EXPECT_EQ(train.motions.size(), 1u);
+    }
+  }
+  EXPECT_EQ(loto, 6);
+  EXPECT_EQ(loso, 6);
+  // Fold fits: one per fold and model, with the per-motion budget times the training motions.
+  ASSERT_EQ(plan.fold_fits.size(), 24u);
+  for (const SweepCell& c : plan.fold_fits) {
+    EXPECT_EQ(c.settings.budget, 40 * static_cast<std::int64_t>(c.group->motions.size()));
+    EXPECT_EQ(c.coordinates.extra.at("role"), "fold");
+  }
+  // Transfers: every motion once per scheme and model.
+  ASSERT_EQ(plan.transfers.size(), 6u * 3 * 2);
+  std::set<std::string> ids;
+  for (const TransferJob& t : plan.transfers) {
+    EXPECT_TRUE(ids.insert(t.run_id).second) << t.run_id;
+    EXPECT_EQ(t.coordinates.training_set, t.test->id);
+  }
+}
+
+TEST_F(GeneraliseFixture, NearestTargetUsesTheSameSubjectsClosestOtherTarget) {
+  const io::StudyConfig s = study("[\"nearest_target\"]", "out.h5", "[\"SC\"]");
+  const auto groups = io::resolve_training_groups(s);
+  const GeneralisationPlan plan = plan_generalisation(s, groups);
+  EXPECT_TRUE(plan.folds.empty());
+  EXPECT_TRUE(plan.fold_fits.empty());
+  ASSERT_EQ(plan.transfers.size(), 6u);
+  std::map<std::string, std::string> run_group;
+  for (const SweepCell& c : plan.motion_fits) run_group[c.run_id] = c.group->id;
+  for (const TransferJob& t : plan.transfers) {
+    const io::TrainingMotion& m = t.test->motions.front();
+    // Brute force over the other motions.
+    std::string expected;
+    double best = 1e9;
+    for (const io::TrainingGroup& g : groups) {
+      const io::TrainingMotion& c = g.motions.front();
+      if (c.subject != m.subject || c.target == m.target) continue;
+      const double d = (c.task.targets.front().target - m.task.targets.front().target).norm();
+      if (d < best) best = d, expected = g.id;
+    }
+    EXPECT_EQ(run_group.at(t.source_run), expected) << t.run_id;
+  }
+}
+
+TEST_F(GeneraliseFixture, BadSchemesAndGroupingsAreRejectedWithTheirPlace) {
+  const fs::path p = dir_ / "bad.toml";
+  const auto parse = [&](const std::string& text) {
+    std::ofstream(p) << "[study]\nname = \"b\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n" << text;
+    try {
+      io::read_study(p.string());
+    } catch (const io::IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(parse("[generalise]\nschemes = [\"leave_one_out\"]\n").find("unknown scheme 'leave_one_out'"), std::string::npos);
+  EXPECT_NE(parse("[generalise]\nfold_budget_per_motion = 10\n").find("generalise.schemes: missing"), std::string::npos);
+  EXPECT_NE(parse("[generalise]\nschemes = [\"nearest_target\"]\nfolds = 3\n").find("folds"), std::string::npos);
+  EXPECT_NE(parse("[fit]\ngrouping = \"subject\"\n[generalise]\nschemes = [\"nearest_target\"]\n").find("grouping = \"motion\""),
+            std::string::npos);
+  EXPECT_EQ(parse("[generalise]\nschemes = [\"nearest_target\"]\n"), "");
+  // One subject: leave_one_subject_out has no fold.
+  const fs::path one = dir_ / "one.toml";
+  std::ofstream(one) << "[study]\nname = \"o\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
+                        "subjects = [\"P01\"]\ntargets = [1, 4]\n[generalise]\nschemes = [\"leave_one_subject_out\"]\n";
+  const io::StudyConfig s = io::read_study(one.string());
+  const auto groups = io::resolve_training_groups(s);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_THROW(plan_generalisation(s, groups), std::invalid_argument);
+}
+
+TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
+  const io::StudyConfig s = study(kAll);
+  const auto groups = io::resolve_training_groups(s);
+  SweepOptions opt;
+  opt.threads = 2;
+  const SweepResult r = run_sweep(s, groups, opt);
+  EXPECT_EQ(r.progress.total, 12 + 24 + 36);
+  EXPECT_EQ(r.progress.failed, 0);
+  const io::ArchiveReader reader(s.output);
+  ASSERT_EQ(reader.run_ids().size(), 72u);
+  std::map<std::string, const io::TrainingGroup*> group_of;
+  for (const io::TrainingGroup& g : groups) group_of[g.id] = &g;
+  int checked = 0;
+  for (const std::string& id : reader.run_ids()) {
+    const io::RunRecord t = reader.run(id);
+    if (t.cell.extra.count("role") == 0 || t.cell.extra.at("role") != "transfer") continue;
+    const io::RunRecord source = reader.run(t.cell.extra.at("source_run"));
+    EXPECT_EQ(t.best_parameters, source.best_parameters) << id;
+    EXPECT_EQ(t.cell.model, source.cell.model);
+    // Independently: the objective of the held-out motion alone, at the source's parameters.
+    const io::TrainingGroup& g = *group_of.at(t.cell.training_set);
+    search::FitProblem problem;
+    problem.chain = g.chain;
+    problem.model = t.cell.model;
+    problem.ik = t.cell.ik;
+    problem.ik_options = s.ik;
+    problem.controller = s.controller;
+    problem.references.push_back({g.motions[0].captured, g.motions[0].theta0, g.motions[0].task});
+    const search::Objective objective(problem);
+    search::Objective::Workspace ws(objective);
+    EXPECT_NEAR(t.best_distance, objective.evaluate(ws, source.best_parameters, 0), 1e-12) << id;
+    ASSERT_EQ(t.syntheses.size(), 1u);
+    EXPECT_EQ(t.syntheses[0].motion_id, g.motions[0].id);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 36);
+
+  // A motion's own per-motion parameters, transferred to itself, give back the fit's distance.
+  const GeneralisationPlan plan = plan_generalisation(s, groups);
+  const SweepCell& own = plan.motion_fits.front();
+  const io::RunRecord fit = reader.run(own.run_id);
+  TransferJob self;
+  self.run_id = "self";
+  self.test = own.group;
+  self.model = own.model;
+  self.ik = own.ik;
+  self.searcher = own.searcher;
+  self.source_run = own.run_id;
+  const io::RunRecord back = run_transfer(s, self, fit.best_parameters);
+  ASSERT_EQ(back.status, io::RunStatus::Ok) << back.message;
+  EXPECT_NEAR(back.best_distance, fit.best_distance, 1e-12);
+  // Parameters of the wrong length make a failed record, not an exception.
+  const io::RunRecord bad = run_transfer(s, self, Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(bad.status, io::RunStatus::Failed);
+  EXPECT_NE(bad.message.find("parameters"), std::string::npos) << bad.message;
+
+  // The report pairs each transfer with the motion's own fits (ceiling: the model; floor: SA).
+  std::vector<io::RunSummary> summaries;
+  for (const auto& id : reader.run_ids()) summaries.push_back(reader.summary(id));
+  const Report rep = build_report(summaries, "SC");
+  EXPECT_EQ(rep.fold_fits, 24);
+  ASSERT_EQ(rep.cells.size(), 2u);  // the per-motion fits only
+  EXPECT_EQ(rep.cells[0].runs, 6);
+  ASSERT_EQ(rep.transfers.size(), 6u);  // 3 schemes × 2 models
+  std::map<std::string, double> per_motion_mean;
+  for (const DistanceStats& c : rep.cells) per_motion_mean[c.model] = c.mean;
+  for (const TransferStats& t : rep.transfers) {
+    EXPECT_EQ(t.paired, 6) << t.scheme << " " << t.model;
+    EXPECT_NEAR(t.ceiling, per_motion_mean.at(t.model), 1e-12);
+    EXPECT_NEAR(t.floor, per_motion_mean.at("SA"), 1e-12);
+    EXPECT_NEAR(t.vs_floor_percent, 100.0 * (1 - t.transfer / t.floor), 1e-9);
+    if (t.model == "SA") {
+      EXPECT_TRUE(std::isnan(t.gain_kept_percent));
+    }
+  }
+}
+
+TEST_F(GeneraliseFixture, AResumedStudyReadsCommittedFitsBackForItsTransfers) {
+  const io::StudyConfig a = study(kAll, "a.h5");
+  const auto groups = io::resolve_training_groups(a);
+  run_sweep(a, groups, {});
+  // A crash after the fits and before any transfer: b.h5.runs holds only a's phase-0 runs.
+  const io::StudyConfig b = study(kAll, "b.h5");
+  const io::ArchiveReader ra(a.output);
+  io::CommitOptions quick;
+  quick.sync = false;
+  int fits = 0;
+  for (const std::string& id : ra.run_ids()) {
+    const io::RunRecord r = ra.run(id);
+    if (r.cell.extra.count("role") && r.cell.extra.at("role") == "transfer") continue;
+    io::commit_run(io::runs_folder(b.output), r, quick);
+    ++fits;
+  }
+  ASSERT_EQ(fits, 36);
+  SweepOptions resume;
+  resume.resume = true;
+  const SweepResult r = run_sweep(b, groups, resume);
+  EXPECT_EQ(r.progress.skipped, 36);
+  EXPECT_EQ(r.progress.done, 36);
+  EXPECT_EQ(r.progress.failed, 0);
+  const io::ArchiveReader rb(b.output);
+  ASSERT_EQ(rb.run_ids(), ra.run_ids());
+  for (const std::string& id : ra.run_ids()) {
+    const io::RunSummary x = ra.summary(id), y = rb.summary(id);
+    EXPECT_EQ(x.best_distance, y.best_distance) << id;
+  }
+}
+
+}  // namespace
+}  // namespace synergy::app
