@@ -8,8 +8,9 @@ Writes PNG files into OUTDIR:
   fig4_optimisers.png   each IK optimiser raw (SA) against the chosen model (Fig. 4)
   fig5_speed.png        hand speed over time: captured, SA and the chosen model, four motions (Fig. 5)
   fig6_skeleton.png     captured and synthesised arm at a few frames, side and front views (Fig. 6)
+  fig7_generalisation.png  generalisation studies only: own fit vs each transfer scheme, per model
 and speed_profiles.csv: per motion, correlation of each model's hand speed profile with the
-captured one and the time and height of each speed peak.
+captured one, and the time and height of the speed peak of its first sub-movement (the reach).
 
 Debian's python3-h5py, python3-matplotlib and python3-numpy live under /usr/bin/python3; use that
 interpreter (another python3 may come first on PATH). Figures whose runs are missing are skipped.
@@ -58,14 +59,22 @@ class Archive:
             for mid in f.get("motions", {}):
                 self.motions.setdefault(mid, f["motions"][mid])
 
-    def ok_runs(self):
+    def ok_runs(self, role=""):
+        """Successful runs of one role: "" = ordinary fits, "fold" or "transfer" (generalisation)."""
         for rid, g in sorted(self.runs.items()):
-            if text(g.attrs["status"]) == "ok":
+            if text(g.attrs["status"]) == "ok" and run_role(g) == role:
                 yield rid, g
 
 
-def cell(g, key):
-    return text(g["cell"].attrs[key])
+def cell(g, key, default=None):
+    attrs = g["cell"].attrs
+    if key not in attrs and default is not None:
+        return default
+    return text(attrs[key])
+
+
+def run_role(g):
+    return cell(g, "role", "")
 
 
 def end_effector(motion_group):
@@ -150,43 +159,69 @@ def speed_profiles(arc, ik, versus):
         if mid not in arc.motions:
             continue
         entry = sets.setdefault(cell(g, "training_set"), {})
+        entry["target"] = cell(g, "target", "")
         if "captured" not in entry:
             ee, rate = end_effector(arc.motions[mid])
             entry["captured"] = (np.arange(len(ee)) / rate, speed(ee, rate))
             entry["id"] = mid
+            begins = g["syntheses"]["0"]["begin_frames"][()]
+            # The first sub-movement (the reach) ends where the second begins (reach + return tasks).
+            entry["reach_end"] = int(begins[1]) if len(begins) > 1 and begins[1] > 0 else len(ee)
         ee, rate = end_effector(motion)
         entry[m] = (np.arange(len(ee)) / rate, speed(ee, rate))
     return {k: v for k, v in sets.items() if "SA" in v and versus in v}
 
 
 def write_speed_table(profiles, versus, out):
-    rows = ["training_set,model,correlation_with_captured,peak_time_s,peak_speed_m_s,captured_peak_time_s,captured_peak_speed_m_s"]
+    """Per motion and model: correlation of the hand speed with the captured one over the whole
+    motion, and the time and height of the speed peak of the first sub-movement (the reach)."""
+    rows = ["training_set,model,correlation_with_captured,reach_peak_time_s,reach_peak_speed_m_s,"
+            "captured_reach_peak_time_s,captured_reach_peak_speed_m_s"]
     closer = 0
+    summary = {m: [] for m in ("captured", "SA", versus)}
     for key, p in sorted(profiles.items()):
         tc, vc = p["captured"]
+        end = p["reach_end"]
         corr = {}
+        cap_peak = int(np.argmax(vc[:end]))
+        summary["captured"].append((tc[cap_peak], vc[cap_peak], 1.0))
         for m in ("SA", versus):
             t, v = p[m]
             n = min(len(v), len(vc))
             corr[m] = float(np.corrcoef(v[:n], vc[:n])[0, 1]) if np.std(v[:n]) > 0 else float("nan")
-            rows.append(f"{key},{m},{corr[m]:.6f},{t[np.argmax(v)]:.4f},{v.max():.6f},{tc[np.argmax(vc)]:.4f},{vc.max():.6f}")
+            peak = int(np.argmax(v[:min(end, len(v))]))
+            summary[m].append((t[peak], v[peak], corr[m]))
+            rows.append(f"{key},{m},{corr[m]:.6f},{t[peak]:.4f},{v[peak]:.6f},{tc[cap_peak]:.4f},{vc[cap_peak]:.6f}")
         closer += corr[versus] > corr["SA"]
     with open(out, "w") as f:
         f.write("\n".join(rows) + "\n")
+    for m, vals in summary.items():
+        a = np.array(vals)
+        print(f"speed profiles: {m:>8}: reach peak at {a[:, 0].mean():.3f} s, {a[:, 1].mean():.3f} m/s"
+              + ("" if m == "captured" else f", correlation with captured {a[:, 2].mean():.3f}") + " (means)")
     return closer, len(profiles)
 
 
 def fig_speed(profiles, versus, out):
     if not profiles:
         return None
-    keys = sorted(profiles)[:4]
+    # One motion per target where the runs name their targets (the first four targets met).
+    keys, seen = [], set()
+    for key in sorted(profiles):
+        t = profiles[key].get("target", "")
+        if t and t in seen:
+            continue
+        seen.add(t)
+        keys.append(key)
+    keys = keys[:4]
     fig, axes = plt.subplots(1, len(keys), figsize=(3.2 * len(keys), 3), squeeze=False)
     for ax, key in zip(axes[0], keys):
         p = profiles[key]
         ax.plot(*p["captured"], "k-", label="captured")
         ax.plot(*p["SA"], color="#999999", label="SA (raw IK)")
         ax.plot(*p[versus], color="#dd8452", label=versus)
-        ax.set_title(key[:28], fontsize=8)
+        t = profiles[key].get("target", "")
+        ax.set_title(key[:28] + (f" (target {t})" if t and t not in key else ""), fontsize=8)
         ax.set_xlabel("time (s)")
     axes[0][0].set_ylabel("hand speed (m/s)")
     axes[0][0].legend(fontsize=7)
@@ -228,6 +263,47 @@ def fig_skeleton(arc, ik, versus, out):
     return None
 
 
+def fig_generalisation(arc, ik, out):
+    """Per model: the per-motion fit (ceiling) and each transfer scheme, over the held-out motions."""
+    own = {}
+    for _, g in arc.ok_runs():
+        if cell(g, "ik") == ik:
+            own[(cell(g, "model"), cell(g, "training_set"))] = 100 * float(g.attrs["best_distance_m"])
+    transfers = {}
+    for _, g in arc.ok_runs("transfer"):
+        if cell(g, "ik") == ik:
+            key = (cell(g, "scheme"), cell(g, "model"))
+            transfers.setdefault(key, {})[cell(g, "training_set")] = 100 * float(g.attrs["best_distance_m"])
+    if not transfers:
+        return None
+    schemes = sorted({s for s, _ in transfers})
+    models = sorted({m for _, m in transfers}, key=model_key)
+    rows = ["per-motion fit"] + schemes
+    x = np.arange(len(models))
+    width = 0.8 / len(rows)
+    colours = ["#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3"]
+    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    for i, row in enumerate(rows):
+        means = []
+        for m in models:
+            sets = set().union(*[set(transfers.get((s, m), {})) for s in schemes])
+            if row == "per-motion fit":
+                vals = [own[(m, t)] for t in sets if (m, t) in own]
+            else:
+                vals = list(transfers.get((row, m), {}).values())
+            means.append(np.mean(vals) if vals else np.nan)
+        ax.bar(x + (i - (len(rows) - 1) / 2) * width, means, width, label=row.replace("_", " "),
+               color=colours[i % len(colours)])
+    ax.set_xticks(x, models)
+    ax.set_ylabel("mean distance on held-out motions (cm)")
+    ax.set_title(f"Generalisation ({ik}): own fit vs transferred parameters")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=len(rows), frameon=False)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("archive")
@@ -249,6 +325,9 @@ def main():
         print(f"speed profiles: {a.versus} closer to the captured profile than SA in {closer} of {total} motions")
         written.append(fig_speed(profiles, a.versus, os.path.join(a.outdir, "fig5_speed.png")))
     f = fig_skeleton(arc, a.ik, a.versus, os.path.join(a.outdir, "fig6_skeleton.png"))
+    if f:
+        written.append(f)
+    f = fig_generalisation(arc, a.ik, os.path.join(a.outdir, "fig7_generalisation.png"))
     if f:
         written.append(f)
     for w in written:
