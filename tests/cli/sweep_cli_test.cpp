@@ -152,5 +152,49 @@ TEST_F(SweepCli, BadStudyFilesAreOneLineErrorsWithExitCode2) {
   EXPECT_NE(r.err.find("bad.toml:7: fit.budgte: unknown key"), std::string::npos) << r.err;
 }
 
+TEST_F(SweepCli, BudgetAndLimitOverrideTheStudyAndAreRecorded) {
+  const std::string out = (dir_ / "small.h5").string();
+  const auto r = run_synergy("sweep " + study() + " --out " + out + " --quiet --limit 2 --budget 40");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("2 motions in 2 training groups (motion), 6 runs, budget 40 evaluations"), std::string::npos) << r.err;
+  const io::ArchiveReader a(out);
+  ASSERT_EQ(a.run_ids().size(), 6u);
+  for (const std::string& id : a.run_ids()) EXPECT_LE(a.summary(id).evaluations, 40 + 8) << id;  // one generation over at most
+  EXPECT_NE(a.provenance().resolved_config.find("budget = 40"), std::string::npos);
+  EXPECT_NE(a.provenance().resolved_config.find("limit = 2"), std::string::npos);
+  EXPECT_EQ(run_synergy("sweep " + study() + " --budget 0").exit_code, 2);
+}
+
+TEST_F(SweepCli, AGeneralisationStudyKilledDuringItsTransfersResumesToTheSameArchive) {
+  const std::string file = (dir_ / "generalise.toml").string();
+  std::ofstream(file) << "[study]\nname = \"g\"\nseed = 3\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
+                         "targets = [1, 4, 9]\n[fit]\nbudget = 60\npopulation = 6\n[generalise]\n"
+                         "schemes = [\"leave_one_target_out\", \"nearest_target\"]\n[sweep]\nmodels = [\"SA\", \"SC\"]\n";
+  const std::string full = (dir_ / "g_full.h5").string(), killed = (dir_ / "g_killed.h5").string();
+  auto r = run_synergy("sweep " + file + " --out " + full + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("6 per-motion fits (budget 60), 3 folds with 6 fold fits, then 12 transfers"), std::string::npos) << r.err;
+  // 12 fits, then the kill at the 15th run commit: in the middle of the transfers.
+  r = run_synergy("sweep " + file + " --out " + killed + " --quiet", "SYNERGY_ARCHIVE_KILL_AT=run:renamed:15");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(io::committed_run_ids(io::runs_folder(killed)).size(), 15u);
+  r = run_synergy("sweep " + file + " --out " + killed + " --quiet --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::ArchiveReader a(full), b(killed);
+  ASSERT_EQ(a.run_ids().size(), 24u);
+  ASSERT_EQ(b.run_ids(), a.run_ids());
+  int transfers = 0;
+  for (const std::string& id : a.run_ids()) {
+    const io::RunRecord x = a.run(id), y = b.run(id);
+    EXPECT_EQ(x.best_distance, y.best_distance) << id;
+    EXPECT_EQ(x.best_parameters, y.best_parameters) << id;
+    transfers += x.cell.extra.count("role") && x.cell.extra.at("role") == "transfer";
+  }
+  EXPECT_EQ(transfers, 12);
+  r = run_synergy("report " + full);
+  EXPECT_NE(r.out.find("generalisation: parameters applied to held-out motions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("leave_one_target_out"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace synergy
