@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -18,6 +19,7 @@ std::string short_name(io::TransferScheme scheme) {
     case io::TransferScheme::LeaveOneTargetOut: return "loto";
     case io::TransferScheme::LeaveOneSubjectOut: return "loso";
     case io::TransferScheme::NearestTarget: return "nn";
+    case io::TransferScheme::InterpolatedTarget: return "idw";
   }
   return "x";
 }
@@ -124,7 +126,9 @@ GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::
     run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
   }
 
-  const auto add_transfer = [&](io::TransferScheme scheme, const std::string& fold, const std::string& source_group,
+  // `sources`: (group id, weight) of the fits whose parameters are used.
+  using Sources = std::vector<std::pair<std::string, double>>;
+  const auto add_transfer = [&](io::TransferScheme scheme, const std::string& fold, const Sources& sources,
                                 const io::TrainingGroup& test) {
     for (const std::string& model : study.models)
       for (const std::string& ik : study.iks)
@@ -133,7 +137,11 @@ GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::
             TransferJob j;
             j.scheme = scheme;
             j.fold = fold;
-            j.source_run = run_of.at(cell_key(source_group, model, ik, searcher, seed));
+            for (const auto& [group, weight] : sources) {
+              j.sources.push_back(run_of.at(cell_key(group, model, ik, searcher, seed)));
+              j.weights.push_back(weight);
+            }
+            j.source_run = j.sources.front();
             j.test = &test;
             j.model = model;
             j.ik = ik;
@@ -151,6 +159,17 @@ GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::
             c.extra["scheme"] = std::string(io::transfer_scheme_name(scheme));
             c.extra["fold"] = fold;
             c.extra["source_run"] = j.source_run;
+            if (j.sources.size() > 1) {
+              std::string ids, weights;
+              for (size_t i = 0; i < j.sources.size(); ++i) {
+                ids += (i ? ";" : "") + j.sources[i];
+                char w[32];
+                std::snprintf(w, sizeof w, "%s%.17g", i ? ";" : "", j.weights[i]);
+                weights += w;
+              }
+              c.extra["sources"] = ids;
+              c.extra["weights"] = weights;
+            }
             c.extra["grouping"] = "motion";
             c.extra["group"] = test.label;
             c.extra["subject"] = only(test).subject;
@@ -159,30 +178,61 @@ GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::
           }
   };
   for (const TransferFold& f : plan.folds)
-    for (const io::TrainingGroup* t : f.test) add_transfer(f.scheme, f.id, plan.fold_groups[f.train].id, *t);
-  if (std::find(study.generalise.begin(), study.generalise.end(), io::TransferScheme::NearestTarget) !=
-      study.generalise.end()) {
+    for (const io::TrainingGroup* t : f.test) add_transfer(f.scheme, f.id, {{plan.fold_groups[f.train].id, 1.0}}, *t);
+  const auto wants = [&](io::TransferScheme k) {
+    return std::find(study.generalise.begin(), study.generalise.end(), k) != study.generalise.end();
+  };
+  for (const io::TransferScheme scheme : {io::TransferScheme::NearestTarget, io::TransferScheme::InterpolatedTarget}) {
+    if (!wants(scheme)) continue;
     const size_t before = plan.transfers.size();
     for (const io::TrainingGroup& g : groups) {
       const io::TrainingMotion& m = only(g);
       if (m.task.targets.empty()) continue;
-      const io::TrainingGroup* nearest = nullptr;
-      double best = std::numeric_limits<double>::infinity();
+      // The same subject's motions at other targets, nearest first (ties: first in study order).
+      std::vector<std::pair<double, const io::TrainingGroup*>> others;
       for (const io::TrainingGroup& h : groups) {
         const io::TrainingMotion& c = only(h);
         if (c.subject != m.subject || c.target == m.target || c.task.targets.empty()) continue;
-        const double d = (c.task.targets.front().target - m.task.targets.front().target).norm();
-        if (d < best) {
-          best = d;
-          nearest = &h;
-        }
+        others.push_back({(c.task.targets.front().target - m.task.targets.front().target).norm(), &h});
       }
-      if (nearest) add_transfer(io::TransferScheme::NearestTarget, nearest->id, nearest->id, g);
+      if (others.empty()) continue;
+      std::stable_sort(others.begin(), others.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      Sources sources;
+      if (scheme == io::TransferScheme::NearestTarget) {
+        sources.push_back({others.front().second->id, 1.0});
+      } else {
+        // Shepard's inverse-distance weighting, power 2 (targets closer than 1 mm count as 1 mm).
+        double total = 0;
+        for (const auto& [d, h] : others) total += 1.0 / std::max(d * d, 1e-6);
+        for (const auto& [d, h] : others) sources.push_back({h->id, 1.0 / std::max(d * d, 1e-6) / total});
+      }
+      add_transfer(scheme, others.front().second->id, sources, g);
     }
     if (plan.transfers.size() == before)
-      throw std::invalid_argument("generalise: nearest_target needs a subject with reaches to two targets or more");
+      throw std::invalid_argument("generalise: " + std::string(io::transfer_scheme_name(scheme)) +
+                                  " needs a subject with reaches to two targets or more");
   }
   return plan;
+}
+
+Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& finished, std::string& error) {
+  Eigen::VectorXd p;
+  for (size_t i = 0; i < job.sources.size(); ++i) {
+    const auto it = finished.find(job.sources[i]);
+    if (it == finished.end() || !it->second.ok) {
+      error = "source run " + job.sources[i] + (it == finished.end() ? " is missing" : " failed");
+      return {};
+    }
+    if (i == 0) p = Eigen::VectorXd::Zero(it->second.parameters.size());
+    if (it->second.parameters.size() != p.size()) {
+      error = "source runs " + job.sources.front() + " and " + job.sources[i] + " differ in their number of parameters";
+      return {};
+    }
+    p += job.weights[i] * it->second.parameters;
+  }
+  if (job.sources.empty()) error = "transfer " + job.run_id + " has no source run";
+  return p;
 }
 
 io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters) {
@@ -211,7 +261,10 @@ io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job,
     for (const io::SynthesisRecord& sr : r.syntheses) total += sr.distance;
     r.best_distance = total / static_cast<double>(r.syntheses.size());
     r.stop_reason = "transfer";
-    r.message = "parameters of run " + job.source_run;
+    r.message = job.sources.size() > 1
+                    ? "weighted mean of the parameters of " + std::to_string(job.sources.size()) + " runs (nearest " +
+                          job.source_run + ")"
+                    : "parameters of run " + job.source_run;
   } catch (const std::exception& e) {
     r = failed_transfer(study, job, e.what());
   }
@@ -226,11 +279,9 @@ SweepResult run_generalisation(const io::StudyConfig& study, const std::vector<i
   for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
   for (const TransferJob& t : plan.transfers)
     jobs.push_back({t.run_id, 1, [&study, &t](search::Engine&, const FinishedRuns& finished) {
-                      const auto it = finished.find(t.source_run);
-                      if (it == finished.end() || !it->second.ok)
-                        return failed_transfer(study, t,
-                                               "source run " + t.source_run + (it == finished.end() ? " is missing" : " failed"));
-                      return run_transfer(study, t, it->second.parameters);
+                      std::string error;
+                      const Eigen::VectorXd p = transfer_parameters(t, finished, error);
+                      return error.empty() ? run_transfer(study, t, p) : failed_transfer(study, t, error);
                     }});
   std::vector<const io::TrainingGroup*> stored;
   for (const io::TrainingGroup& g : groups) stored.push_back(&g);

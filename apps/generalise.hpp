@@ -7,7 +7,8 @@
 // Schemes: leave_one_target_out (per subject and target T, fit on the subject's other targets),
 // leave_one_subject_out (per target T and subject s, fit on the other subjects' reaches to T) and
 // nearest_target (the per-motion fit of the same subject's motion whose target is nearest, among
-// the other targets). Every fit and every transfer is an archive run; transfers carry
+// the other targets) and interpolated_target (the inverse-distance-weighted mean, weights 1/d², of
+// the same subject's per-motion fits at the other targets: a parameter map over target position). Every fit and every transfer is an archive run; transfers carry
 // role = "transfer", scheme, fold and source_run, and their training_set is the held-out motion's
 // group, so a report pairs them with the per-motion fits (apps/report.hpp).
 #pragma once
@@ -28,12 +29,15 @@ struct TransferFold {
   std::vector<const io::TrainingGroup*> test;  ///< per-motion groups of the held-out motions
 };
 
-/// One transfer: `source_run`'s parameters scored on the single motion of `test`.
+/// One transfer: the parameters of `sources` (their weighted mean when there are several) scored on
+/// the single motion of `test`.
 struct TransferJob {
   std::string run_id;
   io::TransferScheme scheme;
-  std::string fold;        ///< fold id, or the source motion's id for nearest_target
-  std::string source_run;  ///< run id of the fit whose parameters are used
+  std::string fold;        ///< fold id, or the (nearest) source motion's id for the target maps
+  std::string source_run;  ///< run id of the fit whose parameters are used (the nearest, for maps)
+  std::vector<std::string> sources;  ///< every source run (just source_run except for interpolation)
+  std::vector<double> weights;       ///< one per source, summing to 1
   const io::TrainingGroup* test = nullptr;
   std::string model, ik, searcher;
   std::uint64_t seed_axis = 0;
@@ -52,6 +56,10 @@ struct GeneralisationPlan {
 /// grouping = "motion"); the plan points into `groups`. Throws std::invalid_argument when the
 /// study has no [generalise] table, a group holds more than one motion, or no fold can be formed.
 GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups);
+
+/// Σ weights[i]·parameters of sources[i] from `finished`; empty with `error` set when a source is
+/// missing or failed, or the sources disagree in length.
+Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& finished, std::string& error);
 
 /// Scores `parameters` (the source run's best) on the transfer's held-out motion. Never throws:
 /// a failure becomes a failed record.

@@ -235,12 +235,14 @@ std::string_view transfer_scheme_name(TransferScheme scheme) {
     case TransferScheme::LeaveOneTargetOut: return "leave_one_target_out";
     case TransferScheme::LeaveOneSubjectOut: return "leave_one_subject_out";
     case TransferScheme::NearestTarget: return "nearest_target";
+    case TransferScheme::InterpolatedTarget: return "interpolated_target";
   }
   return "unknown";
 }
 
 std::vector<TransferScheme> transfer_schemes() {
-  return {TransferScheme::LeaveOneTargetOut, TransferScheme::LeaveOneSubjectOut, TransferScheme::NearestTarget};
+  return {TransferScheme::LeaveOneTargetOut, TransferScheme::LeaveOneSubjectOut, TransferScheme::NearestTarget,
+          TransferScheme::InterpolatedTarget};
 }
 
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
@@ -353,7 +355,8 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
             c.generalise.push_back(k);
       if (c.generalise.empty()) g.fail(*g.get("schemes"), "schemes", "empty (name at least one scheme)");
     } else {
-      g.fail_here("generalise.schemes: missing (leave_one_target_out, leave_one_subject_out, nearest_target)");
+      g.fail_here("generalise.schemes: missing (leave_one_target_out, leave_one_subject_out, nearest_target, "
+                  "interpolated_target)");
     }
     if (auto v = g.integer("fold_budget_per_motion", 1, 1'000'000'000)) c.fold_budget_per_motion = *v;
     g.finish();

@@ -52,6 +52,8 @@ enum class TransferScheme {
   LeaveOneTargetOut,   ///< per subject and target T: fit on the subject's other targets, score on T
   LeaveOneSubjectOut,  ///< per target T and subject s: fit on the other subjects' reaches to T, score s's
   NearestTarget,       ///< per motion: the per-motion fit of the same subject's nearest other target
+  InterpolatedTarget,  ///< per motion: inverse-distance-weighted mean of the same subject's
+                       ///< per-motion fits at the other targets (weights 1/d², d between targets)
 };
 std::string_view transfer_scheme_name(TransferScheme scheme);
 std::vector<TransferScheme> transfer_schemes();

@@ -119,6 +119,45 @@ TEST_F(GeneraliseFixture, NearestTargetUsesTheSameSubjectsClosestOtherTarget) {
   }
 }
 
+TEST_F(GeneraliseFixture, InterpolatedTargetIsTheInverseSquareDistanceWeightedMeanOfTheOtherTargets) {
+  const io::StudyConfig s = study("[\"interpolated_target\"]", "out.h5", "[\"SC\"]");
+  const auto groups = io::resolve_training_groups(s);
+  const GeneralisationPlan plan = plan_generalisation(s, groups);
+  ASSERT_EQ(plan.transfers.size(), 6u);
+  std::map<std::string, const io::TrainingGroup*> group_of_run;
+  for (const SweepCell& c : plan.motion_fits) group_of_run[c.run_id] = c.group;
+  for (const TransferJob& t : plan.transfers) {
+    ASSERT_EQ(t.sources.size(), 2u) << t.run_id;  // the subject's two other targets
+    const Eigen::Vector3d x = t.test->motions[0].task.targets.front().target;
+    double total = 0;
+    std::vector<double> expected;
+    for (const std::string& src : t.sources) {
+      const io::TrainingMotion& m = group_of_run.at(src)->motions[0];
+      EXPECT_EQ(m.subject, t.test->motions[0].subject);
+      EXPECT_NE(m.target, t.test->motions[0].target);
+      expected.push_back(1.0 / (m.task.targets.front().target - x).squaredNorm());
+      total += expected.back();
+    }
+    for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(t.weights[i], expected[i] / total, 1e-12);
+    EXPECT_GE(t.weights[0], t.weights[1]);  // nearest first
+  }
+  // Run: each transfer's parameters are the weighted mean of its sources' stored parameters.
+  run_sweep(s, groups, {});
+  const io::ArchiveReader reader(s.output);
+  for (const TransferJob& t : plan.transfers) {
+    const io::RunRecord r = reader.run(t.run_id);
+    ASSERT_EQ(r.status, io::RunStatus::Ok) << r.message;
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(r.best_parameters.size());
+    for (size_t i = 0; i < t.sources.size(); ++i) mean += t.weights[i] * reader.run(t.sources[i]).best_parameters;
+    EXPECT_LT((r.best_parameters - mean).cwiseAbs().maxCoeff(), 1e-12) << t.run_id;
+    EXPECT_NE(r.cell.extra.at("sources").find(';'), std::string::npos);
+  }
+  // A missing source makes the transfer's parameters an error, not a guess.
+  std::string error;
+  EXPECT_EQ(transfer_parameters(plan.transfers.front(), FinishedRuns{}, error).size(), 0);
+  EXPECT_NE(error.find("is missing"), std::string::npos) << error;
+}
+
 TEST_F(GeneraliseFixture, BadSchemesAndGroupingsAreRejectedWithTheirPlace) {
   const fs::path p = dir_ / "bad.toml";
   const auto parse = [&](const std::string& text) {
