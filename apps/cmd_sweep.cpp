@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include <unistd.h>
 
@@ -20,6 +21,7 @@ struct SweepArgs {
   int threads = 0;
   std::int64_t budget = 0;
   int limit = 0;
+  std::vector<std::uint64_t> seeds;
   bool resume = false;
   bool no_archive = false;
   bool quiet = false;
@@ -50,6 +52,7 @@ void run(const SweepArgs& a) {
   io::StudyConfig study = io::read_study(a.study, a.data_root);
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
+  if (!a.seeds.empty()) study.seeds = a.seeds;
   if (a.limit > 0)
     for (io::MotionSource& s : study.sources) s.select.limit = a.limit;
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
@@ -107,6 +110,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--limit", args->limit,
                   "Keep the first N motions of every source (overrides each source's limit; for quick looks)")
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seeds", args->seeds, "Values of the seeds axis, e.g. 1,2,3 (overrides [sweep] seeds)")
+      ->delimiter(',');
   cmd->add_flag("--resume", args->resume, "Continue an interrupted sweep: redo only runs not yet committed");
   cmd->add_flag("--no-archive", args->no_archive, "Run without writing an archive (timing)");
   cmd->add_flag("--quiet", args->quiet, "No progress output");

@@ -163,6 +163,13 @@ TEST_F(SweepCli, BudgetAndLimitOverrideTheStudyAndAreRecorded) {
   EXPECT_NE(a.provenance().resolved_config.find("budget = 40"), std::string::npos);
   EXPECT_NE(a.provenance().resolved_config.find("limit = 2"), std::string::npos);
   EXPECT_EQ(run_synergy("sweep " + study() + " --budget 0").exit_code, 2);
+  const std::string seeded = (dir_ / "seeded.h5").string();
+  const auto s = run_synergy("sweep " + study() + " --out " + seeded + " --quiet --limit 1 --budget 40 --seeds 4,7");
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const io::ArchiveReader b(seeded);
+  ASSERT_EQ(b.run_ids().size(), 6u);  // 1 motion × 3 models × 2 seeds
+  EXPECT_TRUE(b.has_run(b.run_ids().front().substr(0, b.run_ids().front().rfind(".s")) + ".s7"));
+  EXPECT_EQ(run_synergy("sweep " + study() + " --seeds 1,x").exit_code, 2);
 }
 
 TEST_F(SweepCli, AGeneralisationStudyKilledDuringItsTransfersResumesToTheSameArchive) {
