@@ -282,7 +282,7 @@ def fig_generalisation(arc, ik, out):
     x = np.arange(len(models))
     width = 0.8 / len(rows)
     colours = ["#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3"]
-    fig, ax = plt.subplots(figsize=(6.5, 3.8))
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
     for i, row in enumerate(rows):
         means = []
         for m in models:
@@ -297,7 +297,7 @@ def fig_generalisation(arc, ik, out):
     ax.set_xticks(x, models)
     ax.set_ylabel("mean distance on held-out motions (cm)")
     ax.set_title(f"Generalisation ({ik}): own fit vs transferred parameters")
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=len(rows), frameon=False)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=min(len(rows), 3), frameon=False)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
