@@ -8,7 +8,6 @@
 #include <map>
 #include <stdexcept>
 
-#include "core/synergy_model.hpp"
 #include "search/objective.hpp"
 
 namespace synergy::app {
@@ -41,18 +40,7 @@ std::string cell_key(const std::string& group, const std::string& model, const s
 }
 
 io::RunRecord failed_transfer(const io::StudyConfig& study, const TransferJob& job, const std::string& message) {
-  io::RunRecord r;
-  r.run_id = job.run_id;
-  r.cell = job.coordinates;
-  r.model = job.model;
-  r.ik = job.ik;
-  r.ik_options = study.ik;
-  r.controller = study.controller;
-  r.status = io::RunStatus::Failed;
-  r.message = message;
-  r.stop_reason = "failed";
-  r.best_distance = std::numeric_limits<double>::quiet_NaN();
-  return r;
+  return failed_run(study, job.run_id, job.coordinates, job.model, job.ik, message);
 }
 
 }  // namespace
@@ -240,13 +228,7 @@ io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job,
   io::RunRecord r;
   try {
     const io::TrainingGroup& g = *job.test;
-    search::FitProblem problem;
-    problem.chain = g.chain;
-    problem.model = job.model;
-    problem.ik = job.ik;
-    problem.ik_options = study.ik;
-    problem.controller = study.controller;
-    for (const io::TrainingMotion& m : g.motions) problem.references.push_back({m.captured, m.theta0, m.task});
+    const search::FitProblem problem = study_fit_problem(study, g, job.model, job.ik);
     const search::Objective objective(problem);  // validates the problem
     if (parameters.size() != objective.dimension())
       throw std::invalid_argument("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +

@@ -187,39 +187,48 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
   return r;
 }
 
+search::FitProblem study_fit_problem(const io::StudyConfig& study, const io::TrainingGroup& group,
+                                     const std::string& model, const std::string& ik) {
+  search::FitProblem problem;
+  problem.chain = group.chain;
+  problem.model = model;
+  problem.ik = ik;
+  problem.ik_options = study.ik;
+  problem.controller = study.controller;
+  for (const io::TrainingMotion& m : group.motions) problem.references.push_back({m.captured, m.theta0, m.task});
+  return problem;
+}
+
+io::RunRecord failed_run(const io::StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
+                         const std::string& model, const std::string& ik, const std::string& message) {
+  io::RunRecord r;
+  r.run_id = run_id;
+  r.cell = cell;
+  r.model = model;
+  r.ik = ik;
+  r.ik_options = study.ik;
+  r.controller = study.controller;
+  r.status = io::RunStatus::Failed;
+  r.message = message;
+  r.stop_reason = "failed";
+  r.best_distance = std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
 io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell) {
   const auto start = std::chrono::steady_clock::now();
   io::RunRecord r;
   try {
-    const io::TrainingGroup& g = *cell.group;
-    search::FitProblem problem;
-    problem.chain = g.chain;
-    problem.model = cell.model;
-    problem.ik = cell.ik;
-    problem.ik_options = study.ik;
-    problem.controller = study.controller;
+    const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.model, cell.ik);
     std::vector<std::string> ids;
-    for (const io::TrainingMotion& m : g.motions) {
-      problem.references.push_back({m.captured, m.theta0, m.task});
-      ids.push_back(m.id);
-    }
+    for (const io::TrainingMotion& m : cell.group->motions) ids.push_back(m.id);
     const search::Objective objective(problem);
     search::Evaluator evaluator(objective);
     auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
     const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
     r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids);
   } catch (const std::exception& e) {
-    r = io::RunRecord{};
-    r.run_id = cell.run_id;
-    r.cell = cell.coordinates;
-    r.model = cell.model;
-    r.ik = cell.ik;
-    r.ik_options = study.ik;
-    r.controller = study.controller;
-    r.status = io::RunStatus::Failed;
-    r.message = e.what();
-    r.stop_reason = "failed";
-    r.best_distance = std::numeric_limits<double>::quiet_NaN();
+    r = failed_run(study, cell.run_id, cell.coordinates, cell.model, cell.ik, e.what());
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

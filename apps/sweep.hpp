@@ -18,6 +18,7 @@
 #include "io/run_record.hpp"
 #include "io/study.hpp"
 #include "search/engine.hpp"
+#include "search/objective.hpp"
 #include "search/searcher.hpp"
 
 namespace synergy::app {
@@ -43,6 +44,14 @@ std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, c
 io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
                               const search::FitProblem& problem, const search::FitSummary& summary,
                               const std::vector<std::string>& motion_ids);
+
+/// The fitting problem of `group` under the study's optimiser and controller options.
+search::FitProblem study_fit_problem(const io::StudyConfig& study, const io::TrainingGroup& group,
+                                     const std::string& model, const std::string& ik);
+
+/// The record of a run that failed with `message` (status Failed, distance NaN).
+io::RunRecord failed_run(const io::StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
+                         const std::string& model, const std::string& ik, const std::string& message);
 
 /// Runs one cell: the fit and the best syntheses. Never throws: a failure becomes a failed record.
 io::RunRecord run_cell(search::Engine& engine, const io::StudyConfig& study, const SweepCell& cell);
