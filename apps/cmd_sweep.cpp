@@ -39,7 +39,11 @@ std::string duration(double s) {
 std::string progress_line(const app::SweepProgress& p) {
   const int todo = p.total - p.skipped;
   const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
-  const double eta = rate > 0 ? (todo - p.done) / rate : NAN;
+  // The ETA goes by work (evaluations budgeted), since runs differ in cost: a fold fit of a
+  // generalisation study costs as much as n per-motion fits, a transfer one evaluation.
+  const double eta = p.work_done > 0 ? (p.work_todo - p.work_done) * p.seconds / p.work_done
+                     : rate > 0      ? (todo - p.done) / rate
+                                     : NAN;
   char buf[256];
   std::snprintf(buf, sizeof buf, "runs %d/%d%s, %.2f runs/s, ETA %s, best %s cm%s", p.done + p.skipped, p.total,
                 p.skipped ? (" (" + std::to_string(p.skipped) + " resumed)").c_str() : "", rate, duration(eta).c_str(),

@@ -246,9 +246,8 @@ std::vector<SweepJob> sweep_jobs(const io::StudyConfig& study, const std::vector
   std::vector<SweepJob> jobs;
   jobs.reserve(cells.size());
   for (const SweepCell& cell : cells)
-    jobs.push_back({cell.run_id, 0, [&study, &cell](search::Engine& engine, const FinishedRuns&) {
-                      return run_cell(engine, study, cell);
-                    }});
+    jobs.push_back({cell.run_id, 0, static_cast<double>(cell.settings.budget),
+                    [&study, &cell](search::Engine& engine, const FinishedRuns&) { return run_cell(engine, study, cell); }});
   return jobs;
 }
 
@@ -283,11 +282,15 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
     if (writer && writer->is_committed(jobs[i].run_id)) skipped_ids.push_back(jobs[i].run_id);
     else todo[static_cast<size_t>(jobs[i].phase)].push_back(i);
   }
+  double work_todo = 0;
+  for (const auto& list : todo)
+    for (const size_t i : list) work_todo += jobs[i].cost;
 
   SweepResult result;
   result.progress.total = static_cast<int>(jobs.size());
   result.progress.skipped = static_cast<int>(skipped_ids.size());
   std::atomic<int> done{0}, failed{0};
+  std::atomic<double> work_done{0.0};
   std::mutex best_mutex;  // guards `best` and `finished_runs`
   double best = std::numeric_limits<double>::infinity();
   FinishedRuns finished_runs;
@@ -296,6 +299,8 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
     SweepProgress p = result.progress;
     p.done = done.load();
     p.failed = failed.load();
+    p.work_todo = work_todo;
+    p.work_done = work_done.load();
     p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::lock_guard lock(best_mutex);
     p.best_distance = best;
@@ -349,6 +354,7 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
             std::lock_guard lock(error_mutex);
             if (!error) error = std::current_exception();
           }
+          work_done.fetch_add(jobs[list[k]].cost);
           done.fetch_add(1);
         });
       });

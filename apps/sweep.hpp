@@ -63,6 +63,8 @@ struct SweepProgress {
   int failed = 0;
   double seconds = 0;   ///< since the sweep began
   double best_distance = 0;  ///< best distance among finished runs (m), +inf when none
+  double work_todo = 0;  ///< estimated cost of the runs this process does (evaluations budgeted)
+  double work_done = 0;  ///< of which finished; (work_todo − work_done)·seconds/work_done is the ETA
 };
 
 struct SweepOptions {
@@ -94,6 +96,7 @@ using FinishedRuns = std::map<std::string, FinishedRun>;
 struct SweepJob {
   std::string run_id;
   int phase = 0;
+  double cost = 1.0;  ///< relative cost for progress estimates (a fit: its budget in evaluations)
   std::function<io::RunRecord(search::Engine&, const FinishedRuns&)> run;
 };
 

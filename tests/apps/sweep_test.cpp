@@ -78,6 +78,8 @@ TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
   EXPECT_EQ(r.progress.total, 4);
   EXPECT_EQ(r.progress.done, 4);
   EXPECT_EQ(r.progress.failed, 0);
+  EXPECT_EQ(r.progress.work_todo, 4 * 96.0);  // progress goes by evaluations budgeted
+  EXPECT_EQ(r.progress.work_done, r.progress.work_todo);
   EXPECT_EQ(r.merge.runs, 4);
   EXPECT_EQ(r.merge.motions, 2);
   const io::ArchiveReader ra(a.output);
