@@ -7,6 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/validation.hpp"
+
 namespace synergy {
 namespace {
 
@@ -20,12 +22,6 @@ bool plain_word(const std::string& s) {
   for (const char c : s)
     if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '#') return false;
   return true;
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
 }
 
 }  // namespace
@@ -83,7 +79,7 @@ Chain::Chain(std::string name, std::vector<Joint> joints, Eigen::Vector3d end_of
       if (!std::isfinite(norm) || norm < 1e-9) throw ChainError(dwhere + ": axis is zero or not finite");
       if (std::abs(norm - 1.0) > 1e-12) dof.axis /= norm;
       if (!std::isfinite(dof.lower) || !std::isfinite(dof.upper) || dof.lower > dof.upper)
-        throw ChainError(dwhere + ": limits [" + fmt(dof.lower) + ", " + fmt(dof.upper) +
+        throw ChainError(dwhere + ": limits [" + exact_number(dof.lower) + ", " + exact_number(dof.upper) +
                          "] are not finite and ordered");
       axes_.push_back(dof.axis);
       int aligned = -1;
@@ -127,11 +123,11 @@ double Chain::reach() const {
 
 std::string ArmDimensions::validate() const {
   const auto bad = [](double v) { return !std::isfinite(v) || v < 0.0 || v > 2.0; };
-  if (bad(clavicle)) return "clavicle: " + fmt(clavicle) + ": must be in [0, 2] m";
+  if (bad(clavicle)) return "clavicle: " + exact_number(clavicle) + ": must be in [0, 2] m";
   const auto bad_pos = [](double v) { return !std::isfinite(v) || v <= 0.0 || v > 2.0; };
-  if (bad_pos(upper_arm)) return "upper_arm: " + fmt(upper_arm) + ": must be in (0, 2] m";
-  if (bad_pos(forearm)) return "forearm: " + fmt(forearm) + ": must be in (0, 2] m";
-  if (bad(hand)) return "hand: " + fmt(hand) + ": must be in [0, 2] m";
+  if (bad_pos(upper_arm)) return "upper_arm: " + exact_number(upper_arm) + ": must be in (0, 2] m";
+  if (bad_pos(forearm)) return "forearm: " + exact_number(forearm) + ": must be in (0, 2] m";
+  if (bad(hand)) return "hand: " + exact_number(hand) + ": must be in [0, 2] m";
   return {};
 }
 
@@ -262,14 +258,14 @@ std::string format_chain(const Chain& chain) {
   out << "# synergy chain: joints in order, offsets in metres (parent frame), limits in radians\n";
   out << "chain " << chain.name() << "\n";
   for (const Joint& j : chain.joints()) {
-    out << "joint " << j.name << " role " << role_name(j.role) << " offset " << fmt(j.offset.x()) << ' '
-        << fmt(j.offset.y()) << ' ' << fmt(j.offset.z()) << "\n";
+    out << "joint " << j.name << " role " << role_name(j.role) << " offset " << exact_number(j.offset.x()) << ' '
+        << exact_number(j.offset.y()) << ' ' << exact_number(j.offset.z()) << "\n";
     for (const Dof& d : j.dofs)
-      out << "  dof " << d.name << " axis " << fmt(d.axis.x()) << ' ' << fmt(d.axis.y()) << ' '
-          << fmt(d.axis.z()) << " limits_rad " << fmt(d.lower) << ' ' << fmt(d.upper) << "\n";
+      out << "  dof " << d.name << " axis " << exact_number(d.axis.x()) << ' ' << exact_number(d.axis.y()) << ' '
+          << exact_number(d.axis.z()) << " limits_rad " << exact_number(d.lower) << ' ' << exact_number(d.upper) << "\n";
   }
   const auto& e = chain.end_offset();
-  out << "end_effector offset " << fmt(e.x()) << ' ' << fmt(e.y()) << ' ' << fmt(e.z()) << "\n";
+  out << "end_effector offset " << exact_number(e.x()) << ' ' << exact_number(e.y()) << ' ' << exact_number(e.z()) << "\n";
   return out.str();
 }
 

@@ -6,14 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/validation.hpp"
+
 namespace synergy {
 namespace {
-
-std::string bad(const char* field, double value, const char* why) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return std::string(field) + ": " + buf + ": " + why;
-}
 
 /// Collects frames into a Motion (free mode and full synthesis; allocates, not for scoring).
 class MotionSink final : public FrameSink {
@@ -107,13 +103,13 @@ std::string Task::validate() const {
 
 std::string ControllerOptions::validate() const {
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0 || rate_hz > 10000.0)
-    return bad("rate_hz", rate_hz, "must be in (0, 10000]");
+    return invalid_value("rate_hz", rate_hz, "must be in (0, 10000]");
   if (!std::isfinite(reach_tolerance) || reach_tolerance < 0.0)
-    return bad("reach_tolerance", reach_tolerance, "must be finite and >= 0");
-  if (max_frames < 1 || max_frames > 10'000'000) return bad("max_frames", max_frames, "must be in [1, 1e7]");
+    return invalid_value("reach_tolerance", reach_tolerance, "must be finite and >= 0");
+  if (max_frames < 1 || max_frames > 10'000'000) return invalid_value("max_frames", max_frames, "must be in [1, 1e7]");
   if (!std::isfinite(stall_speed) || stall_speed < 0.0)
-    return bad("stall_speed", stall_speed, "must be finite and >= 0");
-  if (stall_frames < 1) return bad("stall_frames", stall_frames, "must be >= 1");
+    return invalid_value("stall_speed", stall_speed, "must be finite and >= 0");
+  if (stall_frames < 1) return invalid_value("stall_frames", stall_frames, "must be >= 1");
   return {};
 }
 

@@ -3,21 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
-#include <mutex>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "core/registry.hpp"
+#include "core/validation.hpp"
+
 namespace synergy {
 namespace {
-
-std::string bad(const char* field, double value, const char* why) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return std::string(field) + ": " + buf + ": " + why;
-}
 
 bool finish(VectorQ& v) {
   if (v.allFinite()) return true;
@@ -25,23 +20,19 @@ bool finish(VectorQ& v) {
   return false;
 }
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, IkFactory, std::less<>> factories;
-  Registry() {
-    factories["JT"] = [](const IkOptions& o) { return std::make_unique<JacobianTranspose>(o.jt_gain); };
-    factories["NJT"] = [](const IkOptions& o) { return std::make_unique<NormalisedTranspose>(o.njt_speed); };
-    factories["SVD"] = [](const IkOptions& o) {
-      return std::make_unique<PseudoInverse>(o.svd_gain, o.svd_min_singular);
-    };
-    factories["DLS"] = [](const IkOptions& o) {
-      return std::make_unique<DampedLeastSquares>(o.dls_gain, o.dls_damping);
-    };
-  }
-};
-
-Registry& registry() {
-  static Registry r;
+FactoryRegistry<IkFactory>& registry() {
+  static FactoryRegistry<IkFactory> r;
+  static const bool built_in = [] {
+    const char* what = "register_ik_optimiser";
+    r.add("JT", [](const IkOptions& o) { return std::make_unique<JacobianTranspose>(o.jt_gain); }, what);
+    r.add("NJT", [](const IkOptions& o) { return std::make_unique<NormalisedTranspose>(o.njt_speed); }, what);
+    r.add("SVD", [](const IkOptions& o) { return std::make_unique<PseudoInverse>(o.svd_gain, o.svd_min_singular); },
+          what);
+    r.add("DLS", [](const IkOptions& o) { return std::make_unique<DampedLeastSquares>(o.dls_gain, o.dls_damping); },
+          what);
+    return true;
+  }();
+  (void)built_in;
   return r;
 }
 
@@ -49,14 +40,14 @@ Registry& registry() {
 
 std::string IkOptions::validate() const {
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(jt_gain)) return bad("jt_gain", jt_gain, "must be finite and > 0");
-  if (!positive(njt_speed)) return bad("njt_speed", njt_speed, "must be finite and > 0");
-  if (!positive(svd_gain)) return bad("svd_gain", svd_gain, "must be finite and > 0");
+  if (!positive(jt_gain)) return invalid_value("jt_gain", jt_gain, "must be finite and > 0");
+  if (!positive(njt_speed)) return invalid_value("njt_speed", njt_speed, "must be finite and > 0");
+  if (!positive(svd_gain)) return invalid_value("svd_gain", svd_gain, "must be finite and > 0");
   if (!std::isfinite(svd_min_singular) || svd_min_singular < 0.0)
-    return bad("svd_min_singular", svd_min_singular, "must be finite and >= 0");
-  if (!positive(dls_gain)) return bad("dls_gain", dls_gain, "must be finite and > 0");
+    return invalid_value("svd_min_singular", svd_min_singular, "must be finite and >= 0");
+  if (!positive(dls_gain)) return invalid_value("dls_gain", dls_gain, "must be finite and > 0");
   if (!std::isfinite(dls_damping) || dls_damping < 0.0)
-    return bad("dls_damping", dls_damping, "must be finite and >= 0");
+    return invalid_value("dls_damping", dls_damping, "must be finite and >= 0");
   return {};
 }
 
@@ -120,36 +111,17 @@ bool DampedLeastSquares::velocities(const Jacobian& jacobian, const Eigen::Vecto
 }
 
 void register_ik_optimiser(const std::string& name, IkFactory factory) {
-  if (name.empty()) throw std::invalid_argument("register_ik_optimiser: empty name");
-  if (!factory) throw std::invalid_argument("register_ik_optimiser: '" + name + "': empty factory");
-  auto& r = registry();
-  std::lock_guard lock(r.mutex);
-  r.factories[name] = std::move(factory);
+  registry().add(name, std::move(factory), "register_ik_optimiser");
 }
 
-std::vector<std::string> ik_optimiser_names() {
-  auto& r = registry();
-  std::lock_guard lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& [name, _] : r.factories) names.push_back(name);
-  return names;
-}
+std::vector<std::string> ik_optimiser_names() { return registry().names(); }
 
 std::unique_ptr<IkOptimiser> make_ik_optimiser(std::string_view name, const IkOptions& options) {
   if (const std::string err = options.validate(); !err.empty())
     throw std::invalid_argument("IK options: " + err);
-  IkFactory factory;
-  {
-    auto& r = registry();
-    std::lock_guard lock(r.mutex);
-    const auto it = r.factories.find(name);
-    if (it == r.factories.end()) {
-      std::string known;
-      for (const auto& [n, _] : r.factories) known += (known.empty() ? "" : ", ") + n;
-      throw std::invalid_argument("unknown IK optimiser '" + std::string(name) + "' (known: " + known + ")");
-    }
-    factory = it->second;
-  }
+  const IkFactory factory = registry().find(name);
+  if (!factory)
+    throw std::invalid_argument("unknown IK optimiser '" + std::string(name) + "' (known: " + registry().known() + ")");
   return factory(options);
 }
 

@@ -2,20 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <stdexcept>
+
+#include "core/registry.hpp"
 
 namespace synergy {
 namespace {
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, ModelFactory, std::less<>> factories;
-};
-
-Registry& registry() {
-  static Registry r;
+FactoryRegistry<ModelFactory>& registry() {
+  static FactoryRegistry<ModelFactory> r;
   return r;
 }
 
@@ -145,31 +140,19 @@ void ComposedModel::apply(double t, const VectorQ& /*theta*/, const VectorQ& dth
 }
 
 void register_synergy_model(const std::string& name, ModelFactory factory) {
-  if (name.empty()) throw std::invalid_argument("register_synergy_model: empty name");
-  if (!factory) throw std::invalid_argument("register_synergy_model: '" + name + "': empty factory");
-  auto& r = registry();
-  std::lock_guard lock(r.mutex);
-  r.factories[name] = std::move(factory);
+  registry().add(name, std::move(factory), "register_synergy_model");
 }
 
 std::vector<std::string> synergy_model_names() {
   std::vector<std::string> names{"SA", "SB", "SC", "SD"};
-  {
-    auto& r = registry();
-    std::lock_guard lock(r.mutex);
-    for (const auto& [name, _] : r.factories)
-      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-  }
+  for (const std::string& name : registry().names())
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   std::sort(names.begin(), names.end());
   return names;
 }
 
 std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name) {
-  {
-    auto& r = registry();
-    std::lock_guard lock(r.mutex);
-    if (const auto it = r.factories.find(name); it != r.factories.end()) return it->second();
-  }
+  if (const ModelFactory factory = registry().find(name)) return factory();
   const std::string s(name);
   if (s == "SA") return std::make_unique<ComposedModel>("SA", GainKind::Shared, TimeKind::Constant);
   if (s == "SB") return std::make_unique<ComposedModel>("SB", GainKind::PerDof, TimeKind::Constant);

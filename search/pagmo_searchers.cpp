@@ -18,16 +18,11 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
+#include "core/validation.hpp"
 #include "search/random.hpp"
 
 namespace synergy::search {
 namespace {
-
-std::string bad(const char* field, double value, const char* why) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return std::string(field) + ": " + buf + ": " + why;
-}
 
 /// What every copy of the pagmo problem shares: the evaluator, buffers and our bookkeeping.
 struct Bookkeeping {
@@ -103,16 +98,16 @@ std::string_view pagmo_kind_name(PagmoKind kind) {
 }
 
 std::string PagmoOptions::validate() const {
-  if (population < 5 || population > 100000) return bad("population", population, "must be in [5, 100000]");
-  if (!std::isfinite(sigma0) || sigma0 <= 0.0 || sigma0 > 1.0) return bad("sigma0", sigma0, "must be in (0, 1]");
-  if (!std::isfinite(de_f) || de_f <= 0.0 || de_f > 1.0) return bad("de_f", de_f, "must be in (0, 1]");
-  if (!std::isfinite(de_cr) || de_cr < 0.0 || de_cr > 1.0) return bad("de_cr", de_cr, "must be in [0, 1]");
-  if (!std::isfinite(sa_t_start) || sa_t_start <= 0.0) return bad("sa_t_start", sa_t_start, "must be > 0");
+  if (population < 5 || population > 100000) return invalid_value("population", population, "must be in [5, 100000]");
+  if (!std::isfinite(sigma0) || sigma0 <= 0.0 || sigma0 > 1.0) return invalid_value("sigma0", sigma0, "must be in (0, 1]");
+  if (!std::isfinite(de_f) || de_f <= 0.0 || de_f > 1.0) return invalid_value("de_f", de_f, "must be in (0, 1]");
+  if (!std::isfinite(de_cr) || de_cr < 0.0 || de_cr > 1.0) return invalid_value("de_cr", de_cr, "must be in [0, 1]");
+  if (!std::isfinite(sa_t_start) || sa_t_start <= 0.0) return invalid_value("sa_t_start", sa_t_start, "must be > 0");
   if (!std::isfinite(sa_t_final) || sa_t_final <= 0.0 || sa_t_final > sa_t_start)
-    return bad("sa_t_final", sa_t_final, "must be in (0, sa_t_start]");
-  if (sa_temperature_steps < 1) return bad("sa_temperature_steps", sa_temperature_steps, "must be >= 1");
+    return invalid_value("sa_t_final", sa_t_final, "must be in (0, sa_t_start]");
+  if (sa_temperature_steps < 1) return invalid_value("sa_temperature_steps", sa_temperature_steps, "must be >= 1");
   if (!std::isfinite(sa_start_range) || sa_start_range <= 0.0 || sa_start_range > 1.0)
-    return bad("sa_start_range", sa_start_range, "must be in (0, 1]");
+    return invalid_value("sa_start_range", sa_start_range, "must be in (0, 1]");
   return {};
 }
 

@@ -1,27 +1,21 @@
 #include "search/searcher.hpp"
 
 #include <algorithm>
-#include <map>
-#include <mutex>
 #include <stdexcept>
 
+#include "core/registry.hpp"
 #include "search/annealer.hpp"
 #include "search/pagmo_searchers.hpp"
 
 namespace synergy::search {
 namespace {
 
-struct Registry {
-  std::mutex mutex;
-  std::map<std::string, SearcherFactory, std::less<>> factories;
-};
-
-Registry& registry() {
-  static Registry r;
+FactoryRegistry<SearcherFactory>& registry() {
+  static FactoryRegistry<SearcherFactory> r;
   static const bool built_in = [] {
-    r.factories["anneal"] = [] { return std::make_unique<AnnealSearcher>(); };
+    r.add("anneal", [] { return std::make_unique<AnnealSearcher>(); }, "register_searcher");
     for (const PagmoKind k : {PagmoKind::Cmaes, PagmoKind::De, PagmoKind::Xnes, PagmoKind::SimulatedAnnealing})
-      r.factories[std::string(pagmo_kind_name(k))] = [k] { return std::make_unique<PagmoSearcher>(k); };
+      r.add(std::string(pagmo_kind_name(k)), [k] { return std::make_unique<PagmoSearcher>(k); }, "register_searcher");
     return true;
   }();
   (void)built_in;
@@ -48,34 +42,15 @@ std::string_view fit_stop_name(FitStop stop) {
 }
 
 void register_searcher(const std::string& name, SearcherFactory factory) {
-  if (name.empty()) throw std::invalid_argument("register_searcher: empty name");
-  if (!factory) throw std::invalid_argument("register_searcher: '" + name + "': empty factory");
-  Registry& r = registry();
-  std::lock_guard lock(r.mutex);
-  r.factories[name] = std::move(factory);
+  registry().add(name, std::move(factory), "register_searcher");
 }
 
-std::vector<std::string> searcher_names() {
-  Registry& r = registry();
-  std::lock_guard lock(r.mutex);
-  std::vector<std::string> names;
-  for (const auto& [name, f] : r.factories) names.push_back(name);
-  return names;
-}
+std::vector<std::string> searcher_names() { return registry().names(); }
 
 std::unique_ptr<Searcher> make_searcher(std::string_view name) {
-  SearcherFactory factory;
-  {
-    Registry& r = registry();
-    std::lock_guard lock(r.mutex);
-    const auto it = r.factories.find(name);
-    if (it != r.factories.end()) factory = it->second;
-  }
-  if (!factory) {
-    std::string known;
-    for (const std::string& n : searcher_names()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("searcher: '" + std::string(name) + "': unknown (known: " + known + ")");
-  }
+  const SearcherFactory factory = registry().find(name);
+  if (!factory)
+    throw std::invalid_argument("searcher: '" + std::string(name) + "': unknown (known: " + registry().known() + ")");
   return factory();
 }
 
