@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 #include <unistd.h>
@@ -63,16 +64,17 @@ void run(const SweepArgs& a) {
   const auto groups = io::resolve_training_groups(study);
   size_t motions = 0;
   for (const auto& g : groups) motions += g.motions.size();
+  std::optional<app::GeneralisationPlan> plan;  // planned once: folds retarget their motions
   if (study.generalise.empty()) {
     const auto cells = app::plan_sweep(study, groups);
     std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("
               << io::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
               << " evaluations each\n";
   } else {
-    const auto plan = app::plan_generalisation(study, groups);
-    std::cerr << "sweep: generalisation over " << motions << " motions: " << plan.motion_fits.size()
-              << " per-motion fits (budget " << study.budget << "), " << plan.folds.size() << " folds with "
-              << plan.fold_fits.size() << " fold fits, then " << plan.transfers.size() << " transfers\n";
+    plan = app::plan_generalisation(study, groups);
+    std::cerr << "sweep: generalisation over " << motions << " motions: " << plan->motion_fits.size()
+              << " per-motion fits (budget " << study.budget << "), " << plan->folds.size() << " folds with "
+              << plan->fold_fits.size() << " fold fits, then " << plan->transfers.size() << " transfers\n";
   }
   app::SweepOptions opt;
   opt.threads = a.threads;
@@ -92,7 +94,8 @@ void run(const SweepArgs& a) {
       }
     };
   }
-  const app::SweepResult r = app::run_sweep(study, groups, opt);
+  const app::SweepResult r =
+      plan ? app::run_generalisation(study, groups, *plan, opt) : app::run_sweep(study, groups, opt);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   std::cerr << "sweep: " << r.progress.done << " runs in " << duration(r.progress.seconds) << " ("
             << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";

@@ -39,10 +39,6 @@ std::string cell_key(const std::string& group, const std::string& model, const s
   return group + "|" + model + "|" + ik + "|" + searcher + "|" + std::to_string(seed);
 }
 
-io::RunRecord failed_transfer(const io::StudyConfig& study, const TransferJob& job, const std::string& message) {
-  return failed_run(study, job.run_id, job.coordinates, job.model, job.ik, message);
-}
-
 }  // namespace
 
 GeneralisationPlan plan_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups) {
@@ -248,7 +244,7 @@ io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job,
                           job.source_run + ")"
                     : "parameters of run " + job.source_run;
   } catch (const std::exception& e) {
-    r = failed_transfer(study, job, e.what());
+    r = failed_run(study, job.run_id, job.coordinates, job.model, job.ik, e.what());
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -256,14 +252,19 @@ io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job,
 
 SweepResult run_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
                                const SweepOptions& options) {
-  const GeneralisationPlan plan = plan_generalisation(study, groups);
+  return run_generalisation(study, groups, plan_generalisation(study, groups), options);
+}
+
+SweepResult run_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
+                               const GeneralisationPlan& plan, const SweepOptions& options) {
   std::vector<SweepJob> jobs = sweep_jobs(study, plan.motion_fits);
   for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
   for (const TransferJob& t : plan.transfers)
     jobs.push_back({t.run_id, 1, 1.0, [&study, &t](search::Engine&, const FinishedRuns& finished) {
                       std::string error;
                       const Eigen::VectorXd p = transfer_parameters(t, finished, error);
-                      return error.empty() ? run_transfer(study, t, p) : failed_transfer(study, t, error);
+                      return error.empty() ? run_transfer(study, t, p)
+                                           : failed_run(study, t.run_id, t.coordinates, t.model, t.ik, error);
                     }});
   std::vector<const io::TrainingGroup*> stored;
   for (const io::TrainingGroup& g : groups) stored.push_back(&g);

@@ -65,6 +65,10 @@ Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& 
 /// a failure becomes a failed record.
 io::RunRecord run_transfer(const io::StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters);
 
+/// Runs a planned study: its fits, then its transfers.
+SweepResult run_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
+                               const GeneralisationPlan& plan, const SweepOptions& options);
+
 /// Plans and runs the study (run_sweep calls this for studies with a [generalise] table).
 SweepResult run_generalisation(const io::StudyConfig& study, const std::vector<io::TrainingGroup>& groups,
                                const SweepOptions& options);

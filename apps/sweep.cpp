@@ -277,10 +277,16 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
   int phases = 0;
   for (const SweepJob& j : jobs) phases = std::max(phases, j.phase + 1);
   std::vector<std::vector<size_t>> todo(static_cast<size_t>(phases));
-  std::vector<std::string> skipped_ids;
+  std::vector<std::vector<std::string>> skipped(static_cast<size_t>(phases));  // committed before, per phase
+  int skipped_total = 0;
   for (size_t i = 0; i < jobs.size(); ++i) {
-    if (writer && writer->is_committed(jobs[i].run_id)) skipped_ids.push_back(jobs[i].run_id);
-    else todo[static_cast<size_t>(jobs[i].phase)].push_back(i);
+    const auto phase = static_cast<size_t>(jobs[i].phase);
+    if (writer && writer->is_committed(jobs[i].run_id)) {
+      skipped[phase].push_back(jobs[i].run_id);
+      ++skipped_total;
+    } else {
+      todo[phase].push_back(i);
+    }
   }
   double work_todo = 0;
   for (const auto& list : todo)
@@ -288,7 +294,7 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
 
   SweepResult result;
   result.progress.total = static_cast<int>(jobs.size());
-  result.progress.skipped = static_cast<int>(skipped_ids.size());
+  result.progress.skipped = skipped_total;
   std::atomic<int> done{0}, failed{0};
   std::atomic<double> work_done{0.0};
   std::mutex best_mutex;  // guards `best` and `finished_runs`
@@ -326,16 +332,14 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
       for (const io::TrainingGroup* g : groups)
         for (const io::TrainingMotion& m : g->motions) writer->add_motion({m.id, m.captured});
     for (size_t phase = 0; phase < todo.size(); ++phase) {
-      if (phase > 0 && !skipped_ids.empty() && writer) {
-        // Runs committed before this process (--resume) are read back once for later phases.
+      if (phase > 0 && writer && !skipped[phase - 1].empty()) {
+        // The previous phase's runs committed before this process (--resume) are read back.
         writer->flush();
         const io::ArchiveReader reader(study.output);
-        for (const std::string& id : skipped_ids)
-          if (!finished_runs.count(id)) {
-            const io::RunRecord r = reader.run(id);
-            finished_runs[id] = {r.status == io::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters,
-                                 r.best_distance};
-          }
+        for (const std::string& id : skipped[phase - 1]) {
+          const io::RunSummary r = reader.summary(id);
+          finished_runs[id] = {r.status == io::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters};
+        }
       }
       const std::vector<size_t>& list = todo[phase];
       engine.execute([&] {
@@ -346,7 +350,7 @@ SweepResult run_jobs(const io::StudyConfig& study, const std::vector<const io::T
           {
             std::lock_guard lock(best_mutex);
             if (ok && record.cell.extra.count("role") == 0) best = std::min(best, record.best_distance);
-            if (phase + 1 < todo.size()) finished_runs[record.run_id] = {ok, record.best_parameters, record.best_distance};
+            if (phase + 1 < todo.size()) finished_runs[record.run_id] = {ok, record.best_parameters};
           }
           try {
             if (writer) writer->submit(std::move(record));

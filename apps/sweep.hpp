@@ -86,13 +86,12 @@ struct SweepResult {
 struct FinishedRun {
   bool ok = false;
   Eigen::VectorXd parameters;  ///< best parameters (empty when the run failed)
-  double distance = 0.0;       ///< best distance, metres
 };
 using FinishedRuns = std::map<std::string, FinishedRun>;
 
 /// A unit of work of a sweep: its run id and how to compute its record (never throwing). Jobs of
-/// phase k start once every job of phase k−1 has finished, and see all earlier runs (those done
-/// in this process and, on --resume, those already committed).
+/// phase k start once every job of phase k−1 has finished, and see the runs of earlier phases
+/// (those done in this process and, on --resume, those already committed).
 struct SweepJob {
   std::string run_id;
   int phase = 0;

@@ -527,6 +527,7 @@ RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
   s.best_distance = g.attr_double("best_distance_m");
   s.wall_time_s = g.attr_double("wall_time_s");
   s.evaluations = g.attr_int("evaluations");
+  s.best_parameters = to_eigen(g.read_doubles("best_parameters").data);
   s.source = g.file_name();
   return s;
 }
@@ -744,32 +745,37 @@ bool ArchiveReader::has_motion(const std::string& id) const {
   return file_motions_.count(id) || folder_motions_.count(id);
 }
 
-RunRecord ArchiveReader::run(const std::string& id) const {
-  if (file_runs_.count(id)) return read_run(file_->open_group("runs"), id);
-  if (folder_runs_.count(id)) {
-    const h5::File f = h5::File::open_read(run_file(folder_, id));
+namespace {
+
+/// `read(group, id)` on `kind` ("runs" or "motions") of the consolidated file when it holds `id`,
+/// else of the id's committed file in the folder (format checked either way, as on open).
+template <typename Read>
+auto read_entry(const std::shared_ptr<h5::File>& file, bool in_file, bool in_folder, const std::string& folder_file,
+                const char* kind, const std::string& id, const std::string& where, Read read) {
+  if (in_file) return read(file->open_group(kind), id);
+  if (in_folder) {
+    const h5::File f = h5::File::open_read(folder_file);
     check_format(f);
-    return read_run(f.open_group("runs"), id);
+    return read(f.open_group(kind), id);
   }
-  throw IoError((file_path_.empty() ? folder_ : file_path_) + ": no run '" + id + "'");
+  throw IoError(where + ": no " + (std::string(kind) == "runs" ? "run" : "motion") + " '" + id + "'");
+}
+
+}  // namespace
+
+RunRecord ArchiveReader::run(const std::string& id) const {
+  return read_entry(file_, file_runs_.count(id) > 0, folder_runs_.count(id) > 0, run_file(folder_, id), "runs", id,
+                    file_path_.empty() ? folder_ : file_path_, read_run);
 }
 
 RunSummary ArchiveReader::summary(const std::string& id) const {
-  if (file_runs_.count(id)) return read_run_summary(file_->open_group("runs"), id);
-  if (folder_runs_.count(id)) {
-    const h5::File f = h5::File::open_read(run_file(folder_, id));
-    return read_run_summary(f.open_group("runs"), id);
-  }
-  throw IoError((file_path_.empty() ? folder_ : file_path_) + ": no run '" + id + "'");
+  return read_entry(file_, file_runs_.count(id) > 0, folder_runs_.count(id) > 0, run_file(folder_, id), "runs", id,
+                    file_path_.empty() ? folder_ : file_path_, read_run_summary);
 }
 
 ReferenceMotion ArchiveReader::motion(const std::string& id) const {
-  if (file_motions_.count(id)) return read_motion(file_->open_group("motions"), id);
-  if (folder_motions_.count(id)) {
-    const h5::File f = h5::File::open_read(motion_file(folder_, id));
-    return read_motion(f.open_group("motions"), id);
-  }
-  throw IoError((file_path_.empty() ? folder_ : file_path_) + ": no motion '" + id + "'");
+  return read_entry(file_, file_motions_.count(id) > 0, folder_motions_.count(id) > 0, motion_file(folder_, id),
+                    "motions", id, file_path_.empty() ? folder_ : file_path_, read_motion);
 }
 
 // ---- writer --------------------------------------------------------------------------------------

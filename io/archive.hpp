@@ -58,7 +58,8 @@ RunRecord read_run(const h5::Group& runs, const std::string& id);
 void write_motion(const h5::Group& motions, const ReferenceMotion& motion, const h5::DatasetOptions& options = {});
 ReferenceMotion read_motion(const h5::Group& motions, const std::string& id);
 
-/// A run's cell, status and results without its arrays (for listings).
+/// A run's cell, status and results without its history and syntheses (for listings, reports and
+/// the later phases of a resumed sweep).
 struct RunSummary {
   std::string run_id;
   CellCoordinates cell;
@@ -68,6 +69,7 @@ struct RunSummary {
   double best_distance = 0.0;
   double wall_time_s = 0.0;
   std::int64_t evaluations = 0;
+  Eigen::VectorXd best_parameters;
   std::string source;  ///< file it was read from
 };
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id);

@@ -239,8 +239,6 @@ def fig_skeleton(arc, ik, versus, out):
         if mid not in arc.motions:
             continue
         cap = arc.motions[mid]
-        roles_c = [text(r) for r in cap["roles"][()]]
-        roles_s = [text(r) for r in motion["roles"][()]]
         pc, ps = cap["positions"][()], motion["positions"][()]
         n = min(len(pc), len(ps))
         frames = np.linspace(0, n - 1, 5).astype(int)
@@ -258,7 +256,6 @@ def fig_skeleton(arc, ik, versus, out):
         fig.tight_layout()
         fig.savefig(out, dpi=120)
         plt.close(fig)
-        del roles_c, roles_s
         return out
     return None
 
