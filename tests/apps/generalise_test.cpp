@@ -10,6 +10,7 @@
 #include "apps/report.hpp"
 #include "io/synthetic_reaching.hpp"
 #include "search/objective.hpp"
+#include "tests/test_support.hpp"
 
 namespace synergy::app {
 namespace {
@@ -296,6 +297,43 @@ TEST_F(GeneraliseFixture, AResumedStudyReadsCommittedFitsBackForItsTransfers) {
     const io::RunSummary x = ra.summary(id), y = rb.summary(id);
     EXPECT_EQ(x.best_distance, y.best_distance) << id;
   }
+}
+
+TEST(GeneraliseHugMp, EverySchemeRunsOnRealReachesOfTwoSubjects) {
+  SYNERGY_REQUIRE_MOCAP("hug_mp/csv/S02_trajs.csv");
+  const fs::path dir = fs::path(::testing::TempDir()) / ("generalise_hugmp_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "g.toml") << "[study]\nname = \"g\"\noutput = \"g.h5\"\n[data]\nroot = \""
+                                << synergy::testing::mocap_dir().string()
+                                << "\"\n[[sources]]\nformat = \"hugmp\"\npath = \"hug_mp\"\nsubjects = [\"S01\", \"S02\"]\n"
+                                   "tasks = [4]\nrepetitions = [1]\nkinds = [\"reach\"]\n[fit]\nbudget = 48\npopulation = 6\n"
+                                   "[generalise]\nschemes = [\"leave_one_target_out\", \"leave_one_subject_out\", "
+                                   "\"nearest_target\", \"interpolated_target\"]\n[sweep]\nmodels = [\"SA\", \"SC\"]\n";
+  const io::StudyConfig s = io::read_study((dir / "g.toml").string());
+  const auto groups = io::resolve_training_groups(s);
+  ASSERT_EQ(groups.size(), 8u);  // 2 subjects × targets 1, 3, 9, 11
+  const GeneralisationPlan plan = plan_generalisation(s, groups);
+  EXPECT_EQ(plan.folds.size(), 16u);  // LOTO 2 × 4, LOSO 4 × 2
+  // HuG-MP motions keep their frame in a fold's chain, so fold fits refer to the same motions.
+  std::set<std::string> ids;
+  for (const auto& g : groups) ids.insert(g.motions[0].id);
+  for (const auto& f : plan.fold_groups)
+    for (const auto& m : f.motions) EXPECT_TRUE(ids.count(m.id)) << m.id;
+  const SweepResult r = run_generalisation(s, groups, plan, {});
+  EXPECT_EQ(r.progress.failed, 0);
+  EXPECT_EQ(r.merge.motions, 8);
+  const io::ArchiveReader reader(s.output);
+  std::vector<io::RunSummary> summaries;
+  for (const auto& id : reader.run_ids()) summaries.push_back(reader.summary(id));
+  const Report rep = build_report(summaries, "SC");
+  ASSERT_EQ(rep.transfers.size(), 8u);  // 4 schemes × 2 models
+  for (const TransferStats& t : rep.transfers) {
+    EXPECT_EQ(t.paired, 8) << t.scheme;
+    EXPECT_GT(t.transfer, 0.0);
+    EXPECT_LT(t.transfer, 0.5) << t.scheme;  // metres: a sane distance, not a blow-up
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

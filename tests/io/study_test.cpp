@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -155,6 +156,36 @@ TEST(StudyFile, ThePapersModelSelectionOnHugMp) {
     EXPECT_EQ(g.motions[0].task.targets.size(), 2u);
     EXPECT_LT(g.motions[0].fit.rms_residual, 0.03) << g.id;
   }
+}
+
+TEST(StudyFile, EveryBundledStudyFileParses) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(SYNERGY_SOURCE_DIR) / "datasets" / "studies")) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(read_study(e.path().string(), testing::mocap_dir().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 9);
+}
+
+TEST(StudyFile, TheTwoSubjectStudySelectsTheFirst96ReachesOfS01AndS02) {
+  SYNERGY_REQUIRE_MOCAP("hug_mp/csv/S02_trajs.csv");
+  const StudyConfig c = read_study(
+      (fs::path(SYNERGY_SOURCE_DIR) / "datasets" / "studies" / "hugmp_two_subjects.toml").string(),
+      testing::mocap_dir().string());
+  const auto groups = resolve_training_groups(c);
+  ASSERT_EQ(groups.size(), 192u);
+  std::map<std::string, int> per_subject;
+  for (const auto& g : groups) {
+    ASSERT_EQ(g.motions.size(), 1u);
+    ++per_subject[g.motions[0].subject];
+    EXPECT_EQ(g.motions[0].task.targets.size(), 1u) << g.id;  // task = [target]
+    EXPECT_NE(g.motions[0].target, "R") << g.id;            // rest -> target reaches only
+  }
+  EXPECT_EQ(per_subject["S01"], 96);
+  EXPECT_EQ(per_subject["S02"], 96);
+  EXPECT_EQ(groups.front().motions[0].subject, "S01");
+  EXPECT_EQ(groups.back().motions[0].subject, "S02");
 }
 
 }  // namespace
