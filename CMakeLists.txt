@@ -52,10 +52,16 @@ endif()
 
 # Git provenance for archives: commit and dirty flag at configure time.
 include(SynergyVersion)
+# Headers are included as <synergy/LAYER/NAME.hpp>, the form an installed package has.
+include(SynergyIncludeTree)
 
+# The layers, bottom up: core (Eigen) -> io (files), prep (data preparation), search (oneTBB)
+# -> study (sweeps, reports) -> apps (the command-line tool).
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(prep)
 add_subdirectory(search)
+add_subdirectory(study)
 add_subdirectory(apps)
 if(SYNERGY_FUZZ)
   add_subdirectory(fuzz)

@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "io/load_motion.hpp"
+#include <synergy/io/load_motion.hpp>
 
 namespace synergy::cli {
 

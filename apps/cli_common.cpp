@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::cli {
 

@@ -8,9 +8,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/chain.hpp"
-#include "core/ik_optimiser.hpp"
-#include "core/types.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/types.hpp>
 
 namespace synergy::cli {
 

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include "apps/json.hpp"
-#include "io/archive.hpp"
+#include <synergy/io/json.hpp>
+#include <synergy/io/archive.hpp>
 
 namespace synergy::cli {
 namespace {

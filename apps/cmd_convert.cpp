@@ -5,9 +5,9 @@
 
 #include "apps/capture_args.hpp"
 #include "apps/cli_common.hpp"
-#include "io/bvh_writer.hpp"
-#include "io/load_motion.hpp"
-#include "io/motion_csv.hpp"
+#include <synergy/io/bvh_writer.hpp>
+#include <synergy/io/load_motion.hpp>
+#include <synergy/io/motion_csv.hpp>
 
 namespace synergy::cli {
 namespace {

@@ -1,4 +1,4 @@
-// synergy dataset: the project's own SYNTHETIC reaching set (io/synthetic_reaching.hpp).
+// synergy dataset: the project's own SYNTHETIC reaching set (prep/synthetic_reaching.hpp).
 //   synergy dataset generate [--out datasets/synthetic_reaching/reaching.csv] [--seed N] …
 //   synergy dataset info FILE      trials, subjects, frames and tasks of a synthetic set
 #include <iostream>
@@ -6,23 +6,24 @@
 #include <sstream>
 
 #include "apps/cli_common.hpp"
-#include "apps/json.hpp"
-#include "io/synthetic_reaching.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/json.hpp>
+#include <synergy/io/synthetic_csv.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::cli {
 namespace {
 
 struct GenerateArgs {
-  io::SyntheticReachingOptions options;
+  prep::SyntheticReachingOptions options;
   std::string out = "datasets/synthetic_reaching/reaching.csv";
 };
 
 void generate(const GenerateArgs& a) {
   if (const std::string e = a.options.validate(); !e.empty()) throw UsageError("dataset generate: " + e);
-  const auto trials = io::generate_synthetic_reaching(a.options);
+  const auto trials = prep::generate_synthetic_reaching(a.options);
   std::ostringstream out;
-  io::write_synthetic_reaching_csv(out, trials, a.options);
+  prep::write_synthetic_reaching_csv(out, trials, a.options);
   if (a.out == "-") {
     std::cout << out.str();
     return;

@@ -2,9 +2,9 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include "io/archive.hpp"
-#include "io/bvh_writer.hpp"
-#include "io/motion_csv.hpp"
+#include <synergy/io/archive.hpp>
+#include <synergy/io/bvh_writer.hpp>
+#include <synergy/io/motion_csv.hpp>
 
 namespace synergy::cli {
 namespace {

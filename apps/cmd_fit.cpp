@@ -14,17 +14,17 @@
 #include <optional>
 
 #include "apps/cli_common.hpp"
-#include "apps/sweep.hpp"
-#include "io/archive.hpp"
-#include "apps/json.hpp"
-#include "core/synergy_model.hpp"
-#include "io/hugmp.hpp"
-#include "io/load_motion.hpp"
-#include "io/motion_csv.hpp"
-#include "io/retarget.hpp"
-#include "io/task_extraction.hpp"
-#include "io/text_file.hpp"
-#include "search/searcher.hpp"
+#include <synergy/study/sweep.hpp>
+#include <synergy/io/archive.hpp>
+#include <synergy/io/json.hpp>
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/io/hugmp.hpp>
+#include <synergy/io/load_motion.hpp>
+#include <synergy/io/motion_csv.hpp>
+#include <synergy/prep/retarget.hpp>
+#include <synergy/prep/segmentation.hpp>
+#include <synergy/io/text_file.hpp>
+#include <synergy/search/searcher.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -124,7 +124,7 @@ std::string archive_fit(const FitArgs& a, const search::FitProblem& problem, con
   cell.searcher = a.searcher;
   cell.training_set = ids.size() == 1 ? ids.front() : "fit_" + std::to_string(ids.size()) + "_motions";
   cell.seed = a.seed;
-  writer.submit(app::make_run_record(run_id, cell, problem, s, ids));
+  writer.submit(study::make_run_record(run_id, cell, problem, s, ids));
   writer.finish();
   return run_id;
 }
@@ -141,7 +141,7 @@ void run(const FitArgs& a) {
   ArmDimensions dims;
   dims.right = !a.chain.left;
   if (!custom_chain && !has_chain_angles(*chain, motions.front())) {
-    dims = io::arm_dimensions_from(io::measure_segment_lengths(motions.front()), dims);
+    dims = prep::arm_dimensions_from(prep::measure_segment_lengths(motions.front()), dims);
     chain = std::make_shared<const Chain>(default_arm_chain(dims));
   }
 
@@ -180,11 +180,11 @@ void run(const FitArgs& a) {
       ref.theta0 = m.angles.col(0);
       ref.captured = std::move(m);
     } else {
-      const io::RetargetResult r = io::fit_initial_posture(*chain, m, dims);
+      const prep::RetargetResult r = prep::fit_initial_posture(*chain, m, dims);
       ref.theta0 = r.theta0;
-      ref.captured = io::to_chain_frame(m, r.root);
+      ref.captured = prep::to_chain_frame(m, r.root);
     }
-    ref.task = fixed_task ? *fixed_task : io::extract_task(ref.captured);
+    ref.task = fixed_task ? *fixed_task : prep::extract_task(ref.captured);
     if (ref.task.targets.empty())
       throw UsageError("motion '" + ref.captured.name + "': no reach found; give --target x,y,z");
     problem.references.push_back(std::move(ref));

@@ -4,7 +4,7 @@
 
 #include "apps/capture_args.hpp"
 #include "apps/cli_common.hpp"
-#include "apps/json.hpp"
+#include <synergy/io/json.hpp>
 
 namespace synergy::cli {
 namespace {

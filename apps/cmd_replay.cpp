@@ -4,10 +4,10 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include "apps/json.hpp"
-#include "io/archive.hpp"
-#include "io/motion_csv.hpp"
-#include "io/replay.hpp"
+#include <synergy/io/json.hpp>
+#include <synergy/io/archive.hpp>
+#include <synergy/io/motion_csv.hpp>
+#include <synergy/study/replay.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -31,15 +31,15 @@ void replay(const ReplayArgs& a) {
   for (const io::SynthesisRecord& s : run.syntheses)
     if (!captured.count(s.motion_id) && reader.has_motion(s.motion_id))
       captured.emplace(s.motion_id, reader.motion(s.motion_id));
-  const io::ReplayResult r = io::replay_run(run, [&](const std::string& id) -> const Motion* {
+  const study::ReplayResult r = study::replay_run(run, [&](const std::string& id) -> const Motion* {
     const auto it = captured.find(id);
     return it == captured.end() ? nullptr : &it->second.motion;
   });
-  if (!a.out.empty()) io::write_motion_csv(a.out, io::resynthesize(run, 0));
+  if (!a.out.empty()) io::write_motion_csv(a.out, study::resynthesize(run, 0));
   if (a.json) {
     std::string items = "[";
     for (size_t i = 0; i < r.syntheses.size(); ++i) {
-      const io::SynthesisReplay& s = r.syntheses[i];
+      const study::SynthesisReplay& s = r.syntheses[i];
       items += (i ? "," : "") + JsonObject()
                                     .str("motion_id", s.motion_id)
                                     .integer("frames", s.frames)
@@ -63,7 +63,7 @@ void replay(const ReplayArgs& a) {
                      .dump()
               << "\n";
   } else {
-    for (const io::SynthesisReplay& s : r.syntheses) {
+    for (const study::SynthesisReplay& s : r.syntheses) {
       std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %.9g m (stored %.9g m)\n",
                   run.run_id.c_str(), s.motion_id.c_str(), s.frames, s.max_position_diff, s.max_angle_diff,
                   s.bit_identical ? "bit-identical" : "differs", s.distance, s.stored_distance);

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include "apps/report.hpp"
+#include <synergy/study/report.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -28,10 +28,10 @@ void run(const ReportArgs& a) {
   std::vector<io::RunSummary> runs;
   for (const std::string& id : reader.run_ids()) runs.push_back(reader.summary(id));
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");
-  const app::Report rep = app::build_report(runs, a.versus);
-  if (a.csv) app::write_report_csv(std::cout, rep);
-  else if (a.json) app::write_report_json(std::cout, rep);
-  else app::write_report_text(std::cout, rep);
+  const study::Report rep = study::build_report(runs, a.versus);
+  if (a.csv) study::write_report_csv(std::cout, rep);
+  else if (a.json) study::write_report_json(std::cout, rep);
+  else study::write_report_text(std::cout, rep);
   if (!a.plots.empty()) {
     const std::string script = plot_script();
     if (!std::filesystem::exists(script)) throw UsageError("--plots: figure script not found: " + script);

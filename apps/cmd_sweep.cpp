@@ -9,8 +9,8 @@
 #include <unistd.h>
 
 #include "apps/cli_common.hpp"
-#include "apps/generalise.hpp"
-#include "apps/sweep.hpp"
+#include <synergy/study/generalise.hpp>
+#include <synergy/study/sweep.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -37,7 +37,7 @@ std::string duration(double s) {
   return buf;
 }
 
-std::string progress_line(const app::SweepProgress& p) {
+std::string progress_line(const study::SweepProgress& p) {
   const int todo = p.total - p.skipped;
   const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
   // The ETA goes by work (evaluations budgeted), since runs differ in cost: a fold fit of a
@@ -54,29 +54,29 @@ std::string progress_line(const app::SweepProgress& p) {
 }
 
 void run(const SweepArgs& a) {
-  io::StudyConfig study = io::read_study(a.study, a.data_root);
+  study::StudyConfig study = study::read_study(a.study, a.data_root);
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
   if (!a.seeds.empty()) study.seeds = a.seeds;
   if (a.limit > 0)
-    for (io::MotionSource& s : study.sources) s.select.limit = a.limit;
+    for (study::MotionSource& s : study.sources) s.select.limit = a.limit;
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
-  const auto groups = io::resolve_training_groups(study);
+  const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;
   for (const auto& g : groups) motions += g.motions.size();
-  std::optional<app::GeneralisationPlan> plan;  // planned once: folds retarget their motions
+  std::optional<study::GeneralisationPlan> plan;  // planned once: folds retarget their motions
   if (study.generalise.empty()) {
-    const auto cells = app::plan_sweep(study, groups);
+    const auto cells = study::plan_sweep(study, groups);
     std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("
-              << io::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
+              << study::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
               << " evaluations each\n";
   } else {
-    plan = app::plan_generalisation(study, groups);
+    plan = study::plan_generalisation(study, groups);
     std::cerr << "sweep: generalisation over " << motions << " motions: " << plan->motion_fits.size()
               << " per-motion fits (budget " << study.budget << "), " << plan->folds.size() << " folds with "
               << plan->fold_fits.size() << " fold fits, then " << plan->transfers.size() << " transfers\n";
   }
-  app::SweepOptions opt;
+  study::SweepOptions opt;
   opt.threads = a.threads;
   opt.resume = a.resume;
   opt.write_archive = !a.no_archive;
@@ -84,7 +84,7 @@ void run(const SweepArgs& a) {
   double last_plain = -1e9;
   if (!a.quiet) {
     opt.progress_interval = tty ? 0.5 : 1.0;
-    opt.progress = [tty, &last_plain](const app::SweepProgress& p) {
+    opt.progress = [tty, &last_plain](const study::SweepProgress& p) {
       if (tty) {
         std::fprintf(stderr, "\r\033[Ksweep: %s", progress_line(p).c_str());
         std::fflush(stderr);
@@ -94,8 +94,8 @@ void run(const SweepArgs& a) {
       }
     };
   }
-  const app::SweepResult r =
-      plan ? app::run_generalisation(study, groups, *plan, opt) : app::run_sweep(study, groups, opt);
+  const study::SweepResult r =
+      plan ? study::run_generalisation(study, groups, *plan, opt) : study::run_sweep(study, groups, opt);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   std::cerr << "sweep: " << r.progress.done << " runs in " << duration(r.progress.seconds) << " ("
             << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";

@@ -4,10 +4,10 @@
 #include <numbers>
 
 #include "apps/cli_common.hpp"
-#include "apps/json.hpp"
-#include "core/controller.hpp"
-#include "core/synergy_model.hpp"
-#include "io/motion_csv.hpp"
+#include <synergy/io/json.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/io/motion_csv.hpp>
 
 namespace synergy::cli {
 namespace {

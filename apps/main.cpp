@@ -5,7 +5,7 @@
 #include <synergy/build_info.hpp>
 
 #include "apps/cli_common.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 int main(int argc, char** argv) {
   CLI::App app{"synergy: learn how people coordinate their arm joints, and reproduce it"};

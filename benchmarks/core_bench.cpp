@@ -5,8 +5,8 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
 
-#include "core/controller.hpp"
-#include "core/distance.hpp"
+#include <synergy/core/controller.hpp>
+#include <synergy/core/distance.hpp>
 #include "tests/kdl_reference.hpp"
 
 namespace synergy {

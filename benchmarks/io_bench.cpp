@@ -6,9 +6,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "io/asf_amc.hpp"
-#include "io/bvh.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/asf_amc.hpp>
+#include <synergy/io/bvh.hpp>
+#include <synergy/io/text_file.hpp>
 
 namespace {
 

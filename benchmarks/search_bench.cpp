@@ -7,8 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "search/annealer.hpp"
-#include "search/searcher.hpp"
+#include <synergy/search/annealer.hpp>
+#include <synergy/search/searcher.hpp>
 #include "tests/search/search_fixtures.hpp"
 
 namespace {

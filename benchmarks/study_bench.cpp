@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "apps/sweep.hpp"
-#include "io/synthetic_reaching.hpp"
+#include <synergy/study/sweep.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
 
 namespace synergy {
 namespace {
@@ -17,23 +17,23 @@ namespace fs = std::filesystem;
 /// benchmark's argument (1200: short runs, the archive's worst case; 4000: the bundled example's).
 struct SweepData {
   fs::path dir;
-  io::StudyConfig study;
-  std::vector<io::TrainingGroup> groups;
+  study::StudyConfig study;
+  std::vector<study::TrainingGroup> groups;
   SweepData() {
     dir = fs::temp_directory_path() / ("synergy_bench_sweep_" + std::to_string(::getpid()));
     fs::create_directories(dir);
-    io::SyntheticReachingOptions o;
+    prep::SyntheticReachingOptions o;
     o.subjects = 1;
     {
       std::ofstream out(dir / "reaching.csv");
-      io::write_synthetic_reaching_csv(out, io::generate_synthetic_reaching(o), o);
+      prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
     }
     const fs::path file = dir / "study.toml";
     std::ofstream(file) << "[study]\nname = \"bench\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
                            "targets = [1, 4, 9, 12]\n[fit]\nbudget = 1200\npopulation = 16\n"
                            "[sweep]\nmodels = [\"SA\", \"SB\", \"SC\"]\n";
-    study = io::read_study(file.string());
-    groups = io::resolve_training_groups(study);
+    study = study::read_study(file.string());
+    groups = study::resolve_training_groups(study);
   }
   ~SweepData() { fs::remove_all(dir); }
 };
@@ -50,12 +50,12 @@ void BM_Sweep(benchmark::State& state, bool archive) {
   std::uintmax_t bytes = 0;
   int runs = 0;
   for (auto _ : state) {
-    io::StudyConfig s = d.study;
+    study::StudyConfig s = d.study;
     s.output = (d.dir / ("bench_" + std::to_string(i++) + ".h5")).string();
-    app::SweepOptions opt;
+    study::SweepOptions opt;
     opt.threads = 1;
     opt.write_archive = archive;
-    const app::SweepResult r = app::run_sweep(s, d.groups, opt);
+    const study::SweepResult r = study::run_sweep(s, d.groups, opt);
     runs = r.progress.done;
     if (archive) {
       bytes = fs::file_size(s.output);

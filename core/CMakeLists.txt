@@ -1,13 +1,12 @@
-# core: kinematics, IK optimisers, synergy models, controller and distance. Needs only Eigen.
-add_library(core
-  chain.cpp
-  kinematics.cpp
-  ik_optimiser.cpp
-  synergy_model.cpp
-  motion.cpp
-  distance.cpp
-  controller.cpp)
-add_library(synergy::core ALIAS core)
-target_include_directories(core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(core PUBLIC Eigen3::Eigen)
-synergy_target_warnings(core)
+# core: kinematics, IK optimisers, synergy models, tasks, the controller and the distance. Eigen only.
+synergy_library(core
+  SOURCES
+    chain.cpp
+    kinematics.cpp
+    ik_optimiser.cpp
+    synergy_model.cpp
+    task.cpp
+    motion.cpp
+    distance.cpp
+    controller.cpp
+  PUBLIC_LIBS Eigen3::Eigen)

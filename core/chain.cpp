@@ -1,4 +1,4 @@
-#include "core/chain.hpp"
+#include <synergy/core/chain.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/validation.hpp"
+#include <synergy/core/validation.hpp>
 
 namespace synergy {
 namespace {

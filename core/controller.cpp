@@ -1,4 +1,4 @@
-#include "core/controller.hpp"
+#include <synergy/core/controller.hpp>
 
 #include <array>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/validation.hpp"
+#include <synergy/core/validation.hpp>
 
 namespace synergy {
 namespace {
@@ -83,22 +83,6 @@ std::string_view stop_reason_name(StopReason reason) {
     case StopReason::NumericalFailure: return "numerical_failure";
   }
   return "unknown";
-}
-
-std::string Task::validate() const {
-  if (targets.empty()) return "task has no targets";
-  int last = 0;
-  for (size_t i = 0; i < targets.size(); ++i) {
-    if (!targets[i].target.allFinite()) return "target " + std::to_string(i + 1) + " is not finite";
-    const int b = targets[i].begin_frame;
-    if (i == 0) continue;
-    if (b >= 0) {
-      if (b <= last) return "target " + std::to_string(i + 1) + ": begin frame " + std::to_string(b) +
-                            " must be after the previous one (" + std::to_string(last) + ")";
-      last = b;
-    }
-  }
-  return {};
 }
 
 std::string ControllerOptions::validate() const {

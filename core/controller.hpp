@@ -20,27 +20,14 @@
 
 #include <Eigen/Core>
 
-#include "core/chain.hpp"
-#include "core/ik_optimiser.hpp"
-#include "core/kinematics.hpp"
-#include "core/motion.hpp"
-#include "core/synergy_model.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/kinematics.hpp>
+#include <synergy/core/motion.hpp>
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/core/task.hpp>
 
 namespace synergy {
-
-/// One target of a task; begin_frame schedules the switch to it (scoring against captured
-/// segments), −1 switches on reach. The first sub-movement always begins at frame 0.
-struct SubMovement {
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();
-  int begin_frame = -1;
-};
-
-/// A sequence of targets, e.g. reach then return to rest.
-struct Task {
-  std::vector<SubMovement> targets;
-  /// Empty when valid; begin frames must increase.
-  std::string validate() const;
-};
 
 struct ControllerOptions {
   double rate_hz = 100.0;          ///< f; dt = 1/f (s)

@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/motion.hpp"
+#include <synergy/core/motion.hpp>
 
 namespace synergy {
 

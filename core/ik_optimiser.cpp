@@ -1,4 +1,4 @@
-#include "core/ik_optimiser.hpp"
+#include <synergy/core/ik_optimiser.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "core/registry.hpp"
-#include "core/validation.hpp"
+#include <synergy/core/registry.hpp>
+#include <synergy/core/validation.hpp>
 
 namespace synergy {
 namespace {

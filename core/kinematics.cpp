@@ -1,4 +1,4 @@
-#include "core/kinematics.hpp"
+#include <synergy/core/kinematics.hpp>
 
 #include <cmath>
 

@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "core/chain.hpp"
-#include "core/types.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/types.hpp>
 
 namespace synergy {
 

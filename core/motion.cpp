@@ -1,4 +1,4 @@
-#include "core/motion.hpp"
+#include <synergy/core/motion.hpp>
 
 #include <cmath>
 #include <set>

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "core/chain.hpp"
+#include <synergy/core/chain.hpp>
 
 namespace synergy {
 

@@ -1,10 +1,10 @@
-#include "core/synergy_model.hpp"
+#include <synergy/core/synergy_model.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "core/registry.hpp"
+#include <synergy/core/registry.hpp>
 
 namespace synergy {
 namespace {

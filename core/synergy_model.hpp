@@ -21,7 +21,7 @@
 
 #include <Eigen/Core>
 
-#include "core/types.hpp"
+#include <synergy/core/types.hpp>
 
 namespace synergy {
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "io/asf_amc.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/asf_amc.hpp>
+#include <synergy/io/text_file.hpp>
 #include "tests/io/fuzz_skeleton.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

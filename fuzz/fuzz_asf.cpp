@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "io/asf_amc.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/asf_amc.hpp>
+#include <synergy/io/text_file.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string_view>
 
-#include "io/arm_extraction.hpp"
-#include "io/bvh.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/arm_extraction.hpp>
+#include <synergy/io/bvh.hpp>
+#include <synergy/io/text_file.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -1,11 +1,11 @@
-#include "io/arm_extraction.hpp"
+#include <synergy/io/arm_extraction.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <optional>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 

@@ -14,9 +14,9 @@
 
 #include <Eigen/Core>
 
-#include "core/chain.hpp"
-#include "core/motion.hpp"
-#include "io/skeleton.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/motion.hpp>
+#include <synergy/io/skeleton.hpp>
 
 namespace synergy::io {
 

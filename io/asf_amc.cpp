@@ -1,4 +1,4 @@
-#include "io/asf_amc.hpp"
+#include <synergy/io/asf_amc.hpp>
 
 #include <cctype>
 #include <charconv>
@@ -7,8 +7,8 @@
 #include <map>
 #include <numbers>
 
-#include "io/text_file.hpp"
-#include "io/text_scanner.hpp"
+#include <synergy/io/text_file.hpp>
+#include <synergy/io/text_scanner.hpp>
 
 namespace synergy::io {
 

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "io/skeleton.hpp"
+#include <synergy/io/skeleton.hpp>
 
 namespace synergy::io {
 

@@ -1,4 +1,4 @@
-#include "io/bvh.hpp"
+#include <synergy/io/bvh.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <numbers>
 #include <set>
 
-#include "io/text_file.hpp"
-#include "io/text_scanner.hpp"
+#include <synergy/io/text_file.hpp>
+#include <synergy/io/text_scanner.hpp>
 
 namespace synergy::io {
 

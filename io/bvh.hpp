@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "io/skeleton.hpp"
+#include <synergy/io/skeleton.hpp>
 
 namespace synergy::io {
 

@@ -1,10 +1,10 @@
-#include "io/bvh_writer.hpp"
+#include <synergy/io/bvh_writer.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 

@@ -11,7 +11,7 @@
 #include <ostream>
 #include <string>
 
-#include "core/motion.hpp"
+#include <synergy/core/motion.hpp>
 
 namespace synergy::io {
 

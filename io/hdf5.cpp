@@ -1,4 +1,4 @@
-#include "io/hdf5.hpp"
+#include <synergy/io/hdf5.hpp>
 
 #include <hdf5.h>
 

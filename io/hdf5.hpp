@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io::h5 {
 

@@ -1,4 +1,4 @@
-#include "io/hugmp.hpp"
+#include <synergy/io/hugmp.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -10,9 +10,9 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "core/kinematics.hpp"
-#include "io/text_file.hpp"
-#include "io/text_scanner.hpp"
+#include <synergy/core/kinematics.hpp>
+#include <synergy/io/text_file.hpp>
+#include <synergy/io/text_scanner.hpp>
 
 namespace synergy::io {
 namespace {

@@ -14,10 +14,10 @@
 
 #include <Eigen/Core>
 
-#include "core/chain.hpp"
-#include "core/controller.hpp"
-#include "core/motion.hpp"
-#include "io/task_extraction.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/motion.hpp>
+#include <synergy/core/task.hpp>
 
 namespace synergy::io {
 
@@ -131,7 +131,7 @@ int hugmp_int_tag(const Motion& motion, const std::string& key);
 
 /// The reach `reach_id` of (subject, task, repetition) and the motion that follows it in that task
 /// (motion id + 1, which must start where the reach ended), as one motion with the task
-/// [reach target, rest] and the switch at the reach's length (task_extraction.hpp). Throws
+/// [reach target, rest] and the switch at the reach's length (core concatenate_segments). Throws
 /// std::invalid_argument naming what is missing.
 SegmentedMotion hugmp_reach_and_return(const std::vector<Motion>& motions, std::string_view subject,
                                        int task, int repetition, int reach_id);

@@ -1,10 +1,10 @@
-#include "io/load_motion.hpp"
+#include <synergy/io/load_motion.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "core/motion.hpp"
-#include "io/arm_extraction.hpp"
-#include "io/asf_amc.hpp"
-#include "io/bvh.hpp"
-#include "io/hugmp.hpp"
-#include "io/synthetic_reaching.hpp"
+#include <synergy/core/motion.hpp>
+#include <synergy/io/arm_extraction.hpp>
+#include <synergy/io/asf_amc.hpp>
+#include <synergy/io/bvh.hpp>
+#include <synergy/io/hugmp.hpp>
+#include <synergy/io/synthetic_csv.hpp>
 
 namespace synergy::io {
 

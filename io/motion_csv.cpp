@@ -1,4 +1,4 @@
-#include "io/motion_csv.hpp"
+#include <synergy/io/motion_csv.hpp>
 
 #include <charconv>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <vector>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 namespace {

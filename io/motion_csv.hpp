@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/motion.hpp"
+#include <synergy/core/motion.hpp>
 
 namespace synergy::io {
 

@@ -1,4 +1,4 @@
-#include "io/run_record.hpp"
+#include <synergy/io/run_record.hpp>
 
 #include <cctype>
 #include <cmath>

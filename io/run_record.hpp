@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "core/chain.hpp"
-#include "core/controller.hpp"
-#include "core/ik_optimiser.hpp"
-#include "core/motion.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/motion.hpp>
 
 namespace synergy::io {
 

@@ -1,4 +1,4 @@
-#include "io/skeleton.hpp"
+#include <synergy/io/skeleton.hpp>
 
 #include <cmath>
 #include <numbers>

@@ -1,4 +1,4 @@
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 #include <cerrno>
 #include <cstdio>

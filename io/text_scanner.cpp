@@ -1,10 +1,10 @@
-#include "io/text_scanner.hpp"
+#include <synergy/io/text_scanner.hpp>
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 

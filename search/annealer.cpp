@@ -1,4 +1,4 @@
-#include "search/annealer.hpp"
+#include <synergy/search/annealer.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/validation.hpp"
-#include "search/parallel.hpp"
-#include "search/random.hpp"
+#include <synergy/core/validation.hpp>
+#include <synergy/search/parallel.hpp>
+#include <synergy/search/random.hpp>
 
 namespace synergy::search {
 namespace {

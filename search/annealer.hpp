@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <string>
 
-#include "search/engine.hpp"
-#include "search/fit_summary.hpp"
-#include "search/searcher.hpp"
+#include <synergy/search/engine.hpp>
+#include <synergy/search/fit_summary.hpp>
+#include <synergy/search/searcher.hpp>
 
 namespace synergy::search {
 

@@ -1,12 +1,12 @@
-#include "search/engine.hpp"
+#include <synergy/search/engine.hpp>
 
 #include <chrono>
 #include <stdexcept>
 
 #include <oneapi/tbb/info.h>
-#include "search/parallel.hpp"
+#include <synergy/search/parallel.hpp>
 
-#include "search/searcher.hpp"
+#include <synergy/search/searcher.hpp>
 
 namespace synergy::search {
 

@@ -15,8 +15,8 @@
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
 
-#include "search/fit_summary.hpp"
-#include "search/objective.hpp"
+#include <synergy/search/fit_summary.hpp>
+#include <synergy/search/objective.hpp>
 
 namespace synergy::search {
 

@@ -1,4 +1,4 @@
-#include "search/objective.hpp"
+#include <synergy/search/objective.hpp>
 
 #include <limits>
 #include <stdexcept>

@@ -12,11 +12,11 @@
 
 #include <Eigen/Core>
 
-#include "core/chain.hpp"
-#include "core/controller.hpp"
-#include "core/ik_optimiser.hpp"
-#include "core/motion.hpp"
-#include "core/synergy_model.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/motion.hpp>
+#include <synergy/core/synergy_model.hpp>
 
 namespace synergy::search {
 

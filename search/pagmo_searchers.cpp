@@ -1,4 +1,4 @@
-#include "search/pagmo_searchers.hpp"
+#include <synergy/search/pagmo_searchers.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -18,8 +18,8 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
-#include "core/validation.hpp"
-#include "search/random.hpp"
+#include <synergy/core/validation.hpp>
+#include <synergy/search/random.hpp>
 
 namespace synergy::search {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 #include <string_view>
 
-#include "search/searcher.hpp"
+#include <synergy/search/searcher.hpp>
 
 namespace synergy::search {
 

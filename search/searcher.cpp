@@ -1,11 +1,11 @@
-#include "search/searcher.hpp"
+#include <synergy/search/searcher.hpp>
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/registry.hpp"
-#include "search/annealer.hpp"
-#include "search/pagmo_searchers.hpp"
+#include <synergy/core/registry.hpp>
+#include <synergy/search/annealer.hpp>
+#include <synergy/search/pagmo_searchers.hpp>
 
 namespace synergy::search {
 namespace {

@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
-#include "search/engine.hpp"
-#include "search/fit_summary.hpp"
+#include <synergy/search/engine.hpp>
+#include <synergy/search/fit_summary.hpp>
 
 namespace synergy::search {
 

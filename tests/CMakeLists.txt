@@ -21,6 +21,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(prep)
 add_subdirectory(search)
-add_subdirectory(apps)
+add_subdirectory(study)
 add_subdirectory(cli)

@@ -8,8 +8,8 @@
 #include <kdl/frames.hpp>
 #include <kdl/jntarray.hpp>
 
-#include "core/chain.hpp"
-#include "core/types.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/types.hpp>
 
 namespace synergy::testing {
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "cli_support.hpp"
-#include "io/archive.hpp"
-#include "io/hdf5.hpp"
+#include <synergy/io/archive.hpp>
+#include <synergy/io/hdf5.hpp>
 #include "tests/io/archive_fixtures.hpp"
 
 namespace synergy {

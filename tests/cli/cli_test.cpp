@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "cli_support.hpp"
-#include "core/chain.hpp"
-#include "io/text_file.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/io/text_file.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy {

@@ -14,8 +14,8 @@
 #include <gtest/gtest.h>
 
 #include "cli_support.hpp"
-#include "io/archive.hpp"
-#include "io/synthetic_reaching.hpp"
+#include <synergy/io/archive.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
 
 namespace synergy {
 namespace {
@@ -29,11 +29,11 @@ class SweepCli : public ::testing::Test {
     dir_ = fs::path(::testing::TempDir()) / ("sweep_cli_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    io::SyntheticReachingOptions o;
+    prep::SyntheticReachingOptions o;
     o.subjects = 1;
     {
       std::ofstream out(dir_ / "reaching.csv");
-      write_synthetic_reaching_csv(out, io::generate_synthetic_reaching(o), o);
+      write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
     }
     std::ofstream(dir_ / "study.toml") << "[study]\nname = \"kill\"\nseed = 3\n[[sources]]\nformat = \"synthetic\"\n"
                                           "path = \"reaching.csv\"\ntargets = [1, 4, 9, 12]\n[fit]\nbudget = 160\n"

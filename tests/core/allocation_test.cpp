@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/controller.hpp"
+#include <synergy/core/controller.hpp>
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -1,10 +1,10 @@
-#include "core/chain.hpp"
+#include <synergy/core/chain.hpp>
 
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "core/kinematics.hpp"
+#include <synergy/core/kinematics.hpp>
 #include "random_chains.hpp"
 
 namespace synergy {

@@ -1,10 +1,10 @@
-#include "core/controller.hpp"
+#include <synergy/core/controller.hpp>
 
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "core/distance.hpp"
+#include <synergy/core/distance.hpp>
 
 namespace synergy {
 namespace {

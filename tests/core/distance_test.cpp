@@ -1,4 +1,4 @@
-#include "core/distance.hpp"
+#include <synergy/core/distance.hpp>
 
 #include <gtest/gtest.h>
 

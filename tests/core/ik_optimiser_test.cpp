@@ -1,10 +1,10 @@
-#include "core/ik_optimiser.hpp"
+#include <synergy/core/ik_optimiser.hpp>
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
-#include "core/kinematics.hpp"
+#include <synergy/core/kinematics.hpp>
 #include "random_chains.hpp"
 
 namespace synergy {

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <random>
 
-#include "core/chain.hpp"
+#include <synergy/core/chain.hpp>
 
 namespace synergy::testing {
 

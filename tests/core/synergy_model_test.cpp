@@ -1,4 +1,4 @@
-#include "core/synergy_model.hpp"
+#include <synergy/core/synergy_model.hpp>
 
 #include <cmath>
 

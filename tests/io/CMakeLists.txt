@@ -6,7 +6,7 @@ synergy_add_test(synergy_motion_csv_tests
   SOURCES motion_csv_read_test.cpp
   LIBS io)
 
-# Readers, writers, retargeting and task extraction (real-data tests skip without ../shared/mocap).
+# Readers and writers (real-data tests skip without ../shared/mocap).
 synergy_add_test(synergy_io_tests
   LABELS io
   SOURCES
@@ -17,19 +17,10 @@ synergy_add_test(synergy_io_tests
     malformed_test.cpp
     hugmp_test.cpp
     board_test.cpp
-    retarget_test.cpp
-    task_extraction_test.cpp
-    dataset_test.cpp
   LIBS io)
 
-# The HDF5 archive: layer, records, writer, merge, replay, and kills of a writing child process.
+# The HDF5 archive: layer, records, writer, merge, and kills of a writing child process.
 synergy_add_test(synergy_archive_tests
   LABELS io
   SOURCES archive_test.cpp archive_kill_test.cpp
-  LIBS io)
-
-# Study files (io/study.hpp): parsing, errors with lines and keys, resolution into training groups.
-synergy_add_test(synergy_study_file_tests
-  LABELS io
-  SOURCES study_test.cpp
   LIBS io)

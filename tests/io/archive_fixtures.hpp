@@ -10,11 +10,11 @@
 #include <numbers>
 #include <string>
 
-#include "core/controller.hpp"
-#include "core/distance.hpp"
-#include "core/synergy_model.hpp"
-#include "io/archive.hpp"
-#include "io/run_record.hpp"
+#include <synergy/core/controller.hpp>
+#include <synergy/core/distance.hpp>
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/io/archive.hpp>
+#include <synergy/io/run_record.hpp>
 
 namespace synergy::testing {
 

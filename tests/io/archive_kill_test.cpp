@@ -14,7 +14,7 @@
 #include <thread>
 
 #include "archive_fixtures.hpp"
-#include "io/archive.hpp"
+#include <synergy/io/archive.hpp>
 
 namespace synergy::io {
 namespace {

@@ -1,10 +1,10 @@
-#include "io/arm_extraction.hpp"
+#include <synergy/io/arm_extraction.hpp>
 
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "io/load_motion.hpp"
+#include <synergy/io/load_motion.hpp>
 #include "io_test_support.hpp"
 
 namespace synergy::io {

@@ -1,4 +1,4 @@
-#include "io/asf_amc.hpp"
+#include <synergy/io/asf_amc.hpp>
 
 #include <cmath>
 #include <map>

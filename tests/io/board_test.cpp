@@ -14,7 +14,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "io/hugmp.hpp"
+#include <synergy/io/hugmp.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::io {

@@ -1,4 +1,4 @@
-#include "io/bvh.hpp"
+#include <synergy/io/bvh.hpp>
 
 #include <cmath>
 #include <numbers>

@@ -1,4 +1,4 @@
-#include "io/bvh_writer.hpp"
+#include <synergy/io/bvh_writer.hpp>
 
 #include <array>
 #include <cstdio>
@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
-#include "core/controller.hpp"
-#include "io/bvh.hpp"
-#include "io/load_motion.hpp"
+#include <synergy/core/controller.hpp>
+#include <synergy/io/bvh.hpp>
+#include <synergy/io/load_motion.hpp>
 #include "io_test_support.hpp"
 
 namespace synergy::io {

@@ -1,6 +1,6 @@
 // HuG-MP reader: the exoskeleton chain's signs, parsing, rejection of malformed input, selection,
 // reach+return concatenation, and the shared real files (skipped without ../shared/mocap).
-#include "io/hugmp.hpp"
+#include <synergy/io/hugmp.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/kinematics.hpp"
-#include "io/load_motion.hpp"
-#include "io/text_file.hpp"
+#include <synergy/core/kinematics.hpp>
+#include <synergy/io/load_motion.hpp>
+#include <synergy/io/text_file.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::io {

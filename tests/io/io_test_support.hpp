@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "io/text_file.hpp"
+#include <synergy/io/text_file.hpp>
 #include "test_support.hpp"
 
 namespace synergy::testing {

@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include "fuzz_skeleton.hpp"
-#include "io/asf_amc.hpp"
-#include "io/bvh.hpp"
-#include "io/text_file.hpp"
+#include <synergy/io/asf_amc.hpp>
+#include <synergy/io/bvh.hpp>
+#include <synergy/io/text_file.hpp>
 #include "io_test_support.hpp"
 
 namespace synergy::io {

@@ -1,11 +1,11 @@
-#include "io/motion_csv.hpp"
+#include <synergy/io/motion_csv.hpp>
 
 #include <sstream>
 
 #include <gtest/gtest.h>
 
-#include "core/controller.hpp"
-#include "io/text_file.hpp"
+#include <synergy/core/controller.hpp>
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 namespace {

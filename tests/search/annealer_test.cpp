@@ -1,4 +1,4 @@
-#include "search/annealer.hpp"
+#include <synergy/search/annealer.hpp>
 
 #include <cmath>
 #include <stdexcept>

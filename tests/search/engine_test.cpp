@@ -1,12 +1,12 @@
-#include "search/engine.hpp"
+#include <synergy/search/engine.hpp>
 
 #include <cstring>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-#include "search/annealer.hpp"
-#include "search/searcher.hpp"
+#include <synergy/search/annealer.hpp>
+#include <synergy/search/searcher.hpp>
 #include "search_fixtures.hpp"
 
 namespace synergy::search {

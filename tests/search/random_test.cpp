@@ -1,4 +1,4 @@
-#include "search/random.hpp"
+#include <synergy/search/random.hpp>
 
 #include <cmath>
 #include <set>

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "search/searcher.hpp"
+#include <synergy/search/searcher.hpp>
 #include "search_fixtures.hpp"
 
 namespace synergy::search {

@@ -5,11 +5,11 @@
 #include <memory>
 #include <vector>
 
-#include "core/chain.hpp"
-#include "core/controller.hpp"
-#include "core/ik_optimiser.hpp"
-#include "core/synergy_model.hpp"
-#include "search/objective.hpp"
+#include <synergy/core/chain.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/search/objective.hpp>
 
 namespace synergy::testing {
 

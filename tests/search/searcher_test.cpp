@@ -1,12 +1,12 @@
-#include "search/searcher.hpp"
+#include <synergy/search/searcher.hpp>
 
 #include <algorithm>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
 
-#include "search/pagmo_searchers.hpp"
-#include "search/random.hpp"
+#include <synergy/search/pagmo_searchers.hpp>
+#include <synergy/search/random.hpp>
 #include "search_fixtures.hpp"
 
 namespace synergy::search {

@@ -1,0 +1,59 @@
+// Committing to ARCHIVE.runs/ (docs/archive.md, "Files on disk and crash safety"): every
+// finished run, captured motion and the study's provenance is written as its own small HDF5 file
+// through a temporary name (write, close, fsync, rename, fsync of the folder), so a file named
+// run-<id>.h5 is always complete and a kill at any moment loses at most the files in flight.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <synergy/io/archive_provenance.hpp>
+#include <synergy/io/hdf5.hpp>
+#include <synergy/io/run_record.hpp>
+
+namespace synergy::io {
+
+/// ARCHIVE.runs: the folder of committed files beside an archive.
+std::string runs_folder(const std::string& archive_path);
+
+struct CommitOptions {
+  bool sync = true;  ///< fsync the file and the folder (off only where durability does not matter)
+  h5::DatasetOptions datasets;
+};
+
+/// Commits one run as FOLDER/run-<id>.h5 (temporary file, fsync, rename, fsync of FOLDER); an
+/// existing commit of the same id is replaced atomically. Creates FOLDER if needed.
+void commit_run(const std::string& folder, const RunRecord& run, const CommitOptions& options = {});
+void commit_motion(const std::string& folder, const ReferenceMotion& motion, const CommitOptions& options = {});
+void commit_provenance(const std::string& folder, const Provenance& provenance, const CommitOptions& options = {});
+
+/// Ids of the runs committed in FOLDER (from the file names; a name exists only once complete).
+std::vector<std::string> committed_run_ids(const std::string& folder);
+std::vector<std::string> committed_motion_ids(const std::string& folder);
+/// Removes temporary files left in FOLDER by processes of this host that no longer run.
+int remove_stale_temporaries(const std::string& folder);
+
+/// FOLDER/run-<id>.h5, FOLDER/motion-<id>.h5 and FOLDER/provenance.h5.
+std::string run_file(const std::string& folder, const std::string& id);
+std::string motion_file(const std::string& folder, const std::string& id);
+std::string provenance_file(const std::string& folder);
+
+// Building blocks of a commit, shared with merge_archive (io/archive_merge.hpp).
+/// A unique temporary name in FOLDER for FINAL_NAME: ".tmp~HOST~PID~N~FINAL_NAME".
+std::string temporary_name(const std::string& folder, const std::string& final_name);
+/// fsync of a file or a folder; throws IoError.
+void sync_path(const std::string& path, bool directory);
+/// rename(2) FROM over TO; throws IoError.
+void rename_into_place(const std::string& from, const std::string& to);
+/// Reports a commit step to the fault hook (below) and to SYNERGY_ARCHIVE_KILL_AT.
+void fault(std::string_view step);
+
+/// Test hook: called with the name of each commit step ("run:begin", "run:open", "run:written",
+/// "run:synced", "run:renamed", "run:committed", likewise "motion:*", "merge:written",
+/// "merge:renamed") on the committing thread. The environment variable SYNERGY_ARCHIVE_KILL_AT
+/// ="STEP:N" makes the process SIGKILL itself at the N-th time it reaches STEP. Null removes it.
+void set_archive_fault_hook(std::function<void(std::string_view step)> hook);
+
+}  // namespace synergy::io

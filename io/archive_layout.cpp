@@ -1,0 +1,337 @@
+#include <synergy/io/archive_layout.hpp>
+
+#include <algorithm>
+#include <cstdint>
+
+namespace synergy::io {
+namespace {
+
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Eigen::VectorXd to_eigen(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<double> flatten(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<double> out;
+  out.reserve(points.size() * 3);
+  for (const auto& p : points) out.insert(out.end(), {p.x(), p.y(), p.z()});
+  return out;
+}
+
+std::vector<Eigen::Vector3d> unflatten(const h5::Array<double>& a, const h5::Group& g, const std::string& name) {
+  if (a.shape.size() != 2 || a.shape[1] != 3) throw IoError(g.where("dataset '" + name + "' must be an n × 3 array"));
+  std::vector<Eigen::Vector3d> out(a.shape[0]);
+  for (size_t i = 0; i < out.size(); ++i) out[i] = {a.data[3 * i], a.data[3 * i + 1], a.data[3 * i + 2]};
+  return out;
+}
+
+void units(const h5::Dataset& d, const char* u) { d.set_attr("units", u); }
+
+int to_int(std::int64_t v, const h5::Group& g, const std::string& what) {
+  if (v < INT32_MIN || v > INT32_MAX) throw IoError(g.where(what + " " + std::to_string(v) + " is out of range"));
+  return static_cast<int>(v);
+}
+
+void write_motion_group(const h5::Group& g, const Motion& m, const h5::DatasetOptions& o) {
+  g.set_attr("name", m.name);
+  g.set_attr("rate_hz", m.rate_hz);
+  g.set_attr("frames", m.frames());
+  g.set_attr("points", m.points());
+  std::vector<std::string> roles;
+  for (const Role r : m.roles) roles.emplace_back(role_name(r));
+  g.write_strings("roles", roles);
+  const auto frames = static_cast<size_t>(m.frames()), points = static_cast<size_t>(m.points());
+  // Column f·P + p of the 3 × (F·P) matrix is a row-major (F, P, 3) array in memory.
+  units(g.write_doubles("positions", m.positions.data(), {frames, points, 3}, o), "m");
+  if (m.angles.size() > 0) {
+    const auto dofs = static_cast<size_t>(m.angles.rows());
+    // dofs × frames column-major is a row-major (F, n) array.
+    units(g.write_doubles("angles", m.angles.data(), {static_cast<size_t>(m.angles.cols()), dofs}, o), "rad");
+    g.write_strings("dof_names", m.dof_names);
+  }
+  const h5::Group tags = g.create_group("tags");
+  for (const auto& [k, v] : m.tags) tags.set_attr(k, v);
+}
+
+Motion read_motion_group(const h5::Group& g) {
+  Motion m;
+  m.name = g.attr_string("name");
+  m.rate_hz = g.attr_double("rate_hz");
+  std::vector<Role> roles;
+  for (const std::string& r : g.read_strings("roles")) {
+    const auto role = parse_role(r);
+    if (!role) throw IoError(g.where("unknown role '" + r + "'"));
+    roles.push_back(*role);
+  }
+  const h5::Array<double> pos = g.read_doubles("positions");
+  if (pos.shape.size() != 3 || pos.shape[1] != roles.size() || pos.shape[2] != 3)
+    throw IoError(g.where("positions must be frames × " + std::to_string(roles.size()) + " × 3"));
+  const int frames = static_cast<int>(pos.shape[0]);
+  m.resize(frames, roles);
+  if (!pos.data.empty()) std::copy(pos.data.begin(), pos.data.end(), m.positions.data());
+  if (g.has("angles")) {
+    const h5::Array<double> ang = g.read_doubles("angles");
+    if (ang.shape.size() != 2 || ang.shape[0] != static_cast<size_t>(frames))
+      throw IoError(g.where("angles must be frames × dofs"));
+    m.angles = Eigen::Map<const Eigen::MatrixXd>(ang.data.data(), static_cast<Eigen::Index>(ang.shape[1]), frames);
+    m.dof_names = g.read_strings("dof_names");
+  }
+  if (g.has("tags")) {
+    const h5::Group tags = g.open_group("tags");
+    for (const std::string& k : tags.attr_names()) m.tags[k] = tags.attr_string(k);
+  }
+  return m;
+}
+
+void write_chain_group(const h5::Group& g, const ChainRecord& c) {
+  g.set_attr("name", c.name);
+  g.set_attr("text", c.text);
+  g.write_strings("joint_names", c.joint_names);
+  g.write_strings("joint_roles", c.joint_roles);
+  units(g.write_doubles("joint_offsets", flatten(c.joint_offsets).data(), {c.joint_offsets.size(), 3}), "m");
+  g.write_ints("dof_joint", c.dof_joint);
+  g.write_strings("dof_names", c.dof_names);
+  units(g.write_doubles("dof_axes", flatten(c.dof_axes).data(), {c.dof_axes.size(), 3}), "1");
+  units(g.write_doubles("dof_lower", c.dof_lower), "rad");
+  units(g.write_doubles("dof_upper", c.dof_upper), "rad");
+  units(g.write_doubles("end_offset", {c.end_offset.x(), c.end_offset.y(), c.end_offset.z()}), "m");
+}
+
+ChainRecord read_chain_group(const h5::Group& g) {
+  ChainRecord c;
+  c.name = g.attr_string("name");
+  c.text = g.attr_string("text");
+  c.joint_names = g.read_strings("joint_names");
+  c.joint_roles = g.read_strings("joint_roles");
+  c.joint_offsets = unflatten(g.read_doubles("joint_offsets"), g, "joint_offsets");
+  c.dof_joint = g.read_ints("dof_joint").data;
+  c.dof_names = g.read_strings("dof_names");
+  c.dof_axes = unflatten(g.read_doubles("dof_axes"), g, "dof_axes");
+  c.dof_lower = g.read_doubles("dof_lower").data;
+  c.dof_upper = g.read_doubles("dof_upper").data;
+  const auto e = g.read_doubles("end_offset").data;
+  if (e.size() != 3) throw IoError(g.where("end_offset must have 3 entries"));
+  c.end_offset = {e[0], e[1], e[2]};
+  return c;
+}
+
+const char* const kFixedCell[] = {"model", "ik", "searcher", "training_set", "seed"};
+
+CellCoordinates read_cell(const h5::Group& run) {
+  const h5::Group g = run.open_group("cell");
+  CellCoordinates c;
+  c.model = g.attr_string("model");
+  c.ik = g.attr_string("ik");
+  c.searcher = g.attr_string("searcher");
+  c.training_set = g.attr_string("training_set");
+  c.seed = g.attr_uint("seed");
+  for (const std::string& k : g.attr_names())
+    if (std::find(std::begin(kFixedCell), std::end(kFixedCell), k) == std::end(kFixedCell))
+      c.extra[k] = g.attr_string(k);
+  return c;
+}
+
+RunStatus parse_status(const h5::Group& g) {
+  const std::string s = g.attr_string("status");
+  if (s == "ok") return RunStatus::Ok;
+  if (s == "failed") return RunStatus::Failed;
+  throw IoError(g.where("status '" + s + "' is neither 'ok' nor 'failed'"));
+}
+
+}  // namespace
+
+void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOptions& o) {
+  if (const std::string e = validate(run); !e.empty()) throw IoError(runs.where(e));
+  const h5::Group g = runs.create_group(run.run_id);
+  g.set_attr("run_id", run.run_id);
+  g.set_attr("status", std::string(run_status_name(run.status)));
+  g.set_attr("message", run.message);
+  g.set_attr("stop_reason", run.stop_reason);
+  g.set_attr("wall_time_s", run.wall_time_s);
+  g.set_attr("evaluations", run.evaluations);
+  g.set_attr("model", run.model);
+  g.set_attr("ik", run.ik);
+  g.set_attr("best_distance_m", run.best_distance);
+
+  const h5::Group cell = g.create_group("cell");
+  cell.set_attr("model", run.cell.model);
+  cell.set_attr("ik", run.cell.ik);
+  cell.set_attr("searcher", run.cell.searcher);
+  cell.set_attr("training_set", run.cell.training_set);
+  cell.set_attr("seed", run.cell.seed);
+  for (const auto& [k, v] : run.cell.extra) cell.set_attr(k, v);
+
+  g.write_doubles("best_parameters", to_vector(run.best_parameters));
+  g.write_strings("parameter_names", run.parameter_names);
+  g.write_doubles("parameter_lower", to_vector(run.parameter_lower));
+  g.write_doubles("parameter_upper", to_vector(run.parameter_upper));
+
+  const h5::Group h = g.create_group("history");
+  const size_t n = run.history.size();
+  std::vector<std::int64_t> generation(n), evaluations(n);
+  std::vector<double> best(n), mean(n), worst(n), acceptance(n), step(n);
+  for (size_t i = 0; i < n; ++i) {
+    const GenerationRecord& r = run.history[i];
+    generation[i] = r.generation;
+    evaluations[i] = r.evaluations;
+    best[i] = r.best;
+    mean[i] = r.mean;
+    worst[i] = r.worst;
+    acceptance[i] = r.acceptance_rate;
+    step[i] = r.step_size;
+  }
+  h.write_ints("generation", generation, o);
+  h.write_ints("evaluations", evaluations, o);
+  units(h.write_doubles("best", best, o), "m");
+  units(h.write_doubles("mean", mean, o), "m");
+  units(h.write_doubles("worst", worst, o), "m");
+  units(h.write_doubles("acceptance_rate", acceptance, o), "1");
+  units(h.write_doubles("step_size", step, o), "parameter units");
+
+  const h5::Group ik = g.create_group("ik");
+  ik.set_attr("name", run.ik);
+  ik.set_attr("jt_gain", run.ik_options.jt_gain);
+  ik.set_attr("njt_speed", run.ik_options.njt_speed);
+  ik.set_attr("svd_gain", run.ik_options.svd_gain);
+  ik.set_attr("svd_min_singular", run.ik_options.svd_min_singular);
+  ik.set_attr("dls_gain", run.ik_options.dls_gain);
+  ik.set_attr("dls_damping", run.ik_options.dls_damping);
+
+  const h5::Group c = g.create_group("controller");
+  c.set_attr("rate_hz", run.controller.rate_hz);
+  c.set_attr("dt_s", 1.0 / run.controller.rate_hz);
+  c.set_attr("reach_tolerance", run.controller.reach_tolerance);
+  c.set_attr("clamp_limits", run.controller.clamp_limits);
+  c.set_attr("hold_on_reach", run.controller.hold_on_reach);
+  c.set_attr("max_frames", run.controller.max_frames);
+  c.set_attr("stall_speed", run.controller.stall_speed);
+  c.set_attr("stall_frames", run.controller.stall_frames);
+
+  const h5::Group ss = g.create_group("syntheses");
+  ss.set_attr("count", static_cast<std::int64_t>(run.syntheses.size()));
+  for (size_t i = 0; i < run.syntheses.size(); ++i) {
+    const SynthesisRecord& s = run.syntheses[i];
+    const h5::Group sg = ss.create_group(std::to_string(i));
+    sg.set_attr("motion_id", s.motion_id);
+    sg.set_attr("frames", s.frames);
+    sg.set_attr("distance_m", s.distance);
+    sg.set_attr("stop_reason", s.stop_reason);
+    sg.set_attr("held_from_frame", s.held_from_frame);
+    sg.set_attr("final_error_m", s.final_error);
+    units(sg.write_doubles("theta0", to_vector(s.theta0)), "rad");
+    std::vector<double> targets;
+    std::vector<std::int64_t> begins;
+    for (const SubMovement& m : s.task.targets) {
+      targets.insert(targets.end(), {m.target.x(), m.target.y(), m.target.z()});
+      begins.push_back(m.begin_frame);
+    }
+    units(sg.write_doubles("targets", targets.data(), {s.task.targets.size(), 3}), "m");
+    units(sg.write_ints("begin_frames", begins), "frame");
+    write_chain_group(sg.create_group("chain"), s.chain);
+    write_motion_group(sg.create_group("motion"), s.motion, o);
+  }
+}
+
+RunRecord read_run(const h5::Group& runs, const std::string& id) {
+  const h5::Group g = runs.open_group(id);
+  RunRecord run;
+  run.run_id = g.attr_string("run_id");
+  run.status = parse_status(g);
+  run.message = g.attr_string("message");
+  run.stop_reason = g.attr_string("stop_reason");
+  run.wall_time_s = g.attr_double("wall_time_s");
+  run.evaluations = g.attr_int("evaluations");
+  run.model = g.attr_string("model");
+  run.ik = g.attr_string("ik");
+  run.best_distance = g.attr_double("best_distance_m");
+  run.cell = read_cell(g);
+  run.best_parameters = to_eigen(g.read_doubles("best_parameters").data);
+  run.parameter_names = g.read_strings("parameter_names");
+  run.parameter_lower = to_eigen(g.read_doubles("parameter_lower").data);
+  run.parameter_upper = to_eigen(g.read_doubles("parameter_upper").data);
+
+  const h5::Group h = g.open_group("history");
+  const auto generation = h.read_ints("generation").data;
+  const auto evaluations = h.read_ints("evaluations").data;
+  const auto best = h.read_doubles("best").data, mean = h.read_doubles("mean").data,
+             worst = h.read_doubles("worst").data, acceptance = h.read_doubles("acceptance_rate").data,
+             step = h.read_doubles("step_size").data;
+  const size_t n = generation.size();
+  if (evaluations.size() != n || best.size() != n || mean.size() != n || worst.size() != n || acceptance.size() != n ||
+      step.size() != n)
+    throw IoError(h.where("history datasets differ in length"));
+  run.history.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    run.history[i] = {generation[i], evaluations[i], best[i], mean[i], worst[i], acceptance[i], step[i]};
+
+  const h5::Group ik = g.open_group("ik");
+  run.ik_options.jt_gain = ik.attr_double("jt_gain");
+  run.ik_options.njt_speed = ik.attr_double("njt_speed");
+  run.ik_options.svd_gain = ik.attr_double("svd_gain");
+  run.ik_options.svd_min_singular = ik.attr_double("svd_min_singular");
+  run.ik_options.dls_gain = ik.attr_double("dls_gain");
+  run.ik_options.dls_damping = ik.attr_double("dls_damping");
+
+  const h5::Group c = g.open_group("controller");
+  run.controller.rate_hz = c.attr_double("rate_hz");
+  run.controller.reach_tolerance = c.attr_double("reach_tolerance");
+  run.controller.clamp_limits = c.attr_bool("clamp_limits");
+  run.controller.hold_on_reach = c.attr_bool("hold_on_reach");
+  run.controller.max_frames = to_int(c.attr_int("max_frames"), c, "max_frames");
+  run.controller.stall_speed = c.attr_double("stall_speed");
+  run.controller.stall_frames = to_int(c.attr_int("stall_frames"), c, "stall_frames");
+
+  const h5::Group ss = g.open_group("syntheses");
+  const std::int64_t count = ss.attr_int("count");
+  for (std::int64_t i = 0; i < count; ++i) {
+    const h5::Group sg = ss.open_group(std::to_string(i));
+    SynthesisRecord s;
+    s.motion_id = sg.attr_string("motion_id");
+    s.frames = to_int(sg.attr_int("frames"), sg, "frames");
+    s.distance = sg.attr_double("distance_m");
+    s.stop_reason = sg.attr_string("stop_reason");
+    s.held_from_frame = to_int(sg.attr_int("held_from_frame"), sg, "held_from_frame");
+    s.final_error = sg.attr_double("final_error_m");
+    s.theta0 = to_eigen(sg.read_doubles("theta0").data);
+    const h5::Array<double> targets = sg.read_doubles("targets");
+    const auto begins = sg.read_ints("begin_frames").data;
+    const auto points = unflatten(targets, sg, "targets");
+    if (points.size() != begins.size()) throw IoError(sg.where("targets and begin_frames differ in length"));
+    for (size_t k = 0; k < points.size(); ++k)
+      s.task.targets.push_back({points[k], to_int(begins[k], sg, "begin frame")});
+    s.chain = read_chain_group(sg.open_group("chain"));
+    s.motion = read_motion_group(sg.open_group("motion"));
+    run.syntheses.push_back(std::move(s));
+  }
+  return run;
+}
+
+RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
+  const h5::Group g = runs.open_group(id);
+  RunSummary s;
+  s.run_id = g.attr_string("run_id");
+  s.cell = read_cell(g);
+  s.status = parse_status(g);
+  s.message = g.attr_string("message");
+  s.stop_reason = g.attr_string("stop_reason");
+  s.best_distance = g.attr_double("best_distance_m");
+  s.wall_time_s = g.attr_double("wall_time_s");
+  s.evaluations = g.attr_int("evaluations");
+  s.best_parameters = to_eigen(g.read_doubles("best_parameters").data);
+  s.source = g.file_name();
+  return s;
+}
+
+void write_motion(const h5::Group& motions, const ReferenceMotion& motion, const h5::DatasetOptions& o) {
+  if (const std::string e = validate_id(motion.id); !e.empty()) throw IoError(motions.where("motion " + e));
+  if (const std::string e = motion.motion.validate(); !e.empty())
+    throw IoError(motions.where("motion '" + motion.id + "': " + e));
+  write_motion_group(motions.create_group(motion.id), motion.motion, o);
+}
+
+ReferenceMotion read_motion(const h5::Group& motions, const std::string& id) {
+  return {id, read_motion_group(motions.open_group(id))};
+}
+
+}  // namespace synergy::io

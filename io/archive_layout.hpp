@@ -1,0 +1,38 @@
+// The archive's layout (docs/archive.md) on open HDF5 groups: one run under /runs/<run-id>, one
+// captured motion under /motions/<id>. The same functions write the per-run files of ARCHIVE.runs/
+// and read the consolidated archive.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include <synergy/io/hdf5.hpp>
+#include <synergy/io/run_record.hpp>
+
+namespace synergy::io {
+
+/// Writes /runs/<id> below `runs` (the "runs" group). Throws IoError when validate(run) fails.
+void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOptions& options = {});
+RunRecord read_run(const h5::Group& runs, const std::string& id);
+void write_motion(const h5::Group& motions, const ReferenceMotion& motion, const h5::DatasetOptions& options = {});
+ReferenceMotion read_motion(const h5::Group& motions, const std::string& id);
+
+/// A run's cell, status and results without its history and syntheses (for listings, reports and
+/// the later phases of a resumed sweep).
+struct RunSummary {
+  std::string run_id;
+  CellCoordinates cell;
+  RunStatus status = RunStatus::Ok;
+  std::string message;
+  std::string stop_reason;
+  double best_distance = 0.0;
+  double wall_time_s = 0.0;
+  std::int64_t evaluations = 0;
+  Eigen::VectorXd best_parameters;
+  std::string source;  ///< file it was read from
+};
+RunSummary read_run_summary(const h5::Group& runs, const std::string& id);
+
+}  // namespace synergy::io

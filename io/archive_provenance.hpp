@@ -1,0 +1,43 @@
+// Provenance of an archive: which code, on which host, when, from what study (the root
+// attributes of docs/archive.md), and the check of an archive's format version.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <synergy/io/hdf5.hpp>
+
+namespace synergy::io {
+
+/// Version of the layout written by this code; readers refuse newer major layouts.
+inline constexpr int kArchiveFormatVersion = 1;
+
+/// Root attributes of an archive: which code, where, when and from what study.
+struct Provenance {
+  int format_version = kArchiveFormatVersion;
+  std::string program_version;  ///< synergy version ("0.1.0")
+  std::string git_commit;       ///< commit of the source tree at build time
+  bool git_dirty = false;       ///< the tree had uncommitted changes
+  std::string hdf5_version;
+  std::string host;
+  std::string start_time;       ///< ISO 8601 UTC, "2026-12-13T04:22:39Z"
+  std::string end_time;         ///< empty until the study finishes
+  std::string study_file;       ///< the study file verbatim
+  std::string resolved_config;  ///< the configuration after defaults and overrides
+  std::uint64_t master_seed = 0;
+};
+
+/// Provenance of this build and host, start_time = now.
+Provenance current_provenance();
+/// Now as ISO 8601 UTC with seconds.
+std::string utc_now();
+/// This host's name, with characters outside [A-Za-z0-9.-] replaced by '_' ("unknown" if none).
+std::string host_name();
+
+void write_provenance(const h5::Group& root, const Provenance& provenance);
+Provenance read_provenance(const h5::Group& root);
+
+/// Throws IoError unless `root` carries a format_version this program reads.
+void check_format(const h5::Group& root);
+
+}  // namespace synergy::io

@@ -1,0 +1,169 @@
+#include <synergy/io/archive_writer.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+
+namespace synergy::io {
+namespace fs = std::filesystem;
+
+std::string ArchiveWriterOptions::validate() const {
+  if (queue_capacity < 1) return "queue_capacity: 0: must be >= 1";
+  if (const std::string e = commit.datasets.validate(); !e.empty()) return "commit.datasets." + e;
+  return {};
+}
+
+ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, ArchiveWriterOptions options)
+    : archive_(std::move(archive_path)),
+      folder_(runs_folder(archive_)),
+      provenance_(std::move(provenance)),
+      options_(std::move(options)) {
+  if (const std::string e = options_.validate(); !e.empty()) throw IoError(archive_ + ": writer options: " + e);
+  std::error_code ec;
+  const bool have_archive = fs::is_regular_file(archive_, ec);
+  if (!options_.resume) {
+    if (fs::exists(archive_, ec)) throw IoError(archive_ + ": exists (resume it or choose another output)");
+    if (!committed_run_ids(folder_).empty())
+      throw IoError(folder_ + ": holds committed runs of an earlier study (resume it or choose another output)");
+  }
+  fs::create_directories(folder_, ec);
+  if (ec) throw IoError(folder_ + ": cannot create the folder: " + ec.message());
+  remove_stale_temporaries(folder_);
+  for (const std::string& id : committed_run_ids(folder_)) committed_.insert(id);
+  for (const std::string& id : committed_motion_ids(folder_)) motions_.insert(id);
+  bool keep = false;
+  if (options_.resume) {
+    if (have_archive) {
+      const h5::File f = h5::File::open_read(archive_);
+      if (f.has_group("runs"))
+        for (const std::string& id : f.open_group("runs").children()) committed_.insert(id);
+      if (f.has_group("motions"))
+        for (const std::string& id : f.open_group("motions").children()) motions_.insert(id);
+      provenance_ = read_provenance(f);
+      keep = true;
+    }
+    if (fs::is_regular_file(provenance_file(folder_), ec)) {
+      provenance_ = read_provenance(h5::File::open_read(provenance_file(folder_)));
+      keep = true;
+    }
+  }
+  provenance_.end_time.clear();
+  if (!keep) commit_provenance(folder_, provenance_, options_.commit);
+  thread_ = std::thread([this] { loop(); });
+}
+
+ArchiveWriter::~ArchiveWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void ArchiveWriter::loop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+    if (queue_.empty()) return;
+    Item item = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    changed_.notify_all();  // room in the queue
+    std::exception_ptr error;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      if (item.is_run)
+        commit_run(folder_, item.run, options_.commit);
+      else
+        commit_motion(folder_, item.motion, options_.commit);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    lock.lock();
+    busy_ = false;
+    if (error) {
+      if (!error_) error_ = error;
+      queue_.clear();
+    } else if (item.is_run) {
+      committed_.insert(item.run.run_id);
+      ++stats_.runs;
+      stats_.commit_seconds += seconds;
+      stats_.max_commit_seconds = std::max(stats_.max_commit_seconds, seconds);
+    } else {
+      ++stats_.motions;
+    }
+    changed_.notify_all();
+  }
+}
+
+void ArchiveWriter::rethrow_locked() const {
+  if (error_) std::rethrow_exception(error_);
+}
+
+std::vector<std::string> ArchiveWriter::committed_runs() const {
+  std::lock_guard lock(mutex_);
+  return {committed_.begin(), committed_.end()};
+}
+
+bool ArchiveWriter::is_committed(const std::string& run_id) const {
+  std::lock_guard lock(mutex_);
+  return committed_.count(run_id) > 0;
+}
+
+void ArchiveWriter::add_motion(ReferenceMotion motion) {
+  if (const std::string e = validate_id(motion.id); !e.empty()) throw IoError(folder_ + ": motion " + e);
+  if (const std::string e = motion.motion.validate(); !e.empty())
+    throw IoError(folder_ + ": motion '" + motion.id + "': " + e);
+  std::unique_lock lock(mutex_);
+  rethrow_locked();
+  if (finished_) throw std::logic_error("ArchiveWriter::add_motion after finish()");
+  if (!motions_.insert(motion.id).second) return;
+  changed_.wait(lock, [&] { return queue_.size() < options_.queue_capacity || error_; });
+  rethrow_locked();
+  Item item;
+  item.is_run = false;
+  item.motion = std::move(motion);
+  queue_.push_back(std::move(item));
+  changed_.notify_all();
+}
+
+void ArchiveWriter::submit(RunRecord run) {
+  if (const std::string e = validate(run); !e.empty()) throw IoError(folder_ + ": " + e);
+  std::unique_lock lock(mutex_);
+  rethrow_locked();
+  if (finished_) throw std::logic_error("ArchiveWriter::submit after finish()");
+  changed_.wait(lock, [&] { return queue_.size() < options_.queue_capacity || error_; });
+  rethrow_locked();
+  Item item;
+  item.run = std::move(run);
+  queue_.push_back(std::move(item));
+  changed_.notify_all();
+}
+
+void ArchiveWriter::flush() {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+  rethrow_locked();
+}
+
+MergeSummary ArchiveWriter::finish() {
+  flush();
+  {
+    std::lock_guard lock(mutex_);
+    finished_ = true;
+  }
+  provenance_.end_time = utc_now();
+  commit_provenance(folder_, provenance_, options_.commit);
+  if (!options_.merge_on_finish) return {};
+  return merge_archive(archive_, {}, options_.commit);
+}
+
+ArchiveWriter::Stats ArchiveWriter::stats() const {
+  std::lock_guard lock(mutex_);
+  return stats_;
+}
+
+}  // namespace synergy::io

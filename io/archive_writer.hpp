@@ -1,0 +1,91 @@
+// The one writer of an archive: worker threads hand it finished records through a bounded queue
+// and never touch HDF5; a single writer thread commits each to ARCHIVE.runs/ (io/archive_commit.hpp)
+// and finish() consolidates the archive (io/archive_merge.hpp).
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <synergy/io/archive_commit.hpp>
+#include <synergy/io/archive_merge.hpp>
+#include <synergy/io/archive_provenance.hpp>
+#include <synergy/io/run_record.hpp>
+
+namespace synergy::io {
+
+struct ArchiveWriterOptions {
+  bool resume = false;              ///< continue an interrupted study: keep what ARCHIVE.runs/ holds
+  std::size_t queue_capacity = 16;  ///< submit() blocks while this many records wait
+  bool merge_on_finish = true;      ///< finish() consolidates into the archive file
+  CommitOptions commit;
+
+  std::string validate() const;
+};
+
+/// The one writer of an archive. submit() and add_motion() may be called from any thread; they
+/// validate and enqueue, and a single writer thread commits. A failure on the writer thread is
+/// rethrown by the next submit(), flush() or finish(); records already committed stay committed.
+class ArchiveWriter {
+ public:
+  /// Opens ARCHIVE.runs/ (creating it). Without `resume`, throws IoError when ARCHIVE or a
+  /// non-empty ARCHIVE.runs/ exists. With it, the folder's provenance (if any) is kept.
+  ArchiveWriter(std::string archive_path, Provenance provenance, ArchiveWriterOptions options = {});
+  ~ArchiveWriter();  ///< commits what is queued and stops; does not merge
+  ArchiveWriter(const ArchiveWriter&) = delete;
+  ArchiveWriter& operator=(const ArchiveWriter&) = delete;
+
+  const std::string& archive_path() const { return archive_; }
+  const std::string& folder() const { return folder_; }
+  const Provenance& provenance() const { return provenance_; }
+
+  /// Run ids committed (before this writer opened, when resuming, and since), sorted.
+  std::vector<std::string> committed_runs() const;
+  bool is_committed(const std::string& run_id) const;
+
+  /// Queues a captured motion; ids already committed or queued are ignored.
+  void add_motion(ReferenceMotion motion);
+  /// Queues a finished run. Throws IoError for an invalid record or an earlier writer failure.
+  void submit(RunRecord run);
+  /// Waits until everything queued is committed.
+  void flush();
+  /// flush(), records the end time, and merges into the archive (when merge_on_finish).
+  MergeSummary finish();
+
+  struct Stats {
+    std::int64_t runs = 0;
+    std::int64_t motions = 0;
+    double commit_seconds = 0.0;      ///< total time spent committing runs
+    double max_commit_seconds = 0.0;  ///< slowest single run commit
+  };
+  Stats stats() const;
+
+ private:
+  struct Item {
+    bool is_run = true;
+    RunRecord run;
+    ReferenceMotion motion;
+  };
+  void loop();
+  void rethrow_locked() const;
+
+  std::string archive_, folder_;
+  Provenance provenance_;
+  ArchiveWriterOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Item> queue_;
+  bool busy_ = false, stopping_ = false, finished_ = false;
+  std::exception_ptr error_;
+  std::set<std::string> committed_, motions_;
+  Stats stats_;
+  std::thread thread_;
+};
+
+}  // namespace synergy::io

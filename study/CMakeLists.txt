@@ -1,0 +1,13 @@
+# study: study files and their resolution into training groups, the sweep runner, generalisation
+# studies, reports and replay. Between search/io/prep and the command-line tool.
+synergy_library(study
+  SOURCES
+    config.cpp
+    sources.cpp
+    sweep.cpp
+    generalise.cpp
+    report.cpp
+    replay.cpp
+  PUBLIC_LIBS core io prep search
+  # Study files are TOML (toml++).
+  PRIVATE_LIBS tomlplusplus::tomlplusplus)

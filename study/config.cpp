@@ -1,0 +1,430 @@
+#include <synergy/study/config.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include <synergy/io/hugmp.hpp>
+#include <synergy/io/load_motion.hpp>
+#include <synergy/io/run_record.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/prep/segmentation.hpp>
+#include <synergy/io/text_file.hpp>
+
+namespace fs = std::filesystem;
+
+namespace synergy::study {
+namespace {
+
+/// Reads one TOML table, remembering which keys were used so unknown ones become errors.
+class Table {
+ public:
+  Table(const toml::table& table, std::string file, std::string prefix)
+      : table_(table), file_(std::move(file)), prefix_(std::move(prefix)) {}
+
+  [[noreturn]] void fail(const toml::node& node, const std::string& key, const std::string& what) const {
+    throw io::IoError(io::where(file_, static_cast<long>(node.source().begin.line), qualified(key) + ": " + what));
+  }
+  [[noreturn]] void fail_here(const std::string& what) const {
+    throw io::IoError(io::where(file_, static_cast<long>(table_.source().begin.line), what));
+  }
+  std::string qualified(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+
+  const toml::node* get(const std::string& key) {
+    used_.insert(key);
+    return table_.get(key);
+  }
+
+  std::optional<std::string> string(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_string()) fail(*n, key, "expected a string");
+    return std::string(*n->value<std::string>());
+  }
+  std::optional<double> number(const std::string& key, double lo, double hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    double v = 0.0;
+    if (n->is_integer()) v = static_cast<double>(*n->value<std::int64_t>());
+    else if (n->is_floating_point()) v = *n->value<double>();
+    else fail(*n, key, "expected a number");
+    if (!std::isfinite(v) || v < lo || v > hi) {
+      std::ostringstream msg;
+      msg << v << " is outside [" << lo << ", " << hi << "]";
+      fail(*n, key, msg.str());
+    }
+    return v;
+  }
+  std::optional<std::int64_t> integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_integer()) fail(*n, key, "expected an integer");
+    const std::int64_t v = *n->value<std::int64_t>();
+    if (v < lo || v > hi) fail(*n, key, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  std::optional<bool> boolean(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    if (!n->is_boolean()) fail(*n, key, "expected true or false");
+    return *n->value<bool>();
+  }
+  /// A string or an array of strings.
+  std::optional<std::vector<std::string>> strings(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    std::vector<std::string> out;
+    if (n->is_string()) return std::vector<std::string>{std::string(*n->value<std::string>())};
+    const toml::array* a = n->as_array();
+    if (!a) fail(*n, key, "expected a string or an array of strings");
+    for (const toml::node& e : *a) {
+      if (!e.is_string()) fail(e, key, "expected an array of strings");
+      out.emplace_back(*e.value<std::string>());
+    }
+    return out;
+  }
+  /// An integer or an array of integers in [lo, hi].
+  std::optional<std::vector<std::int64_t>> integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    std::vector<std::int64_t> out;
+    const auto take = [&](const toml::node& e) {
+      if (!e.is_integer()) fail(e, key, "expected an integer or an array of integers");
+      const std::int64_t v = *e.value<std::int64_t>();
+      if (v < lo || v > hi) fail(e, key, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      out.push_back(v);
+    };
+    if (const toml::array* a = n->as_array()) {
+      for (const toml::node& e : *a) take(e);
+    } else {
+      take(*n);
+    }
+    return out;
+  }
+  /// Integers or strings, as strings ("targets = [1, 3]" or ["R"]).
+  std::optional<std::vector<std::string>> codes(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return std::nullopt;
+    std::vector<std::string> out;
+    const auto take = [&](const toml::node& e) {
+      if (e.is_integer()) out.push_back(std::to_string(*e.value<std::int64_t>()));
+      else if (e.is_string()) out.emplace_back(*e.value<std::string>());
+      else fail(e, key, "expected integers or strings");
+    };
+    if (const toml::array* a = n->as_array()) {
+      for (const toml::node& e : *a) take(e);
+    } else {
+      take(*n);
+    }
+    return out;
+  }
+  const toml::table* table(const std::string& key) {
+    const toml::node* n = get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) fail(*n, key, "expected a table");
+    return n->as_table();
+  }
+  /// Every key not read is an error.
+  void finish() const {
+    for (auto&& [k, v] : table_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) fail(v, key, "unknown key");
+    }
+  }
+  const toml::table& raw() const { return table_; }
+
+ private:
+  const toml::table& table_;
+  std::string file_, prefix_;
+  std::set<std::string> used_;
+};
+
+std::string resolve_path(const std::string& base, const std::string& p) {
+  if (p.empty()) return p;
+  const fs::path path(p);
+  return (path.is_absolute() ? path : fs::path(base) / path).lexically_normal().string();
+}
+
+void check_names(Table& t, const toml::node* node, const std::string& key, const std::vector<std::string>& values,
+                 const std::vector<std::string>& known, const char* what) {
+  for (const std::string& v : values)
+    if (std::find(known.begin(), known.end(), v) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      t.fail(*node, key, std::string("unknown ") + what + " '" + v + "' (known: " + list + ")");
+    }
+}
+
+void parse_ik(Table t, IkOptions& o) {
+  if (auto v = t.number("jt_gain", 1e-9, 1e9)) o.jt_gain = *v;
+  if (auto v = t.number("njt_speed", 1e-9, 1e3)) o.njt_speed = *v;
+  if (auto v = t.number("svd_gain", 1e-9, 1e6)) o.svd_gain = *v;
+  if (auto v = t.number("svd_min_singular", 0, 10)) o.svd_min_singular = *v;
+  if (auto v = t.number("dls_gain", 1e-9, 1e6)) o.dls_gain = *v;
+  if (auto v = t.number("dls_damping", 0, 10)) o.dls_damping = *v;
+  t.finish();
+}
+
+void parse_controller(Table t, ControllerOptions& o) {
+  if (auto v = t.number("reach_tolerance", 0, 1)) o.reach_tolerance = *v;
+  if (auto v = t.boolean("clamp_limits")) o.clamp_limits = *v;
+  if (auto v = t.boolean("hold_on_reach")) o.hold_on_reach = *v;
+  t.finish();
+}
+
+void parse_arm(Table t, ArmDimensions& a) {
+  if (auto v = t.number("clavicle", 0, 2)) a.clavicle = *v;
+  if (auto v = t.number("upper_arm", 1e-3, 2)) a.upper_arm = *v;
+  if (auto v = t.number("forearm", 1e-3, 2)) a.forearm = *v;
+  if (auto v = t.number("hand", 0, 2)) a.hand = *v;
+  t.finish();
+}
+
+MotionSource parse_source(Table t, const std::string& data_root) {
+  MotionSource s;
+  s.line = static_cast<long>(t.raw().source().begin.line);
+  const auto format = t.string("format");
+  if (!format) t.fail_here(t.qualified("format") + ": missing (hugmp, synthetic, amc or bvh)");
+  s.format = *format;
+  if (s.format != "hugmp" && s.format != "synthetic" && s.format != "amc" && s.format != "bvh")
+    t.fail(*t.get("format"), "format", "unknown format '" + s.format + "' (hugmp, synthetic, amc or bvh)");
+  const auto path = t.string("path");
+  if (!path) t.fail_here(t.qualified("path") + ": missing");
+  s.path = resolve_path(data_root, *path);
+  if (auto v = t.string("skeleton")) s.skeleton = resolve_path(data_root, *v);
+  if (auto v = t.string("arm")) {
+    if (*v != "right" && *v != "left") t.fail(*t.get("arm"), "arm", "expected \"right\" or \"left\"");
+    s.right_arm = *v == "right";
+  }
+  if (auto v = t.strings("subjects")) s.select.subjects = *v;
+  if (auto v = t.integers("tasks", 1, 1000)) s.select.tasks.assign(v->begin(), v->end());
+  if (auto v = t.integers("repetitions", 1, 100000)) s.select.repetitions.assign(v->begin(), v->end());
+  if (auto v = t.integers("motion_ids", 1, 100000)) s.select.motion_ids.assign(v->begin(), v->end());
+  if (auto v = t.strings("kinds")) s.select.kinds = *v;
+  if (auto v = t.codes("targets")) s.select.targets = *v;
+  if (auto v = t.boolean("pair_with_return")) s.select.pair_with_return = *v;
+  if (auto v = t.string("segment")) {
+    if (*v != "all" && *v != "reach") t.fail(*t.get("segment"), "segment", "expected \"all\" or \"reach\"");
+    s.select.segment = *v;
+  }
+  if (auto v = t.integer("limit", 0, 1'000'000)) s.select.limit = static_cast<int>(*v);
+  if (s.select.pair_with_return && s.format != "hugmp")
+    t.fail(*t.get("pair_with_return"), "pair_with_return", "only hugmp sources pair reaches with returns");
+  t.finish();
+  return s;
+}
+
+}  // namespace
+
+std::string_view grouping_name(Grouping grouping) {
+  switch (grouping) {
+    case Grouping::Motion: return "motion";
+    case Grouping::Subject: return "subject";
+    case Grouping::Target: return "target";
+    case Grouping::All: return "all";
+  }
+  return "unknown";
+}
+
+std::string_view transfer_scheme_name(TransferScheme scheme) {
+  switch (scheme) {
+    case TransferScheme::LeaveOneTargetOut: return "leave_one_target_out";
+    case TransferScheme::LeaveOneSubjectOut: return "leave_one_subject_out";
+    case TransferScheme::NearestTarget: return "nearest_target";
+    case TransferScheme::InterpolatedTarget: return "interpolated_target";
+  }
+  return "unknown";
+}
+
+std::vector<TransferScheme> transfer_schemes() {
+  return {TransferScheme::LeaveOneTargetOut, TransferScheme::LeaveOneSubjectOut, TransferScheme::NearestTarget,
+          TransferScheme::InterpolatedTarget};
+}
+
+StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
+  StudyConfig c;
+  c.file = file;
+  c.text = text;
+  c.base_dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw io::IoError(io::where(file, static_cast<long>(e.source().begin.line), std::string(e.description())));
+  }
+  Table top(root, file, "");
+  // [study]
+  if (const toml::table* t = top.table("study")) {
+    Table s(*t, file, "study");
+    if (auto v = s.string("name")) c.name = *v;
+    if (auto v = s.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) c.seed = static_cast<std::uint64_t>(*v);
+    if (auto v = s.string("output")) c.output = *v;
+    s.finish();
+  } else {
+    throw io::IoError(io::where(file, 0, "missing [study] table"));
+  }
+  if (c.name.empty()) c.name = fs::path(file).stem().string();
+  // [data]
+  std::string root_dir = c.base_dir;
+  if (const toml::table* t = top.table("data")) {
+    Table d(*t, file, "data");
+    if (auto v = d.string("root")) root_dir = resolve_path(c.base_dir, *v);
+    d.finish();
+  }
+  c.data_root = data_root.empty() ? root_dir : fs::absolute(data_root).lexically_normal().string();
+  c.output = resolve_path(c.base_dir, c.output.empty() ? c.name + ".h5" : c.output);
+  // [[sources]]
+  const toml::node* sources = top.get("sources");
+  if (!sources) throw io::IoError(io::where(file, 0, "missing [[sources]]: a study needs at least one motion source"));
+  const toml::array* arr = sources->as_array();
+  if (!arr || arr->empty()) top.fail(*sources, "sources", "expected one or more [[sources]] tables");
+  for (const toml::node& n : *arr) {
+    if (!n.is_table()) top.fail(n, "sources", "expected [[sources]] tables");
+    c.sources.push_back(parse_source(Table(*n.as_table(), file, "sources"), c.data_root));
+  }
+  // [fit]
+  if (const toml::table* t = top.table("fit")) {
+    Table f(*t, file, "fit");
+    if (auto v = f.string("grouping")) {
+      if (*v == "motion") c.grouping = Grouping::Motion;
+      else if (*v == "subject") c.grouping = Grouping::Subject;
+      else if (*v == "target") c.grouping = Grouping::Target;
+      else if (*v == "all") c.grouping = Grouping::All;
+      else f.fail(*f.get("grouping"), "grouping", "expected motion, subject, target or all, got '" + *v + "'");
+    }
+    if (auto v = f.integer("budget", 1, 1'000'000'000)) c.budget = *v;
+    if (auto v = f.integer("population", 0, 100000)) c.population = static_cast<int>(*v);
+    f.finish();
+  }
+  // [sweep]
+  if (const toml::table* t = top.table("sweep")) {
+    Table s(*t, file, "sweep");
+    if (auto v = s.strings("models")) {
+      for (const auto& m : *v) try {
+          make_synergy_model(m);
+        } catch (const std::invalid_argument& e) {
+          s.fail(*s.get("models"), "models", e.what());
+        }
+      c.models = *v;
+    }
+    if (auto v = s.strings("ik")) {
+      check_names(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
+      c.iks = *v;
+    }
+    if (auto v = s.strings("searchers")) c.searchers = *v;  // checked by the sweep (search's registry)
+    if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
+    for (const auto* list : {&c.models, &c.iks, &c.searchers})
+      if (list->empty()) s.fail_here("sweep: an axis is empty");
+    if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
+    s.finish();
+  }
+  // [searcher.NAME]: numeric options of each searcher ("anneal.initial_step"), checked by the sweep.
+  if (const toml::table* t = top.table("searcher")) {
+    for (auto&& [name, sub] : *t) {
+      const std::string searcher(name.str());
+      const toml::table* options = sub.as_table();
+      if (!options)
+        throw io::IoError(io::where(file, static_cast<long>(sub.source().begin.line),
+                            "searcher." + searcher + ": expected a table [searcher." + searcher + "] of options"));
+      for (auto&& [k, v] : *options) {
+        const std::string key = searcher + "." + std::string(k.str());
+        double value = 0;
+        if (v.is_integer()) value = static_cast<double>(*v.value<std::int64_t>());
+        else if (v.is_floating_point()) value = *v.value<double>();
+        else if (v.is_boolean()) value = *v.value<bool>() ? 1.0 : 0.0;
+        else throw io::IoError(io::where(file, static_cast<long>(v.source().begin.line), "searcher." + key + ": expected a number"));
+        c.searcher_options[key] = value;
+        c.searcher_option_lines[key] = static_cast<long>(v.source().begin.line);
+      }
+    }
+  }
+  // [generalise]
+  if (const toml::table* t = top.table("generalise")) {
+    Table g(*t, file, "generalise");
+    if (auto v = g.strings("schemes")) {
+      std::vector<std::string> known;
+      for (const TransferScheme k : transfer_schemes()) known.emplace_back(transfer_scheme_name(k));
+      check_names(g, g.get("schemes"), "schemes", *v, known, "scheme");
+      for (const std::string& name : *v)
+        for (const TransferScheme k : transfer_schemes())
+          if (name == transfer_scheme_name(k) && std::find(c.generalise.begin(), c.generalise.end(), k) == c.generalise.end())
+            c.generalise.push_back(k);
+      if (c.generalise.empty()) g.fail(*g.get("schemes"), "schemes", "empty (name at least one scheme)");
+    } else {
+      g.fail_here("generalise.schemes: missing (leave_one_target_out, leave_one_subject_out, nearest_target, "
+                  "interpolated_target)");
+    }
+    if (auto v = g.integer("fold_budget_per_motion", 1, 1'000'000'000)) c.fold_budget_per_motion = *v;
+    g.finish();
+    if (c.grouping != Grouping::Motion)
+      throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
+                          "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
+  }
+  if (const toml::table* t = top.table("ik")) parse_ik(Table(*t, file, "ik"), c.ik);
+  if (const toml::table* t = top.table("controller")) parse_controller(Table(*t, file, "controller"), c.controller);
+  if (const toml::table* t = top.table("arm")) parse_arm(Table(*t, file, "arm"), c.arm_defaults);
+  top.finish();
+  if (const std::string e = c.ik.validate(); !e.empty()) throw io::IoError(io::where(file, 0, "ik." + e));
+  return c;
+}
+
+StudyConfig read_study(const std::string& path, const std::string& data_root) {
+  return parse_study(io::read_text_file(path, 1u << 20), path, data_root);
+}
+
+std::string StudyConfig::resolved_toml() const {
+  std::ostringstream o;
+  const auto list = [](const auto& v) {
+    std::ostringstream s;
+    s << "[";
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (i) s << ", ";
+      if constexpr (std::is_same_v<std::decay_t<decltype(v[0])>, std::string>) s << toml::value<std::string>(v[i]);
+      else s << v[i];
+    }
+    s << "]";
+    return s.str();
+  };
+  o.precision(17);
+  o << "[study]\nname = " << toml::value<std::string>(name) << "\nseed = " << seed
+    << "\noutput = " << toml::value<std::string>(output) << "\n\n[data]\nroot = " << toml::value<std::string>(data_root)
+    << "\n\n";
+  for (const MotionSource& s : sources) {
+    o << "[[sources]]\nformat = " << toml::value<std::string>(s.format) << "\npath = " << toml::value<std::string>(s.path)
+      << "\n";
+    if (!s.skeleton.empty()) o << "skeleton = " << toml::value<std::string>(s.skeleton) << "\n";
+    o << "arm = \"" << (s.right_arm ? "right" : "left") << "\"\nsubjects = " << list(s.select.subjects)
+      << "\ntasks = " << list(s.select.tasks) << "\nrepetitions = " << list(s.select.repetitions)
+      << "\nmotion_ids = " << list(s.select.motion_ids) << "\nkinds = " << list(s.select.kinds)
+      << "\ntargets = " << list(s.select.targets) << "\npair_with_return = " << (s.select.pair_with_return ? "true" : "false")
+      << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n\n";
+  }
+  o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
+    << "\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
+    << "\nseeds = " << list(seeds) << "\n";
+  if (!generalise.empty()) {
+    o << "\n[generalise]\nschemes = [";
+    for (size_t i = 0; i < generalise.size(); ++i) o << (i ? ", \"" : "\"") << transfer_scheme_name(generalise[i]) << "\"";
+    o << "]\nfold_budget_per_motion = " << (fold_budget_per_motion > 0 ? fold_budget_per_motion : budget) << "\n";
+  }
+  std::string current;
+  for (const auto& [k, v] : searcher_options) {
+    const std::string table = k.substr(0, k.find('.')), key = k.substr(k.find('.') + 1);
+    if (table != current) o << "\n[searcher." << (current = table) << "]\n";
+    o << key << " = " << v << "\n";
+  }
+  o << "\n[ik]\njt_gain = " << ik.jt_gain << "\nnjt_speed = " << ik.njt_speed << "\nsvd_gain = " << ik.svd_gain
+    << "\nsvd_min_singular = " << ik.svd_min_singular << "\ndls_gain = " << ik.dls_gain << "\ndls_damping = " << ik.dls_damping
+    << "\n\n[controller]\nreach_tolerance = " << controller.reach_tolerance
+    << "\nclamp_limits = " << (controller.clamp_limits ? "true" : "false")
+    << "\nhold_on_reach = " << (controller.hold_on_reach ? "true" : "false") << "\n\n[arm]\nclavicle = " << arm_defaults.clavicle
+    << "\nupper_arm = " << arm_defaults.upper_arm << "\nforearm = " << arm_defaults.forearm << "\nhand = " << arm_defaults.hand
+    << "\n";
+  return o.str();
+}
+
+}  // namespace synergy::study

@@ -1,0 +1,101 @@
+// Study files: a TOML description of a sweep (motion sources and selections, grouping, sweep axes,
+// searcher options and budget, seeds, output), and their resolution into training groups of
+// captured motions retargeted onto the synthesis arm. Paths are relative to the study file; the
+// data root can be overridden (--data-root). Every unknown key or bad value is an IoError naming
+// the file, the line and the key. Format reference: docs/study.md.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <synergy/core/chain.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/motion.hpp>
+#include <synergy/prep/retarget.hpp>
+
+namespace synergy::study {
+
+/// Which motions of a source to keep; empty lists match everything.
+struct MotionSelection {
+  std::vector<std::string> subjects;   ///< "S01", "P02", "bd", …
+  std::vector<int> tasks;              ///< HuG-MP task numbers
+  std::vector<int> repetitions;        ///< HuG-MP repetition rows (1-based)
+  std::vector<int> motion_ids;         ///< HuG-MP motion ids (of the reach when pairing)
+  std::vector<std::string> kinds;      ///< "reach", "return", …
+  std::vector<std::string> targets;    ///< end posture / target codes ("1".."12", "R")
+  bool pair_with_return = false;       ///< HuG-MP: each reach with the return after it, task [target, rest]
+  std::string segment = "all";         ///< speed-segmented sources: "all", "reach" (first reach only)
+  int limit = 0;                       ///< keep the first N after selection (0 = all)
+};
+
+/// One [[sources]] entry.
+struct MotionSource {
+  std::string format;    ///< "hugmp", "synthetic", "amc", "bvh"
+  std::string path;      ///< resolved path (file or folder)
+  std::string skeleton;  ///< ASF for AMC files (empty: found beside them)
+  bool right_arm = true;
+  MotionSelection select;
+  long line = 0;         ///< line of the entry in the study file
+};
+
+enum class Grouping { Motion, Subject, Target, All };
+std::string_view grouping_name(Grouping grouping);
+
+/// Generalisation schemes of a [generalise] table (docs/study.md): how parameters fitted on some
+/// motions are transferred to held-out ones.
+enum class TransferScheme {
+  LeaveOneTargetOut,   ///< per subject and target T: fit on the subject's other targets, score on T
+  LeaveOneSubjectOut,  ///< per target T and subject s: fit on the other subjects' reaches to T, score s's
+  NearestTarget,       ///< per motion: the per-motion fit of the same subject's nearest other target
+  InterpolatedTarget,  ///< per motion: inverse-distance-weighted mean of the same subject's
+                       ///< per-motion fits at the other targets (weights 1/d², d between targets)
+};
+std::string_view transfer_scheme_name(TransferScheme scheme);
+std::vector<TransferScheme> transfer_schemes();
+
+/// Searcher options from the [searcher.NAME] tables, keyed "NAME.option" (checked by the sweep).
+using SearcherOptionMap = std::map<std::string, double>;
+
+struct StudyConfig {
+  std::string name;
+  std::string file;      ///< the study file (as given)
+  std::string text;      ///< the study file verbatim
+  std::string base_dir;  ///< folder of the study file
+  std::string data_root; ///< where source paths are resolved
+  std::uint64_t seed = 1;
+  std::string output;    ///< resolved archive path
+  std::vector<MotionSource> sources;
+  Grouping grouping = Grouping::Motion;
+  std::vector<std::string> models{"SA", "SC"};
+  std::vector<std::string> iks{"JT"};
+  std::vector<std::string> searchers{"anneal"};
+  std::vector<std::uint64_t> seeds{1};
+  std::int64_t budget = 3000;  ///< evaluations per fit
+  int population = 0;          ///< 0 = the searcher's default
+  SearcherOptionMap searcher_options;
+  /// [generalise] schemes; empty = a plain sweep. A generalisation study fits per motion.
+  std::vector<TransferScheme> generalise;
+  /// Evaluations of a fold fit per training motion (0 = the [fit] budget): a fold fit on n
+  /// motions gets n times this, so every candidate gets as many scores as in a per-motion fit.
+  std::int64_t fold_budget_per_motion = 0;
+  std::map<std::string, long> searcher_option_lines;  ///< where each option was given
+  IkOptions ik;
+  ControllerOptions controller;
+  ArmDimensions arm_defaults;  ///< defaults for lengths a source cannot measure
+  prep::RetargetOptions retarget;
+
+  /// The configuration after defaults and path resolution, as TOML (stored in archives).
+  std::string resolved_toml() const;
+};
+
+/// Parses a study. `file` names it in errors and anchors relative paths; `data_root` (if not
+/// empty) replaces the file's [data] root. Throws IoError "file:line: key: problem".
+StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root = "");
+StudyConfig read_study(const std::string& path, const std::string& data_root = "");
+
+}  // namespace synergy::study

@@ -1,0 +1,275 @@
+#include <synergy/study/generalise.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include <synergy/search/objective.hpp>
+
+namespace synergy::study {
+namespace {
+
+std::string short_name(TransferScheme scheme) {
+  switch (scheme) {
+    case TransferScheme::LeaveOneTargetOut: return "loto";
+    case TransferScheme::LeaveOneSubjectOut: return "loso";
+    case TransferScheme::NearestTarget: return "nn";
+    case TransferScheme::InterpolatedTarget: return "idw";
+  }
+  return "x";
+}
+
+/// Distinct values in first-appearance order.
+template <typename F>
+std::vector<std::string> distinct(const std::vector<TrainingGroup>& groups, F value) {
+  std::vector<std::string> out;
+  for (const TrainingGroup& g : groups)
+    if (std::find(out.begin(), out.end(), value(g)) == out.end()) out.push_back(value(g));
+  return out;
+}
+
+const TrainingMotion& only(const TrainingGroup& g) { return g.motions.front(); }
+
+std::string cell_key(const std::string& group, const std::string& model, const std::string& ik,
+                     const std::string& searcher, std::uint64_t seed) {
+  return group + "|" + model + "|" + ik + "|" + searcher + "|" + std::to_string(seed);
+}
+
+}  // namespace
+
+GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups) {
+  if (study.generalise.empty()) throw std::invalid_argument("generalise: the study has no [generalise] table");
+  for (const TrainingGroup& g : groups)
+    if (g.motions.size() != 1)
+      throw std::invalid_argument("generalise: group '" + g.label + "' holds " + std::to_string(g.motions.size()) +
+                                  " motions; a generalisation study fits one motion per group");
+  GeneralisationPlan plan;
+  plan.motion_fits = plan_sweep(study, groups);
+  std::map<std::string, std::string> run_of;  // cell_key -> run id
+  for (const SweepCell& c : plan.motion_fits)
+    run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
+
+  const auto subjects = distinct(groups, [](const TrainingGroup& g) { return only(g).subject; });
+  const auto targets = distinct(groups, [](const TrainingGroup& g) { return only(g).target; });
+  const auto add_fold = [&](TransferScheme scheme, const std::string& subject, const std::string& target,
+                            bool train_on_subject) {
+    // train_on_subject: the subject's other targets (LOTO); otherwise the other subjects' reaches
+    // to the target (LOSO).
+    std::vector<const TrainingMotion*> train;
+    std::vector<const TrainingGroup*> test;
+    for (const TrainingGroup& g : groups) {
+      const TrainingMotion& m = only(g);
+      if (m.subject == subject && m.target == target) test.push_back(&g);
+      else if (train_on_subject ? m.subject == subject : m.target == target) train.push_back(&m);
+    }
+    if (train.empty() || test.empty()) return;
+    TransferFold f;
+    f.scheme = scheme;
+    f.id = io::sanitize_id(short_name(scheme) + "." + subject + ".t" + target);
+    f.label = "subject " + subject + ", target " + target + " held out";
+    f.train = plan.fold_groups.size();
+    f.test = std::move(test);
+    plan.fold_groups.push_back(regroup(study, f.id, "fold " + f.id, train));
+    plan.folds.push_back(std::move(f));
+  };
+  for (const TransferScheme scheme : study.generalise) {
+    const size_t before = plan.folds.size();
+    if (scheme == TransferScheme::LeaveOneTargetOut) {
+      for (const std::string& s : subjects)
+        for (const std::string& t : targets) add_fold(scheme, s, t, true);
+      if (plan.folds.size() == before)
+        throw std::invalid_argument("generalise: leave_one_target_out needs a subject with reaches to two targets or more");
+    } else if (scheme == TransferScheme::LeaveOneSubjectOut) {
+      for (const std::string& t : targets)
+        for (const std::string& s : subjects) add_fold(scheme, s, t, false);
+      if (plan.folds.size() == before)
+        throw std::invalid_argument("generalise: leave_one_subject_out needs two subjects or more reaching the same target");
+    }
+  }
+
+  // Fold fits: a fold on n motions gets n times the per-motion budget, so that every candidate
+  // gets as many scores as in a per-motion fit.
+  plan.fold_fits = plan_sweep(study, plan.fold_groups);
+  const std::int64_t per_motion = study.fold_budget_per_motion > 0 ? study.fold_budget_per_motion : study.budget;
+  std::map<std::string, const TransferFold*> fold_of;
+  for (const TransferFold& f : plan.folds) fold_of[f.id] = &f;
+  for (SweepCell& c : plan.fold_fits) {
+    const TransferFold& f = *fold_of.at(c.group->id);
+    c.settings.budget = per_motion * static_cast<std::int64_t>(c.group->motions.size());
+    c.coordinates.extra["role"] = "fold";
+    c.coordinates.extra["scheme"] = std::string(transfer_scheme_name(f.scheme));
+    c.coordinates.extra["fold"] = f.id;
+    c.coordinates.extra["held_out"] = f.label;
+    c.coordinates.extra["grouping"] = "fold";
+    c.coordinates.extra["target"] = only(*f.test.front()).target;
+    c.coordinates.extra["subject"] = only(*f.test.front()).subject;
+    run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
+  }
+
+  // `sources`: (group id, weight) of the fits whose parameters are used.
+  using Sources = std::vector<std::pair<std::string, double>>;
+  const auto add_transfer = [&](TransferScheme scheme, const std::string& fold, const Sources& sources,
+                                const TrainingGroup& test) {
+    for (const std::string& model : study.models)
+      for (const std::string& ik : study.iks)
+        for (const std::string& searcher : study.searchers)
+          for (const std::uint64_t seed : study.seeds) {
+            TransferJob j;
+            j.scheme = scheme;
+            j.fold = fold;
+            for (const auto& [group, weight] : sources) {
+              j.sources.push_back(run_of.at(cell_key(group, model, ik, searcher, seed)));
+              j.weights.push_back(weight);
+            }
+            j.source_run = j.sources.front();
+            j.test = &test;
+            j.model = model;
+            j.ik = ik;
+            j.searcher = searcher;
+            j.seed_axis = seed;
+            j.run_id = io::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + model + "." + ik + "." +
+                                       searcher + ".s" + std::to_string(seed));
+            io::CellCoordinates& c = j.coordinates;
+            c.model = model;
+            c.ik = ik;
+            c.searcher = searcher;
+            c.training_set = test.id;  // pairs with the held-out motion's own per-motion fit
+            c.seed = seed;
+            c.extra["role"] = "transfer";
+            c.extra["scheme"] = std::string(transfer_scheme_name(scheme));
+            c.extra["fold"] = fold;
+            c.extra["source_run"] = j.source_run;
+            if (j.sources.size() > 1) {
+              std::string ids, weights;
+              for (size_t i = 0; i < j.sources.size(); ++i) {
+                ids += (i ? ";" : "") + j.sources[i];
+                char w[32];
+                std::snprintf(w, sizeof w, "%s%.17g", i ? ";" : "", j.weights[i]);
+                weights += w;
+              }
+              c.extra["sources"] = ids;
+              c.extra["weights"] = weights;
+            }
+            c.extra["grouping"] = "motion";
+            c.extra["group"] = test.label;
+            c.extra["subject"] = only(test).subject;
+            c.extra["target"] = only(test).target;
+            plan.transfers.push_back(std::move(j));
+          }
+  };
+  for (const TransferFold& f : plan.folds)
+    for (const TrainingGroup* t : f.test) add_transfer(f.scheme, f.id, {{plan.fold_groups[f.train].id, 1.0}}, *t);
+  const auto wants = [&](TransferScheme k) {
+    return std::find(study.generalise.begin(), study.generalise.end(), k) != study.generalise.end();
+  };
+  for (const TransferScheme scheme : {TransferScheme::NearestTarget, TransferScheme::InterpolatedTarget}) {
+    if (!wants(scheme)) continue;
+    const size_t before = plan.transfers.size();
+    for (const TrainingGroup& g : groups) {
+      const TrainingMotion& m = only(g);
+      if (m.task.targets.empty()) continue;
+      // The same subject's motions at other targets, nearest first (ties: first in study order).
+      std::vector<std::pair<double, const TrainingGroup*>> others;
+      for (const TrainingGroup& h : groups) {
+        const TrainingMotion& c = only(h);
+        if (c.subject != m.subject || c.target == m.target || c.task.targets.empty()) continue;
+        others.push_back({(c.task.targets.front().target - m.task.targets.front().target).norm(), &h});
+      }
+      if (others.empty()) continue;
+      std::stable_sort(others.begin(), others.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      Sources sources;
+      if (scheme == TransferScheme::NearestTarget) {
+        sources.push_back({others.front().second->id, 1.0});
+      } else {
+        // Shepard's inverse-distance weighting, power 2 (targets closer than 1 mm count as 1 mm).
+        double total = 0;
+        for (const auto& [d, h] : others) total += 1.0 / std::max(d * d, 1e-6);
+        for (const auto& [d, h] : others) sources.push_back({h->id, 1.0 / std::max(d * d, 1e-6) / total});
+      }
+      add_transfer(scheme, others.front().second->id, sources, g);
+    }
+    if (plan.transfers.size() == before)
+      throw std::invalid_argument("generalise: " + std::string(transfer_scheme_name(scheme)) +
+                                  " needs a subject with reaches to two targets or more");
+  }
+  return plan;
+}
+
+Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& finished, std::string& error) {
+  Eigen::VectorXd p;
+  for (size_t i = 0; i < job.sources.size(); ++i) {
+    const auto it = finished.find(job.sources[i]);
+    if (it == finished.end() || !it->second.ok) {
+      error = "source run " + job.sources[i] + (it == finished.end() ? " is missing" : " failed");
+      return {};
+    }
+    if (i == 0) p = Eigen::VectorXd::Zero(it->second.parameters.size());
+    if (it->second.parameters.size() != p.size()) {
+      error = "source runs " + job.sources.front() + " and " + job.sources[i] + " differ in their number of parameters";
+      return {};
+    }
+    p += job.weights[i] * it->second.parameters;
+  }
+  if (job.sources.empty()) error = "transfer " + job.run_id + " has no source run";
+  return p;
+}
+
+io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters) {
+  const auto start = std::chrono::steady_clock::now();
+  io::RunRecord r;
+  try {
+    const TrainingGroup& g = *job.test;
+    const search::FitProblem problem = study_fit_problem(study, g, job.model, job.ik);
+    const search::Objective objective(problem);  // validates the problem
+    if (parameters.size() != objective.dimension())
+      throw std::invalid_argument("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +
+                                  " parameters, model " + job.model + " on this chain needs " +
+                                  std::to_string(objective.dimension()));
+    search::FitSummary s;
+    s.searcher = job.searcher;
+    s.best_params = parameters;
+    s.evaluations = static_cast<std::int64_t>(problem.references.size());
+    r = make_run_record(job.run_id, job.coordinates, problem, s, {g.motions.front().id});
+    double total = 0;
+    for (const io::SynthesisRecord& sr : r.syntheses) total += sr.distance;
+    r.best_distance = total / static_cast<double>(r.syntheses.size());
+    r.stop_reason = "transfer";
+    r.message = job.sources.size() > 1
+                    ? "weighted mean of the parameters of " + std::to_string(job.sources.size()) + " runs (nearest " +
+                          job.source_run + ")"
+                    : "parameters of run " + job.source_run;
+  } catch (const std::exception& e) {
+    r = failed_run(study, job.run_id, job.coordinates, job.model, job.ik, e.what());
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+SweepResult run_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
+                               const SweepOptions& options) {
+  return run_generalisation(study, groups, plan_generalisation(study, groups), options);
+}
+
+SweepResult run_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
+                               const GeneralisationPlan& plan, const SweepOptions& options) {
+  std::vector<SweepJob> jobs = sweep_jobs(study, plan.motion_fits);
+  for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
+  for (const TransferJob& t : plan.transfers)
+    jobs.push_back({t.run_id, 1, 1.0, [&study, &t](search::Engine&, const FinishedRuns& finished) {
+                      std::string error;
+                      const Eigen::VectorXd p = transfer_parameters(t, finished, error);
+                      return error.empty() ? run_transfer(study, t, p)
+                                           : failed_run(study, t.run_id, t.coordinates, t.model, t.ik, error);
+                    }});
+  std::vector<const TrainingGroup*> stored;
+  for (const TrainingGroup& g : groups) stored.push_back(&g);
+  for (const TrainingGroup& g : plan.fold_groups) stored.push_back(&g);
+  return run_jobs(study, stored, jobs, options);
+}
+
+}  // namespace synergy::study

@@ -1,0 +1,76 @@
+#include <synergy/study/replay.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <synergy/core/controller.hpp>
+#include <synergy/core/distance.hpp>
+#include <synergy/core/synergy_model.hpp>
+
+namespace synergy::study {
+
+Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummary* summary) {
+  if (index >= run.syntheses.size())
+    throw std::invalid_argument("run '" + run.run_id + "' has " + std::to_string(run.syntheses.size()) +
+                                " syntheses, no index " + std::to_string(index));
+  const io::SynthesisRecord& s = run.syntheses[index];
+  const Chain chain = io::rebuild_chain(s.chain);
+  auto model = make_synergy_model(run.model);
+  auto optimiser = make_ik_optimiser(run.ik, run.ik_options);
+  const int n = chain.num_dofs();
+  if (s.theta0.size() != n)
+    throw std::invalid_argument("run '" + run.run_id + "': theta0 has " + std::to_string(s.theta0.size()) +
+                                " angles, the chain " + std::to_string(n) + " DoFs");
+  const VectorQ theta0 = s.theta0;
+  const Params& p = run.best_parameters;
+  return s.frames > 0
+             ? synthesize_frames(chain, theta0, s.task, *optimiser, *model, p, run.controller, s.frames, summary)
+             : synthesize(chain, theta0, s.task, *optimiser, *model, p, run.controller, summary);
+}
+
+ReplayResult replay_run(const io::RunRecord& run, const CapturedLookup& captured) {
+  ReplayResult result;
+  result.run_id = run.run_id;
+  for (std::size_t i = 0; i < run.syntheses.size(); ++i) {
+    const io::SynthesisRecord& s = run.syntheses[i];
+    SynthesisSummary summary;
+    const Motion m = resynthesize(run, i, &summary);
+    SynthesisReplay r;
+    r.motion_id = s.motion_id;
+    r.frames = m.frames();
+    r.stored_frames = s.motion.frames();
+    r.stop_reason = std::string(stop_reason_name(summary.stop));
+    r.stored_distance = s.distance;
+    const bool same_shape = r.frames == r.stored_frames && m.roles == s.motion.roles;
+    if (!same_shape) {
+      r.max_position_diff = std::numeric_limits<double>::infinity();
+      r.max_angle_diff = std::numeric_limits<double>::infinity();
+    } else {
+      r.max_position_diff = r.frames > 0 ? (m.positions - s.motion.positions).cwiseAbs().maxCoeff() : 0.0;
+      r.bit_identical =
+          m.positions.size() == 0 ||
+          std::equal(m.positions.data(), m.positions.data() + m.positions.size(), s.motion.positions.data());
+      if (s.motion.angles.size() > 0) {
+        if (s.motion.angles.rows() != m.angles.rows() || s.motion.angles.cols() != m.angles.cols()) {
+          r.max_angle_diff = std::numeric_limits<double>::infinity();
+          r.bit_identical = false;
+        } else {
+          r.max_angle_diff = (m.angles - s.motion.angles).cwiseAbs().maxCoeff();
+          r.bit_identical =
+              r.bit_identical && std::equal(m.angles.data(), m.angles.data() + m.angles.size(), s.motion.angles.data());
+        }
+      }
+    }
+    if (captured)
+      if (const Motion* c = captured(s.motion_id)) r.distance = distance(m, *c);
+    result.max_position_diff = std::max(result.max_position_diff, r.max_position_diff);
+    result.max_angle_diff = std::max(result.max_angle_diff, r.max_angle_diff);
+    result.bit_identical = result.bit_identical && r.bit_identical;
+    result.syntheses.push_back(std::move(r));
+  }
+  return result;
+}
+
+}  // namespace synergy::study

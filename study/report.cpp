@@ -1,0 +1,308 @@
+#include <synergy/study/report.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <tuple>
+#include <set>
+
+#include <synergy/io/json.hpp>
+
+namespace synergy::study {
+
+using cli::JsonObject;
+using cli::json_number;
+
+namespace {
+
+int model_rank(const std::string& m) {
+  static const std::vector<std::string> paper{"SA", "SB", "SC", "SD"};
+  const auto it = std::find(paper.begin(), paper.end(), m);
+  return it == paper.end() ? 100 : static_cast<int>(it - paper.begin());
+}
+
+bool model_less(const std::string& a, const std::string& b) {
+  return model_rank(a) != model_rank(b) ? model_rank(a) < model_rank(b) : a < b;
+}
+
+using Key = std::tuple<std::string, std::string, std::string>;  // model, ik, searcher
+
+/// Paired reduction between two models on the training sets both have.
+std::optional<Reduction> reduce(const std::map<Key, std::map<std::string, double>>& by_set, const std::string& ik,
+                                const std::string& searcher, const std::string& from, const std::string& to) {
+  const auto a = by_set.find({from, ik, searcher}), b = by_set.find({to, ik, searcher});
+  if (a == by_set.end() || b == by_set.end()) return std::nullopt;
+  Reduction r;
+  r.from = from;
+  r.to = to;
+  r.ik = ik;
+  double sa = 0, sb = 0;
+  for (const auto& [set, d] : a->second) {
+    const auto it = b->second.find(set);
+    if (it == b->second.end()) continue;
+    sa += d;
+    sb += it->second;
+    ++r.paired;
+  }
+  if (r.paired == 0 || sa <= 0) return std::nullopt;
+  r.mean_from = sa / r.paired;
+  r.mean_to = sb / r.paired;
+  r.percent = 100.0 * (1.0 - r.mean_to / r.mean_from);
+  return r;
+}
+
+std::string cm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", metres * 100.0);
+  return buf;
+}
+
+std::string pct(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.1f%%", -p);  // shown as the change: a reduction is negative
+  return buf;
+}
+
+}  // namespace
+
+Report build_report(const std::vector<io::RunSummary>& runs, const std::string& versus) {
+  Report rep;
+  std::map<Key, std::vector<double>> values;
+  std::map<Key, int> failures;
+  std::map<Key, std::map<std::string, double>> by_set;  // mean over seeds per training set
+  std::map<Key, std::map<std::string, int>> by_set_n;
+  using TKey = std::tuple<std::string, std::string, std::string, std::string>;  // scheme, model, ik, searcher
+  std::map<TKey, std::map<std::string, std::pair<double, int>>> transfer_sets;
+  std::map<TKey, int> transfer_failures;
+  for (const io::RunSummary& r : runs) {
+    const Key key{r.cell.model, r.cell.ik, r.cell.searcher};
+    ++rep.runs;
+    const auto role = r.cell.extra.find("role");
+    if (role != r.cell.extra.end() && role->second == "fold") {
+      ++rep.fold_fits;
+      if (r.status != io::RunStatus::Ok) ++rep.failed;
+      continue;
+    }
+    if (role != r.cell.extra.end() && role->second == "transfer") {
+      const auto scheme = r.cell.extra.find("scheme");
+      const TKey tk{scheme == r.cell.extra.end() ? "?" : scheme->second, r.cell.model, r.cell.ik, r.cell.searcher};
+      if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
+        ++transfer_failures[tk];
+        ++rep.failed;
+        transfer_sets[tk];
+        continue;
+      }
+      auto& [total, n] = transfer_sets[tk][r.cell.training_set];
+      total += r.best_distance;
+      ++n;
+      continue;
+    }
+    if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
+      ++failures[key];
+      ++rep.failed;
+      values[key];
+      continue;
+    }
+    values[key].push_back(r.best_distance);
+    by_set[key][r.cell.training_set] += r.best_distance;
+    ++by_set_n[key][r.cell.training_set];
+  }
+  for (auto& [key, sets] : by_set)
+    for (auto& [set, total] : sets) total /= by_set_n[key][set];
+  for (const auto& [key, v] : values) {
+    DistanceStats s;
+    std::tie(s.model, s.ik, s.searcher) = key;
+    s.runs = static_cast<int>(v.size());
+    s.failed = failures[key];
+    if (!v.empty()) {
+      s.min = *std::min_element(v.begin(), v.end());
+      s.max = *std::max_element(v.begin(), v.end());
+      double t = 0;
+      for (const double x : v) t += x;
+      s.mean = t / static_cast<double>(v.size());
+    }
+    rep.cells.push_back(s);
+  }
+  std::sort(rep.cells.begin(), rep.cells.end(), [](const DistanceStats& a, const DistanceStats& b) {
+    if (a.searcher != b.searcher) return a.searcher < b.searcher;
+    if (a.ik != b.ik) return a.ik < b.ik;
+    return model_less(a.model, b.model);
+  });
+  std::set<std::pair<std::string, std::string>> ik_searchers;
+  for (const auto& s : rep.cells) ik_searchers.insert({s.ik, s.searcher});
+  for (const auto& [ik, searcher] : ik_searchers) {
+    if (versus != "SA")
+      if (auto r = reduce(by_set, ik, searcher, "SA", versus)) {
+        r->label = ik + " (" + searcher + "): SA -> " + versus;
+        rep.raw_vs_model.push_back(*r);
+      }
+    std::vector<std::string> models;
+    for (const auto& s : rep.cells)
+      if (s.ik == ik && s.searcher == searcher && s.runs > 0) models.push_back(s.model);
+    for (size_t i = 1; i < models.size(); ++i)
+      if (auto r = reduce(by_set, ik, searcher, models[i - 1], models[i])) {
+        r->label = ik + " (" + searcher + "): " + models[i - 1] + " -> " + models[i];
+        rep.model_sequence.push_back(*r);
+      }
+  }
+  for (const auto& [tk, sets] : transfer_sets) {
+    TransferStats t;
+    std::tie(t.scheme, t.model, t.ik, t.searcher) = tk;
+    t.failed = transfer_failures[tk];
+    const auto ceiling = by_set.find({t.model, t.ik, t.searcher}), floor = by_set.find({"SA", t.ik, t.searcher});
+    double st = 0, sc = 0, sf = 0;
+    if (ceiling != by_set.end() && floor != by_set.end())
+      for (const auto& [set, v] : sets) {
+        const auto c = ceiling->second.find(set), f = floor->second.find(set);
+        if (c == ceiling->second.end() || f == floor->second.end()) continue;
+        st += v.first / v.second;
+        sc += c->second;
+        sf += f->second;
+        ++t.paired;
+      }
+    if (t.paired > 0) {
+      t.transfer = st / t.paired;
+      t.ceiling = sc / t.paired;
+      t.floor = sf / t.paired;
+      t.vs_floor_percent = t.floor > 0 ? 100.0 * (1.0 - t.transfer / t.floor) : std::nan("");
+      t.gain_kept_percent =
+          t.floor - t.ceiling > 1e-12 ? 100.0 * (t.floor - t.transfer) / (t.floor - t.ceiling) : std::nan("");
+    }
+    rep.transfers.push_back(t);
+  }
+  std::sort(rep.transfers.begin(), rep.transfers.end(), [](const TransferStats& a, const TransferStats& b) {
+    if (a.searcher != b.searcher) return a.searcher < b.searcher;
+    if (a.ik != b.ik) return a.ik < b.ik;
+    if (a.scheme != b.scheme) return a.scheme < b.scheme;
+    return model_less(a.model, b.model);
+  });
+  return rep;
+}
+
+void write_report_text(std::ostream& out, const Report& rep) {
+  out << "runs: " << rep.runs << " (" << rep.failed << " failed)\n\n";
+  out << "distance per model and optimiser (cm)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5s %10s %10s %10s\n", "model", "ik", "searcher", "runs", "mean",
+                "min", "max");
+  out << line;
+  for (const DistanceStats& s : rep.cells) {
+    std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5d %10s %10s %10s%s\n", s.model.c_str(), s.ik.c_str(),
+                  s.searcher.c_str(), s.runs, cm(s.mean).c_str(), cm(s.min).c_str(), cm(s.max).c_str(),
+                  s.failed ? (" (" + std::to_string(s.failed) + " failed)").c_str() : "");
+    out << line;
+  }
+  const auto table = [&](const char* title, const std::vector<Reduction>& rs) {
+    if (rs.empty()) return;
+    out << "\n" << title << " (paired training sets; change = mean(B)/mean(A) - 1)\n";
+    for (const Reduction& r : rs) {
+      std::snprintf(line, sizeof line, "  %-32s n=%-4d %9s -> %9s cm  %s\n", r.label.c_str(), r.paired,
+                    cm(r.mean_from).c_str(), cm(r.mean_to).c_str(), pct(r.percent).c_str());
+      out << line;
+    }
+  };
+  table("raw IK (SA) against the synergy model", rep.raw_vs_model);
+  table("each model against the previous one", rep.model_sequence);
+  if (!rep.transfers.empty()) {
+    out << "\ngeneralisation: parameters applied to held-out motions (cm; " << rep.fold_fits
+        << " fold fits)\n  ceiling = each motion's own fit of the model, floor = its own fit of SA;"
+           " kept = (floor - transfer) / (floor - ceiling)\n";
+    std::snprintf(line, sizeof line, "  %-22s %-8s %-5s %-8s %5s %9s %9s %9s %9s %7s\n", "scheme", "model", "ik",
+                  "searcher", "n", "transfer", "ceiling", "floor", "vs floor", "kept");
+    out << line;
+    for (const TransferStats& t : rep.transfers) {
+      char kept[32];
+      if (std::isfinite(t.gain_kept_percent)) std::snprintf(kept, sizeof kept, "%.0f%%", t.gain_kept_percent);
+      else std::snprintf(kept, sizeof kept, "-");
+      std::snprintf(line, sizeof line, "  %-22s %-8s %-5s %-8s %5d %9s %9s %9s %9s %7s%s\n", t.scheme.c_str(),
+                    t.model.c_str(), t.ik.c_str(), t.searcher.c_str(), t.paired, cm(t.transfer).c_str(),
+                    cm(t.ceiling).c_str(), cm(t.floor).c_str(), pct(t.vs_floor_percent).c_str(), kept,
+                    t.failed ? (" (" + std::to_string(t.failed) + " failed)").c_str() : "");
+      out << line;
+    }
+  }
+}
+
+void write_report_csv(std::ostream& out, const Report& rep) {
+  out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,reduction_percent\n";
+  for (const DistanceStats& s : rep.cells)
+    out << "distance," << s.model << ',' << s.ik << ',' << s.searcher << ',' << s.runs << ',' << s.failed << ','
+        << json_number(s.mean) << ',' << json_number(s.min) << ',' << json_number(s.max) << ",,,,,,\n";
+  const auto rows = [&](const char* name, const std::vector<Reduction>& rs) {
+    for (const Reduction& r : rs)
+      out << name << ",," << r.ik << ",,,,,,," << r.from << ',' << r.to << ',' << r.paired << ','
+          << json_number(r.mean_from) << ',' << json_number(r.mean_to) << ',' << json_number(r.percent) << '\n';
+  };
+  rows("raw_vs_model", rep.raw_vs_model);
+  rows("model_sequence", rep.model_sequence);
+  if (!rep.transfers.empty()) {
+    out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,vs_floor_percent,gain_kept_percent\n";
+    for (const TransferStats& t : rep.transfers)
+      out << "transfer," << t.scheme << ',' << t.model << ',' << t.ik << ',' << t.searcher << ',' << t.paired << ','
+          << t.failed << ',' << json_number(t.transfer) << ',' << json_number(t.ceiling) << ',' << json_number(t.floor)
+          << ',' << json_number(t.vs_floor_percent) << ',' << json_number(t.gain_kept_percent) << '\n';
+  }
+}
+
+void write_report_json(std::ostream& out, const Report& rep) {
+  std::string cells = "[", raw = "[", seq = "[";
+  for (size_t i = 0; i < rep.cells.size(); ++i) {
+    const DistanceStats& s = rep.cells[i];
+    cells += (i ? "," : "") + JsonObject()
+                                  .str("model", s.model)
+                                  .str("ik", s.ik)
+                                  .str("searcher", s.searcher)
+                                  .integer("runs", s.runs)
+                                  .integer("failed", s.failed)
+                                  .num("mean_m", s.mean)
+                                  .num("min_m", s.min)
+                                  .num("max_m", s.max)
+                                  .dump();
+  }
+  const auto list = [](std::string& dst, const std::vector<Reduction>& rs) {
+    for (size_t i = 0; i < rs.size(); ++i)
+      dst += (i ? "," : "") + JsonObject()
+                                  .str("label", rs[i].label)
+                                  .str("ik", rs[i].ik)
+                                  .str("from", rs[i].from)
+                                  .str("to", rs[i].to)
+                                  .integer("paired", rs[i].paired)
+                                  .num("mean_from_m", rs[i].mean_from)
+                                  .num("mean_to_m", rs[i].mean_to)
+                                  .num("reduction_percent", rs[i].percent)
+                                  .dump();
+  };
+  list(raw, rep.raw_vs_model);
+  list(seq, rep.model_sequence);
+  std::string transfers = "[";
+  for (size_t i = 0; i < rep.transfers.size(); ++i) {
+    const TransferStats& t = rep.transfers[i];
+    transfers += (i ? "," : "") + JsonObject()
+                                      .str("scheme", t.scheme)
+                                      .str("model", t.model)
+                                      .str("ik", t.ik)
+                                      .str("searcher", t.searcher)
+                                      .integer("paired", t.paired)
+                                      .integer("failed", t.failed)
+                                      .num("transfer_m", t.transfer)
+                                      .num("ceiling_m", t.ceiling)
+                                      .num("floor_m", t.floor)
+                                      .num("vs_floor_percent", t.vs_floor_percent)
+                                      .num("gain_kept_percent", t.gain_kept_percent)
+                                      .dump();
+  }
+  out << JsonObject()
+             .integer("runs", rep.runs)
+             .integer("failed", rep.failed)
+             .raw("distances", cells + "]")
+             .raw("raw_vs_model", raw + "]")
+             .raw("model_sequence", seq + "]")
+             .integer("fold_fits", rep.fold_fits)
+             .raw("transfers", transfers + "]")
+             .dump()
+      << "\n";
+}
+
+}  // namespace synergy::study

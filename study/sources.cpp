@@ -1,0 +1,258 @@
+#include <synergy/study/sources.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include <synergy/io/hugmp.hpp>
+#include <synergy/io/load_motion.hpp>
+#include <synergy/io/run_record.hpp>
+#include <synergy/io/synthetic_csv.hpp>
+#include <synergy/io/text_file.hpp>
+#include <synergy/prep/segmentation.hpp>
+
+namespace fs = std::filesystem;
+
+namespace synergy::study {
+
+namespace {
+
+bool in(const std::vector<std::string>& list, const std::string& v) {
+  return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
+}
+bool in(const std::vector<int>& list, int v) { return list.empty() || std::find(list.begin(), list.end(), v) != list.end(); }
+
+std::string tag(const Motion& m, const std::string& key) {
+  const auto it = m.tags.find(key);
+  return it == m.tags.end() ? std::string() : it->second;
+}
+
+
+struct Loaded {
+  SegmentedMotion sm;
+  std::string subject, target;
+};
+
+[[noreturn]] void source_fail(const StudyConfig& study, const MotionSource& s, const std::string& what) {
+  throw io::IoError(io::where(study.file, s.line, "source '" + s.path + "': " + what));
+}
+
+std::vector<Loaded> load_hugmp(const StudyConfig& study, const MotionSource& s) {
+  std::vector<Motion> all;
+  if (fs::is_directory(s.path)) all = io::read_hugmp_dir(s.path);
+  else all = io::read_hugmp_csv(s.path);
+  std::vector<Loaded> out;
+  for (const Motion& m : all) {
+    const std::string subject = tag(m, "subject");
+    int task = 0, rep = 0, id = 0;
+    try {
+      task = io::hugmp_int_tag(m, "task");
+      rep = io::hugmp_int_tag(m, "repetition");
+      id = io::hugmp_int_tag(m, "motion_id");
+    } catch (const std::invalid_argument& e) {
+      source_fail(study, s, e.what());
+    }
+    const std::string kind = tag(m, "kind"), to = tag(m, "to");
+    if (!in(s.select.subjects, subject) || !in(s.select.tasks, task) || !in(s.select.repetitions, rep) ||
+        !in(s.select.motion_ids, id) || !in(s.select.kinds, kind) || !in(s.select.targets, to))
+      continue;
+    if (s.select.pair_with_return) {
+      if (kind != "reach") continue;
+      try {
+        Loaded l{io::hugmp_reach_and_return(all, subject, task, rep, id), subject, to};
+        out.push_back(std::move(l));
+      } catch (const std::invalid_argument& e) {
+        continue;  // a reach whose return was not kept (e.g. a partial repetition)
+      }
+    } else {
+      out.push_back({SegmentedMotion{m, prep::extract_task(m)}, subject, to});
+    }
+  }
+  return out;
+}
+
+std::vector<Loaded> load_synthetic(const StudyConfig& study, const MotionSource& s) {
+  (void)study;
+  std::vector<Loaded> out;
+  for (SegmentedMotion& sm : io::read_synthetic_reaching_csv(s.path)) {
+    const std::string subject = tag(sm.motion, "subject"), target = tag(sm.motion, "target");
+    if (!in(s.select.subjects, subject) || !in(s.select.targets, target)) continue;
+    out.push_back({std::move(sm), subject, target});
+  }
+  return out;
+}
+
+std::vector<Loaded> load_capture_files(const MotionSource& s) {
+  std::vector<std::string> files;
+  const std::string ext = s.format == "amc" ? ".amc" : ".bvh";
+  if (fs::is_directory(s.path)) {
+    for (const auto& e : fs::directory_iterator(s.path))
+      if (e.is_regular_file() && io::file_extension(e.path().string()) == ext) files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+  } else {
+    files.push_back(s.path);
+  }
+  io::LoadOptions options;
+  options.skeleton = s.skeleton;
+  options.arm.side = s.right_arm ? io::Side::Right : io::Side::Left;
+  std::vector<Loaded> out;
+  for (const std::string& f : files) {
+    for (Motion& m : io::load_any_motion(f, options)) {
+      std::string subject = tag(m, "subject");
+      if (subject.empty()) {
+        // HDM05 names: HDM_<actor>_<class>_<nnn>_<rate>.amc
+        const std::string stem = fs::path(f).stem().string();
+        const size_t a = stem.find('_'), b = a == std::string::npos ? a : stem.find('_', a + 1);
+        subject = (a != std::string::npos && b != std::string::npos) ? stem.substr(a + 1, b - a - 1) : stem;
+      }
+      if (!in(s.select.subjects, subject)) continue;
+      if (m.name.empty()) m.name = fs::path(f).stem().string();
+      Task task;
+      if (s.select.segment == "reach") {
+        // Segment on the hand in the capture's world frame (as SOURCES.md's ranges were found):
+        // the trunk-frame arm hides the hand's travel when the subject steps toward the shelf.
+        const auto capture = io::load_capture(f, options);
+        const auto segments = capture ? prep::segment_by_speed(prep::world_hand_motion(capture->capture, capture->arm))
+                                      : prep::segment_by_speed(m);
+        const auto it = std::find_if(segments.begin(), segments.end(),
+                                     [](const prep::HandSegment& h) { return h.kind == prep::SegmentKind::Reach; });
+        if (it == segments.end()) continue;  // no reach in this clip
+        Motion reach = m.slice(it->first, it->last);
+        reach.name = m.name + "_reach";
+        task = task_of_single_segment(reach);
+        out.push_back({SegmentedMotion{std::move(reach), task}, subject, "reach"});
+      } else {
+        task = prep::extract_task(m);
+        if (task.targets.empty()) continue;
+        out.push_back({SegmentedMotion{std::move(m), task}, subject, "all"});
+      }
+    }
+  }
+  return out;
+}
+
+double median(std::vector<double> v) {
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// One chain per group: median segment lengths over its motions.
+ArmDimensions group_dimensions(const StudyConfig& study, const std::vector<const Motion*>& motions) {
+  std::vector<double> clav, upper, fore, hand, elbow_ee;
+  for (const Motion* m : motions) {
+    const prep::SegmentLengths l = prep::measure_segment_lengths(*m);
+    clav.push_back(l.clavicle);
+    upper.push_back(l.upper_arm);
+    fore.push_back(l.forearm);
+    hand.push_back(l.hand);
+    elbow_ee.push_back(l.elbow_to_end_effector);
+  }
+  prep::SegmentLengths med;
+  med.clavicle = median(clav);
+  med.upper_arm = median(upper);
+  med.forearm = median(fore);
+  med.hand = median(hand);
+  med.elbow_to_end_effector = median(elbow_ee);
+  ArmDimensions defaults = study.arm_defaults;
+  defaults.right = study.sources.empty() || study.sources.front().right_arm;
+  return prep::arm_dimensions_from(med, defaults);
+}
+
+/// `motion` (capture frame, or a previous chain frame) retargeted onto `chain`.
+TrainingMotion retarget_motion(const StudyConfig& study, const Chain& chain, const ArmDimensions& dimensions,
+                               const Motion& motion, const Task& task, std::string id, std::string subject,
+                               std::string target) {
+  TrainingMotion t;
+  t.subject = std::move(subject);
+  t.target = std::move(target);
+  t.id = std::move(id);
+  t.fit = fit_initial_posture(chain, motion, dimensions, study.retarget);
+  t.theta0 = t.fit.theta0;
+  t.captured = prep::to_chain_frame(motion, t.fit.root);
+  t.captured.name = t.id;
+  t.task = task;
+  for (SubMovement& sub : t.task.targets) sub.target -= t.fit.root;
+  return t;
+}
+
+}  // namespace
+
+std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
+  std::vector<Loaded> loaded;
+  for (const MotionSource& s : study.sources) {
+    if (!fs::exists(s.path)) source_fail(study, s, "not found (set [data] root or --data-root)");
+    std::vector<Loaded> got;
+    if (s.format == "hugmp") got = load_hugmp(study, s);
+    else if (s.format == "synthetic") got = load_synthetic(study, s);
+    else got = load_capture_files(s);
+    if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
+    if (got.empty()) source_fail(study, s, "the selection matches no motion");
+    for (Loaded& l : got) loaded.push_back(std::move(l));
+  }
+  // Group keys in first-appearance order.
+  std::vector<std::string> keys;
+  std::vector<std::vector<size_t>> members;
+  for (size_t i = 0; i < loaded.size(); ++i) {
+    std::string key;
+    switch (study.grouping) {
+      case Grouping::Motion: key = "motion " + loaded[i].sm.motion.name; break;
+      case Grouping::Subject: key = "subject " + loaded[i].subject; break;
+      case Grouping::Target: key = "target " + loaded[i].target; break;
+      case Grouping::All: key = "all"; break;
+    }
+    const auto it = std::find(keys.begin(), keys.end(), key);
+    if (it == keys.end()) {
+      keys.push_back(key);
+      members.push_back({i});
+    } else {
+      members[static_cast<size_t>(it - keys.begin())].push_back(i);
+    }
+  }
+  std::set<std::string> used_ids;
+  std::vector<TrainingGroup> groups;
+  for (size_t g = 0; g < keys.size(); ++g) {
+    TrainingGroup group;
+    group.label = keys[g];
+    group.id = io::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
+    if (group.id.empty()) group.id = "group" + std::to_string(g);
+    std::vector<const Motion*> captured;
+    for (const size_t i : members[g]) captured.push_back(&loaded[i].sm.motion);
+    group.dimensions = group_dimensions(study, captured);
+    auto chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
+    group.chain = chain;
+    for (const size_t i : members[g]) {
+      Loaded& l = loaded[i];
+      std::string id = io::sanitize_id(l.sm.motion.name);
+      for (int k = 2; !used_ids.insert(id).second; ++k) id = io::sanitize_id(l.sm.motion.name) + "." + std::to_string(k);
+      group.motions.push_back(retarget_motion(study, *chain, group.dimensions, l.sm.motion, l.sm.task, id, l.subject, l.target));
+    }
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+TrainingGroup regroup(const StudyConfig& study, std::string id, std::string label,
+                      const std::vector<const TrainingMotion*>& motions) {
+  if (motions.empty()) throw std::invalid_argument("regroup: group '" + label + "' has no motion");
+  TrainingGroup group;
+  group.id = std::move(id);
+  group.label = std::move(label);
+  std::vector<const Motion*> captured;
+  for (const TrainingMotion* m : motions) captured.push_back(&m->captured);
+  group.dimensions = group_dimensions(study, captured);
+  auto chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
+  group.chain = chain;
+  for (const TrainingMotion* m : motions) {
+    TrainingMotion t = retarget_motion(study, *chain, group.dimensions, m->captured, m->task, m->id, m->subject, m->target);
+    // A motion that moved in the new chain frame is a different captured motion: its own id.
+    if (t.fit.root.norm() > 1e-12) t.captured.name = t.id = io::sanitize_id(m->id + "." + group.id);
+    group.motions.push_back(std::move(t));
+  }
+  return group;
+}
+
+}  // namespace synergy::study

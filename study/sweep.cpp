@@ -1,0 +1,389 @@
+#include <synergy/study/sweep.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+
+#include <synergy/study/generalise.hpp>
+#include <synergy/core/controller.hpp>
+#include <synergy/core/distance.hpp>
+#include <synergy/search/annealer.hpp>
+#include <synergy/search/objective.hpp>
+#include <synergy/search/parallel.hpp>
+#include <synergy/search/pagmo_searchers.hpp>
+
+namespace synergy::study {
+namespace {
+
+/// FNV-1a: a run's random streams are keyed by its id, so they do not depend on the plan's order.
+std::uint64_t hash_id(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+
+using Setter = std::function<void(double)>;
+
+void apply_options(const std::string& searcher, const SearcherOptionMap& options,
+                   const std::map<std::string, Setter>& setters) {
+  const std::string prefix = searcher + ".";
+  for (const auto& [key, value] : options) {
+    if (key.rfind(prefix, 0) != 0) continue;
+    const std::string name = key.substr(prefix.size());
+    const auto it = setters.find(name);
+    if (it == setters.end()) {
+      std::string known;
+      for (const auto& [k, _] : setters) known += (known.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("searcher." + key + ": unknown option of searcher '" + searcher + "' (known: " + known + ")");
+    }
+    it->second(value);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const SearcherOptionMap& options) {
+  const auto as_int = [](double v) { return static_cast<int>(std::llround(v)); };
+  if (name == "anneal") {
+    search::AnnealerOptions o;
+    apply_options(name, options,
+                  {{"initial_step", [&](double v) { o.initial_step = v; }},
+                   {"final_step", [&](double v) { o.final_step = v; }},
+                   {"step_decay", [&](double v) { o.step_decay = v; }},
+                   {"min_step", [&](double v) { o.min_step = v; }},
+                   {"perturb_probability", [&](double v) { o.perturb_probability = v; }},
+                   {"stable_window", [&](double v) { o.stable_window = as_int(v); }},
+                   {"stable_tolerance", [&](double v) { o.stable_tolerance = v; }},
+                   {"max_generations", [&](double v) { o.max_generations = as_int(v); }},
+                   {"metropolis", [&](double v) { o.acceptance = v != 0 ? search::Acceptance::Metropolis : search::Acceptance::Greedy; }},
+                   {"initial_temperature", [&](double v) { o.initial_temperature = v; }},
+                   {"cooling", [&](double v) { o.cooling = v; }},
+                   {"schedule", [&](double v) { o.schedule = static_cast<search::StepSchedule>(as_int(v)); }}});
+    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("searcher.anneal: " + e);
+    return std::make_unique<search::AnnealSearcher>(o);
+  }
+  const std::map<std::string, search::PagmoKind> pagmo{{"cmaes", search::PagmoKind::Cmaes},
+                                                       {"de", search::PagmoKind::De},
+                                                       {"xnes", search::PagmoKind::Xnes},
+                                                       {"pagmo_sa", search::PagmoKind::SimulatedAnnealing}};
+  if (const auto it = pagmo.find(name); it != pagmo.end()) {
+    search::PagmoOptions o;
+    apply_options(name, options,
+                  {{"population", [&](double v) { o.population = as_int(v); }},
+                   {"sigma0", [&](double v) { o.sigma0 = v; }},
+                   {"de_f", [&](double v) { o.de_f = v; }},
+                   {"de_cr", [&](double v) { o.de_cr = v; }},
+                   {"sa_t_start", [&](double v) { o.sa_t_start = v; }},
+                   {"sa_t_final", [&](double v) { o.sa_t_final = v; }},
+                   {"sa_temperature_steps", [&](double v) { o.sa_temperature_steps = as_int(v); }},
+                   {"sa_start_range", [&](double v) { o.sa_start_range = v; }},
+                   {"restarts", [&](double v) { o.restarts = v != 0; }}});
+    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("searcher." + name + ": " + e);
+    return std::make_unique<search::PagmoSearcher>(it->second, o);
+  }
+  // A user-registered searcher takes no study options.
+  apply_options(name, options, {});
+  return search::make_searcher(name);
+}
+
+std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups) {
+  for (const std::string& s : study.searchers) make_study_searcher(s, study.searcher_options);  // validate early
+  std::vector<SweepCell> cells;
+  std::set<std::string> ids;
+  for (const TrainingGroup& g : groups)
+    for (const std::string& model : study.models)
+      for (const std::string& ik : study.iks)
+        for (const std::string& searcher : study.searchers)
+          for (const std::uint64_t seed : study.seeds) {
+            SweepCell c;
+            c.group = &g;
+            c.model = model;
+            c.ik = ik;
+            c.searcher = searcher;
+            c.seed_axis = seed;
+            c.run_id = io::sanitize_id(g.id + "." + model + "." + ik + "." + searcher + ".s" + std::to_string(seed));
+            if (!ids.insert(c.run_id).second) throw std::invalid_argument("two cells share the run id '" + c.run_id + "'");
+            c.coordinates.model = model;
+            c.coordinates.ik = ik;
+            c.coordinates.searcher = searcher;
+            c.coordinates.training_set = g.id;
+            c.coordinates.seed = seed;
+            c.coordinates.extra["grouping"] = std::string(grouping_name(study.grouping));
+            c.coordinates.extra["group"] = g.label;
+            c.coordinates.extra["motions"] = std::to_string(g.motions.size());
+            if (!g.motions.empty()) {
+              c.coordinates.extra["subject"] = g.motions.front().subject;
+              c.coordinates.extra["target"] = g.motions.front().target;
+            }
+            c.settings.budget = study.budget;
+            c.settings.seed = study.seed ^ (seed * 0x9E3779B97F4A7C15ull);
+            c.settings.cell = hash_id(c.run_id);
+            c.settings.population = study.population;
+            cells.push_back(std::move(c));
+          }
+  return cells;
+}
+
+io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
+                              const search::FitProblem& problem, const search::FitSummary& s,
+                              const std::vector<std::string>& motion_ids) {
+  if (motion_ids.size() != problem.references.size())
+    throw std::invalid_argument("make_run_record: one motion id per training motion is needed");
+  io::RunRecord r;
+  r.run_id = run_id;
+  r.cell = cell;
+  r.model = problem.model;
+  r.ik = problem.ik;
+  r.ik_options = problem.ik_options;
+  r.controller = problem.controller;
+  r.status = io::RunStatus::Ok;
+  r.message = s.message;
+  r.stop_reason = std::string(search::fit_stop_name(s.stop));
+  r.evaluations = s.evaluations;
+  r.wall_time_s = s.seconds;
+  r.best_parameters = s.best_params;
+  const auto model = make_synergy_model(problem.model);
+  const int n = problem.chain->num_dofs();
+  r.parameter_names = model->parameter_names(n);
+  model->bounds(n, r.parameter_lower, r.parameter_upper);
+  r.best_distance = s.best_distance;
+  r.cell.extra["pagmo_seed"] = std::to_string(s.pagmo_seed);
+  for (size_t i = 0; i < s.history.size(); ++i) {
+    const search::GenerationRecord& h = s.history[i];
+    r.history.push_back({static_cast<std::int64_t>(i), h.evaluations, h.best, h.mean, h.worst, h.acceptance, h.step});
+  }
+  auto ik = make_ik_optimiser(problem.ik, problem.ik_options);
+  for (size_t i = 0; i < problem.references.size(); ++i) {
+    const search::Reference& ref = problem.references[i];
+    io::SynthesisRecord sr;
+    sr.motion_id = motion_ids[i];
+    sr.chain = io::chain_record(*problem.chain);
+    sr.theta0 = Eigen::VectorXd(ref.theta0);
+    sr.task = ref.task;
+    sr.frames = ref.captured.frames();
+    ControllerOptions opt = problem.controller;
+    opt.rate_hz = ref.captured.rate_hz;
+    SynthesisSummary ss;
+    sr.motion = synthesize_frames(*problem.chain, ref.theta0, ref.task, *ik, *model, s.best_params, opt, sr.frames, &ss);
+    sr.motion.name = motion_ids[i] + "@" + run_id;
+    sr.distance = ss.stop == StopReason::NumericalFailure ? std::numeric_limits<double>::infinity()
+                                                          : distance(ref.captured, sr.motion);
+    sr.stop_reason = std::string(stop_reason_name(ss.stop));
+    sr.held_from_frame = ss.held_from_frame;
+    sr.final_error = ss.final_error;
+    r.syntheses.push_back(std::move(sr));
+  }
+  return r;
+}
+
+search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
+                                     const std::string& model, const std::string& ik) {
+  search::FitProblem problem;
+  problem.chain = group.chain;
+  problem.model = model;
+  problem.ik = ik;
+  problem.ik_options = study.ik;
+  problem.controller = study.controller;
+  for (const TrainingMotion& m : group.motions) problem.references.push_back({m.captured, m.theta0, m.task});
+  return problem;
+}
+
+io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
+                         const std::string& model, const std::string& ik, const std::string& message) {
+  io::RunRecord r;
+  r.run_id = run_id;
+  r.cell = cell;
+  r.model = model;
+  r.ik = ik;
+  r.ik_options = study.ik;
+  r.controller = study.controller;
+  r.status = io::RunStatus::Failed;
+  r.message = message;
+  r.stop_reason = "failed";
+  r.best_distance = std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
+io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell) {
+  const auto start = std::chrono::steady_clock::now();
+  io::RunRecord r;
+  try {
+    const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.model, cell.ik);
+    std::vector<std::string> ids;
+    for (const TrainingMotion& m : cell.group->motions) ids.push_back(m.id);
+    const search::Objective objective(problem);
+    search::Evaluator evaluator(objective);
+    auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
+    const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
+    r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids);
+  } catch (const std::exception& e) {
+    r = failed_run(study, cell.run_id, cell.coordinates, cell.model, cell.ik, e.what());
+  }
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+io::Provenance study_provenance(const StudyConfig& study) {
+  io::Provenance p = io::current_provenance();
+  p.study_file = study.text;
+  p.resolved_config = study.resolved_toml();
+  p.master_seed = study.seed;
+  return p;
+}
+
+std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells) {
+  std::vector<SweepJob> jobs;
+  jobs.reserve(cells.size());
+  for (const SweepCell& cell : cells)
+    jobs.push_back({cell.run_id, 0, static_cast<double>(cell.settings.budget),
+                    [&study, &cell](search::Engine& engine, const FinishedRuns&) { return run_cell(engine, study, cell); }});
+  return jobs;
+}
+
+SweepResult run_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
+                      const SweepOptions& options) {
+  if (!study.generalise.empty()) return run_generalisation(study, groups, options);
+  const std::vector<SweepCell> cells = plan_sweep(study, groups);
+  std::vector<const TrainingGroup*> group_ptrs;
+  for (const TrainingGroup& g : groups) group_ptrs.push_back(&g);
+  return run_jobs(study, group_ptrs, sweep_jobs(study, cells), options);
+}
+
+SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingGroup*>& groups,
+                     const std::vector<SweepJob>& jobs, const SweepOptions& options) {
+  {
+    std::set<std::string> ids;
+    for (const SweepJob& j : jobs)
+      if (!ids.insert(j.run_id).second) throw std::invalid_argument("two jobs share the run id '" + j.run_id + "'");
+  }
+  search::Engine engine(options.threads);
+  std::unique_ptr<io::ArchiveWriter> writer;
+  if (options.write_archive) {
+    io::ArchiveWriterOptions wo;
+    wo.resume = options.resume;
+    writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
+  }
+  int phases = 0;
+  for (const SweepJob& j : jobs) phases = std::max(phases, j.phase + 1);
+  std::vector<std::vector<size_t>> todo(static_cast<size_t>(phases));
+  std::vector<std::vector<std::string>> skipped(static_cast<size_t>(phases));  // committed before, per phase
+  int skipped_total = 0;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    const auto phase = static_cast<size_t>(jobs[i].phase);
+    if (writer && writer->is_committed(jobs[i].run_id)) {
+      skipped[phase].push_back(jobs[i].run_id);
+      ++skipped_total;
+    } else {
+      todo[phase].push_back(i);
+    }
+  }
+  double work_todo = 0;
+  for (const auto& list : todo)
+    for (const size_t i : list) work_todo += jobs[i].cost;
+
+  SweepResult result;
+  result.progress.total = static_cast<int>(jobs.size());
+  result.progress.skipped = skipped_total;
+  std::atomic<int> done{0}, failed{0};
+  std::atomic<double> work_done{0.0};
+  std::mutex best_mutex;  // guards `best` and `finished_runs`
+  double best = std::numeric_limits<double>::infinity();
+  FinishedRuns finished_runs;
+  const auto start = std::chrono::steady_clock::now();
+  const auto snapshot = [&] {
+    SweepProgress p = result.progress;
+    p.done = done.load();
+    p.failed = failed.load();
+    p.work_todo = work_todo;
+    p.work_done = work_done.load();
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::lock_guard lock(best_mutex);
+    p.best_distance = best;
+    return p;
+  };
+
+  // The monitor reports progress while the workers run.
+  std::mutex monitor_mutex;
+  std::condition_variable monitor_cv;
+  bool finished = false;
+  std::thread monitor;
+  if (options.progress)
+    monitor = std::thread([&] {
+      std::unique_lock lock(monitor_mutex);
+      while (!monitor_cv.wait_for(lock, std::chrono::duration<double>(options.progress_interval), [&] { return finished; }))
+        options.progress(snapshot());
+    });
+
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  try {
+    if (writer)
+      for (const TrainingGroup* g : groups)
+        for (const TrainingMotion& m : g->motions) writer->add_motion({m.id, m.captured});
+    for (size_t phase = 0; phase < todo.size(); ++phase) {
+      if (phase > 0 && writer && !skipped[phase - 1].empty()) {
+        // The previous phase's runs committed before this process (--resume) are read back.
+        writer->flush();
+        const io::ArchiveReader reader(study.output);
+        for (const std::string& id : skipped[phase - 1]) {
+          const io::RunSummary r = reader.summary(id);
+          finished_runs[id] = {r.status == io::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters};
+        }
+      }
+      const std::vector<size_t>& list = todo[phase];
+      engine.execute([&] {
+        search::parallel_indices(list.size(), [&](size_t k) {
+          io::RunRecord record = jobs[list[k]].run(engine, finished_runs);
+          const bool ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
+          if (!ok) failed.fetch_add(1);
+          {
+            std::lock_guard lock(best_mutex);
+            if (ok && record.cell.extra.count("role") == 0) best = std::min(best, record.best_distance);
+            if (phase + 1 < todo.size()) finished_runs[record.run_id] = {ok, record.best_parameters};
+          }
+          try {
+            if (writer) writer->submit(std::move(record));
+          } catch (...) {
+            std::lock_guard lock(error_mutex);
+            if (!error) error = std::current_exception();
+          }
+          work_done.fetch_add(jobs[list[k]].cost);
+          done.fetch_add(1);
+        });
+      });
+      if (error) break;
+    }
+  } catch (...) {
+    std::lock_guard lock(error_mutex);
+    if (!error) error = std::current_exception();
+  }
+  if (monitor.joinable()) {
+    {
+      std::lock_guard lock(monitor_mutex);
+      finished = true;
+    }
+    monitor_cv.notify_all();
+    monitor.join();
+  }
+  if (error) std::rethrow_exception(error);
+  if (writer) {
+    result.merge = writer->finish();
+    result.archive_seconds = writer->stats().commit_seconds;
+  }
+  result.progress = snapshot();
+  if (options.progress) options.progress(result.progress);
+  return result;
+}
+
+}  // namespace synergy::study

@@ -1,0 +1,119 @@
+// The study runner: plans a sweep (training groups × models × optimisers × searchers × seeds, one
+// independent cell each), runs the cells as tasks on the search engine, turns each finished cell
+// into an archive RunRecord (with the best synthesised motion of every training motion beside its
+// captured one) and hands it to the single archive writer, which commits it as its own file.
+// Cells are independent and keyed by their run id (seeds derive from it), so a resumed or split
+// sweep gives the same results as one uninterrupted run.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <synergy/io/archive.hpp>
+#include <synergy/io/run_record.hpp>
+#include <synergy/study/sources.hpp>
+#include <synergy/search/engine.hpp>
+#include <synergy/search/objective.hpp>
+#include <synergy/search/searcher.hpp>
+
+namespace synergy::study {
+
+/// One cell of the sweep.
+struct SweepCell {
+  std::string run_id;
+  io::CellCoordinates coordinates;
+  const TrainingGroup* group = nullptr;
+  std::string model, ik, searcher;
+  std::uint64_t seed_axis = 0;  ///< the value on the seeds axis
+  search::SearchSettings settings;
+};
+
+/// Every cell of the study, in a fixed order (groups, then models, optimisers, searchers, seeds).
+std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups);
+
+/// A searcher configured from the study's [searcher] options (unknown option names are errors).
+std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const SearcherOptionMap& options);
+
+/// The archive record of a finished fit: its summary, and the best parameters replayed on every
+/// training motion (stored beside the captured motion, whose id is `motion_ids[r]`).
+io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
+                              const search::FitProblem& problem, const search::FitSummary& summary,
+                              const std::vector<std::string>& motion_ids);
+
+/// The fitting problem of `group` under the study's optimiser and controller options.
+search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
+                                     const std::string& model, const std::string& ik);
+
+/// The record of a run that failed with `message` (status Failed, distance NaN).
+io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
+                         const std::string& model, const std::string& ik, const std::string& message);
+
+/// Runs one cell: the fit and the best syntheses. Never throws: a failure becomes a failed record.
+io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell);
+
+struct SweepProgress {
+  int total = 0;        ///< cells in the study
+  int skipped = 0;      ///< already committed (resume)
+  int done = 0;         ///< finished in this process
+  int failed = 0;
+  double seconds = 0;   ///< since the sweep began
+  double best_distance = 0;  ///< best distance among finished runs (m), +inf when none
+  double work_todo = 0;  ///< estimated cost of the runs this process does (evaluations budgeted)
+  double work_done = 0;  ///< of which finished; (work_todo − work_done)·seconds/work_done is the ETA
+};
+
+struct SweepOptions {
+  int threads = 0;            ///< 0 = all cores
+  bool resume = false;        ///< keep committed runs, redo only the missing ones
+  bool write_archive = true;  ///< false: run without an archive (for overhead measurements)
+  /// Called from a monitor thread about every `progress_interval` seconds and once at the end.
+  std::function<void(const SweepProgress&)> progress;
+  double progress_interval = 0.5;
+};
+
+struct SweepResult {
+  SweepProgress progress;
+  io::MergeSummary merge;
+  double archive_seconds = 0.0;  ///< time the writer spent committing runs
+};
+
+/// What a later phase of a sweep needs from a finished run.
+struct FinishedRun {
+  bool ok = false;
+  Eigen::VectorXd parameters;  ///< best parameters (empty when the run failed)
+};
+using FinishedRuns = std::map<std::string, FinishedRun>;
+
+/// A unit of work of a sweep: its run id and how to compute its record (never throwing). Jobs of
+/// phase k start once every job of phase k−1 has finished, and see the runs of earlier phases
+/// (those done in this process and, on --resume, those already committed).
+struct SweepJob {
+  std::string run_id;
+  int phase = 0;
+  double cost = 1.0;  ///< relative cost for progress estimates (a fit: its budget in evaluations)
+  std::function<io::RunRecord(search::Engine&, const FinishedRuns&)> run;
+};
+
+/// The jobs of a plain sweep (one phase: every cell of plan_sweep).
+std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells);
+
+/// Runs jobs on one engine, phase by phase, committing every record to the study's archive (the
+/// captured motions of `groups` are stored first). Throws IoError for archive problems.
+SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingGroup*>& groups,
+                     const std::vector<SweepJob>& jobs, const SweepOptions& options);
+
+/// Runs the study: a plain sweep, or a generalisation study when it has a [generalise] table
+/// (study/generalise.hpp). Throws IoError for archive problems (an existing archive without
+/// --resume, …).
+SweepResult run_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
+                      const SweepOptions& options);
+
+/// Provenance of a sweep of this study (program, commit, host, start time, study text, config).
+io::Provenance study_provenance(const StudyConfig& study);
+
+}  // namespace synergy::study

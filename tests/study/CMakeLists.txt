@@ -1,0 +1,10 @@
+# Tests of study/: study files and their resolution into training groups, the sweep runner,
+# generalisation, reports and replay.
+synergy_add_test(synergy_study_tests
+  LABELS study
+  SOURCES
+    config_test.cpp
+    sweep_test.cpp
+    generalise_test.cpp
+    replay_test.cpp
+  LIBS study)

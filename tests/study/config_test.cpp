@@ -1,0 +1,192 @@
+#include <synergy/study/sources.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/io/text_file.hpp>
+#include "tests/test_support.hpp"
+
+namespace synergy::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A temporary folder holding a small synthetic dataset and study files.
+class StudyDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("study_" + std::to_string(::getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "data");
+    prep::SyntheticReachingOptions o;
+    o.subjects = 2;
+    const auto trials = prep::generate_synthetic_reaching(o);
+    std::ofstream out(dir_ / "data" / "reaching.csv");
+    prep::write_synthetic_reaching_csv(out, trials, o);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  fs::path dir_;
+};
+
+const char* kMinimal = R"([study]
+name = "t"
+[data]
+root = "data"
+[[sources]]
+format = "synthetic"
+path = "reaching.csv"
+)";
+
+TEST_F(StudyDir, MinimalStudyTakesDocumentedDefaults) {
+  const StudyConfig c = read_study(write("s.toml", kMinimal));
+  EXPECT_EQ(c.name, "t");
+  EXPECT_EQ(c.seed, 1u);
+  EXPECT_EQ(c.output, (dir_ / "t.h5").lexically_normal().string());
+  ASSERT_EQ(c.sources.size(), 1u);
+  EXPECT_EQ(c.sources[0].path, (dir_ / "data" / "reaching.csv").lexically_normal().string());
+  EXPECT_EQ(c.sources[0].line, 5);
+  EXPECT_EQ(c.grouping, Grouping::Motion);
+  EXPECT_EQ(c.models, (std::vector<std::string>{"SA", "SC"}));
+  EXPECT_EQ(c.iks, (std::vector<std::string>{"JT"}));
+  EXPECT_EQ(c.budget, 3000);
+  EXPECT_EQ(c.text, kMinimal);
+  // The resolved configuration is itself a valid study.
+  const StudyConfig again = parse_study(c.resolved_toml(), (dir_ / "resolved.toml").string());
+  EXPECT_EQ(again.sources[0].path, c.sources[0].path);
+  EXPECT_EQ(again.models, c.models);
+  EXPECT_EQ(again.budget, c.budget);
+}
+
+TEST_F(StudyDir, DataRootOverrideReplacesTheFilesRoot) {
+  const StudyConfig c = read_study(write("s.toml", kMinimal), "/somewhere/else");
+  EXPECT_EQ(c.sources[0].path, "/somewhere/else/reaching.csv");
+}
+
+void expect_error(const std::string& text, const std::string& fragment) {
+  try {
+    parse_study(text, "bad.toml");
+    FAIL() << "no error for:\n" << text;
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
+  const std::string base = kMinimal;
+  expect_error(base + "[fit]\nbudgte = 3\n", "bad.toml:9: fit.budgte: unknown key");
+  expect_error(base + "[fit]\nbudget = -3\n", "bad.toml:9: fit.budget: -3 is outside");
+  expect_error(base + "[fit]\nbudget = \"many\"\n", "bad.toml:9: fit.budget: expected an integer");
+  expect_error(base + "[fit]\ngrouping = \"day\"\n", "bad.toml:9: fit.grouping: expected motion, subject, target or all");
+  expect_error(base + "[sweep]\nmodels = [\"SA\", \"SZ\"]\n", "bad.toml:9: sweep.models: unknown synergy model 'SZ'");
+  expect_error(base + "[sweep]\nik = [\"JT\", \"XX\"]\n", "bad.toml:9: sweep.ik: unknown IK optimiser 'XX'");
+  expect_error(base + "[sweep]\nmodels = []\n", "an axis is empty");
+  expect_error(base + "[ik]\njt_gain = -1\n", "bad.toml:9: ik.jt_gain: -1 is outside");
+  expect_error(base + "[ik]\njt_gains = 1\n", "bad.toml:9: ik.jt_gains: unknown key");
+  expect_error(base + "[searcher]\nanneal = 3\n", "bad.toml:9: searcher.anneal: expected a table");
+  expect_error(base + "[searcher.anneal]\ninitial_step = \"big\"\n", "bad.toml:9: searcher.anneal.initial_step: expected a number");
+  expect_error(base + "[bogus]\nx = 1\n", "bad.toml:8: bogus: unknown key");
+  expect_error(base + "[fit\n", "bad.toml:8:");  // TOML syntax error with its line
+  expect_error("[study]\nname = \"x\"\n", "missing [[sources]]");
+  expect_error("[[sources]]\nformat = \"hugmp\"\npath = \"x\"\n", "missing [study] table");
+  expect_error("[study]\n[[sources]]\nformat = \"c3d\"\npath = \"x\"\n", "bad.toml:3: sources.format: unknown format 'c3d'");
+  expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\n", "sources.path: missing");
+  expect_error("[study]\n[[sources]]\nformat = \"synthetic\"\npath = \"x\"\npair_with_return = true\n",
+               "only hugmp sources pair");
+  expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\ntasks = [0]\n", "sources.tasks: 0 is outside");
+  expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\nsubject = [\"S01\"]\n",
+               "bad.toml:5: sources.subject: unknown key");
+}
+
+TEST_F(StudyDir, ResolvesGroupsOnOneChainEachWithTheirTasks) {
+  const StudyConfig c = read_study(write("s.toml", std::string(kMinimal) + "subjects = [\"P01\"]\n[fit]\ngrouping = \"subject\"\n"));
+  const auto groups = resolve_training_groups(c);
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].label, "subject P01");
+  EXPECT_EQ(groups[0].motions.size(), 12u);  // one trial per board target
+  for (const TrainingMotion& m : groups[0].motions) {
+    EXPECT_EQ(m.subject, "P01");
+    EXPECT_EQ(m.theta0.size(), 7);
+    ASSERT_EQ(m.task.targets.size(), 2u);  // reach, then return to rest
+    EXPECT_GT(m.task.targets[1].begin_frame, 0);
+    // The captured motion is in the chain's frame: Θ0 reproduces its first frame closely.
+    EXPECT_LT(m.fit.rms_residual, 0.02) << m.id;
+    EXPECT_EQ(m.captured.validate(), "");
+  }
+  const StudyConfig per_target = read_study(write("t.toml", std::string(kMinimal) + "targets = [1, 5]\n[fit]\ngrouping = \"target\"\n"));
+  const auto by_target = resolve_training_groups(per_target);
+  ASSERT_EQ(by_target.size(), 2u);
+  EXPECT_EQ(by_target[0].motions.size(), 2u);  // both subjects
+}
+
+TEST_F(StudyDir, ASelectionThatMatchesNothingIsAnErrorNamingTheSource) {
+  const StudyConfig c = read_study(write("s.toml", std::string(kMinimal) + "subjects = [\"P99\"]\n"));
+  try {
+    resolve_training_groups(c);
+    FAIL();
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml:5: source '"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("matches no motion"), std::string::npos) << e.what();
+  }
+}
+
+TEST(StudyFile, ThePapersModelSelectionOnHugMp) {
+  SYNERGY_REQUIRE_MOCAP("hug_mp/csv/S01_trajs.csv");
+  const std::string text = "[study]\nname = \"ms\"\n[data]\nroot = \"" + testing::mocap_dir().string() +
+                           "\"\n[[sources]]\nformat = \"hugmp\"\npath = \"hug_mp\"\nsubjects = [\"S01\"]\ntasks = [4]\n"
+                           "repetitions = [1, 2, 3, 4]\nkinds = [\"reach\"]\npair_with_return = true\nlimit = 14\n";
+  const StudyConfig c = parse_study(text, (fs::path(::testing::TempDir()) / "ms.toml").string());
+  const auto groups = resolve_training_groups(c);
+  ASSERT_EQ(groups.size(), 14u);
+  // Repetition 1's four pairs come first, in motion-id order.
+  EXPECT_EQ(groups[0].motions[0].id, "S01_t4_r01_m19+20");
+  EXPECT_EQ(groups[3].motions[0].id, "S01_t4_r01_m25+26");
+  EXPECT_EQ(groups[13].motions[0].id, "S01_t4_r04_m21+22");  // 4 pairs × 3 repetitions, then 2
+  for (const auto& g : groups) {
+    ASSERT_EQ(g.motions.size(), 1u);
+    EXPECT_EQ(g.motions[0].task.targets.size(), 2u);
+    EXPECT_LT(g.motions[0].fit.rms_residual, 0.03) << g.id;
+  }
+}
+
+TEST(StudyFile, EveryBundledStudyFileParses) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(SYNERGY_SOURCE_DIR) / "datasets" / "studies")) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(read_study(e.path().string(), testing::mocap_dir().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 9);
+}
+
+TEST(StudyFile, TheTwoSubjectStudySelectsTheFirst96ReachesOfS01AndS02) {
+  SYNERGY_REQUIRE_MOCAP("hug_mp/csv/S02_trajs.csv");
+  const StudyConfig c = read_study(
+      (fs::path(SYNERGY_SOURCE_DIR) / "datasets" / "studies" / "hugmp_two_subjects.toml").string(),
+      testing::mocap_dir().string());
+  const auto groups = resolve_training_groups(c);
+  ASSERT_EQ(groups.size(), 192u);
+  std::map<std::string, int> per_subject;
+  for (const auto& g : groups) {
+    ASSERT_EQ(g.motions.size(), 1u);
+    ++per_subject[g.motions[0].subject];
+    EXPECT_EQ(g.motions[0].task.targets.size(), 1u) << g.id;  // task = [target]
+    EXPECT_NE(g.motions[0].target, "R") << g.id;            // rest -> target reaches only
+  }
+  EXPECT_EQ(per_subject["S01"], 96);
+  EXPECT_EQ(per_subject["S02"], 96);
+  EXPECT_EQ(groups.front().motions[0].subject, "S01");
+  EXPECT_EQ(groups.back().motions[0].subject, "S02");
+}
+
+}  // namespace
+}  // namespace synergy::study

@@ -1,0 +1,187 @@
+#include <synergy/study/sweep.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include <synergy/study/report.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
+
+namespace synergy::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SweepFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("sweep_" + std::to_string(::getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    prep::SyntheticReachingOptions o;
+    o.subjects = 1;
+    std::ofstream out(dir_ / "reaching.csv");
+    write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  study::StudyConfig study(const std::string& extra, const std::string& output = "out.h5") {
+    const std::string text = "[study]\nname = \"t\"\nseed = 5\noutput = \"" + output +
+                             "\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1, 6]\n"
+                             "[fit]\nbudget = 96\npopulation = 8\n" + extra;
+    const fs::path p = dir_ / "study.toml";
+    std::ofstream(p) << text;
+    return study::read_study(p.string());
+  }
+  fs::path dir_;
+};
+
+TEST_F(SweepFixture, PlansOneCellPerGroupModelOptimiserSearcherAndSeed) {
+  const study::StudyConfig s = study("[sweep]\nmodels = [\"SA\", \"SB\", \"SC\"]\nik = [\"JT\", \"SVD\"]\nseeds = [1, 2]\n");
+  const auto groups = study::resolve_training_groups(s);
+  ASSERT_EQ(groups.size(), 2u);
+  const auto cells = plan_sweep(s, groups);
+  ASSERT_EQ(cells.size(), 2u * 3 * 2 * 2);
+  std::set<std::string> ids;
+  std::set<std::uint64_t> keys;
+  for (const SweepCell& c : cells) {
+    ids.insert(c.run_id);
+    keys.insert(c.settings.cell);
+    EXPECT_EQ(io::validate_id(c.run_id), "") << c.run_id;
+    EXPECT_EQ(c.settings.budget, 96);
+  }
+  EXPECT_EQ(ids.size(), cells.size());
+  EXPECT_EQ(keys.size(), cells.size());  // every run has its own random streams
+}
+
+TEST_F(SweepFixture, UnknownSearcherOptionsAreRejectedBeforeAnyRun) {
+  const study::StudyConfig s = study("[searcher.anneal]\ninitial_stepp = 0.2\n");
+  const auto groups = study::resolve_training_groups(s);
+  try {
+    plan_sweep(s, groups);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("searcher.anneal.initial_stepp: unknown option"), std::string::npos) << e.what();
+  }
+  const study::StudyConfig bad = study("[searcher.anneal]\ninitial_step = -1\n");
+  EXPECT_THROW(plan_sweep(bad, groups), std::invalid_argument);
+}
+
+TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
+  const study::StudyConfig a = study("[sweep]\nmodels = [\"SA\", \"SC\"]\n", "a.h5");
+  const auto groups = study::resolve_training_groups(a);
+  SweepOptions opt;
+  opt.threads = 2;
+  const SweepResult r = run_sweep(a, groups, opt);
+  EXPECT_EQ(r.progress.total, 4);
+  EXPECT_EQ(r.progress.done, 4);
+  EXPECT_EQ(r.progress.failed, 0);
+  EXPECT_EQ(r.progress.work_todo, 4 * 96.0);  // progress goes by evaluations budgeted
+  EXPECT_EQ(r.progress.work_done, r.progress.work_todo);
+  EXPECT_EQ(r.merge.runs, 4);
+  EXPECT_EQ(r.merge.motions, 2);
+  const io::ArchiveReader ra(a.output);
+  ASSERT_EQ(ra.run_ids().size(), 4u);
+  // The same study with one thread into another archive: bit-identical results.
+  const study::StudyConfig b = study("[sweep]\nmodels = [\"SA\", \"SC\"]\n", "b.h5");
+  opt.threads = 1;
+  run_sweep(b, study::resolve_training_groups(b), opt);
+  const io::ArchiveReader rb(b.output);
+  for (const std::string& id : ra.run_ids()) {
+    const io::RunRecord x = ra.run(id), y = rb.run(id);
+    EXPECT_EQ(x.best_distance, y.best_distance) << id;
+    EXPECT_EQ(x.best_parameters, y.best_parameters) << id;
+    ASSERT_EQ(x.syntheses.size(), 1u);
+    EXPECT_EQ(x.syntheses[0].motion.positions, y.syntheses[0].motion.positions) << id;
+    EXPECT_EQ(x.history.size(), y.history.size());
+  }
+  // The synthesised motion is stored beside the captured one and its distance is consistent.
+  const io::RunRecord run = ra.run(ra.run_ids().front());
+  const io::ReferenceMotion captured = ra.motion(run.syntheses[0].motion_id);
+  EXPECT_EQ(captured.motion.frames(), run.syntheses[0].motion.frames());
+  EXPECT_NEAR(run.syntheses[0].distance, run.best_distance, 1e-12);
+  // The report sees both models, and SC (which contains SA's gains) does not lose to SA here.
+  std::vector<io::RunSummary> summaries;
+  for (const auto& id : ra.run_ids()) summaries.push_back(ra.summary(id));
+  const Report rep = build_report(summaries, "SC");
+  ASSERT_EQ(rep.cells.size(), 2u);
+  EXPECT_EQ(rep.cells[0].model, "SA");
+  ASSERT_EQ(rep.raw_vs_model.size(), 1u);
+  EXPECT_EQ(rep.raw_vs_model[0].paired, 2);
+}
+
+TEST_F(SweepFixture, AFailingRunIsStoredAsFailedAndTheSweepGoesOn) {
+  class Broken final : public search::Searcher {
+   public:
+    std::string name() const override { return "broken"; }
+    search::FitSummary fit(search::Engine&, search::Evaluator&, const search::SearchSettings&) override {
+      throw std::runtime_error("numerical failure injected by the test");
+    }
+  };
+  search::register_searcher("broken", [] { return std::make_unique<Broken>(); });
+  const study::StudyConfig s = study("[sweep]\nmodels = [\"SA\"]\nsearchers = [\"anneal\", \"broken\"]\n");
+  const SweepResult r = run_sweep(s, study::resolve_training_groups(s), {});
+  EXPECT_EQ(r.progress.done, 4);
+  EXPECT_EQ(r.progress.failed, 2);
+  const io::ArchiveReader reader(s.output);
+  int failed = 0;
+  for (const auto& id : reader.run_ids()) {
+    const io::RunSummary sum = reader.summary(id);
+    if (sum.status == io::RunStatus::Failed) {
+      ++failed;
+      EXPECT_NE(sum.message.find("numerical failure injected"), std::string::npos);
+      EXPECT_EQ(sum.cell.searcher, "broken");
+    }
+  }
+  EXPECT_EQ(failed, 2);
+}
+
+TEST_F(SweepFixture, ResumeRedoesOnlyMissingRunsAndRefusesToOverwrite) {
+  const study::StudyConfig s = study("[sweep]\nmodels = [\"SA\", \"SB\"]\n");
+  const auto groups = study::resolve_training_groups(s);
+  run_sweep(s, groups, {});
+  // A second sweep into the same archive without --resume is refused.
+  EXPECT_THROW(run_sweep(s, groups, {}), io::IoError);
+  SweepOptions resume;
+  resume.resume = true;
+  const SweepResult r = run_sweep(s, groups, resume);
+  EXPECT_EQ(r.progress.skipped, 4);
+  EXPECT_EQ(r.progress.done, 0);
+}
+
+TEST(Report, ReductionsArePairedOverTrainingSets) {
+  std::vector<io::RunSummary> runs;
+  const auto add = [&](const std::string& model, const std::string& set, double d) {
+    io::RunSummary r;
+    r.run_id = set + "." + model;
+    r.cell.model = model;
+    r.cell.ik = "JT";
+    r.cell.searcher = "anneal";
+    r.cell.training_set = set;
+    r.best_distance = d;
+    runs.push_back(r);
+  };
+  add("SA", "m1", 0.10);
+  add("SA", "m2", 0.30);
+  add("SA", "m3", 9.00);  // SC has no m3: left out of the reduction
+  add("SC", "m1", 0.05);
+  add("SC", "m2", 0.15);
+  add("SB", "m1", 0.08);
+  add("SB", "m2", 0.20);
+  const Report rep = build_report(runs, "SC");
+  ASSERT_EQ(rep.raw_vs_model.size(), 1u);
+  EXPECT_EQ(rep.raw_vs_model[0].paired, 2);
+  EXPECT_NEAR(rep.raw_vs_model[0].percent, 50.0, 1e-12);  // 1 − 0.10/0.20
+  ASSERT_EQ(rep.model_sequence.size(), 2u);               // SA → SB, SB → SC
+  EXPECT_EQ(rep.model_sequence[0].to, "SB");
+  EXPECT_NEAR(rep.model_sequence[0].percent, 100.0 * (1 - 0.14 / 0.20), 1e-12);
+  EXPECT_NEAR(rep.model_sequence[1].percent, 100.0 * (1 - 0.10 / 0.14), 1e-12);
+  EXPECT_EQ(rep.cells[0].model, "SA");
+  EXPECT_NEAR(rep.cells[0].mean, (0.1 + 0.3 + 9.0) / 3, 1e-15);
+  EXPECT_EQ(rep.cells[0].max, 9.0);
+}
+
+}  // namespace
+}  // namespace synergy::study
