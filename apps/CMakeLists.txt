@@ -12,7 +12,8 @@ add_executable(synergy
   cmd_inspect.cpp
   cmd_convert.cpp
   cmd_dataset.cpp
-  cmd_fit.cpp)
+  cmd_fit.cpp
+  cmd_options.cpp)
 target_include_directories(synergy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergy PRIVATE core io prep search study CLI11::CLI11)
 target_compile_definitions(synergy PRIVATE SYNERGY_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

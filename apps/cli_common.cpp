@@ -53,15 +53,38 @@ Chain ChainArgs::build() const {
   return default_arm_chain(dims);
 }
 
+std::string OptionFlags::flag(const OptionInfo& i) {
+  std::string f = std::string("--") + i.name;
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
+std::string OptionFlags::help(const OptionInfo& i) {
+  std::string h = i.help;
+  if (*i.unit && std::string_view(i.unit) != "1") h += std::string(" (") + i.unit + ")";
+  return h;
+}
+
+void OptionFlags::add(const OptionInfo& i, CLI::Option* option, bool numeric) {
+  if (!numeric) return;
+  const Range range = i.range;
+  option->check(CLI::Validator(
+      [range](std::string& text) -> std::string {
+        double v = 0.0;
+        try {
+          v = std::stod(text);
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        return range.contains(v) ? std::string() : text + " must be " + range.text();
+      },
+      range.text()));
+}
+
 void IkArgs::add(CLI::App& app) {
   app.add_option("--ik", name, "IK optimiser: JT, NJT, SVD, DLS or a registered name")->capture_default_str();
-  app.add_option("--jt-gain", options.jt_gain, "JT gain λ")->capture_default_str();
-  app.add_option("--njt-speed", options.njt_speed, "NJT joint-space speed ω (rad/s)")->capture_default_str();
-  app.add_option("--svd-gain", options.svd_gain, "SVD gain λ (1/s)")->capture_default_str();
-  app.add_option("--svd-min-singular", options.svd_min_singular, "SVD truncation σ_min (m/rad)")
-      ->capture_default_str();
-  app.add_option("--dls-gain", options.dls_gain, "DLS gain λ (1/s)")->capture_default_str();
-  app.add_option("--dls-damping", options.dls_damping, "DLS damping μ (m)")->capture_default_str();
+  add_option_flags(app, options);
 }
 
 }  // namespace synergy::cli

@@ -7,9 +7,12 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <map>
+#include <span>
 
 #include <synergy/core/chain.hpp>
 #include <synergy/core/ik_optimiser.hpp>
+#include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
 
 namespace synergy::cli {
@@ -32,6 +35,43 @@ struct ChainArgs {
   Chain build() const;
 };
 
+/// One flag per described field of an options struct (core/options.hpp): --jt-gain for jt_gain,
+/// help with the unit, the default shown, values checked against the field's range.
+class OptionFlags {
+ public:
+  explicit OptionFlags(CLI::App& app) : app_(app) {}
+  template <class D>
+  void real(D& x, const OptionInfo& i) {
+    add(i, app_.add_option(flag(i), x, help(i))->capture_default_str(), true);
+  }
+  template <class N>
+  void integer(N& x, const OptionInfo& i) {
+    add(i, app_.add_option(flag(i), x, help(i))->capture_default_str(), true);
+  }
+  void boolean(bool& x, const OptionInfo& i) {
+    app_.add_option(flag(i), x, help(i) + " (true or false)")->capture_default_str();
+  }
+  template <class E>
+  void choice(E& x, const OptionInfo& i, std::span<const char* const> names) {
+    std::map<std::string, E> map;
+    for (std::size_t k = 0; k < names.size(); ++k) map[names[k]] = static_cast<E>(k);
+    app_.add_option(flag(i), x, help(i))->transform(CLI::CheckedTransformer(map, CLI::ignore_case));
+  }
+
+ private:
+  static std::string flag(const OptionInfo& i);
+  static std::string help(const OptionInfo& i);
+  static void add(const OptionInfo& i, CLI::Option* option, bool numeric);
+  CLI::App& app_;
+};
+
+/// Adds a flag for every field of `options` a user may set.
+template <class T>
+void add_option_flags(CLI::App& app, T& options) {
+  OptionFlags flags(app);
+  describe_options(flags, options);
+}
+
 /// IK optimiser options, one flag per IkOptions field.
 struct IkArgs {
   std::string name = "JT";
@@ -50,5 +90,6 @@ void add_fit_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_options_command(CLI::App& app);
 
 }  // namespace synergy::cli

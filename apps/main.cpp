@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   synergy::cli::add_sweep_command(app);
   synergy::cli::add_report_command(app);
   synergy::cli::add_export_command(app);
+  synergy::cli::add_options_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

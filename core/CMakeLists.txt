@@ -6,6 +6,7 @@ synergy_library(core
     ik_optimiser.cpp
     synergy_model.cpp
     task.cpp
+    options.cpp
     motion.cpp
     distance.cpp
     controller.cpp

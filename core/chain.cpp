@@ -121,15 +121,7 @@ double Chain::reach() const {
   return total;
 }
 
-std::string ArmDimensions::validate() const {
-  const auto bad = [](double v) { return !std::isfinite(v) || v < 0.0 || v > 2.0; };
-  if (bad(clavicle)) return "clavicle: " + exact_number(clavicle) + ": must be in [0, 2] m";
-  const auto bad_pos = [](double v) { return !std::isfinite(v) || v <= 0.0 || v > 2.0; };
-  if (bad_pos(upper_arm)) return "upper_arm: " + exact_number(upper_arm) + ": must be in (0, 2] m";
-  if (bad_pos(forearm)) return "forearm: " + exact_number(forearm) + ": must be in (0, 2] m";
-  if (bad(hand)) return "hand: " + exact_number(hand) + ": must be in [0, 2] m";
-  return {};
-}
+std::string ArmDimensions::validate() const { return check_option_ranges(*this); }
 
 Chain default_arm_chain(const ArmDimensions& dims) {
   if (const std::string err = dims.validate(); !err.empty())

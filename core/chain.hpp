@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
 
 namespace synergy {
@@ -107,6 +108,16 @@ struct ArmDimensions {
   /// Empty when valid, otherwise a message naming the bad field.
   std::string validate() const;
 };
+
+/// ArmDimensions' lengths (core/options.hpp): the defaults for lengths a capture cannot measure.
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, ArmDimensions>
+void describe_options(V& v, O& o) {
+  v.real(o.clavicle, {"clavicle", "m", "sterno-clavicular to gleno-humeral joint", Range::closed(0, 2)});
+  v.real(o.upper_arm, {"upper_arm", "m", "shoulder to elbow", Range::open_closed(0, 2)});
+  v.real(o.forearm, {"forearm", "m", "elbow to wrist", Range::open_closed(0, 2)});
+  v.real(o.hand, {"hand", "m", "wrist to the hand's end effector", Range::closed(0, 2)});
+}
 
 /// The paper's synthesis arm: clavicle 2 DoFs (elevation, protraction), shoulder 3 (flexion,
 /// abduction, internal rotation), elbow 1 (flexion), wrist 1 (flexion). At Θ = 0 the arm hangs

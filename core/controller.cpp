@@ -85,17 +85,7 @@ std::string_view stop_reason_name(StopReason reason) {
   return "unknown";
 }
 
-std::string ControllerOptions::validate() const {
-  if (!std::isfinite(rate_hz) || rate_hz <= 0.0 || rate_hz > 10000.0)
-    return invalid_value("rate_hz", rate_hz, "must be in (0, 10000]");
-  if (!std::isfinite(reach_tolerance) || reach_tolerance < 0.0)
-    return invalid_value("reach_tolerance", reach_tolerance, "must be finite and >= 0");
-  if (max_frames < 1 || max_frames > 10'000'000) return invalid_value("max_frames", max_frames, "must be in [1, 1e7]");
-  if (!std::isfinite(stall_speed) || stall_speed < 0.0)
-    return invalid_value("stall_speed", stall_speed, "must be finite and >= 0");
-  if (stall_frames < 1) return invalid_value("stall_frames", stall_frames, "must be >= 1");
-  return {};
-}
+std::string ControllerOptions::validate() const { return check_option_ranges(*this); }
 
 Controller::Controller(const Chain& chain) : chain_(&chain), ws_(chain) {}
 

@@ -42,6 +42,23 @@ struct ControllerOptions {
   std::string validate() const;
 };
 
+/// ControllerOptions' fields (core/options.hpp). A study sets only those that change scoring; the
+/// rate of a scoring-mode synthesis is always its captured motion's.
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, ControllerOptions>
+void describe_options(V& v, O& o) {
+  v.real(o.rate_hz, {"rate_hz", "Hz", "frame rate f; dt = 1/f (scoring: the captured motion's rate)",
+                     Range::open_closed(0, 10000), false});
+  v.real(o.reach_tolerance, {"reach_tolerance", "m", "a target is reached when ‖ΔX‖ ≤ this", Range::non_negative()});
+  v.boolean(o.clamp_limits, {"clamp_limits", "", "clamp Θ into the joint limits after every update"});
+  v.boolean(o.hold_on_reach, {"hold_on_reach", "", "scoring mode: hold Θ once the last target is reached"});
+  v.integer(o.max_frames, {"max_frames", "frames", "free mode: frame limit", Range::closed(1, 1e7), false});
+  v.real(o.stall_speed, {"stall_speed", "m/s", "free mode: a stall is a hand slower than this …",
+                         Range::non_negative(), false});
+  v.integer(o.stall_frames, {"stall_frames", "frames", "… for this many frames, after the first second",
+                             Range::at_least(1), false});
+}
+
 enum class StopReason {
   Reached,          ///< free mode: last target reached
   Stalled,          ///< free mode: hand speed stayed below stall_speed

@@ -38,18 +38,7 @@ FactoryRegistry<IkFactory>& registry() {
 
 }  // namespace
 
-std::string IkOptions::validate() const {
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(jt_gain)) return invalid_value("jt_gain", jt_gain, "must be finite and > 0");
-  if (!positive(njt_speed)) return invalid_value("njt_speed", njt_speed, "must be finite and > 0");
-  if (!positive(svd_gain)) return invalid_value("svd_gain", svd_gain, "must be finite and > 0");
-  if (!std::isfinite(svd_min_singular) || svd_min_singular < 0.0)
-    return invalid_value("svd_min_singular", svd_min_singular, "must be finite and >= 0");
-  if (!positive(dls_gain)) return invalid_value("dls_gain", dls_gain, "must be finite and > 0");
-  if (!std::isfinite(dls_damping) || dls_damping < 0.0)
-    return invalid_value("dls_damping", dls_damping, "must be finite and >= 0");
-  return {};
-}
+std::string IkOptions::validate() const { return check_option_ranges(*this); }
 
 bool JacobianTranspose::velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) {
   v.noalias() = gain_ * (jacobian.transpose() * dx);

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
 
 namespace synergy {
@@ -32,6 +33,19 @@ struct IkOptions {
   /// Empty when valid, otherwise "field: value: reason".
   std::string validate() const;
 };
+
+/// IkOptions' fields (core/options.hpp).
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, IkOptions>
+void describe_options(V& v, O& o) {
+  v.real(o.jt_gain, {"jt_gain", "1/(s·m²)", "JT gain λ in O = λ·JᵀΔX", Range::positive()});
+  v.real(o.njt_speed, {"njt_speed", "rad/s", "NJT joint-space speed ω in O = ω·JᵀΔX/‖JᵀΔX‖", Range::positive()});
+  v.real(o.svd_gain, {"svd_gain", "1/s", "SVD gain λ in O = λ·J⁺ΔX", Range::positive()});
+  v.real(o.svd_min_singular,
+         {"svd_min_singular", "m/rad", "SVD truncation: singular values below it count as zero", Range::non_negative()});
+  v.real(o.dls_gain, {"dls_gain", "1/s", "DLS gain λ in O = λ·Jᵀ(JJᵀ + μ²I)⁻¹ΔX", Range::positive()});
+  v.real(o.dls_damping, {"dls_damping", "m", "DLS damping μ", Range::non_negative()});
+}
 
 /// Interface of an IK optimiser. Implementations must be stateless during velocities() apart from
 /// preallocated members, so one instance per thread is enough and calls never allocate.

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -18,7 +19,8 @@ class FactoryRegistry {
   /// Adds `name`, or replaces it. `what` names the registering function in errors.
   void add(const std::string& name, Factory factory, const char* what) {
     if (name.empty()) throw std::invalid_argument(std::string(what) + ": empty name");
-    if (!factory) throw std::invalid_argument(std::string(what) + ": '" + name + "': empty factory");
+    if constexpr (std::is_constructible_v<bool, const Factory&>)
+      if (!factory) throw std::invalid_argument(std::string(what) + ": '" + name + "': empty factory");
     std::lock_guard lock(mutex_);
     factories_[name] = std::move(factory);
   }

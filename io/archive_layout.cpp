@@ -139,6 +139,33 @@ RunStatus parse_status(const h5::Group& g) {
   throw IoError(g.where("status '" + s + "' is neither 'ok' nor 'failed'"));
 }
 
+/// Writes every value as an attribute of `g`, typed as the field is (core/options.hpp).
+void write_options(const h5::Group& g, const OptionValues& values) {
+  for (const auto& [name, value] : values) {
+    if (const double* d = std::get_if<double>(&value)) g.set_attr(name, *d);
+    else if (const std::int64_t* n = std::get_if<std::int64_t>(&value)) g.set_attr(name, *n);
+    else if (const bool* b = std::get_if<bool>(&value)) g.set_attr(name, *b);
+    else g.set_attr(name, std::get<std::string>(value));
+  }
+}
+
+/// Reads the described fields of T from the attributes of `g`; each must be there.
+template <class T>
+T read_options(const h5::Group& g) {
+  OptionValues values;
+  for (const OptionSpec& spec : option_specs<T>()) {
+    switch (spec.type) {
+      case OptionType::Real: values[spec.name] = g.attr_double(spec.name); break;
+      case OptionType::Integer: values[spec.name] = g.attr_int(spec.name); break;
+      case OptionType::Boolean: values[spec.name] = g.attr_bool(spec.name); break;
+      case OptionType::Choice: values[spec.name] = g.attr_string(spec.name); break;
+    }
+  }
+  T o;
+  if (const std::string e = assign_options(o, values); !e.empty()) throw IoError(g.where(e));
+  return o;
+}
+
 }  // namespace
 
 void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOptions& o) {
@@ -191,22 +218,11 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
 
   const h5::Group ik = g.create_group("ik");
   ik.set_attr("name", run.ik);
-  ik.set_attr("jt_gain", run.ik_options.jt_gain);
-  ik.set_attr("njt_speed", run.ik_options.njt_speed);
-  ik.set_attr("svd_gain", run.ik_options.svd_gain);
-  ik.set_attr("svd_min_singular", run.ik_options.svd_min_singular);
-  ik.set_attr("dls_gain", run.ik_options.dls_gain);
-  ik.set_attr("dls_damping", run.ik_options.dls_damping);
+  write_options(ik, option_values(run.ik_options));
 
   const h5::Group c = g.create_group("controller");
-  c.set_attr("rate_hz", run.controller.rate_hz);
+  write_options(c, option_values(run.controller));
   c.set_attr("dt_s", 1.0 / run.controller.rate_hz);
-  c.set_attr("reach_tolerance", run.controller.reach_tolerance);
-  c.set_attr("clamp_limits", run.controller.clamp_limits);
-  c.set_attr("hold_on_reach", run.controller.hold_on_reach);
-  c.set_attr("max_frames", run.controller.max_frames);
-  c.set_attr("stall_speed", run.controller.stall_speed);
-  c.set_attr("stall_frames", run.controller.stall_frames);
 
   const h5::Group ss = g.create_group("syntheses");
   ss.set_attr("count", static_cast<std::int64_t>(run.syntheses.size()));
@@ -265,22 +281,8 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
   for (size_t i = 0; i < n; ++i)
     run.history[i] = {generation[i], evaluations[i], best[i], mean[i], worst[i], acceptance[i], step[i]};
 
-  const h5::Group ik = g.open_group("ik");
-  run.ik_options.jt_gain = ik.attr_double("jt_gain");
-  run.ik_options.njt_speed = ik.attr_double("njt_speed");
-  run.ik_options.svd_gain = ik.attr_double("svd_gain");
-  run.ik_options.svd_min_singular = ik.attr_double("svd_min_singular");
-  run.ik_options.dls_gain = ik.attr_double("dls_gain");
-  run.ik_options.dls_damping = ik.attr_double("dls_damping");
-
-  const h5::Group c = g.open_group("controller");
-  run.controller.rate_hz = c.attr_double("rate_hz");
-  run.controller.reach_tolerance = c.attr_double("reach_tolerance");
-  run.controller.clamp_limits = c.attr_bool("clamp_limits");
-  run.controller.hold_on_reach = c.attr_bool("hold_on_reach");
-  run.controller.max_frames = to_int(c.attr_int("max_frames"), c, "max_frames");
-  run.controller.stall_speed = c.attr_double("stall_speed");
-  run.controller.stall_frames = to_int(c.attr_int("stall_frames"), c, "stall_frames");
+  run.ik_options = read_options<IkOptions>(g.open_group("ik"));
+  run.controller = read_options<ControllerOptions>(g.open_group("controller"));
 
   const h5::Group ss = g.open_group("syntheses");
   const std::int64_t count = ss.attr_int("count");

@@ -13,31 +13,11 @@
 #include <synergy/search/random.hpp>
 
 namespace synergy::search {
-namespace {
-
-bool in_open_closed(double x, double lo, double hi) { return std::isfinite(x) && x > lo && x <= hi; }
-
-}  // namespace
-
 std::string AnnealerOptions::validate() const {
-  if (population < 1 || population > 100000) return invalid_value("population", population, "must be in [1, 100000]");
+  if (std::string e = check_option_ranges(*this); !e.empty()) return e;
   if (max_evaluations < 1) return invalid_value("max_evaluations", static_cast<double>(max_evaluations), "must be >= 1");
-  if (max_generations < 0) return invalid_value("max_generations", max_generations, "must be >= 0");
-  if (!in_open_closed(initial_step, 0.0, 1.0)) return invalid_value("initial_step", initial_step, "must be in (0, 1]");
-  if (!in_open_closed(step_decay, 0.0, 1.0)) return invalid_value("step_decay", step_decay, "must be in (0, 1]");
-  if (!in_open_closed(final_step, 0.0, initial_step)) return invalid_value("final_step", final_step, "must be in (0, initial_step]");
-  if (!in_open_closed(perturb_probability, 0.0, 1.0))
-    return invalid_value("perturb_probability", perturb_probability, "must be in (0, 1]");
-  if (!std::isfinite(min_step) || min_step < 0.0 || min_step > initial_step)
-    return invalid_value("min_step", min_step, "must be in [0, initial_step]");
-  if (stable_window < 1) return invalid_value("stable_window", stable_window, "must be >= 1");
-  if (!std::isfinite(stable_tolerance) || stable_tolerance < 0.0)
-    return invalid_value("stable_tolerance", stable_tolerance, "must be finite and >= 0");
-  if (acceptance == Acceptance::Metropolis) {
-    if (!std::isfinite(initial_temperature) || initial_temperature <= 0.0)
-      return invalid_value("initial_temperature", initial_temperature, "must be finite and > 0");
-    if (!in_open_closed(cooling, 0.0, 1.0)) return invalid_value("cooling", cooling, "must be in (0, 1]");
-  }
+  if (final_step > initial_step) return invalid_value("final_step", final_step, "must be in (0, initial_step]");
+  if (min_step > initial_step) return invalid_value("min_step", min_step, "must be in [0, initial_step]");
   return {};
 }
 

@@ -46,6 +46,34 @@ struct AnnealerOptions {
   std::string validate() const;
 };
 
+/// The annealer's options as a study's [searcher.anneal] sets them (core/options.hpp); the budget is
+/// the fit's, and [fit] population, when not 0, overrides `population`.
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, AnnealerOptions>
+void describe_options(V& v, O& o) {
+  static constexpr const char* schedules[] = {"budget", "geometric", "one_fifth"};
+  static constexpr const char* acceptances[] = {"greedy", "metropolis"};
+  v.integer(o.population, {"population", "", "members", Range::closed(1, 100000)});
+  v.real(o.initial_step, {"initial_step", "1", "σ_0: perturbation s.d. as a fraction of each bound's width",
+                          Range::open_closed(0, 1)});
+  v.choice(o.schedule, {"schedule", "", "how σ anneals: over the budget, geometrically, or by the 1/5 rule"},
+           schedules);
+  v.real(o.final_step, {"final_step", "1", "σ_end of the budget schedule (≤ initial_step)", Range::open_closed(0, 1)});
+  v.real(o.step_decay, {"step_decay", "1", "γ of the geometric schedule", Range::open_closed(0, 1)});
+  v.real(o.perturb_probability,
+         {"perturb_probability", "1", "each coordinate is varied with this probability", Range::open_closed(0, 1)});
+  v.real(o.min_step, {"min_step", "1", "σ_min: floor of the annealed step (≤ initial_step)", Range::closed(0, 1)});
+  v.integer(o.stable_window, {"stable_window", "generations", "W: generations over which the mean must be stable",
+                              Range::at_least(1)});
+  v.real(o.stable_tolerance,
+         {"stable_tolerance", "1", "|mean_{g−W} − mean_g| ≤ tol·mean_{g−W} stops the fit", Range::non_negative()});
+  v.integer(o.max_generations, {"max_generations", "generations", "generation limit", Range::at_least(0)});
+  v.choice(o.acceptance, {"acceptance", "", "keep a variation when it improves (greedy, the paper's) or by Metropolis"},
+           acceptances);
+  v.real(o.initial_temperature, {"initial_temperature", "m", "Metropolis T_0", Range::positive()});
+  v.real(o.cooling, {"cooling", "1", "Metropolis c: T_g = T_0·c^(g−1)", Range::open_closed(0, 1)});
+}
+
 /// Runs the meta-heuristic; throws std::invalid_argument for invalid options (the validate()
 /// message) or a budget smaller than generation 0 (population × training motions).
 FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,

@@ -98,16 +98,18 @@ std::string_view pagmo_kind_name(PagmoKind kind) {
 }
 
 std::string PagmoOptions::validate() const {
-  if (population < 5 || population > 100000) return invalid_value("population", population, "must be in [5, 100000]");
-  if (!std::isfinite(sigma0) || sigma0 <= 0.0 || sigma0 > 1.0) return invalid_value("sigma0", sigma0, "must be in (0, 1]");
-  if (!std::isfinite(de_f) || de_f <= 0.0 || de_f > 1.0) return invalid_value("de_f", de_f, "must be in (0, 1]");
-  if (!std::isfinite(de_cr) || de_cr < 0.0 || de_cr > 1.0) return invalid_value("de_cr", de_cr, "must be in [0, 1]");
-  if (!std::isfinite(sa_t_start) || sa_t_start <= 0.0) return invalid_value("sa_t_start", sa_t_start, "must be > 0");
-  if (!std::isfinite(sa_t_final) || sa_t_final <= 0.0 || sa_t_final > sa_t_start)
-    return invalid_value("sa_t_final", sa_t_final, "must be in (0, sa_t_start]");
-  if (sa_temperature_steps < 1) return invalid_value("sa_temperature_steps", sa_temperature_steps, "must be >= 1");
-  if (!std::isfinite(sa_start_range) || sa_start_range <= 0.0 || sa_start_range > 1.0)
-    return invalid_value("sa_start_range", sa_start_range, "must be in (0, 1]");
+  if (std::string e = check_option_ranges(*this); !e.empty()) return e;
+  if (sa_t_final > sa_t_start) return invalid_value("sa_t_final", sa_t_final, "must be in (0, sa_t_start]");
+  return {};
+}
+
+std::vector<std::string> pagmo_option_names(PagmoKind kind) {
+  switch (kind) {
+    case PagmoKind::Cmaes:
+    case PagmoKind::Xnes: return {"population", "sigma0", "restarts"};
+    case PagmoKind::De: return {"population", "de_f", "de_cr"};
+    case PagmoKind::SimulatedAnnealing: return {"sa_t_start", "sa_t_final", "sa_temperature_steps", "sa_start_range"};
+  }
   return {};
 }
 

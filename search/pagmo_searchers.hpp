@@ -11,6 +11,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <synergy/search/searcher.hpp>
 
@@ -33,6 +34,27 @@ struct PagmoOptions {
   /// Empty when valid, otherwise "field: value: reason".
   std::string validate() const;
 };
+
+/// PagmoOptions' fields (core/options.hpp); each algorithm's registration takes only its own
+/// (pagmo_option_names). [fit] population, when not 0, overrides `population`.
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, PagmoOptions>
+void describe_options(V& v, O& o) {
+  v.integer(o.population, {"population", "", "candidates per generation (CMA-ES λ, DE NP, xNES λ)",
+                           Range::closed(5, 100000)});
+  v.real(o.sigma0, {"sigma0", "1", "initial step as a fraction of the bound widths", Range::open_closed(0, 1)});
+  v.real(o.de_f, {"de_f", "1", "DE weight F", Range::open_closed(0, 1)});
+  v.real(o.de_cr, {"de_cr", "1", "DE crossover probability CR", Range::closed(0, 1)});
+  v.real(o.sa_t_start, {"sa_t_start", "m", "starting temperature (score units)", Range::positive()});
+  v.real(o.sa_t_final, {"sa_t_final", "m", "final temperature (≤ sa_t_start)", Range::positive()});
+  v.integer(o.sa_temperature_steps, {"sa_temperature_steps", "", "temperature adjustments", Range::at_least(1)});
+  v.real(o.sa_start_range,
+         {"sa_start_range", "1", "starting neighbourhood as a fraction of the bounds", Range::open_closed(0, 1)});
+  v.boolean(o.restarts, {"restarts", "", "CMA-ES, xNES: IPOP restarts while budget remains"});
+}
+
+/// The PagmoOptions fields that `kind` uses.
+std::vector<std::string> pagmo_option_names(PagmoKind kind);
 
 class PagmoSearcher final : public Searcher {
  public:

@@ -10,12 +10,25 @@
 namespace synergy::search {
 namespace {
 
-FactoryRegistry<SearcherFactory>& registry() {
-  static FactoryRegistry<SearcherFactory> r;
+FactoryRegistry<SearcherEntry>& registry() {
+  static FactoryRegistry<SearcherEntry> r;
+  // The built-in searchers: one registration line each.
   static const bool built_in = [] {
-    r.add("anneal", [] { return std::make_unique<AnnealSearcher>(); }, "register_searcher");
-    for (const PagmoKind k : {PagmoKind::Cmaes, PagmoKind::De, PagmoKind::Xnes, PagmoKind::SimulatedAnnealing})
-      r.add(std::string(pagmo_kind_name(k)), [k] { return std::make_unique<PagmoSearcher>(k); }, "register_searcher");
+    r.add("anneal",
+          searcher_entry<AnnealerOptions>("the paper's population meta-heuristic (search/annealer.hpp)",
+                                          [](const AnnealerOptions& o) { return std::make_unique<AnnealSearcher>(o); }),
+          "register_searcher");
+    const std::pair<PagmoKind, const char*> pagmo[] = {
+        {PagmoKind::Cmaes, "pagmo2's CMA-ES with IPOP restarts"},
+        {PagmoKind::De, "pagmo2's differential evolution"},
+        {PagmoKind::Xnes, "pagmo2's exponential natural evolution strategies with IPOP restarts"},
+        {PagmoKind::SimulatedAnnealing, "pagmo2's simulated annealing (Corana)"}};
+    for (const auto& [k, summary] : pagmo)
+      r.add(std::string(pagmo_kind_name(k)),
+            searcher_entry<PagmoOptions>(
+                summary, [k](const PagmoOptions& o) { return std::make_unique<PagmoSearcher>(k, o); },
+                pagmo_option_names(k)),
+            "register_searcher");
     return true;
   }();
   (void)built_in;
@@ -41,17 +54,38 @@ std::string_view fit_stop_name(FitStop stop) {
   return "unknown";
 }
 
+void register_searcher(const std::string& name, SearcherEntry entry) {
+  if (!entry.make) throw std::invalid_argument("register_searcher: '" + name + "': empty factory");
+  registry().add(name, std::move(entry), "register_searcher");
+}
+
 void register_searcher(const std::string& name, SearcherFactory factory) {
-  registry().add(name, std::move(factory), "register_searcher");
+  if (!factory) throw std::invalid_argument("register_searcher: '" + name + "': empty factory");
+  register_searcher(name, SearcherEntry{"a user-registered searcher", {},
+                                        [name, factory](const OptionValues& values) -> std::unique_ptr<Searcher> {
+                                          if (!values.empty())
+                                            throw std::invalid_argument(values.begin()->first +
+                                                                        ": unknown option (known: none)");
+                                          return factory();
+                                        }});
 }
 
 std::vector<std::string> searcher_names() { return registry().names(); }
 
-std::unique_ptr<Searcher> make_searcher(std::string_view name) {
-  const SearcherFactory factory = registry().find(name);
-  if (!factory)
+SearcherEntry searcher_registration(std::string_view name) {
+  SearcherEntry entry = registry().find(name);
+  if (!entry.make)
     throw std::invalid_argument("searcher: '" + std::string(name) + "': unknown (known: " + registry().known() + ")");
-  return factory();
+  return entry;
+}
+
+std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValues& options) {
+  const SearcherEntry entry = searcher_registration(name);
+  try {
+    return entry.make(options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(name) + ": " + e.what());
+  }
 }
 
 FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings) {

@@ -6,11 +6,14 @@
 // Users subclass Searcher and register a factory; studies and archives then name it as a string.
 #pragma once
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <synergy/core/options.hpp>
 
 #include <synergy/search/engine.hpp>
 #include <synergy/search/fit_summary.hpp>
@@ -29,12 +32,50 @@ class Searcher {
 
 using SearcherFactory = std::function<std::unique_ptr<Searcher>()>;
 
+/// A searcher's registration: a one-line summary, the options a study sets in its
+/// [searcher.NAME] table, and a factory that receives them (names and ranges already checked
+/// against `options`; the factory validates the rest and throws std::invalid_argument naming the
+/// option).
+struct SearcherEntry {
+  std::string summary;
+  std::vector<OptionSpec> options;
+  std::function<std::unique_ptr<Searcher>(const OptionValues&)> make;
+};
+
+/// The entry of a searcher configured by an options struct `Options` (with describe_options and
+/// validate()): `make(const Options&)` gets the defaults with the study's values assigned. `only`
+/// restricts the options to those names (for a struct shared by several searchers).
+template <class Options, class Make>
+SearcherEntry searcher_entry(std::string summary, Make make, std::vector<std::string> only = {}) {
+  std::vector<OptionSpec> specs;
+  for (OptionSpec& s : option_specs<Options>())
+    if (only.empty() || std::find(only.begin(), only.end(), s.name) != only.end()) specs.push_back(std::move(s));
+  auto factory = [make, specs](const OptionValues& values) -> std::unique_ptr<Searcher> {
+    for (const auto& [key, value] : values)
+      if (std::none_of(specs.begin(), specs.end(), [&](const OptionSpec& s) { return s.name == key; })) {
+        std::string known;
+        for (const OptionSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
+        throw std::invalid_argument(key + ": unknown option (known: " + (known.empty() ? "none" : known) + ")");
+      }
+    Options o;
+    if (const std::string e = assign_options(o, values); !e.empty()) throw std::invalid_argument(e);
+    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
+    return make(o);
+  };
+  return {std::move(summary), std::move(specs), std::move(factory)};
+}
+
 /// Registers (or replaces) a searcher under `name`.
+void register_searcher(const std::string& name, SearcherEntry entry);
+/// Registers (or replaces) a searcher that takes no options.
 void register_searcher(const std::string& name, SearcherFactory factory);
 /// Every registered name, built-ins included, sorted.
 std::vector<std::string> searcher_names();
-/// Throws std::invalid_argument listing the known names when `name` is unknown.
-std::unique_ptr<Searcher> make_searcher(std::string_view name);
+/// The registration of `name`; throws std::invalid_argument listing the known names when unknown.
+SearcherEntry searcher_registration(std::string_view name);
+/// A searcher with `options` (its [searcher.NAME] values). Throws std::invalid_argument for an
+/// unknown name ("searcher: 'x': unknown (known: …)") or option ("anneal: initial_stepp: …").
+std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValues& options = {});
 
 /// Convenience: builds the objective, runs `searcher` on it in `engine`.
 FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings);

@@ -8,12 +8,9 @@
 
 #include <toml++/toml.h>
 
-#include <synergy/io/hugmp.hpp>
-#include <synergy/io/load_motion.hpp>
-#include <synergy/io/run_record.hpp>
-#include <synergy/prep/synthetic_reaching.hpp>
-#include <synergy/prep/segmentation.hpp>
+#include <synergy/core/validation.hpp>
 #include <synergy/io/text_file.hpp>
+#include <synergy/search/searcher.hpp>
 
 namespace fs = std::filesystem;
 
@@ -159,29 +156,59 @@ void check_names(Table& t, const toml::node* node, const std::string& key, const
     }
 }
 
-void parse_ik(Table t, IkOptions& o) {
-  if (auto v = t.number("jt_gain", 1e-9, 1e9)) o.jt_gain = *v;
-  if (auto v = t.number("njt_speed", 1e-9, 1e3)) o.njt_speed = *v;
-  if (auto v = t.number("svd_gain", 1e-9, 1e6)) o.svd_gain = *v;
-  if (auto v = t.number("svd_min_singular", 0, 10)) o.svd_min_singular = *v;
-  if (auto v = t.number("dls_gain", 1e-9, 1e6)) o.dls_gain = *v;
-  if (auto v = t.number("dls_damping", 0, 10)) o.dls_damping = *v;
-  t.finish();
+/// The values of the fields `specs` describes that table `t` sets, each checked against its type
+/// and range (errors name the file, the line and the key). Keys of fields a study may not set are
+/// errors; keys of no field are left for Table::finish().
+OptionValues read_option_values(Table& t, const std::vector<OptionSpec>& specs) {
+  OptionValues values;
+  for (const OptionSpec& spec : specs) {
+    const toml::node* n = t.get(spec.name);
+    if (!n) continue;
+    if (!spec.in_study) t.fail(*n, spec.name, "cannot be set in a study file");
+    switch (spec.type) {
+      case OptionType::Real: {
+        double v = 0.0;
+        if (n->is_integer()) v = static_cast<double>(*n->value<std::int64_t>());
+        else if (n->is_floating_point()) v = *n->value<double>();
+        else t.fail(*n, spec.name, "expected a number");
+        if (!spec.range.contains(v)) t.fail(*n, spec.name, exact_number(v) + ": must be " + spec.range.text());
+        values[spec.name] = v;
+        break;
+      }
+      case OptionType::Integer: {
+        if (!n->is_integer()) t.fail(*n, spec.name, "expected an integer");
+        const std::int64_t v = *n->value<std::int64_t>();
+        if (!spec.range.contains(static_cast<double>(v)))
+          t.fail(*n, spec.name, std::to_string(v) + ": must be " + spec.range.text());
+        values[spec.name] = v;
+        break;
+      }
+      case OptionType::Boolean:
+        if (!n->is_boolean()) t.fail(*n, spec.name, "expected true or false");
+        values[spec.name] = *n->value<bool>();
+        break;
+      case OptionType::Choice: {
+        std::string list;
+        for (const std::string& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+        if (!n->is_string()) t.fail(*n, spec.name, "expected one of " + list);
+        const std::string v(*n->value<std::string>());
+        if (std::find(spec.choices.begin(), spec.choices.end(), v) == spec.choices.end())
+          t.fail(*n, spec.name, "'" + v + "' is not one of " + list);
+        values[spec.name] = v;
+        break;
+      }
+    }
+  }
+  return values;
 }
 
-void parse_controller(Table t, ControllerOptions& o) {
-  if (auto v = t.number("reach_tolerance", 0, 1)) o.reach_tolerance = *v;
-  if (auto v = t.boolean("clamp_limits")) o.clamp_limits = *v;
-  if (auto v = t.boolean("hold_on_reach")) o.hold_on_reach = *v;
+/// Reads the described fields of T from table `t` (every other key is an error) and validates.
+template <class T>
+void parse_options(Table t, T& o) {
+  const OptionValues values = read_option_values(t, option_specs<T>());
   t.finish();
-}
-
-void parse_arm(Table t, ArmDimensions& a) {
-  if (auto v = t.number("clavicle", 0, 2)) a.clavicle = *v;
-  if (auto v = t.number("upper_arm", 1e-3, 2)) a.upper_arm = *v;
-  if (auto v = t.number("forearm", 1e-3, 2)) a.forearm = *v;
-  if (auto v = t.number("hand", 0, 2)) a.hand = *v;
-  t.finish();
+  if (const std::string e = assign_options(o, values); !e.empty()) t.fail_here(t.qualified(e));
+  if (const std::string e = o.validate(); !e.empty()) t.fail_here(t.qualified(e));
 }
 
 MotionSource parse_source(Table t, const std::string& data_root) {
@@ -315,31 +342,47 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       check_names(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
       c.iks = *v;
     }
-    if (auto v = s.strings("searchers")) c.searchers = *v;  // checked by the sweep (search's registry)
+    if (auto v = s.strings("searchers")) {
+      check_names(s, s.get("searchers"), "searchers", *v, search::searcher_names(), "searcher");
+      c.searchers = *v;
+    }
     if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
     for (const auto* list : {&c.models, &c.iks, &c.searchers})
       if (list->empty()) s.fail_here("sweep: an axis is empty");
     if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
     s.finish();
   }
-  // [searcher.NAME]: numeric options of each searcher ("anneal.initial_step"), checked by the sweep.
+  // [searcher.NAME]: the options of each searcher, as its registration describes them.
   if (const toml::table* t = top.table("searcher")) {
     for (auto&& [name, sub] : *t) {
       const std::string searcher(name.str());
       const toml::table* options = sub.as_table();
       if (!options)
         throw io::IoError(io::where(file, static_cast<long>(sub.source().begin.line),
-                            "searcher." + searcher + ": expected a table [searcher." + searcher + "] of options"));
-      for (auto&& [k, v] : *options) {
-        const std::string key = searcher + "." + std::string(k.str());
-        double value = 0;
-        if (v.is_integer()) value = static_cast<double>(*v.value<std::int64_t>());
-        else if (v.is_floating_point()) value = *v.value<double>();
-        else if (v.is_boolean()) value = *v.value<bool>() ? 1.0 : 0.0;
-        else throw io::IoError(io::where(file, static_cast<long>(v.source().begin.line), "searcher." + key + ": expected a number"));
-        c.searcher_options[key] = value;
-        c.searcher_option_lines[key] = static_cast<long>(v.source().begin.line);
+                                    "searcher." + searcher + ": expected a table [searcher." + searcher + "] of options"));
+      Table o(*options, file, "searcher." + searcher);
+      search::SearcherEntry entry;
+      try {
+        entry = search::searcher_registration(searcher);
+      } catch (const std::invalid_argument& e) {
+        o.fail_here("searcher." + searcher + ": " + e.what());
       }
+      for (auto&& [k, v] : *options) {
+        const std::string key(k.str());
+        if (std::none_of(entry.options.begin(), entry.options.end(), [&](const OptionSpec& s) { return s.name == key; })) {
+          std::string known;
+          for (const OptionSpec& s : entry.options) known += (known.empty() ? "" : ", ") + s.name;
+          o.fail(v, key, "unknown option of searcher '" + searcher + "' (known: " + (known.empty() ? "none" : known) + ")");
+        }
+      }
+      OptionValues values = read_option_values(o, entry.options);
+      o.finish();
+      try {
+        entry.make(values);  // the searcher's own checks (e.g. final_step <= initial_step)
+      } catch (const std::invalid_argument& e) {
+        o.fail_here("searcher." + searcher + "." + e.what());
+      }
+      c.searcher_options[searcher] = std::move(values);
     }
   }
   // [generalise]
@@ -364,9 +407,9 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
                           "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
   }
-  if (const toml::table* t = top.table("ik")) parse_ik(Table(*t, file, "ik"), c.ik);
-  if (const toml::table* t = top.table("controller")) parse_controller(Table(*t, file, "controller"), c.controller);
-  if (const toml::table* t = top.table("arm")) parse_arm(Table(*t, file, "arm"), c.arm_defaults);
+  if (const toml::table* t = top.table("ik")) parse_options(Table(*t, file, "ik"), c.ik);
+  if (const toml::table* t = top.table("controller")) parse_options(Table(*t, file, "controller"), c.controller);
+  if (const toml::table* t = top.table("arm")) parse_options(Table(*t, file, "arm"), c.arm_defaults);
   top.finish();
   if (const std::string e = c.ik.validate(); !e.empty()) throw io::IoError(io::where(file, 0, "ik." + e));
   return c;
@@ -411,19 +454,20 @@ std::string StudyConfig::resolved_toml() const {
     for (size_t i = 0; i < generalise.size(); ++i) o << (i ? ", \"" : "\"") << transfer_scheme_name(generalise[i]) << "\"";
     o << "]\nfold_budget_per_motion = " << (fold_budget_per_motion > 0 ? fold_budget_per_motion : budget) << "\n";
   }
-  std::string current;
-  for (const auto& [k, v] : searcher_options) {
-    const std::string table = k.substr(0, k.find('.')), key = k.substr(k.find('.') + 1);
-    if (table != current) o << "\n[searcher." << (current = table) << "]\n";
-    o << key << " = " << v << "\n";
+  const auto table = [&o](const char* title, const OptionValues& values, const std::vector<OptionSpec>& specs) {
+    o << "\n[" << title << "]\n";
+    for (const OptionSpec& spec : specs)
+      if (spec.in_study)
+        if (const auto it = values.find(spec.name); it != values.end())
+          o << spec.name << " = " << option_value_text(it->second) << "\n";
+  };
+  for (const auto& [searcher, values] : searcher_options) {
+    o << "\n[searcher." << searcher << "]\n";
+    for (const auto& [key, value] : values) o << key << " = " << option_value_text(value) << "\n";
   }
-  o << "\n[ik]\njt_gain = " << ik.jt_gain << "\nnjt_speed = " << ik.njt_speed << "\nsvd_gain = " << ik.svd_gain
-    << "\nsvd_min_singular = " << ik.svd_min_singular << "\ndls_gain = " << ik.dls_gain << "\ndls_damping = " << ik.dls_damping
-    << "\n\n[controller]\nreach_tolerance = " << controller.reach_tolerance
-    << "\nclamp_limits = " << (controller.clamp_limits ? "true" : "false")
-    << "\nhold_on_reach = " << (controller.hold_on_reach ? "true" : "false") << "\n\n[arm]\nclavicle = " << arm_defaults.clavicle
-    << "\nupper_arm = " << arm_defaults.upper_arm << "\nforearm = " << arm_defaults.forearm << "\nhand = " << arm_defaults.hand
-    << "\n";
+  table("ik", option_values(ik), option_specs<IkOptions>());
+  table("controller", option_values(controller), option_specs<ControllerOptions>());
+  table("arm", option_values(arm_defaults), option_specs<ArmDimensions>());
   return o.str();
 }
 

@@ -16,6 +16,7 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/motion.hpp>
+#include <synergy/core/options.hpp>
 #include <synergy/prep/retarget.hpp>
 
 namespace synergy::study {
@@ -58,8 +59,9 @@ enum class TransferScheme {
 std::string_view transfer_scheme_name(TransferScheme scheme);
 std::vector<TransferScheme> transfer_schemes();
 
-/// Searcher options from the [searcher.NAME] tables, keyed "NAME.option" (checked by the sweep).
-using SearcherOptionMap = std::map<std::string, double>;
+/// Searcher options from the [searcher.NAME] tables: searcher name → its option values, checked
+/// against the searcher's registration (search/searcher.hpp) when the study is read.
+using SearcherOptionMap = std::map<std::string, OptionValues>;
 
 struct StudyConfig {
   std::string name;
@@ -83,7 +85,6 @@ struct StudyConfig {
   /// Evaluations of a fold fit per training motion (0 = the [fit] budget): a fold fit on n
   /// motions gets n times this, so every candidate gets as many scores as in a per-motion fit.
   std::int64_t fold_budget_per_motion = 0;
-  std::map<std::string, long> searcher_option_lines;  ///< where each option was given
   IkOptions ik;
   ControllerOptions controller;
   ArmDimensions arm_defaults;  ///< defaults for lengths a source cannot measure

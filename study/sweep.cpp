@@ -33,68 +33,11 @@ std::uint64_t hash_id(const std::string& s) {
 }
 
 
-using Setter = std::function<void(double)>;
-
-void apply_options(const std::string& searcher, const SearcherOptionMap& options,
-                   const std::map<std::string, Setter>& setters) {
-  const std::string prefix = searcher + ".";
-  for (const auto& [key, value] : options) {
-    if (key.rfind(prefix, 0) != 0) continue;
-    const std::string name = key.substr(prefix.size());
-    const auto it = setters.find(name);
-    if (it == setters.end()) {
-      std::string known;
-      for (const auto& [k, _] : setters) known += (known.empty() ? "" : ", ") + k;
-      throw std::invalid_argument("searcher." + key + ": unknown option of searcher '" + searcher + "' (known: " + known + ")");
-    }
-    it->second(value);
-  }
-}
-
 }  // namespace
 
 std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const SearcherOptionMap& options) {
-  const auto as_int = [](double v) { return static_cast<int>(std::llround(v)); };
-  if (name == "anneal") {
-    search::AnnealerOptions o;
-    apply_options(name, options,
-                  {{"initial_step", [&](double v) { o.initial_step = v; }},
-                   {"final_step", [&](double v) { o.final_step = v; }},
-                   {"step_decay", [&](double v) { o.step_decay = v; }},
-                   {"min_step", [&](double v) { o.min_step = v; }},
-                   {"perturb_probability", [&](double v) { o.perturb_probability = v; }},
-                   {"stable_window", [&](double v) { o.stable_window = as_int(v); }},
-                   {"stable_tolerance", [&](double v) { o.stable_tolerance = v; }},
-                   {"max_generations", [&](double v) { o.max_generations = as_int(v); }},
-                   {"metropolis", [&](double v) { o.acceptance = v != 0 ? search::Acceptance::Metropolis : search::Acceptance::Greedy; }},
-                   {"initial_temperature", [&](double v) { o.initial_temperature = v; }},
-                   {"cooling", [&](double v) { o.cooling = v; }},
-                   {"schedule", [&](double v) { o.schedule = static_cast<search::StepSchedule>(as_int(v)); }}});
-    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("searcher.anneal: " + e);
-    return std::make_unique<search::AnnealSearcher>(o);
-  }
-  const std::map<std::string, search::PagmoKind> pagmo{{"cmaes", search::PagmoKind::Cmaes},
-                                                       {"de", search::PagmoKind::De},
-                                                       {"xnes", search::PagmoKind::Xnes},
-                                                       {"pagmo_sa", search::PagmoKind::SimulatedAnnealing}};
-  if (const auto it = pagmo.find(name); it != pagmo.end()) {
-    search::PagmoOptions o;
-    apply_options(name, options,
-                  {{"population", [&](double v) { o.population = as_int(v); }},
-                   {"sigma0", [&](double v) { o.sigma0 = v; }},
-                   {"de_f", [&](double v) { o.de_f = v; }},
-                   {"de_cr", [&](double v) { o.de_cr = v; }},
-                   {"sa_t_start", [&](double v) { o.sa_t_start = v; }},
-                   {"sa_t_final", [&](double v) { o.sa_t_final = v; }},
-                   {"sa_temperature_steps", [&](double v) { o.sa_temperature_steps = as_int(v); }},
-                   {"sa_start_range", [&](double v) { o.sa_start_range = v; }},
-                   {"restarts", [&](double v) { o.restarts = v != 0; }}});
-    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("searcher." + name + ": " + e);
-    return std::make_unique<search::PagmoSearcher>(it->second, o);
-  }
-  // A user-registered searcher takes no study options.
-  apply_options(name, options, {});
-  return search::make_searcher(name);
+  const auto it = options.find(name);
+  return search::make_searcher(name, it == options.end() ? OptionValues{} : it->second);
 }
 
 std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups) {

@@ -31,6 +31,22 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_NE(r.out.find("--target"), std::string::npos);
 }
 
+TEST(Cli, TheOptionsPageIsGeneratedFromTheDescriptions) {
+  // docs/options.md is `synergy options --markdown`: regenerate it when an option changes.
+  const auto r = run_synergy("options --markdown");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string page = io::read_text_file((testing::source_dir() / "docs/options.md").string(), 1u << 20);
+  EXPECT_EQ(r.out, page) << "docs/options.md is stale: run build/apps/synergy options --markdown > docs/options.md";
+  EXPECT_NE(r.out.find("| `jt_gain` | number | 1/(s·m²) | `18` |"), std::string::npos);
+  EXPECT_NE(r.out.find("## [searcher.anneal]"), std::string::npos);
+  // The flags come from the same description.
+  const auto help = run_synergy("synthesize --help");
+  EXPECT_NE(help.out.find("--dls-damping"), std::string::npos);
+  const auto bad = run_synergy("synthesize --target 0.4,0,0 --jt-gain -1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("must be > 0"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
   for (const std::string args : {"", "nonsense", "synthesize", "synthesize --target 1,2",
                                  "synthesize --target 0.3,-0.2,0 --model SX",

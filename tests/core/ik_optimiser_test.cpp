@@ -142,7 +142,7 @@ TEST(IkOptimiser, InvalidOptionsAreRejectedWithFieldAndValue) {
   IkOptions o;
   EXPECT_EQ(o.validate(), "");
   o.jt_gain = -1;
-  EXPECT_EQ(o.validate(), "jt_gain: -1: must be finite and > 0");
+  EXPECT_EQ(o.validate(), "jt_gain: -1: must be > 0");
   o = {};
   o.dls_damping = std::numeric_limits<double>::quiet_NaN();
   EXPECT_NE(o.validate().find("dls_damping: nan"), std::string::npos);

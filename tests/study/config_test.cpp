@@ -90,7 +90,17 @@ TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
   expect_error(base + "[sweep]\nmodels = [\"SA\", \"SZ\"]\n", "bad.toml:9: sweep.models: unknown synergy model 'SZ'");
   expect_error(base + "[sweep]\nik = [\"JT\", \"XX\"]\n", "bad.toml:9: sweep.ik: unknown IK optimiser 'XX'");
   expect_error(base + "[sweep]\nmodels = []\n", "an axis is empty");
-  expect_error(base + "[ik]\njt_gain = -1\n", "bad.toml:9: ik.jt_gain: -1 is outside");
+  expect_error(base + "[ik]\njt_gain = -1\n", "bad.toml:9: ik.jt_gain: -1: must be > 0");
+  expect_error(base + "[controller]\nrate_hz = 120\n", "bad.toml:9: controller.rate_hz: cannot be set in a study file");
+  expect_error(base + "[searcher.anneal]\ninitial_stepp = 0.2\n",
+               "bad.toml:9: searcher.anneal.initial_stepp: unknown option of searcher 'anneal' (known: population, initial_step,");
+  expect_error(base + "[searcher.anneal]\nschedule = \"fast\"\n",
+               "bad.toml:9: searcher.anneal.schedule: 'fast' is not one of budget, geometric, one_fifth");
+  expect_error(base + "[searcher.anneal]\nfinal_step = 0.5\ninitial_step = 0.2\n",
+               "bad.toml:8: searcher.anneal.final_step: 0.5: must be in (0, initial_step]");
+  expect_error(base + "[searcher.cmaes]\nde_f = 0.5\n", "bad.toml:9: searcher.cmaes.de_f: unknown option of searcher 'cmaes'");
+  expect_error(base + "[searcher.nope]\nx = 1\n", "bad.toml:8: searcher.nope: searcher: 'nope': unknown (known:");
+  expect_error(base + "[sweep]\nsearchers = [\"anneal\", \"nope\"]\n", "bad.toml:9: sweep.searchers: unknown searcher 'nope'");
   expect_error(base + "[ik]\njt_gains = 1\n", "bad.toml:9: ik.jt_gains: unknown key");
   expect_error(base + "[searcher]\nanneal = 3\n", "bad.toml:9: searcher.anneal: expected a table");
   expect_error(base + "[searcher.anneal]\ninitial_step = \"big\"\n", "bad.toml:9: searcher.anneal.initial_step: expected a number");

@@ -56,17 +56,23 @@ TEST_F(SweepFixture, PlansOneCellPerGroupModelOptimiserSearcherAndSeed) {
   EXPECT_EQ(keys.size(), cells.size());  // every run has its own random streams
 }
 
-TEST_F(SweepFixture, UnknownSearcherOptionsAreRejectedBeforeAnyRun) {
-  const study::StudyConfig s = study("[searcher.anneal]\ninitial_stepp = 0.2\n");
-  const auto groups = study::resolve_training_groups(s);
-  try {
-    plan_sweep(s, groups);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("searcher.anneal.initial_stepp: unknown option"), std::string::npos) << e.what();
+TEST_F(SweepFixture, SearcherOptionsReachTheSearcher) {
+  // Options are checked when the study is read (tests/study/config_test.cpp); the sweep hands them
+  // to the searcher's factory. A stability window of one generation with a tolerance of 100% stops
+  // every fit after generation 1: 2 generations of 8 members instead of the budget's 96.
+  const study::StudyConfig s =
+      study("[sweep]\nmodels = [\"SA\"]\n[searcher.anneal]\nstable_window = 1\nstable_tolerance = 1.0\n");
+  ASSERT_EQ(s.searcher_options.at("anneal").at("stable_window"), OptionValue(std::int64_t{1}));
+  SweepOptions opt;
+  opt.threads = 1;
+  run_sweep(s, study::resolve_training_groups(s), opt);
+  const io::ArchiveReader reader(s.output);
+  ASSERT_FALSE(reader.run_ids().empty());
+  for (const std::string& id : reader.run_ids()) {
+    const io::RunSummary r = reader.summary(id);
+    EXPECT_EQ(r.stop_reason, "stable") << id;
+    EXPECT_EQ(r.evaluations, 16) << id;
   }
-  const study::StudyConfig bad = study("[searcher.anneal]\ninitial_step = -1\n");
-  EXPECT_THROW(plan_sweep(bad, groups), std::invalid_argument);
 }
 
 TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
