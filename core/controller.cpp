@@ -197,15 +197,23 @@ Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& 
   return sink.take(options.rate_hz);
 }
 
+ControllerOptions scoring_options(const ControllerOptions& options, const Motion& captured) {
+  ControllerOptions o = options;
+  o.rate_hz = captured.rate_hz;
+  return o;
+}
+
 double score_against(Controller& controller, const Motion& captured, const VectorQ& theta0, const Task& task,
                      IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
                      const ControllerOptions& options, SynthesisSummary* summary) {
   if (captured.frames() < 1) throw std::invalid_argument("captured motion '" + captured.name + "' has no frames");
-  ControllerOptions scoring = options;
-  scoring.rate_hz = captured.rate_hz;
+  if (options.rate_hz != captured.rate_hz)
+    throw std::invalid_argument("scoring at " + exact_number(options.rate_hz) + " Hz against '" + captured.name +
+                                "', captured at " + exact_number(captured.rate_hz) +
+                                " Hz: a scoring synthesis runs at its captured motion's rate (scoring_options)");
   ScoreSink sink(controller.chain(), captured);
   const SynthesisSummary s =
-      controller.run(theta0, task, optimiser, model, params, scoring, captured.frames(), sink);
+      controller.run(theta0, task, optimiser, model, params, options, captured.frames(), sink);
   if (summary) *summary = s;
   if (s.stop == StopReason::NumericalFailure) return std::numeric_limits<double>::infinity();
   return sink.mean();

@@ -112,9 +112,15 @@ Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& 
                          const ControllerOptions& options, int frames,
                          SynthesisSummary* summary = nullptr);
 
-/// Scoring mode against a captured motion, streaming: synthesises captured.frames() frames at
-/// captured.rate_hz (options.rate_hz is overridden) and returns the paper's distance (m) without
-/// storing the synthesised motion. Allocation-free after the first call on this controller.
+/// The options of a scoring-mode synthesis against `captured`: `options` at the captured motion's
+/// rate. A synthesis is scored at the rate its captured motion was recorded at, and the archive
+/// records that rate with every synthesis (docs/archive.md).
+ControllerOptions scoring_options(const ControllerOptions& options, const Motion& captured);
+
+/// Scoring mode against a captured motion, streaming: synthesises captured.frames() frames and
+/// returns the paper's distance (m) without storing the synthesised motion. options.rate_hz must
+/// be captured.rate_hz (scoring_options); throws std::invalid_argument otherwise, so no rate is
+/// overridden behind the caller's back. Allocation-free after the first call on this controller.
 /// Returns +inf on a numerical failure.
 double score_against(Controller& controller, const Motion& captured, const VectorQ& theta0,
                      const Task& task, IkOptimiser& optimiser, const SynergyModel& model,

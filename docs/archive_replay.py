@@ -103,7 +103,9 @@ def model(name, p, n):
 def replay(run, s):
     chain = Chain(s["chain"])
     c = run["controller"].attrs
-    dt, tol = 1.0 / c["rate_hz"], c["reach_tolerance"]
+    # Format 2: each synthesis has its own rate; format 1 stored it on the synthesised motion.
+    rate = s.attrs["rate_hz"] if "rate_hz" in s.attrs else s["motion"].attrs["rate_hz"]
+    dt, tol = 1.0 / rate, c["reach_tolerance"]
     clamp, hold = bool(c["clamp_limits"]), bool(c["hold_on_reach"])
     opt = optimiser(run["ik"].attrs["name"], run["ik"].attrs)
     p = run["best_parameters"][()]

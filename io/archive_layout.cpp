@@ -1,6 +1,8 @@
 #include <synergy/io/archive_layout.hpp>
 
 #include <algorithm>
+#include <initializer_list>
+#include <string_view>
 #include <cstdint>
 
 namespace synergy::io {
@@ -149,11 +151,13 @@ void write_options(const h5::Group& g, const OptionValues& values) {
   }
 }
 
-/// Reads the described fields of T from the attributes of `g`; each must be there.
+/// Reads the described fields of T from the attributes of `g`; each must be there except those in
+/// `optional` (which keep their defaults when absent).
 template <class T>
-T read_options(const h5::Group& g) {
+T read_options(const h5::Group& g, std::initializer_list<std::string_view> optional = {}) {
   OptionValues values;
   for (const OptionSpec& spec : option_specs<T>()) {
+    if (!g.has_attr(spec.name) && std::find(optional.begin(), optional.end(), spec.name) != optional.end()) continue;
     switch (spec.type) {
       case OptionType::Real: values[spec.name] = g.attr_double(spec.name); break;
       case OptionType::Integer: values[spec.name] = g.attr_int(spec.name); break;
@@ -180,6 +184,10 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
   g.set_attr("model", run.model);
   g.set_attr("ik", run.ik);
   g.set_attr("best_distance_m", run.best_distance);
+  g.set_attr("host", run.host);
+  g.set_attr("rank", static_cast<std::int64_t>(run.rank));
+  g.set_attr("evaluation", run.evaluation);
+  g.set_attr("warm_start", run.warm_start);
 
   const h5::Group cell = g.create_group("cell");
   cell.set_attr("model", run.cell.model);
@@ -221,8 +229,11 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
   write_options(ik, option_values(run.ik_options));
 
   const h5::Group c = g.create_group("controller");
-  write_options(c, option_values(run.controller));
-  c.set_attr("dt_s", 1.0 / run.controller.rate_hz);
+  // Format 2: every synthesis has its own rate (syntheses/<k>/rate_hz), so the shared options
+  // leave it out.
+  OptionValues controller = option_values(run.controller);
+  controller.erase("rate_hz");
+  write_options(c, controller);
 
   const h5::Group ss = g.create_group("syntheses");
   ss.set_attr("count", static_cast<std::int64_t>(run.syntheses.size()));
@@ -231,6 +242,8 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
     const h5::Group sg = ss.create_group(std::to_string(i));
     sg.set_attr("motion_id", s.motion_id);
     sg.set_attr("frames", s.frames);
+    sg.set_attr("rate_hz", s.rate_hz);
+    sg.set_attr("dt_s", 1.0 / s.rate_hz);
     sg.set_attr("distance_m", s.distance);
     sg.set_attr("stop_reason", s.stop_reason);
     sg.set_attr("held_from_frame", s.held_from_frame);
@@ -282,7 +295,11 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
     run.history[i] = {generation[i], evaluations[i], best[i], mean[i], worst[i], acceptance[i], step[i]};
 
   run.ik_options = read_options<IkOptions>(g.open_group("ik"));
-  run.controller = read_options<ControllerOptions>(g.open_group("controller"));
+  run.controller = read_options<ControllerOptions>(g.open_group("controller"), {"rate_hz"});
+  if (g.has_attr("host")) run.host = g.attr_string("host");
+  if (g.has_attr("rank")) run.rank = to_int(g.attr_int("rank"), g, "rank");
+  if (g.has_attr("evaluation")) run.evaluation = g.attr_string("evaluation");
+  if (g.has_attr("warm_start")) run.warm_start = g.attr_string("warm_start");
 
   const h5::Group ss = g.open_group("syntheses");
   const std::int64_t count = ss.attr_int("count");
@@ -304,6 +321,8 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
       s.task.targets.push_back({points[k], to_int(begins[k], sg, "begin frame")});
     s.chain = read_chain_group(sg.open_group("chain"));
     s.motion = read_motion_group(sg.open_group("motion"));
+    // Format 1 has no rate per synthesis; its stored motion was synthesised at the right one.
+    s.rate_hz = sg.has_attr("rate_hz") ? sg.attr_double("rate_hz") : s.motion.rate_hz;
     run.syntheses.push_back(std::move(s));
   }
   return run;

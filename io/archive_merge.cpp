@@ -48,6 +48,7 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
   try {
     {
       h5::File out = h5::File::create(tmp, true);
+      provenance.format_version = kArchiveFormatVersion;  // its runs may be of format 1 or 2
       write_provenance(out, provenance);
       out.set_attr("format", "synergy-archive");
       out.set_attr("merged_time", utc_now());

@@ -102,8 +102,14 @@ std::string validate(const RunRecord& run) {
       return sw + "theta0 has " + std::to_string(s.theta0.size()) + " angles, the chain " +
              std::to_string(s.chain.dof_names.size()) + " DoFs";
     if (s.frames < 0) return sw + "frames " + std::to_string(s.frames) + " is negative";
-    if (s.motion.frames() > 0)
+    if (!(std::isfinite(s.rate_hz) && s.rate_hz > 0.0 && s.rate_hz <= 10000.0))
+      return sw + "rate_hz " + std::to_string(s.rate_hz) + " is outside (0, 10000]";
+    if (s.motion.frames() > 0) {
       if (const std::string e = s.motion.validate(); !e.empty()) return sw + "motion: " + e;
+      if (s.motion.rate_hz != s.rate_hz)
+        return sw + "the motion's rate " + std::to_string(s.motion.rate_hz) + " Hz is not the synthesis rate " +
+               std::to_string(s.rate_hz) + " Hz";
+    }
   }
   return {};
 }

@@ -69,12 +69,12 @@ struct SynthesisRecord {
   Eigen::VectorXd theta0;   ///< Θ0, radians
   Task task;                ///< targets (m) and begin frames
   int frames = 0;           ///< N: scoring-mode frame count (the captured motion's)
+  double rate_hz = 100.0;   ///< the frame rate it was synthesised at (the captured motion's), Hz
   double distance = 0.0;    ///< d(synthesised, captured), metres
   std::string stop_reason;  ///< core stop_reason_name of the synthesis
   int held_from_frame = -1;
   double final_error = 0.0;  ///< metres
-  /// The synthesised motion (positions per role and frame, Θ per frame); its rate_hz is
-  /// the controller's rate.
+  /// The synthesised motion (positions per role and frame, Θ per frame) at rate_hz.
   Motion motion;
 };
 
@@ -98,7 +98,14 @@ struct RunRecord {
 
   std::string ik;  ///< IK optimiser name, as make_ik_optimiser takes it
   IkOptions ik_options;
+  /// The controller options every synthesis shares; each synthesis has its own rate (rate_hz).
   ControllerOptions controller;
+
+  // Where and how the run was computed (archive format 2).
+  std::string host;                   ///< host that computed it
+  int rank = -1;                      ///< MPI rank, −1 outside MPI
+  std::string evaluation = "scalar";  ///< how the search evaluated (scalar, or a batched path)
+  std::string warm_start;             ///< run id whose parameters seeded the search, empty if none
 
   std::vector<SynthesisRecord> syntheses;
 };

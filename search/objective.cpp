@@ -51,6 +51,7 @@ Objective::Objective(FitProblem problem) : problem_(std::move(problem)) {
   if (const std::string e = problem_.validate(); !e.empty()) throw std::invalid_argument("fit problem: " + e);
   model_ = make_synergy_model(problem_.model);
   model_->bounds(problem_.chain->num_dofs(), lower_, upper_);
+  for (const Reference& ref : problem_.references) scoring_.push_back(scoring_options(problem_.controller, ref.captured));
 }
 
 Objective::Workspace::Workspace(const Objective& objective)
@@ -75,7 +76,7 @@ double Objective::evaluate(Workspace& ws, const Params& p, int reference) const 
   if (!ws.clamped.allFinite()) return std::numeric_limits<double>::infinity();
   const Reference& ref = problem_.references[static_cast<size_t>(reference)];
   return score_against(ws.controller, ref.captured, ref.theta0, ref.task, *ws.optimiser, *model_, ws.clamped,
-                       problem_.controller);
+                       scoring_[static_cast<size_t>(reference)]);
 }
 
 double Objective::score(Workspace& ws, const Params& p) const {

@@ -28,7 +28,8 @@ struct Reference {
 };
 
 /// Everything a fit needs apart from the searcher: the arm, the model and optimiser by name, the
-/// controller options and the training motions.
+/// controller options and the training motions. Each training motion is synthesised at its own
+/// captured rate (core scoring_options); controller.rate_hz is not used for scoring.
 struct FitProblem {
   std::shared_ptr<const Chain> chain;
   std::string model = "SC";
@@ -80,6 +81,7 @@ class Objective {
 
  private:
   FitProblem problem_;
+  std::vector<ControllerOptions> scoring_;  ///< per reference: the controller at its captured rate
   std::unique_ptr<SynergyModel> model_;
   Eigen::VectorXd lower_, upper_;
 };

@@ -25,9 +25,10 @@ Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummar
                                 " angles, the chain " + std::to_string(n) + " DoFs");
   const VectorQ theta0 = s.theta0;
   const Params& p = run.best_parameters;
-  return s.frames > 0
-             ? synthesize_frames(chain, theta0, s.task, *optimiser, *model, p, run.controller, s.frames, summary)
-             : synthesize(chain, theta0, s.task, *optimiser, *model, p, run.controller, summary);
+  ControllerOptions options = run.controller;
+  options.rate_hz = s.rate_hz;  // each synthesis at its own rate (docs/archive.md)
+  return s.frames > 0 ? synthesize_frames(chain, theta0, s.task, *optimiser, *model, p, options, s.frames, summary)
+                      : synthesize(chain, theta0, s.task, *optimiser, *model, p, options, summary);
 }
 
 ReplayResult replay_run(const io::RunRecord& run, const CapturedLookup& captured) {

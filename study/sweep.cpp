@@ -90,6 +90,7 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
   r.ik = problem.ik;
   r.ik_options = problem.ik_options;
   r.controller = problem.controller;
+  r.host = io::host_name();
   r.status = io::RunStatus::Ok;
   r.message = s.message;
   r.stop_reason = std::string(search::fit_stop_name(s.stop));
@@ -115,8 +116,8 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
     sr.theta0 = Eigen::VectorXd(ref.theta0);
     sr.task = ref.task;
     sr.frames = ref.captured.frames();
-    ControllerOptions opt = problem.controller;
-    opt.rate_hz = ref.captured.rate_hz;
+    const ControllerOptions opt = scoring_options(problem.controller, ref.captured);
+    sr.rate_hz = opt.rate_hz;
     SynthesisSummary ss;
     sr.motion = synthesize_frames(*problem.chain, ref.theta0, ref.task, *ik, *model, s.best_params, opt, sr.frames, &ss);
     sr.motion.name = motion_ids[i] + "@" + run_id;

@@ -192,7 +192,10 @@ inline void expect_same_run(const io::RunRecord& a, const io::RunRecord& b) {
   EXPECT_EQ(a.ik_options.svd_min_singular, b.ik_options.svd_min_singular);
   EXPECT_EQ(a.ik_options.dls_gain, b.ik_options.dls_gain);
   EXPECT_EQ(a.ik_options.dls_damping, b.ik_options.dls_damping);
-  EXPECT_EQ(a.controller.rate_hz, b.controller.rate_hz);
+  EXPECT_EQ(a.host, b.host);
+  EXPECT_EQ(a.rank, b.rank);
+  EXPECT_EQ(a.evaluation, b.evaluation);
+  EXPECT_EQ(a.warm_start, b.warm_start);
   EXPECT_EQ(a.controller.reach_tolerance, b.controller.reach_tolerance);
   EXPECT_EQ(a.controller.clamp_limits, b.controller.clamp_limits);
   EXPECT_EQ(a.controller.hold_on_reach, b.controller.hold_on_reach);
@@ -224,6 +227,7 @@ inline void expect_same_run(const io::RunRecord& a, const io::RunRecord& b) {
       EXPECT_EQ(x.task.targets[k].begin_frame, y.task.targets[k].begin_frame);
     }
     EXPECT_EQ(x.frames, y.frames);
+    EXPECT_EQ(x.rate_hz, y.rate_hz);
     EXPECT_EQ(x.distance, y.distance);
     EXPECT_EQ(x.stop_reason, y.stop_reason);
     EXPECT_EQ(x.held_from_frame, y.held_from_frame);

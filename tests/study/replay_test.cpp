@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include <synergy/io/archive.hpp>
+#include <synergy/study/sweep.hpp>
 #include "io/archive_fixtures.hpp"
 #include "tests/test_support.hpp"
 
@@ -58,7 +59,7 @@ TEST(Replay, DetectsAStoredMotionThatDoesNotMatchItsInputs) {
   for (int change = 0; change < 5; ++change) {
     RunRecord c = run;
     if (change == 0) c.syntheses[0].task.targets[1].begin_frame = 80;
-    if (change == 1) c.controller.rate_hz = 120.0;
+    if (change == 1) c.syntheses[0].rate_hz = 120.0;
     if (change == 2) c.ik_options.dls_damping = 0.05;
     if (change == 3) c.syntheses[0].theta0[5] += 0.01;
     if (change == 4) c.best_parameters[0] += 0.01;
@@ -125,7 +126,57 @@ TEST(Replay, IndependentPythonImplementationAgrees) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);
 }
 
-// ---- writer, resume, merge -------------------------------------------------------------------------
+// An archive of format 1, written by wave 1's synergy (commit 76c0c79) for a synthetic motion at
+// 120 Hz: its controller/rate_hz says 100 Hz (the defect), its stored motion the 120 Hz it was
+// synthesised at. Readers take the rate from the motion, so it replays bit for bit.
+TEST(Replay, AFormat1ArchiveAt120HzReplaysExactly) {
+  const std::string archive = (synergy::testing::source_dir() / "tests/study/data/format1_120hz.h5").string();
+  const ArchiveReader reader(archive);
+  EXPECT_EQ(reader.provenance().format_version, 1);
+  const RunRecord run = reader.run("P01_trial1_target1.SC.JT.anneal.s1");
+  ASSERT_EQ(run.syntheses.size(), 1u);
+  EXPECT_EQ(run.syntheses[0].rate_hz, 120.0);
+  EXPECT_EQ(run.host, "");
+  EXPECT_EQ(run.rank, -1);
+  const ReplayResult r = replay_run(run);
+  EXPECT_TRUE(r.bit_identical) << r.max_position_diff;
+}
+
+// A small sweep over real captures at two rates (HuG-MP at 100 Hz, HDM05 at 120 Hz): every stored
+// run replays bit for bit with the library, and the independent numpy implementation agrees with
+// every stored motion.
+TEST(Replay, EveryRunOfASweepOverHugmpAndHdm05ReplaysExactly) {
+  SYNERGY_REQUIRE_MOCAP("hug_mp/csv/S01_trajs.csv");
+  SYNERGY_REQUIRE_MOCAP("hdm05_grabHighR/amc");
+  if (std::system("/usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null") != 0)
+    GTEST_SKIP() << "/usr/bin/python3 with h5py and numpy not available";
+  TempDir dir("realreplay");
+  const std::string study_file = dir.file("real.toml");
+  std::ofstream(study_file) << "[study]\nname = \"real\"\nseed = 3\noutput = \"real.h5\"\n[data]\nroot = \""
+                            << synergy::testing::mocap_dir().string()
+                            << "\"\n[[sources]]\nformat = \"hugmp\"\npath = \"hug_mp\"\nsubjects = [\"S01\"]\n"
+                               "kinds = [\"reach\"]\nlimit = 1\n[[sources]]\nformat = \"amc\"\n"
+                               "path = \"hdm05_grabHighR/amc\"\nsegment = \"reach\"\nlimit = 1\n"
+                               "[fit]\nbudget = 64\npopulation = 8\n"
+                               "[sweep]\nmodels = [\"SA\", \"SC\"]\nik = [\"JT\", \"SVD\"]\n";
+  const StudyConfig study = read_study(study_file);
+  const auto groups = resolve_training_groups(study);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].motions[0].captured.rate_hz, 100.0);
+  EXPECT_EQ(groups[1].motions[0].captured.rate_hz, 120.0);
+  run_sweep(study, groups, SweepOptions{});
+  const ArchiveReader reader(study.output);
+  ASSERT_EQ(reader.run_ids().size(), 8u);
+  for (const std::string& id : reader.run_ids()) {
+    const RunRecord run = reader.run(id);
+    const ReferenceMotion captured = reader.motion(run.syntheses.at(0).motion_id);
+    const ReplayResult r = replay_run(run, [&](const std::string&) { return &captured.motion; });
+    EXPECT_TRUE(r.bit_identical) << id << " differs by " << r.max_position_diff << " m";
+    EXPECT_EQ(r.syntheses[0].distance, run.syntheses[0].distance) << id;
+  }
+  const std::string script = (synergy::testing::source_dir() / "docs/archive_replay.py").string();
+  EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + study.output + " > " + dir.file("py.txt")).c_str()), 0);
+}
 
 }  // namespace
 }  // namespace synergy::study

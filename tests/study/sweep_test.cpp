@@ -2,9 +2,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
+#include <synergy/study/replay.hpp>
 #include <synergy/study/report.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 
@@ -116,6 +118,40 @@ TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
   EXPECT_EQ(rep.cells[0].model, "SA");
   ASSERT_EQ(rep.raw_vs_model.size(), 1u);
   EXPECT_EQ(rep.raw_vs_model[0].paired, 2);
+}
+
+TEST_F(SweepFixture, RunsOfMotionsCapturedAt120HzReplayExactly) {
+  // HDM05 captures at 120 Hz. Each synthesis is scored at its captured rate, and the archive
+  // records that rate with the synthesis, so replay reproduces it bit for bit (format 1 recorded
+  // the study's 100 Hz and every such run replayed 0.26 m off).
+  prep::SyntheticReachingOptions o;
+  o.subjects = 1;
+  o.rate_hz = 120.0;
+  std::ofstream(dir_ / "reaching120.csv") << [&] {
+    std::ostringstream out;
+    write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
+    return out.str();
+  }();
+  const std::string text = "[study]\nname = \"t120\"\nseed = 5\noutput = \"r120.h5\"\n[[sources]]\nformat = \"synthetic\"\n"
+                           "path = \"reaching120.csv\"\ntargets = [1]\n[fit]\nbudget = 48\npopulation = 8\n"
+                           "[sweep]\nmodels = [\"SA\", \"SD\"]\nik = [\"JT\", \"SVD\"]\n";
+  std::ofstream(dir_ / "study120.toml") << text;
+  const StudyConfig s = read_study((dir_ / "study120.toml").string());
+  const auto groups = resolve_training_groups(s);
+  ASSERT_EQ(groups.at(0).motions.at(0).captured.rate_hz, 120.0);
+  run_sweep(s, groups, SweepOptions{});
+  const io::ArchiveReader reader(s.output);
+  ASSERT_EQ(reader.run_ids().size(), 4u);
+  for (const std::string& id : reader.run_ids()) {
+    const io::RunRecord run = reader.run(id);
+    ASSERT_EQ(run.syntheses.size(), 1u);
+    EXPECT_EQ(run.syntheses[0].rate_hz, 120.0) << id;
+    const io::ReferenceMotion captured = reader.motion(run.syntheses[0].motion_id);
+    const ReplayResult r = replay_run(run, [&](const std::string&) { return &captured.motion; });
+    EXPECT_TRUE(r.bit_identical) << id << ": " << r.max_position_diff << " m";
+    EXPECT_EQ(r.syntheses[0].distance, run.syntheses[0].distance) << id;
+    EXPECT_NEAR(run.syntheses[0].distance, run.best_distance, 1e-12) << id;  // scored as it was fitted
+  }
 }
 
 TEST_F(SweepFixture, AFailingRunIsStoredAsFailedAndTheSweepGoesOn) {
