@@ -89,6 +89,7 @@ void list(const ListArgs& a) {
 void merge(const MergeArgs& a) {
   io::CommitOptions options;
   options.sync = !a.no_sync;
+  const io::ArchiveLock lock(a.archive);  // not while a sweep writes it
   const io::MergeSummary s = io::merge_archive(a.archive, a.from, options);
   if (a.json) {
     std::string sources = "[";

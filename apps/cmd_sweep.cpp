@@ -60,6 +60,17 @@ void run(const SweepArgs& a) {
   if (!a.seeds.empty()) study.seeds = a.seeds;
   if (a.limit > 0)
     for (study::MotionSource& s : study.sources) s.select.limit = a.limit;
+  // Overrides are recorded with the configuration (study::StudyConfig::overrides).
+  std::string overrides;
+  if (a.budget > 0) overrides += " --budget " + std::to_string(a.budget);
+  if (a.limit > 0) overrides += " --limit " + std::to_string(a.limit);
+  if (!a.seeds.empty()) {
+    overrides += " --seeds ";
+    for (size_t i = 0; i < a.seeds.size(); ++i) overrides += (i ? "," : "") + std::to_string(a.seeds[i]);
+  }
+  if (!a.data_root.empty()) overrides += " --data-root " + a.data_root;
+  if (a.threads > 0) overrides += " --threads " + std::to_string(a.threads);
+  if (!overrides.empty()) study.overrides.push_back("command-line overrides:" + overrides);
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
   const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;

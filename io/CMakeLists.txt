@@ -21,6 +21,7 @@ synergy_library(io
     archive_merge.cpp
     archive_reader.cpp
     archive_writer.cpp
+    archive_lock.cpp
   PUBLIC_LIBS core
   # The archive: HDF5 (C API, private to io).
   PRIVATE_LIBS HDF5::HDF5)

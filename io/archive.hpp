@@ -12,6 +12,7 @@
 
 #include <synergy/io/archive_commit.hpp>
 #include <synergy/io/archive_layout.hpp>
+#include <synergy/io/archive_lock.hpp>
 #include <synergy/io/archive_merge.hpp>
 #include <synergy/io/archive_provenance.hpp>
 #include <synergy/io/archive_reader.hpp>

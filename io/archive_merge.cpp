@@ -104,6 +104,8 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
   if (options.sync) sync_path(dir, true);
   summary.runs = static_cast<int>(runs.size());
   summary.motions = static_cast<int>(motions.size());
+  summary.run_ids = std::move(runs);
+  summary.motion_ids = std::move(motions);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

@@ -3,6 +3,7 @@
 // run and motion id winning, written through a temporary file and renamed over ARCHIVE.
 #pragma once
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,7 @@ struct MergeSummary {
   int duplicate_runs = 0;  ///< ids met again in a later source (the first one is kept), not
                            ///< counting ARCHIVE.runs/ runs already in ARCHIVE
   std::vector<std::string> sources;
+  std::set<std::string> run_ids, motion_ids;  ///< what the consolidated archive holds
   double seconds = 0.0;
 };
 

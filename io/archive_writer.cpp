@@ -4,6 +4,8 @@
 #include <chrono>
 #include <filesystem>
 
+#include <synergy/core/errors.hpp>
+
 namespace synergy::io {
 namespace fs = std::filesystem;
 
@@ -16,6 +18,7 @@ std::string ArchiveWriterOptions::validate() const {
 ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, ArchiveWriterOptions options)
     : archive_(std::move(archive_path)),
       folder_(runs_folder(archive_)),
+      lock_(archive_),
       provenance_(std::move(provenance)),
       options_(std::move(options)) {
   if (const std::string e = options_.validate(); !e.empty()) throw IoError(archive_ + ": writer options: " + e);
@@ -50,6 +53,12 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
   provenance_.end_time.clear();
   if (!keep) commit_provenance(folder_, provenance_, options_.commit);
   thread_ = std::thread([this] { loop(); });
+}
+
+void ArchiveWriter::set_resolved_config(std::string resolved_config) {
+  std::lock_guard lock(mutex_);
+  provenance_.resolved_config = std::move(resolved_config);
+  commit_provenance(folder_, provenance_, options_.commit);
 }
 
 ArchiveWriter::~ArchiveWriter() {
@@ -158,7 +167,23 @@ MergeSummary ArchiveWriter::finish() {
   provenance_.end_time = utc_now();
   commit_provenance(folder_, provenance_, options_.commit);
   if (!options_.merge_on_finish) return {};
-  return merge_archive(archive_, {}, options_.commit);
+  MergeSummary merged = merge_archive(archive_, {}, options_.commit);
+  // Nothing is reported as done that is not stored.
+  std::lock_guard lock(mutex_);
+  const auto check = [&](const std::set<std::string>& known, const std::set<std::string>& stored, const char* what) {
+    std::size_t missing = 0;
+    std::string first;
+    for (const std::string& id : known)
+      if (!stored.count(id) && missing++ == 0) first = id;
+    if (missing > 0)
+      throw Failure(archive_ + ": " + std::to_string(missing) + " committed " + what + (missing == 1 ? "" : "s") +
+                    " missing from the consolidated archive (first: " + first + "); was " + folder_ +
+                    " changed while the study ran? The archive holds " + std::to_string(merged.runs) + " runs and " +
+                    std::to_string(merged.motions) + " motions");
+  };
+  check(committed_, merged.run_ids, "run");
+  check(motions_, merged.motion_ids, "motion");
+  return merged;
 }
 
 ArchiveWriter::Stats ArchiveWriter::stats() const {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <synergy/io/archive_commit.hpp>
+#include <synergy/io/archive_lock.hpp>
 #include <synergy/io/archive_merge.hpp>
 #include <synergy/io/archive_provenance.hpp>
 #include <synergy/io/run_record.hpp>
@@ -34,8 +35,9 @@ struct ArchiveWriterOptions {
 /// rethrown by the next submit(), flush() or finish(); records already committed stay committed.
 class ArchiveWriter {
  public:
-  /// Opens ARCHIVE.runs/ (creating it). Without `resume`, throws IoError when ARCHIVE or a
-  /// non-empty ARCHIVE.runs/ exists. With it, the folder's provenance (if any) is kept.
+  /// Takes ARCHIVE.lock (io/archive_lock.hpp: synergy::Failure when another process writes the
+  /// archive) and opens ARCHIVE.runs/ (creating it). Without `resume`, throws IoError when ARCHIVE
+  /// or a non-empty ARCHIVE.runs/ exists. With it, the folder's provenance (if any) is kept.
   ArchiveWriter(std::string archive_path, Provenance provenance, ArchiveWriterOptions options = {});
   ~ArchiveWriter();  ///< commits what is queued and stops; does not merge
   ArchiveWriter(const ArchiveWriter&) = delete;
@@ -44,6 +46,9 @@ class ArchiveWriter {
   const std::string& archive_path() const { return archive_; }
   const std::string& folder() const { return folder_; }
   const Provenance& provenance() const { return provenance_; }
+  /// Replaces the provenance's resolved configuration (a resumed study records its extensions)
+  /// and commits the provenance at once.
+  void set_resolved_config(std::string resolved_config);
 
   /// Run ids committed (before this writer opened, when resuming, and since), sorted.
   std::vector<std::string> committed_runs() const;
@@ -55,7 +60,9 @@ class ArchiveWriter {
   void submit(RunRecord run);
   /// Waits until everything queued is committed.
   void flush();
-  /// flush(), records the end time, and merges into the archive (when merge_on_finish).
+  /// flush(), records the end time, and merges into the archive (when merge_on_finish). Throws
+  /// synergy::Failure when a run or motion this writer knows as committed is not in the result
+  /// (its file vanished from ARCHIVE.runs/ meanwhile), naming how many and the first.
   MergeSummary finish();
 
   struct Stats {
@@ -76,6 +83,7 @@ class ArchiveWriter {
   void rethrow_locked() const;
 
   std::string archive_, folder_;
+  ArchiveLock lock_;
   Provenance provenance_;
   ArchiveWriterOptions options_;
   mutable std::mutex mutex_;

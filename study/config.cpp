@@ -433,6 +433,7 @@ std::string StudyConfig::resolved_toml() const {
     return s.str();
   };
   o.precision(17);
+  for (const std::string& line : overrides) o << "# " << line << "\n";
   o << "[study]\nname = " << toml::value<std::string>(name) << "\nseed = " << seed
     << "\noutput = " << toml::value<std::string>(output) << "\n\n[data]\nroot = " << toml::value<std::string>(data_root)
     << "\n\n";
@@ -469,6 +470,48 @@ std::string StudyConfig::resolved_toml() const {
   table("controller", option_values(controller), option_specs<ControllerOptions>());
   table("arm", option_values(arm_defaults), option_specs<ArmDimensions>());
   return o.str();
+}
+
+std::map<std::string, std::string> StudyConfig::run_settings() const {
+  std::map<std::string, std::string> out;
+  std::istringstream in(resolved_toml());
+  std::string table;
+  int source = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line == "[[sources]]") {
+      table = "sources[" + std::to_string(++source) + "]";
+      continue;
+    }
+    if (line.front() == '[') {
+      table = line.substr(1, line.size() - 2);
+      continue;
+    }
+    const size_t eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    const std::string key = line.substr(0, eq);
+    std::string value = line.substr(eq + 3);
+    if (table == "study" && (key == "name" || key == "output")) continue;
+    if (table == "data" || table == "sweep") continue;
+    if (table.rfind("sources[", 0) == 0 && (key == "path" || key == "skeleton")) {
+      const std::string path = toml::parse("v = " + value)["v"].value_or(std::string());
+      value = fs::path(path).lexically_relative(data_root).generic_string();
+    }
+    out[table + "." + key] = value;
+  }
+  return out;
+}
+
+std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& current) {
+  const auto a = recorded.run_settings(), b = current.run_settings();
+  for (const auto& [key, value] : a) {
+    const auto it = b.find(key);
+    if (it == b.end()) return key + ": " + value + " in the archive, not set now";
+    if (it->second != value) return key + ": " + value + " in the archive, " + it->second + " now";
+  }
+  for (const auto& [key, value] : b)
+    if (!a.count(key)) return key + ": not set in the archive, " + value + " now";
+  return {};
 }
 
 }  // namespace synergy::study

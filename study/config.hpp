@@ -90,9 +90,24 @@ struct StudyConfig {
   ArmDimensions arm_defaults;  ///< defaults for lengths a source cannot measure
   prep::RetargetOptions retarget;
 
-  /// The configuration after defaults and path resolution, as TOML (stored in archives).
+  /// Command-line overrides and resume extensions, recorded as comments in resolved_toml()
+  /// ("--budget 3000", "resumed 2026-12-15T04:50:00Z: added cells …").
+  std::vector<std::string> overrides;
+
+  /// The configuration after defaults and path resolution, as TOML (stored in archives), with the
+  /// overrides as comment lines.
   std::string resolved_toml() const;
+
+  /// Everything that decides how a run is made, as "table.key" → value: the master seed, the
+  /// sources and their selections (paths relative to the data root), [fit], [generalise],
+  /// [searcher.*], [ik], [controller] and [arm]. Not the study's name, output or data root, and not
+  /// the [sweep] axes, whose values only add or remove cells.
+  std::map<std::string, std::string> run_settings() const;
 };
+
+/// Empty when `current` makes every run as `recorded` did (equal run_settings), otherwise the
+/// first difference: "fit.budget: 3000 in the archive, 4000 now".
+std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& current);
 
 /// Parses a study. `file` names it in errors and anchors relative paths; `data_root` (if not
 /// empty) replaces the file's [data] root. Throws IoError "file:line: key: problem".

@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -178,6 +179,45 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
   return r;
 }
 
+void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
+  const std::string& recorded = writer.provenance().resolved_config;
+  const std::string current = study.resolved_toml();
+  if (recorded == current) return;
+  StudyConfig previous;
+  try {
+    previous = parse_study(recorded, study.output + " (its recorded configuration)");
+  } catch (const std::exception& e) {
+    throw io::IoError(study.output + ": cannot compare this study's settings with those the archive recorded (" +
+                      e.what() + "); resume it with the program that started it, or write a new archive with --out");
+  }
+  if (const std::string change = run_settings_change(previous, study); !change.empty())
+    throw io::IoError(study.output + ": --resume would mix runs made under different settings: " + change +
+                      "; resume with the settings the archive recorded, or write a new archive with --out");
+  // The same runs, maybe more of them: record the extension (and keep the earlier records).
+  std::string history;
+  std::istringstream in(recorded);
+  for (std::string line; std::getline(in, line) && line.rfind("# ", 0) == 0;) history += line + "\n";
+  std::string added;
+  const auto axis = [&](const char* key, const auto& before, const auto& now) {
+    for (const auto& v : now)
+      if (std::find(before.begin(), before.end(), v) == before.end()) {
+        std::ostringstream o;
+        o << v;
+        added += std::string(added.empty() ? "" : ", ") + key + " " + o.str();
+      }
+  };
+  axis("model", previous.models, study.models);
+  axis("ik", previous.iks, study.iks);
+  axis("searcher", previous.searchers, study.searchers);
+  axis("seed", previous.seeds, study.seeds);
+  std::string note = "resumed " + io::utc_now();
+  for (const std::string& o : study.overrides) note += "; " + o;
+  if (!added.empty()) note += "; cells added: " + added;
+  StudyConfig extended = study;
+  extended.overrides.clear();
+  writer.set_resolved_config(history + "# " + note + "\n" + extended.resolved_toml());
+}
+
 io::Provenance study_provenance(const StudyConfig& study) {
   io::Provenance p = io::current_provenance();
   p.study_file = study.text;
@@ -217,6 +257,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
     io::ArchiveWriterOptions wo;
     wo.resume = options.resume;
     writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
+    if (options.resume) check_resume(study, *writer);
   }
   int phases = 0;
   for (const SweepJob& j : jobs) phases = std::max(phases, j.phase + 1);

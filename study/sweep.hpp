@@ -113,6 +113,11 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
 SweepResult run_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
                       const SweepOptions& options);
 
+/// On --resume: throws IoError naming the first setting that differs from what the archive
+/// recorded (run_settings_change), so runs made under different settings never mix; when only
+/// cells were added, records the extension in the archive's resolved configuration.
+void check_resume(const StudyConfig& study, io::ArchiveWriter& writer);
+
 /// Provenance of a sweep of this study (program, commit, host, start time, study text, config).
 io::Provenance study_provenance(const StudyConfig& study);
 

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "archive_fixtures.hpp"
 #include <synergy/io/hdf5.hpp>
+#include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::io {
@@ -254,6 +256,58 @@ TEST(ArchiveWriter, WorkerThreadsFeedOneWriter) {
   ArchiveWriter again(archive, current_provenance(), resume);
   EXPECT_EQ(again.committed_runs().size(), expected.size());
   EXPECT_TRUE(again.is_committed("run-100"));
+}
+
+TEST(ArchiveWriter, OneWriterPerArchiveAndTheLockDiesWithItsProcess) {
+  TempDir dir("lock");
+  const std::string archive = dir.file("l.h5");
+  ArchiveWriterOptions options;
+  options.commit = synergy::testing::no_sync();
+  {
+    ArchiveWriter first(archive, current_provenance(), options);
+    ArchiveWriterOptions resume = options;
+    resume.resume = true;
+    try {
+      ArchiveWriter second(archive, current_provenance(), resume);
+      ADD_FAILURE() << "two writers on one archive";
+    } catch (const Failure& e) {
+      EXPECT_NE(std::string(e.what()).find("another process is writing this archive"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(ArchiveLock{archive}, Failure);  // archive merge takes the same lock
+  }
+  // A process killed while it holds the lock leaves nothing stuck.
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ArchiveLock held(archive);
+    raise(SIGKILL);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_NO_THROW(ArchiveLock{archive});
+}
+
+TEST(ArchiveWriter, RunsThatVanishBeforeConsolidationAreAFailureNotASuccess) {
+  // Another process cleared ARCHIVE.runs/ while a sweep ran: finish() must not report the runs as
+  // stored when the consolidated archive lacks them.
+  TempDir dir("vanish");
+  const std::string archive = dir.file("v.h5");
+  ArchiveWriterOptions options;
+  options.commit = synergy::testing::no_sync();
+  ArchiveWriter writer(archive, current_provenance(), options);
+  writer.add_motion({"captured-0", synergy::testing::captured_motion(0, 60)});
+  for (int i = 0; i < 3; ++i) writer.submit(synergy::testing::real_run("gone-" + std::to_string(i), 0, 60, 2));
+  writer.flush();
+  for (int i = 0; i < 2; ++i) fs::remove(run_file(writer.folder(), "gone-" + std::to_string(i)));
+  try {
+    writer.finish();
+    ADD_FAILURE() << "finish() succeeded without 2 of its runs";
+  } catch (const Failure& e) {
+    EXPECT_NE(std::string(e.what()).find("2 committed runs missing from the consolidated archive (first: gone-0)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ArchiveWriter, InvalidRecordsAreRejectedAtSubmit) {

@@ -193,6 +193,61 @@ TEST_F(SweepFixture, ResumeRedoesOnlyMissingRunsAndRefusesToOverwrite) {
   EXPECT_EQ(r.progress.done, 0);
 }
 
+TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
+  const study::StudyConfig s = study("[sweep]\nmodels = [\"SA\"]\n");
+  const auto groups = study::resolve_training_groups(s);
+  run_sweep(s, groups, {});
+  SweepOptions resume;
+  resume.resume = true;
+  const auto refused = [&](study::StudyConfig changed, const std::string& why) {
+    try {
+      run_sweep(changed, study::resolve_training_groups(changed), resume);
+      ADD_FAILURE() << "resumed with a change: " << why;
+    } catch (const io::IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("--resume would mix runs made under different settings: " + why),
+                std::string::npos)
+          << e.what();
+    }
+  };
+  study::StudyConfig budget = s;
+  budget.budget = 48;  // sweep --budget 48
+  refused(budget, "fit.budget: 96 in the archive, 48 now");
+  study::StudyConfig population = s;
+  population.population = 4;
+  refused(population, "fit.population: 8 in the archive, 4 now");
+  study::StudyConfig seed = s;
+  seed.seed = 6;
+  refused(seed, "study.seed: 5 in the archive, 6 now");
+  study::StudyConfig limit = s;
+  limit.sources[0].select.limit = 1;  // sweep --limit 1
+  refused(limit, "sources[1].limit: 0 in the archive, 1 now");
+  study::StudyConfig option = s;
+  option.searcher_options["anneal"]["initial_step"] = 0.2;
+  refused(option, "searcher.anneal.initial_step: not set in the archive, 0.2 now");
+  study::StudyConfig ik = s;
+  ik.ik.jt_gain = 10;
+  refused(ik, "ik.jt_gain: 18 in the archive, 10 now");
+  // Nothing was run or recorded by the refused attempts.
+  EXPECT_EQ(io::ArchiveReader(s.output).run_ids().size(), 2u);
+  // More cells (a model, a seed; a thread count) are allowed and recorded.
+  study::StudyConfig more = s;
+  more.models = {"SA", "SC"};
+  more.seeds = {1, 2};
+  more.overrides.push_back("command-line overrides: --seeds 1,2 --threads 1");
+  resume.threads = 1;
+  const SweepResult r = run_sweep(more, groups, resume);
+  EXPECT_EQ(r.progress.skipped, 2);
+  EXPECT_EQ(r.progress.done, 6);
+  const io::ArchiveReader reader(s.output);
+  EXPECT_EQ(reader.run_ids().size(), 8u);
+  const std::string config = reader.provenance().resolved_config;
+  EXPECT_NE(config.find("# resumed "), std::string::npos) << config;
+  EXPECT_NE(config.find("command-line overrides: --seeds 1,2 --threads 1; cells added: model SC, seed 2"),
+            std::string::npos)
+      << config;
+  EXPECT_NE(config.find("models = ['SA', 'SC']"), std::string::npos) << config;
+}
+
 TEST(Report, ReductionsArePairedOverTrainingSets) {
   std::vector<io::RunSummary> runs;
   const auto add = [&](const std::string& model, const std::string& set, double d) {

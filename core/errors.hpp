@@ -1,0 +1,18 @@
+// The error kinds every command maps to an exit code (docs/cli.md): bad input is the library's
+// typed errors from readers and validation (io::IoError, ChainError, the CLI's UsageError: exit 2);
+// Failure is a command that ran and failed (a replay that differs, a run lost from the archive, an
+// archive another process is writing: exit 1); anything else that escapes is a broken invariant
+// inside the library, an internal error (exit 3).
+#pragma once
+
+#include <stdexcept>
+
+namespace synergy {
+
+/// The command ran and failed; what() says what failed, in one line.
+class Failure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace synergy

@@ -1,0 +1,36 @@
+#include <synergy/io/archive_lock.hpp>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include <synergy/core/errors.hpp>
+#include <synergy/io/text_file.hpp>
+
+namespace synergy::io {
+
+std::string lock_file(const std::string& archive_path) { return archive_path + ".lock"; }
+
+ArchiveLock::ArchiveLock(const std::string& archive_path) {
+  const std::string path = lock_file(archive_path);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(path + ": cannot create the lock file: " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw Failure(archive_path + ": another process is writing this archive (" + path +
+                    " is locked); wait for it to finish, or choose another output");
+    throw IoError(path + ": cannot lock: " + std::strerror(err));
+  }
+}
+
+ArchiveLock::~ArchiveLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
+}
+
+}  // namespace synergy::io
