@@ -1,4 +1,5 @@
 // synergy archive list|merge: inspect a run archive and consolidate committed run folders into it.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -75,15 +76,25 @@ void list(const ListArgs& a) {
               << (p.end_time.empty() ? "unfinished" : p.end_time) << ", seed " << p.master_seed << "\n";
   }
   std::cout << "# " << ids.size() << " runs, " << reader.motion_ids().size() << " motions\n";
-  std::printf("%-32s %-8s %-5s %-12s %-20s %20s %-7s %14s %9s\n", "run", "model", "ik", "searcher", "training_set",
-              "seed", "status", "distance_m", "wall_s");
-  for (const std::string& id : ids) {
-    const io::RunSummary s = reader.summary(id);
-    std::printf("%-32s %-8s %-5s %-12s %-20s %20llu %-7s %14.8g %9.3f\n", s.run_id.c_str(), s.cell.model.c_str(),
-                s.cell.ik.c_str(), s.cell.searcher.c_str(), s.cell.training_set.c_str(),
-                static_cast<unsigned long long>(s.cell.seed), std::string(io::run_status_name(s.status)).c_str(),
-                s.best_distance, s.wall_time_s);
+  // Columns as wide as their longest entry, so long run ids stay aligned; distances in cm.
+  std::vector<io::RunSummary> summaries;
+  for (const std::string& id : ids) summaries.push_back(reader.summary(id));
+  std::size_t w_run = 3, w_model = 5, w_ik = 2, w_searcher = 8, w_set = 12;
+  for (const io::RunSummary& s : summaries) {
+    w_run = std::max(w_run, s.run_id.size());
+    w_model = std::max(w_model, s.cell.model.size());
+    w_ik = std::max(w_ik, s.cell.ik.size());
+    w_searcher = std::max(w_searcher, s.cell.searcher.size());
+    w_set = std::max(w_set, s.cell.training_set.size());
   }
+  const auto w = [](std::size_t n) { return static_cast<int>(n); };
+  std::printf("%-*s  %-*s  %-*s  %-*s  %-*s  %20s  %-7s  %12s  %9s\n", w(w_run), "run", w(w_model), "model", w(w_ik), "ik",
+              w(w_searcher), "searcher", w(w_set), "training_set", "seed", "status", "distance_cm", "wall_s");
+  for (const io::RunSummary& s : summaries)
+    std::printf("%-*s  %-*s  %-*s  %-*s  %-*s  %20llu  %-7s  %12.6f  %9.3f\n", w(w_run), s.run_id.c_str(), w(w_model),
+                s.cell.model.c_str(), w(w_ik), s.cell.ik.c_str(), w(w_searcher), s.cell.searcher.c_str(), w(w_set),
+                s.cell.training_set.c_str(), static_cast<unsigned long long>(s.cell.seed),
+                std::string(io::run_status_name(s.status)).c_str(), s.best_distance * 100.0, s.wall_time_s);
 }
 
 void merge(const MergeArgs& a) {

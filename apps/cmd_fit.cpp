@@ -237,8 +237,8 @@ void run(const FitArgs& a) {
   std::printf("fit %s with %s (IK %s) on %zu motion(s), chain %s, seed %llu, %d thread(s)\n", model->name().c_str(),
               s.searcher.c_str(), a.ik.name.c_str(), problem.references.size(), chain->name().c_str(),
               static_cast<unsigned long long>(s.seed), engine.threads());
-  std::printf("distance %.4f mm per motion (score %.6g m), %lld of %lld evaluations, %d generations, %.2f s, stop: %s\n",
-              s.best_distance * 1000.0, s.best_score, static_cast<long long>(s.evaluations),
+  std::printf("distance %.4f cm (mean over %zu motion(s)), %lld of %lld evaluations, %d generations, %.2f s, stop: %s\n",
+              s.best_distance * 100.0, problem.references.size(), static_cast<long long>(s.evaluations),
               static_cast<long long>(a.budget), s.generations, s.seconds, std::string(search::fit_stop_name(s.stop)).c_str());
   if (s.pagmo_seed >= 0) std::printf("pagmo seed %lld (%s)\n", static_cast<long long>(s.pagmo_seed), s.message.c_str());
   if (!run_id.empty()) std::printf("archived as run %s in %s\n", run_id.c_str(), a.archive.c_str());

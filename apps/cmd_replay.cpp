@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
+#include <synergy/core/errors.hpp>
 #include <synergy/io/json.hpp>
 #include <synergy/io/archive.hpp>
 #include <synergy/io/motion_csv.hpp>
@@ -73,7 +74,7 @@ void replay(const ReplayArgs& a) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "replay of run '%s' differs from the stored motion by %.3g m (tolerance %.3g m)",
                   run.run_id.c_str(), r.max_position_diff, a.tolerance);
-    throw std::runtime_error(buf);
+    throw Failure(buf);
   }
 }
 

@@ -1,10 +1,20 @@
 // synergy report: the paper's tables from an archive, as text, CSV or JSON; figures with --plots.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "apps/cli_common.hpp"
+#include <synergy/core/errors.hpp>
 #include <synergy/study/report.hpp>
+
+extern char** environ;
 
 namespace synergy::cli {
 namespace {
@@ -35,8 +45,22 @@ void run(const ReportArgs& a) {
   if (!a.plots.empty()) {
     const std::string script = plot_script();
     if (!std::filesystem::exists(script)) throw UsageError("--plots: figure script not found: " + script);
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + a.archive + "' '" + a.plots + "'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("figure script failed: " + cmd);
+    // No shell: the script and its arguments go to posix_spawn as a vector, so no archive or
+    // folder name is ever interpreted.
+    const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, a.plots, "--versus", a.versus};
+    std::vector<char*> argv;
+    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+    argv.push_back(nullptr);
+    std::cout.flush();
+    pid_t pid = 0;
+    if (const int rc = ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ); rc != 0)
+      throw Failure("--plots: cannot run /usr/bin/python3: " + std::string(std::strerror(rc)));
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      throw Failure("--plots: the figure script " + script + " failed (" +
+                    (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) + ")");
   }
 }
 
@@ -48,7 +72,8 @@ void add_report_command(CLI::App& app) {
   cmd->add_option("archive", args->archive, "Archive (.h5) or its .runs folder")->required();
   cmd->add_flag("--csv", args->csv, "CSV on standard output");
   cmd->add_flag("--json", args->json, "JSON on standard output");
-  cmd->add_option("--versus", args->versus, "Model that raw SA is compared with")->capture_default_str();
+  cmd->add_option("--versus", args->versus, "Model that raw SA is compared with (tables and figures)")
+      ->capture_default_str();
   cmd->add_option("--plots", args->plots, "Also write PNG figures into this folder (needs python3-h5py, matplotlib)");
   cmd->callback([args] { run(*args); });
 }

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "apps/cli_common.hpp"
+#include <synergy/core/errors.hpp>
 #include <synergy/io/json.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/synergy_model.hpp>
@@ -78,7 +79,7 @@ void run(const SynthesizeArgs& a) {
                      .dump()
               << "\n";
   }
-  if (summary.stop == StopReason::NumericalFailure) throw std::runtime_error(summary.message);
+  if (summary.stop == StopReason::NumericalFailure) throw Failure(summary.message);
 }
 
 }  // namespace

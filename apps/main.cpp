@@ -1,10 +1,11 @@
-// synergy: the command-line tool. Subcommands are defined in cmd_*.cpp.
-// Errors in usage or input print one line on stderr and exit with code 2.
+// synergy: the command-line tool. Subcommands are defined in cmd_*.cpp. Every error prints one line
+// on stderr; the exit code says which kind it was (docs/cli.md).
 #include <iostream>
 
 #include <synergy/build_info.hpp>
 
 #include "apps/cli_common.hpp"
+#include <synergy/core/errors.hpp>
 #include <synergy/io/text_file.hpp>
 
 int main(int argc, char** argv) {
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   synergy::cli::add_report_command(app);
   synergy::cli::add_export_command(app);
   synergy::cli::add_options_command(app);
+  // Exit codes (docs/cli.md): 0 success; 1 the command ran and failed; 2 bad input; 3 internal error.
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -44,12 +46,18 @@ int main(int argc, char** argv) {
   } catch (const synergy::io::IoError& e) {
     std::cerr << "synergy: " << e.what() << "\n";
     return 2;
-  } catch (const std::invalid_argument& e) {
+  } catch (const synergy::InputError& e) {
     std::cerr << "synergy: " << e.what() << "\n";
     return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "synergy: error: " << e.what() << "\n";
+  } catch (const synergy::Failure& e) {
+    std::cerr << "synergy: " << e.what() << "\n";
     return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "synergy: internal error: " << e.what() << " (a bug: please report it with the command line)\n";
+    return 3;
+  } catch (...) {
+    std::cerr << "synergy: internal error: an unknown exception (a bug: please report it with the command line)\n";
+    return 3;
   }
   return 0;
 }

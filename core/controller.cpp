@@ -1,5 +1,7 @@
 #include <synergy/core/controller.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -51,7 +53,7 @@ class ScoreSink final : public FrameSink {
       const int c = captured.role_index(chain.point_role(p));
       if (c >= 0) pairs_[static_cast<size_t>(count_++)] = {p, c};
     }
-    if (count_ == 0) throw std::invalid_argument("captured motion '" + captured.name + "' shares no point role with the chain");
+    if (count_ == 0) throw InputError("captured motion '" + captured.name + "' shares no point role with the chain");
   }
   void frame(int k, const VectorQ&, const KinematicsWorkspace& ws) override {
     double sum = 0.0;
@@ -95,11 +97,11 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
   const Chain& chain = *chain_;
   const int n = chain.num_dofs();
   if (theta0.size() != n)
-    throw std::invalid_argument("initial posture has " + std::to_string(theta0.size()) + " angles, chain '" +
+    throw InputError("initial posture has " + std::to_string(theta0.size()) + " angles, chain '" +
                                 chain.name() + "' has " + std::to_string(n) + " DoFs");
-  if (!theta0.allFinite()) throw std::invalid_argument("initial posture is not finite");
-  if (const std::string e = task.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument("controller options: " + e);
+  if (!theta0.allFinite()) throw InputError("initial posture is not finite");
+  if (const std::string e = task.validate(); !e.empty()) throw InputError(e);
+  if (const std::string e = options.validate(); !e.empty()) throw InputError("controller options: " + e);
   check_parameters(model, n, params);
 
   const bool scoring = frames > 0;
@@ -189,7 +191,7 @@ Motion synthesize(const Chain& chain, const VectorQ& theta0, const Task& task, I
 Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& task, IkOptimiser& optimiser,
                          const SynergyModel& model, const Params& params, const ControllerOptions& options,
                          int frames, SynthesisSummary* summary) {
-  if (frames < 1) throw std::invalid_argument("synthesize_frames: frames must be >= 1, got " + std::to_string(frames));
+  if (frames < 1) throw InputError("synthesize_frames: frames must be >= 1, got " + std::to_string(frames));
   Controller controller(chain);
   MotionSink sink(chain, frames);
   const SynthesisSummary s = controller.run(theta0, task, optimiser, model, params, options, frames, sink);
@@ -206,9 +208,9 @@ ControllerOptions scoring_options(const ControllerOptions& options, const Motion
 double score_against(Controller& controller, const Motion& captured, const VectorQ& theta0, const Task& task,
                      IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
                      const ControllerOptions& options, SynthesisSummary* summary) {
-  if (captured.frames() < 1) throw std::invalid_argument("captured motion '" + captured.name + "' has no frames");
+  if (captured.frames() < 1) throw InputError("captured motion '" + captured.name + "' has no frames");
   if (options.rate_hz != captured.rate_hz)
-    throw std::invalid_argument("scoring at " + exact_number(options.rate_hz) + " Hz against '" + captured.name +
+    throw InputError("scoring at " + exact_number(options.rate_hz) + " Hz against '" + captured.name +
                                 "', captured at " + exact_number(captured.rate_hz) +
                                 " Hz: a scoring synthesis runs at its captured motion's rate (scoring_options)");
   ScoreSink sink(controller.chain(), captured);

@@ -1,5 +1,7 @@
 #include <synergy/core/distance.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -16,13 +18,13 @@ RoleMatch match_roles(const std::vector<Role>& a, const std::vector<Role>& b) {
       m.roles.push_back(role);
     }
   }
-  if (m.pairs.empty()) throw std::invalid_argument("the two motions have no point role in common");
+  if (m.pairs.empty()) throw InputError("the two motions have no point role in common");
   return m;
 }
 
 Motion resample(const Motion& motion, double rate_hz) {
   if (!std::isfinite(rate_hz) || rate_hz <= 0.0)
-    throw std::invalid_argument("resample: rate must be finite and > 0");
+    throw InputError("resample: rate must be finite and > 0");
   const int n = motion.frames();
   if (n == 0 || rate_hz == motion.rate_hz) {
     Motion copy = motion;
@@ -52,7 +54,7 @@ Motion resample(const Motion& motion, double rate_hz) {
 }
 
 Eigen::VectorXd frame_distances(const Motion& a, const Motion& b) {
-  if (a.frames() == 0 || b.frames() == 0) throw std::invalid_argument("distance: empty motion");
+  if (a.frames() == 0 || b.frames() == 0) throw InputError("distance: empty motion");
   const RoleMatch match = match_roles(a.roles, b.roles);
   if (a.rate_hz != b.rate_hz) {
     const double rate = std::max(a.rate_hz, b.rate_hz);

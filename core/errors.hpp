@@ -9,6 +9,13 @@
 
 namespace synergy {
 
+/// Input that the caller got wrong (a name, a value, a motion, a study): the library's validation
+/// error, exit code 2. A std::invalid_argument that is not an InputError is a library bug.
+class InputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 /// The command ran and failed; what() says what failed, in one line.
 class Failure : public std::runtime_error {
  public:

@@ -1,5 +1,7 @@
 #include <synergy/core/ik_optimiser.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -107,10 +109,10 @@ std::vector<std::string> ik_optimiser_names() { return registry().names(); }
 
 std::unique_ptr<IkOptimiser> make_ik_optimiser(std::string_view name, const IkOptions& options) {
   if (const std::string err = options.validate(); !err.empty())
-    throw std::invalid_argument("IK options: " + err);
+    throw InputError("IK options: " + err);
   const IkFactory factory = registry().find(name);
   if (!factory)
-    throw std::invalid_argument("unknown IK optimiser '" + std::string(name) + "' (known: " + registry().known() + ")");
+    throw InputError("unknown IK optimiser '" + std::string(name) + "' (known: " + registry().known() + ")");
   return factory(options);
 }
 

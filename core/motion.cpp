@@ -1,5 +1,7 @@
 #include <synergy/core/motion.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -70,7 +72,7 @@ Eigen::VectorXd end_effector_speed(const Motion& motion) {
   Eigen::VectorXd speed = Eigen::VectorXd::Zero(n);
   if (n < 2) return speed;
   const int ee = motion.role_index(Role::EndEffector);
-  if (ee < 0) throw std::invalid_argument("motion '" + motion.name + "' has no end effector");
+  if (ee < 0) throw InputError("motion '" + motion.name + "' has no end effector");
   for (int f = 0; f < n; ++f) {
     const int a = f == 0 ? 0 : f - 1, b = f == n - 1 ? n - 1 : f + 1;
     speed[f] = (motion.point(b, ee) - motion.point(a, ee)).norm() * motion.rate_hz / (b - a);

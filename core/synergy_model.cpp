@@ -1,5 +1,7 @@
 #include <synergy/core/synergy_model.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -43,7 +45,7 @@ ComposedModel::ComposedModel(std::string name, GainKind gain, TimeKind time, Mod
     : name_(std::move(name)), gain_(gain), time_(time), bounds_(bounds) {
   if (!(bounds_.gain_min <= bounds_.gain_max) || !(bounds_.offset_min <= bounds_.offset_max) ||
       !(bounds_.slope_min <= bounds_.slope_max))
-    throw std::invalid_argument("model '" + name_ + "': bounds must be ordered");
+    throw InputError("model '" + name_ + "': bounds must be ordered");
 }
 
 int ComposedModel::gain_count(int n) const {
@@ -163,7 +165,7 @@ std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name) {
     const auto time = parse_time(std::string_view(s).substr(dash + 1));
     if (gain && time) return std::make_unique<ComposedModel>(s, *gain, *time);
   }
-  throw std::invalid_argument("unknown synergy model '" + s +
+  throw InputError("unknown synergy model '" + s +
                               "' (SA, SB, SC, SD, a registered model, or GAIN-TIME with GAIN in "
                               "MA|MB|MF and TIME in phiA|phiB|phiC, e.g. MA-phiB)");
 }
@@ -171,10 +173,10 @@ std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name) {
 void check_parameters(const SynergyModel& model, int n, const Params& p) {
   const int want = model.parameter_count(n);
   if (p.size() != want)
-    throw std::invalid_argument("model " + model.name() + " takes " + std::to_string(want) +
+    throw InputError("model " + model.name() + " takes " + std::to_string(want) +
                                 " parameters for " + std::to_string(n) + " DoFs, got " +
                                 std::to_string(p.size()));
-  if (!p.allFinite()) throw std::invalid_argument("model " + model.name() + ": parameters must be finite");
+  if (!p.allFinite()) throw InputError("model " + model.name() + ": parameters must be finite");
 }
 
 void clamp_parameters(const SynergyModel& model, int n, Params& p) {

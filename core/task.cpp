@@ -1,5 +1,7 @@
 #include <synergy/core/task.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <charconv>
 #include <stdexcept>
 
@@ -22,7 +24,7 @@ std::string Task::validate() const {
 }
 
 Task task_of_single_segment(const Motion& motion) {
-  if (motion.frames() < 1) throw std::invalid_argument("motion '" + motion.name + "' has no frames");
+  if (motion.frames() < 1) throw InputError("motion '" + motion.name + "' has no frames");
   Task task;
   task.targets.push_back({motion.end_effector(motion.frames() - 1), 0});
   return task;
@@ -39,7 +41,7 @@ std::optional<Task> task_from_tags(const Motion& motion) {
       const auto [p, ec] = std::from_chars(s.data() + start, s.data() + comma, v);
       if (ec != std::errc() || p != s.data() + comma || v <= 0 || v >= motion.frames() ||
           (!switches.empty() && v <= switches.back()))
-        throw std::invalid_argument("motion '" + motion.name + "': bad switch_frames tag '" + s + "'");
+        throw InputError("motion '" + motion.name + "': bad switch_frames tag '" + s + "'");
       switches.push_back(v);
       start = comma + 1;
     }
@@ -59,12 +61,12 @@ std::optional<Task> task_from_tags(const Motion& motion) {
 
 SegmentedMotion concatenate_segments(const Motion& a, const Motion& b) {
   if (a.roles != b.roles)
-    throw std::invalid_argument("concatenate: '" + a.name + "' and '" + b.name + "' have different points");
+    throw InputError("concatenate: '" + a.name + "' and '" + b.name + "' have different points");
   if (a.rate_hz != b.rate_hz)
-    throw std::invalid_argument("concatenate: '" + a.name + "' and '" + b.name + "' have different frame rates");
+    throw InputError("concatenate: '" + a.name + "' and '" + b.name + "' have different frame rates");
   if (a.frames() < 1 || b.frames() < 1)
-    throw std::invalid_argument("concatenate: '" + a.name + "' or '" + b.name + "' has no frames");
-  if (!a.has_role(Role::EndEffector)) throw std::invalid_argument("concatenate: '" + a.name + "' has no end effector");
+    throw InputError("concatenate: '" + a.name + "' or '" + b.name + "' has no frames");
+  if (!a.has_role(Role::EndEffector)) throw InputError("concatenate: '" + a.name + "' has no end effector");
   SegmentedMotion out;
   Motion& m = out.motion;
   m.name = a.name + "+" + b.name;

@@ -1,5 +1,7 @@
 #include <synergy/prep/retarget.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -67,7 +69,7 @@ double residuals(const Chain& chain, KinematicsWorkspace& ws, const VectorQ& the
 
 SegmentLengths measure_segment_lengths(const Motion& motion) {
   if (motion.frames() < 1 || motion.points() < 1)
-    throw std::invalid_argument("measure_segment_lengths: motion '" + motion.name + "' is empty");
+    throw InputError("measure_segment_lengths: motion '" + motion.name + "' is empty");
   SegmentLengths l;
   l.frames = motion.frames();
   l.clavicle = median_distance(motion, Role::Clavicle, Role::Shoulder);
@@ -104,11 +106,11 @@ std::string RetargetOptions::validate() const {
 
 RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, const ArmDimensions& dimensions,
                                    const RetargetOptions& options) {
-  if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument("retarget: " + e);
+  if (const std::string e = options.validate(); !e.empty()) throw InputError("retarget: " + e);
   if (const std::string e = motion.validate(); !e.empty())
-    throw std::invalid_argument("retarget: motion '" + motion.name + "': " + e);
+    throw InputError("retarget: motion '" + motion.name + "': " + e);
   if (options.frame >= motion.frames())
-    throw std::invalid_argument("retarget: frame " + std::to_string(options.frame) + " outside motion '" +
+    throw InputError("retarget: frame " + std::to_string(options.frame) + " outside motion '" +
                                 motion.name + "' of " + std::to_string(motion.frames()) + " frames");
   const int f = options.frame;
   const int n = chain.num_dofs();
@@ -131,7 +133,7 @@ RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, con
     res.root = motion.point(f, cap_clavicle) - ws.point(chain_clavicle);
   } else {
     if (cap_shoulder < 0 || chain_shoulder < 0)
-      throw std::invalid_argument("retarget: motion '" + motion.name + "' and chain '" + chain.name() +
+      throw InputError("retarget: motion '" + motion.name + "' and chain '" + chain.name() +
                                   "' share neither a clavicle nor a shoulder to anchor the root");
     res.root = motion.point(f, cap_shoulder) - ws.point(chain_shoulder);
     // The joints before the shoulder only move the whole arm; with the shoulders made to coincide
@@ -151,7 +153,7 @@ RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, con
   bool distal = false;
   for (const Pair& pr : pairs) distal |= pr.role == Role::Elbow || pr.role == Role::Wrist || pr.role == Role::EndEffector;
   if (!distal)
-    throw std::invalid_argument("retarget: motion '" + motion.name + "' has no elbow, wrist or end effector to fit");
+    throw InputError("retarget: motion '" + motion.name + "' has no elbow, wrist or end effector to fit");
 
   const int rows = 3 * static_cast<int>(pairs.size()) + n;
   Eigen::VectorXd r(rows), r_try(rows);
@@ -237,7 +239,7 @@ RetargetResult retarget(const Motion& motion, const ArmDimensions& defaults, con
                         Chain* chain_out) {
   const ArmDimensions dims = arm_dimensions_from(measure_segment_lengths(motion), defaults);
   if (const std::string e = dims.validate(); !e.empty())
-    throw std::invalid_argument("retarget: motion '" + motion.name + "': measured arm: " + e);
+    throw InputError("retarget: motion '" + motion.name + "': measured arm: " + e);
   Chain chain = default_arm_chain(dims);
   RetargetResult res = fit_initial_posture(chain, motion, dims, options);
   if (chain_out) *chain_out = std::move(chain);

@@ -1,5 +1,7 @@
 #include <synergy/prep/segmentation.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cmath>
 #include <span>
 #include <stdexcept>
@@ -40,9 +42,9 @@ Eigen::VectorXd smoothed_hand_speed(const Motion& motion, int window) {
 }
 
 std::vector<HandSegment> segment_by_speed(const Motion& motion, const SpeedSegmentationOptions& options) {
-  if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument("segmentation: " + e);
+  if (const std::string e = options.validate(); !e.empty()) throw InputError("segmentation: " + e);
   const int ee = motion.role_index(Role::EndEffector);
-  if (ee < 0) throw std::invalid_argument("motion '" + motion.name + "' has no end effector");
+  if (ee < 0) throw InputError("motion '" + motion.name + "' has no end effector");
   std::vector<HandSegment> out;
   if (motion.frames() < 2) return out;
   const Eigen::VectorXd s = smoothed_hand_speed(motion, options.smoothing_frames);
@@ -80,7 +82,7 @@ Motion world_hand_motion(const io::Capture& c, const io::ArmMapping& mapping) {
   const io::Skeleton& s = c.skeleton;
   const int hand = mapping.joint_of(Role::EndEffector);
   if (hand < 0 || hand >= s.num_joints())
-    throw std::invalid_argument("world_hand_motion: '" + c.motion.source + "': the arm has no end effector");
+    throw InputError("world_hand_motion: '" + c.motion.source + "': the arm has no end effector");
   // Cyclic permutation taking the up axis to z: up = y gives (x, y, z) → (z, x, y).
   Eigen::Matrix3d to_z_up = Eigen::Matrix3d::Zero();
   const int u = s.up_axis();
@@ -108,7 +110,7 @@ Task task_from_segments(const Motion& motion, const std::vector<HandSegment>& se
   for (const HandSegment& seg : segments) {
     if (seg.kind == SegmentKind::Other) continue;
     if (seg.last >= motion.frames() || seg.first < 0 || seg.first > seg.last)
-      throw std::invalid_argument("motion '" + motion.name + "': segment [" + std::to_string(seg.first) + ", " +
+      throw InputError("motion '" + motion.name + "': segment [" + std::to_string(seg.first) + ", " +
                                   std::to_string(seg.last) + "] outside its frames");
     task.targets.push_back({motion.end_effector(seg.last), task.targets.empty() ? 0 : seg.first});
   }

@@ -1,5 +1,7 @@
 #include <synergy/prep/synthetic_reaching.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -113,7 +115,7 @@ std::string SyntheticReachingOptions::validate() const {
 }
 
 Eigen::Vector3d synthetic_board_target(const SyntheticReachingOptions& o, int target) {
-  if (target < 1 || target > 12) throw std::invalid_argument("board target " + std::to_string(target) + " outside 1..12");
+  if (target < 1 || target > 12) throw InputError("board target " + std::to_string(target) + " outside 1..12");
   const int row = (target - 1) / 4, col = (target - 1) % 4;
   return {o.board_x, o.board_y + (1.5 - col) * o.column_spacing, o.board_z + (1 - row) * o.row_spacing};
 }
@@ -130,7 +132,7 @@ ArmDimensions synthetic_subject_arm(const SyntheticReachingOptions& o, int subje
 }
 
 std::vector<SegmentedMotion> generate_synthetic_reaching(const SyntheticReachingOptions& o) {
-  if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument("synthetic reaching: " + e);
+  if (const std::string e = o.validate(); !e.empty()) throw InputError("synthetic reaching: " + e);
   std::vector<SegmentedMotion> out;
   for (int s = 0; s < o.subjects; ++s) {
     const ArmDimensions dims = synthetic_subject_arm(o, s);

@@ -1,5 +1,7 @@
 #include <synergy/search/annealer.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,7 +25,7 @@ std::string AnnealerOptions::validate() const {
 
 FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,
                   std::uint64_t cell) {
-  if (const std::string e = options.validate(); !e.empty()) throw std::invalid_argument("anneal options: " + e);
+  if (const std::string e = options.validate(); !e.empty()) throw InputError("anneal options: " + e);
   const auto start = std::chrono::steady_clock::now();
   const Objective& objective = evaluator.objective();
   const int P = options.population;
@@ -31,7 +33,7 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
   const int d = objective.dimension();
   const std::int64_t per_generation = static_cast<std::int64_t>(P) * R;
   if (options.max_evaluations < per_generation)
-    throw std::invalid_argument("anneal: max_evaluations: " + std::to_string(options.max_evaluations) +
+    throw InputError("anneal: max_evaluations: " + std::to_string(options.max_evaluations) +
                                 ": below one generation (population " + std::to_string(P) + " x " +
                                 std::to_string(R) + " training motions = " + std::to_string(per_generation) + ")");
   const Eigen::VectorXd& lo = objective.lower();

@@ -1,5 +1,7 @@
 #include <synergy/search/engine.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <chrono>
 #include <stdexcept>
 
@@ -11,7 +13,7 @@
 namespace synergy::search {
 
 Engine::Engine(int threads) {
-  if (threads > 1024) throw std::invalid_argument("threads: " + std::to_string(threads) + ": must be <= 1024");
+  if (threads > 1024) throw InputError("threads: " + std::to_string(threads) + ": must be <= 1024");
   threads_ = threads > 0 ? threads : oneapi::tbb::info::default_concurrency();
   if (threads_ > oneapi::tbb::info::default_concurrency())
     limit_ = std::make_unique<oneapi::tbb::global_control>(oneapi::tbb::global_control::max_allowed_parallelism,
@@ -42,7 +44,7 @@ std::vector<CellResult> run_cells(Engine& engine, const std::vector<Cell>& cells
       CellResult& out = results[i];
       out.label = cell.label;
       try {
-        if (!cell.problem) throw std::invalid_argument("cell '" + cell.label + "': no problem");
+        if (!cell.problem) throw std::logic_error("cell '" + cell.label + "': no problem");
         SearchSettings settings = cell.settings;
         out.summary = fit(engine, *cell.problem, cell.searcher, settings);
         out.ok = true;

@@ -1,5 +1,7 @@
 #include <synergy/search/objective.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <limits>
 #include <stdexcept>
 
@@ -35,9 +37,9 @@ std::string FitProblem::validate() const {
 }
 
 Reference reference_from_motion(const Chain& chain, Motion captured, const Eigen::Vector3d& target) {
-  if (captured.frames() < 1) throw std::invalid_argument("motion '" + captured.name + "': no frames");
+  if (captured.frames() < 1) throw InputError("motion '" + captured.name + "': no frames");
   if (captured.angles.rows() != chain.num_dofs() || captured.angles.cols() < 1)
-    throw std::invalid_argument("motion '" + captured.name + "': needs joint angles for the " +
+    throw InputError("motion '" + captured.name + "': needs joint angles for the " +
                                 std::to_string(chain.num_dofs()) + " DoFs of chain '" + chain.name() +
                                 "' to take the initial posture, has " + std::to_string(captured.angles.rows()));
   Reference ref;
@@ -48,7 +50,7 @@ Reference reference_from_motion(const Chain& chain, Motion captured, const Eigen
 }
 
 Objective::Objective(FitProblem problem) : problem_(std::move(problem)) {
-  if (const std::string e = problem_.validate(); !e.empty()) throw std::invalid_argument("fit problem: " + e);
+  if (const std::string e = problem_.validate(); !e.empty()) throw InputError("fit problem: " + e);
   model_ = make_synergy_model(problem_.model);
   model_->bounds(problem_.chain->num_dofs(), lower_, upper_);
   for (const Reference& ref : problem_.references) scoring_.push_back(scoring_options(problem_.controller, ref.captured));
@@ -69,7 +71,7 @@ Params Objective::clamp(const Params& p) const {
 
 double Objective::evaluate(Workspace& ws, const Params& p, int reference) const {
   if (p.size() != lower_.size())
-    throw std::invalid_argument("objective: model " + model_->name() + " takes " + std::to_string(lower_.size()) +
+    throw InputError("objective: model " + model_->name() + " takes " + std::to_string(lower_.size()) +
                                 " parameters, got " + std::to_string(p.size()));
   // Same rule as core::clamp_parameters, against the cached bounds so nothing allocates.
   ws.clamped = p.cwiseMax(lower_).cwiseMin(upper_);

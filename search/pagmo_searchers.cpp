@@ -1,5 +1,7 @@
 #include <synergy/search/pagmo_searchers.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -115,11 +117,11 @@ std::vector<std::string> pagmo_option_names(PagmoKind kind) {
 
 PagmoSearcher::PagmoSearcher(PagmoKind kind, PagmoOptions options) : kind_(kind), options_(options) {
   if (const std::string e = options_.validate(); !e.empty())
-    throw std::invalid_argument(std::string(pagmo_kind_name(kind_)) + " options: " + e);
+    throw InputError(std::string(pagmo_kind_name(kind_)) + " options: " + e);
 }
 
 FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const SearchSettings& settings) {
-  if (const std::string e = settings.validate(); !e.empty()) throw std::invalid_argument("search settings: " + e);
+  if (const std::string e = settings.validate(); !e.empty()) throw InputError("search settings: " + e);
   const auto start = std::chrono::steady_clock::now();
   const Objective& objective = evaluator.objective();
   const int R = objective.num_references();
@@ -127,7 +129,7 @@ FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const Search
   const bool sa = kind_ == PagmoKind::SimulatedAnnealing;
   const int pop = sa ? 1 : (settings.population > 0 ? settings.population : options_.population);
   if (!sa && pop < 5)
-    throw std::invalid_argument(name() + ": population: " + std::to_string(pop) + ": must be >= 5");
+    throw InputError(name() + ": population: " + std::to_string(pop) + ": must be >= 5");
   const unsigned pagmo_seed = static_cast<unsigned>(stream_key(settings.seed, settings.cell, 0x7061676D6Full, 0) >> 32);
 
   auto book = std::make_shared<Bookkeeping>();
@@ -144,13 +146,13 @@ FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const Search
     // Corana's SA evaluates n_T_adj · n_range_adj · bin_size · dim points after the initial one.
     const std::int64_t per_bin = static_cast<std::int64_t>(options_.sa_temperature_steps) * d;
     if (calls < 1 + per_bin)
-      throw std::invalid_argument("pagmo_sa: budget: " + std::to_string(settings.budget) + ": below one sweep (" +
+      throw InputError("pagmo_sa: budget: " + std::to_string(settings.budget) + ": below one sweep (" +
                                   std::to_string((1 + per_bin) * R) + " evaluations)");
     sa_bin = static_cast<unsigned>((calls - 1) / per_bin);
     book->generation_size = static_cast<int>(sa_bin) * d;  // one temperature level
   } else {
     if (calls < 2 * pop)
-      throw std::invalid_argument(name() + ": budget: " + std::to_string(settings.budget) +
+      throw InputError(name() + ": budget: " + std::to_string(settings.budget) +
                                   ": below two generations (" + std::to_string(2 * pop * R) + " evaluations)");
     // The initial population costs `pop` calls, every generation `pop` more.
     generations = static_cast<unsigned>((calls - pop) / pop);

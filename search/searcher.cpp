@@ -1,5 +1,7 @@
 #include <synergy/search/searcher.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -55,16 +57,16 @@ std::string_view fit_stop_name(FitStop stop) {
 }
 
 void register_searcher(const std::string& name, SearcherEntry entry) {
-  if (!entry.make) throw std::invalid_argument("register_searcher: '" + name + "': empty factory");
+  if (!entry.make) throw InputError("register_searcher: '" + name + "': empty factory");
   registry().add(name, std::move(entry), "register_searcher");
 }
 
 void register_searcher(const std::string& name, SearcherFactory factory) {
-  if (!factory) throw std::invalid_argument("register_searcher: '" + name + "': empty factory");
+  if (!factory) throw InputError("register_searcher: '" + name + "': empty factory");
   register_searcher(name, SearcherEntry{"a user-registered searcher", {},
                                         [name, factory](const OptionValues& values) -> std::unique_ptr<Searcher> {
                                           if (!values.empty())
-                                            throw std::invalid_argument(values.begin()->first +
+                                            throw InputError(values.begin()->first +
                                                                         ": unknown option (known: none)");
                                           return factory();
                                         }});
@@ -75,7 +77,7 @@ std::vector<std::string> searcher_names() { return registry().names(); }
 SearcherEntry searcher_registration(std::string_view name) {
   SearcherEntry entry = registry().find(name);
   if (!entry.make)
-    throw std::invalid_argument("searcher: '" + std::string(name) + "': unknown (known: " + registry().known() + ")");
+    throw InputError("searcher: '" + std::string(name) + "': unknown (known: " + registry().known() + ")");
   return entry;
 }
 
@@ -84,12 +86,12 @@ std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValue
   try {
     return entry.make(options);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string(name) + ": " + e.what());
+    throw InputError(std::string(name) + ": " + e.what());
   }
 }
 
 FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings) {
-  if (const std::string e = settings.validate(); !e.empty()) throw std::invalid_argument("search settings: " + e);
+  if (const std::string e = settings.validate(); !e.empty()) throw InputError("search settings: " + e);
   auto s = make_searcher(searcher);
   const Objective objective(problem);
   Evaluator evaluator(objective);

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include <synergy/core/errors.hpp>
 #include <synergy/core/options.hpp>
 
 #include <synergy/search/engine.hpp>
@@ -55,11 +56,11 @@ SearcherEntry searcher_entry(std::string summary, Make make, std::vector<std::st
       if (std::none_of(specs.begin(), specs.end(), [&](const OptionSpec& s) { return s.name == key; })) {
         std::string known;
         for (const OptionSpec& s : specs) known += (known.empty() ? "" : ", ") + s.name;
-        throw std::invalid_argument(key + ": unknown option (known: " + (known.empty() ? "none" : known) + ")");
+        throw InputError(key + ": unknown option (known: " + (known.empty() ? "none" : known) + ")");
       }
     Options o;
-    if (const std::string e = assign_options(o, values); !e.empty()) throw std::invalid_argument(e);
-    if (const std::string e = o.validate(); !e.empty()) throw std::invalid_argument(e);
+    if (const std::string e = assign_options(o, values); !e.empty()) throw InputError(e);
+    if (const std::string e = o.validate(); !e.empty()) throw InputError(e);
     return make(o);
   };
   return {std::move(summary), std::move(specs), std::move(factory)};

@@ -1,5 +1,7 @@
 #include <synergy/study/generalise.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,10 +44,10 @@ std::string cell_key(const std::string& group, const std::string& model, const s
 }  // namespace
 
 GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups) {
-  if (study.generalise.empty()) throw std::invalid_argument("generalise: the study has no [generalise] table");
+  if (study.generalise.empty()) throw std::logic_error("generalise: the study has no [generalise] table");
   for (const TrainingGroup& g : groups)
     if (g.motions.size() != 1)
-      throw std::invalid_argument("generalise: group '" + g.label + "' holds " + std::to_string(g.motions.size()) +
+      throw std::logic_error("generalise: group '" + g.label + "' holds " + std::to_string(g.motions.size()) +
                                   " motions; a generalisation study fits one motion per group");
   GeneralisationPlan plan;
   plan.motion_fits = plan_sweep(study, groups);
@@ -82,12 +84,12 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
       for (const std::string& s : subjects)
         for (const std::string& t : targets) add_fold(scheme, s, t, true);
       if (plan.folds.size() == before)
-        throw std::invalid_argument("generalise: leave_one_target_out needs a subject with reaches to two targets or more");
+        throw InputError("generalise: leave_one_target_out needs a subject with reaches to two targets or more");
     } else if (scheme == TransferScheme::LeaveOneSubjectOut) {
       for (const std::string& t : targets)
         for (const std::string& s : subjects) add_fold(scheme, s, t, false);
       if (plan.folds.size() == before)
-        throw std::invalid_argument("generalise: leave_one_subject_out needs two subjects or more reaching the same target");
+        throw InputError("generalise: leave_one_subject_out needs two subjects or more reaching the same target");
     }
   }
 
@@ -194,7 +196,7 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
       add_transfer(scheme, others.front().second->id, sources, g);
     }
     if (plan.transfers.size() == before)
-      throw std::invalid_argument("generalise: " + std::string(transfer_scheme_name(scheme)) +
+      throw InputError("generalise: " + std::string(transfer_scheme_name(scheme)) +
                                   " needs a subject with reaches to two targets or more");
   }
   return plan;
@@ -227,7 +229,7 @@ io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, con
     const search::FitProblem problem = study_fit_problem(study, g, job.model, job.ik);
     const search::Objective objective(problem);  // validates the problem
     if (parameters.size() != objective.dimension())
-      throw std::invalid_argument("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +
+      throw InputError("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +
                                   " parameters, model " + job.model + " on this chain needs " +
                                   std::to_string(objective.dimension()));
     search::FitSummary s;

@@ -1,5 +1,7 @@
 #include <synergy/study/replay.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,7 +15,7 @@ namespace synergy::study {
 
 Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummary* summary) {
   if (index >= run.syntheses.size())
-    throw std::invalid_argument("run '" + run.run_id + "' has " + std::to_string(run.syntheses.size()) +
+    throw InputError("run '" + run.run_id + "' has " + std::to_string(run.syntheses.size()) +
                                 " syntheses, no index " + std::to_string(index));
   const io::SynthesisRecord& s = run.syntheses[index];
   const Chain chain = io::rebuild_chain(s.chain);
@@ -21,7 +23,7 @@ Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummar
   auto optimiser = make_ik_optimiser(run.ik, run.ik_options);
   const int n = chain.num_dofs();
   if (s.theta0.size() != n)
-    throw std::invalid_argument("run '" + run.run_id + "': theta0 has " + std::to_string(s.theta0.size()) +
+    throw InputError("run '" + run.run_id + "': theta0 has " + std::to_string(s.theta0.size()) +
                                 " angles, the chain " + std::to_string(n) + " DoFs");
   const VectorQ theta0 = s.theta0;
   const Params& p = run.best_parameters;

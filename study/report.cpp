@@ -226,23 +226,25 @@ void write_report_text(std::ostream& out, const Report& rep) {
 }
 
 void write_report_csv(std::ostream& out, const Report& rep) {
-  out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,reduction_percent\n";
+  // Percentages are changes, as in the text report: 100·(mean(B)/mean(A) − 1), negative for a reduction.
+  out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,change_percent\n";
   for (const DistanceStats& s : rep.cells)
     out << "distance," << s.model << ',' << s.ik << ',' << s.searcher << ',' << s.runs << ',' << s.failed << ','
         << json_number(s.mean) << ',' << json_number(s.min) << ',' << json_number(s.max) << ",,,,,,\n";
   const auto rows = [&](const char* name, const std::vector<Reduction>& rs) {
     for (const Reduction& r : rs)
       out << name << ",," << r.ik << ",,,,,,," << r.from << ',' << r.to << ',' << r.paired << ','
-          << json_number(r.mean_from) << ',' << json_number(r.mean_to) << ',' << json_number(r.percent) << '\n';
+          << json_number(r.mean_from) << ',' << json_number(r.mean_to) << ',' << json_number(-r.percent) << '\n';
   };
   rows("raw_vs_model", rep.raw_vs_model);
   rows("model_sequence", rep.model_sequence);
   if (!rep.transfers.empty()) {
-    out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,vs_floor_percent,gain_kept_percent\n";
+    out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,change_vs_floor_percent,"
+           "gain_kept_percent\n";
     for (const TransferStats& t : rep.transfers)
       out << "transfer," << t.scheme << ',' << t.model << ',' << t.ik << ',' << t.searcher << ',' << t.paired << ','
           << t.failed << ',' << json_number(t.transfer) << ',' << json_number(t.ceiling) << ',' << json_number(t.floor)
-          << ',' << json_number(t.vs_floor_percent) << ',' << json_number(t.gain_kept_percent) << '\n';
+          << ',' << json_number(-t.vs_floor_percent) << ',' << json_number(t.gain_kept_percent) << '\n';
   }
 }
 
@@ -271,7 +273,7 @@ void write_report_json(std::ostream& out, const Report& rep) {
                                   .integer("paired", rs[i].paired)
                                   .num("mean_from_m", rs[i].mean_from)
                                   .num("mean_to_m", rs[i].mean_to)
-                                  .num("reduction_percent", rs[i].percent)
+                                  .num("change_percent", -rs[i].percent)
                                   .dump();
   };
   list(raw, rep.raw_vs_model);
@@ -289,7 +291,7 @@ void write_report_json(std::ostream& out, const Report& rep) {
                                       .num("transfer_m", t.transfer)
                                       .num("ceiling_m", t.ceiling)
                                       .num("floor_m", t.floor)
-                                      .num("vs_floor_percent", t.vs_floor_percent)
+                                      .num("change_vs_floor_percent", -t.vs_floor_percent)
                                       .num("gain_kept_percent", t.gain_kept_percent)
                                       .dump();
   }

@@ -1,5 +1,7 @@
 #include <synergy/study/sources.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -237,7 +239,7 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
 
 TrainingGroup regroup(const StudyConfig& study, std::string id, std::string label,
                       const std::vector<const TrainingMotion*>& motions) {
-  if (motions.empty()) throw std::invalid_argument("regroup: group '" + label + "' has no motion");
+  if (motions.empty()) throw std::logic_error("regroup: group '" + label + "' has no motion");
   TrainingGroup group;
   group.id = std::move(id);
   group.label = std::move(label);

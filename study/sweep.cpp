@@ -1,5 +1,7 @@
 #include <synergy/study/sweep.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -57,7 +59,7 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
             c.searcher = searcher;
             c.seed_axis = seed;
             c.run_id = io::sanitize_id(g.id + "." + model + "." + ik + "." + searcher + ".s" + std::to_string(seed));
-            if (!ids.insert(c.run_id).second) throw std::invalid_argument("two cells share the run id '" + c.run_id + "'");
+            if (!ids.insert(c.run_id).second) throw InputError("two cells share the run id '" + c.run_id + "'");
             c.coordinates.model = model;
             c.coordinates.ik = ik;
             c.coordinates.searcher = searcher;
@@ -83,7 +85,7 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
                               const search::FitProblem& problem, const search::FitSummary& s,
                               const std::vector<std::string>& motion_ids) {
   if (motion_ids.size() != problem.references.size())
-    throw std::invalid_argument("make_run_record: one motion id per training motion is needed");
+    throw std::logic_error("make_run_record: one motion id per training motion is needed");
   io::RunRecord r;
   r.run_id = run_id;
   r.cell = cell;
@@ -249,7 +251,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
   {
     std::set<std::string> ids;
     for (const SweepJob& j : jobs)
-      if (!ids.insert(j.run_id).second) throw std::invalid_argument("two jobs share the run id '" + j.run_id + "'");
+      if (!ids.insert(j.run_id).second) throw InputError("two jobs share the run id '" + j.run_id + "'");
   }
   search::Engine engine(options.threads);
   std::unique_ptr<io::ArchiveWriter> writer;

@@ -1,6 +1,7 @@
 // synergy sweep / report / export as a user runs them, including SIGKILLs at injected commit
 // points and at random moments, each followed by --resume: the finished archive must hold the same
 // results as an uninterrupted sweep.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -124,11 +125,37 @@ TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
   EXPECT_NE(r.out.find("raw_vs_model,,JT,"), std::string::npos);
   r = run_synergy("report " + full + " --json");
   ASSERT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.out.find("\"reduction_percent\":"), std::string::npos);
+  EXPECT_NE(r.out.find("\"change_percent\":"), std::string::npos);
   r = run_synergy("report /nonexistent.h5");
   EXPECT_EQ(r.exit_code, 2);
   r = run_synergy("report " + full + " --csv --json");
   EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST_F(SweepCli, FiguresRunWithoutAShellAndFollowVersus) {
+  if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null") != 0) {
+    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true")
+      FAIL() << "CI needs /usr/bin/python3 with h5py and matplotlib (scripts/setup-debian.sh)";
+    GTEST_SKIP() << "/usr/bin/python3 with h5py and matplotlib not available";
+  }
+  // An archive and a figures folder whose names would run commands if they reached a shell.
+  fs::remove("PWNED_A");
+  fs::remove("PWNED_B");
+  const fs::path hostile = dir_ / "q'$(touch PWNED_A)'";
+  fs::create_directories(hostile);
+  fs::copy_file(dir_ / "full.h5", hostile / "a.h5", fs::copy_options::overwrite_existing);
+  const fs::path plots = dir_ / "p'$(touch PWNED_B)'";
+  const auto quote = [](const std::string& arg) {  // for the test's own shell (run_synergy)
+    std::string q = "'";
+    for (const char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  const auto r = run_synergy("report " + quote((hostile / "a.h5").string()) + " --plots " + quote(plots.string()) +
+                             " --versus SB");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists("PWNED_A") || fs::exists("PWNED_B") || fs::exists(dir_ / "PWNED_A"));
+  EXPECT_TRUE(fs::exists(plots / "fig4_optimisers.png"));
+  EXPECT_NE(r.out.find("speed profiles: SB closer"), std::string::npos) << r.out;  // the figures use --versus
 }
 
 TEST_F(SweepCli, ExportWritesTheSynthesisedMotionAsBvh) {
