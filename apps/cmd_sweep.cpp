@@ -5,10 +5,14 @@
 #include <iostream>
 #include <optional>
 #include <vector>
+#include <filesystem>
+#include <set>
+#include <algorithm>
 
 #include <unistd.h>
 
 #include "apps/cli_common.hpp"
+#include <synergy/io/archive.hpp>
 #include <synergy/study/generalise.hpp>
 #include <synergy/study/sweep.hpp>
 
@@ -26,7 +30,31 @@ struct SweepArgs {
   bool resume = false;
   bool no_archive = false;
   bool quiet = false;
+  bool dry_run = false;
 };
+
+/// sweep --dry-run: every run the study would make, its phase and estimated work, and whether the
+/// archive already holds it; nothing is run or written.
+void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
+  std::set<std::string> committed;
+  std::error_code ec;
+  if (std::filesystem::exists(study.output, ec) || std::filesystem::exists(io::runs_folder(study.output), ec))
+    for (const std::string& id : io::ArchiveReader(study.output).run_ids()) committed.insert(id);
+  std::size_t width = 6;
+  for (const study::SweepJob& j : plan.jobs) width = std::max(width, j.run_id.size());
+  double todo = 0;
+  std::size_t done = 0;
+  std::printf("%-*s  %5s  %12s  %s\n", static_cast<int>(width), "run_id", "phase", "evaluations", "archive");
+  for (const study::SweepJob& j : plan.jobs) {
+    const bool have = committed.count(j.run_id) > 0;
+    if (have) ++done;
+    else todo += j.cost;
+    std::printf("%-*s  %5d  %12.0f  %s\n", static_cast<int>(width), j.run_id.c_str(), j.phase, j.cost,
+                have ? "committed" : "-");
+  }
+  std::printf("# %zu runs, %.0f evaluations budgeted; %zu already in %s, %.0f evaluations to do\n", plan.jobs.size(),
+              plan.work(), done, study.output.c_str(), todo);
+}
 
 std::string duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
@@ -75,17 +103,20 @@ void run(const SweepArgs& a) {
   const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;
   for (const auto& g : groups) motions += g.motions.size();
-  std::optional<study::GeneralisationPlan> plan;  // planned once: folds retarget their motions
-  if (study.generalise.empty()) {
-    const auto cells = study::plan_sweep(study, groups);
+  const study::StudyPlan plan = study::plan_study(study, groups);  // once: folds retarget their motions
+  if (!plan.generalisation) {
     std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("
-              << study::grouping_name(study.grouping) << "), " << cells.size() << " runs, budget " << study.budget
+              << study::grouping_name(study.grouping) << "), " << plan.cells.size() << " runs, budget " << study.budget
               << " evaluations each\n";
   } else {
-    plan = study::plan_generalisation(study, groups);
-    std::cerr << "sweep: generalisation over " << motions << " motions: " << plan->motion_fits.size()
-              << " per-motion fits (budget " << study.budget << "), " << plan->folds.size() << " folds with "
-              << plan->fold_fits.size() << " fold fits, then " << plan->transfers.size() << " transfers\n";
+    const study::GeneralisationPlan& g = *plan.generalisation;
+    std::cerr << "sweep: generalisation over " << motions << " motions: " << g.motion_fits.size()
+              << " per-motion fits (budget " << study.budget << "), " << g.folds.size() << " folds with "
+              << g.fold_fits.size() << " fold fits, then " << g.transfers.size() << " transfers\n";
+  }
+  if (a.dry_run) {
+    print_plan(study, plan);
+    return;
   }
   study::SweepOptions opt;
   opt.threads = a.threads;
@@ -105,8 +136,7 @@ void run(const SweepArgs& a) {
       }
     };
   }
-  const study::SweepResult r =
-      plan ? study::run_generalisation(study, groups, *plan, opt) : study::run_sweep(study, groups, opt);
+  const study::SweepResult r = study::run_study(study, plan, opt);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   std::cerr << "sweep: " << r.progress.done << " runs in " << duration(r.progress.seconds) << " ("
             << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";
@@ -133,6 +163,8 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--resume", args->resume, "Continue an interrupted sweep: redo only runs not yet committed");
   cmd->add_flag("--no-archive", args->no_archive, "Run without writing an archive (timing)");
   cmd->add_flag("--quiet", args->quiet, "No progress output");
+  cmd->add_flag("--dry-run", args->dry_run,
+                "List the runs (run ids, phase, estimated work, already committed or not) without running anything");
   cmd->callback([args] { run(*args); });
 }
 

@@ -257,8 +257,7 @@ SweepResult run_generalisation(const StudyConfig& study, const std::vector<Train
   return run_generalisation(study, groups, plan_generalisation(study, groups), options);
 }
 
-SweepResult run_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
-                               const GeneralisationPlan& plan, const SweepOptions& options) {
+std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const GeneralisationPlan& plan) {
   std::vector<SweepJob> jobs = sweep_jobs(study, plan.motion_fits);
   for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
   for (const TransferJob& t : plan.transfers)
@@ -268,10 +267,15 @@ SweepResult run_generalisation(const StudyConfig& study, const std::vector<Train
                       return error.empty() ? run_transfer(study, t, p)
                                            : failed_run(study, t.run_id, t.coordinates, t.model, t.ik, error);
                     }});
+  return jobs;
+}
+
+SweepResult run_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
+                               const GeneralisationPlan& plan, const SweepOptions& options) {
   std::vector<const TrainingGroup*> stored;
   for (const TrainingGroup& g : groups) stored.push_back(&g);
   for (const TrainingGroup& g : plan.fold_groups) stored.push_back(&g);
-  return run_jobs(study, stored, jobs, options);
+  return run_jobs(study, stored, generalisation_jobs(study, plan), options);
 }
 
 }  // namespace synergy::study

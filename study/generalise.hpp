@@ -65,6 +65,9 @@ Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& 
 /// a failure becomes a failed record.
 io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters);
 
+/// The jobs of a planned generalisation study: its fits (phase 0), then its transfers (phase 1).
+std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const GeneralisationPlan& plan);
+
 /// Runs a planned study: its fits, then its transfers.
 SweepResult run_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
                                const GeneralisationPlan& plan, const SweepOptions& options);

@@ -237,13 +237,34 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
   return jobs;
 }
 
+StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>& groups) {
+  StudyPlan plan;
+  for (const TrainingGroup& g : groups) plan.stored.push_back(&g);
+  if (study.generalise.empty()) {
+    plan.cells = plan_sweep(study, groups);
+    plan.jobs = sweep_jobs(study, plan.cells);
+    return plan;
+  }
+  auto generalisation = std::make_shared<GeneralisationPlan>(plan_generalisation(study, groups));
+  for (const TrainingGroup& g : generalisation->fold_groups) plan.stored.push_back(&g);
+  plan.jobs = generalisation_jobs(study, *generalisation);
+  plan.generalisation = std::move(generalisation);
+  return plan;
+}
+
+double StudyPlan::work() const {
+  double total = 0;
+  for (const SweepJob& j : jobs) total += j.cost;
+  return total;
+}
+
+SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options) {
+  return run_jobs(study, plan.stored, plan.jobs, options);
+}
+
 SweepResult run_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
                       const SweepOptions& options) {
-  if (!study.generalise.empty()) return run_generalisation(study, groups, options);
-  const std::vector<SweepCell> cells = plan_sweep(study, groups);
-  std::vector<const TrainingGroup*> group_ptrs;
-  for (const TrainingGroup& g : groups) group_ptrs.push_back(&g);
-  return run_jobs(study, group_ptrs, sweep_jobs(study, cells), options);
+  return run_study(study, plan_study(study, groups), options);
 }
 
 SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingGroup*>& groups,

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,35 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
 /// captured motions of `groups` are stored first). Throws IoError for archive problems.
 SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingGroup*>& groups,
                      const std::vector<SweepJob>& jobs, const SweepOptions& options);
+
+struct GeneralisationPlan;  // study/generalise.hpp
+
+/// Everything a study runs: its jobs in order (a plain sweep: one per cell; a generalisation
+/// study: its fits, then its transfers) and the training groups whose captured motions the archive
+/// stores. Jobs point into the plan and into the groups it was planned from, so a plan is moved,
+/// never copied, and outlives neither.
+struct StudyPlan {
+  std::vector<SweepCell> cells;                              ///< a plain sweep's cells
+  std::shared_ptr<const GeneralisationPlan> generalisation;  ///< a generalisation study's plan
+  std::vector<SweepJob> jobs;
+  std::vector<const TrainingGroup*> stored;
+
+  StudyPlan() = default;
+  StudyPlan(StudyPlan&&) = default;
+  StudyPlan& operator=(StudyPlan&&) = default;
+  StudyPlan(const StudyPlan&) = delete;
+  StudyPlan& operator=(const StudyPlan&) = delete;
+  /// The estimated work of every job, in evaluations budgeted (progress and ETA go by it).
+  double work() const;
+};
+
+/// Plans the study: the cells of a plain sweep, or the folds, fits and transfers of a
+/// generalisation study (study/generalise.hpp). Throws std::invalid_argument for a study that
+/// cannot be planned.
+StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>& groups);
+
+/// Runs a planned study (run_jobs on its jobs and stored groups).
+SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options);
 
 /// Runs the study: a plain sweep, or a generalisation study when it has a [generalise] table
 /// (study/generalise.hpp). Throws IoError for archive problems (an existing archive without

@@ -158,6 +158,21 @@ TEST_F(SweepCli, FiguresRunWithoutAShellAndFollowVersus) {
   EXPECT_NE(r.out.find("speed profiles: SB closer"), std::string::npos) << r.out;  // the figures use --versus
 }
 
+TEST_F(SweepCli, DryRunListsTheRunsAndWritesNothing) {
+  const std::string out = (dir_ / "dry.h5").string();
+  auto r = run_synergy("sweep " + study() + " --out " + out + " --dry-run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out) || fs::exists(out + ".runs") || fs::exists(out + ".lock"));
+  // 4 motions x 3 models, 160 evaluations each, none committed.
+  EXPECT_NE(r.out.find("# 12 runs, 1920 evaluations budgeted; 0 already in"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("P01_trial1_target1.SA.JT.anneal.s1"), std::string::npos) << r.out;
+  // Against the finished archive every run is committed: what --resume would skip.
+  r = run_synergy("sweep " + study() + " --out " + (dir_ / "full.h5").string() + " --dry-run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("12 already in"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", 0 evaluations to do"), std::string::npos) << r.out;
+}
+
 TEST_F(SweepCli, ExportWritesTheSynthesisedMotionAsBvh) {
   const io::ArchiveReader full((dir_ / "full.h5").string());
   const std::string run = full.run_ids().front();
