@@ -1,33 +1,31 @@
-// synergy fit: learn a synergy model's parameters from captured (or synthesised) motions with a
-// searcher of search/ (the paper's meta-heuristic "anneal", or pagmo2's cmaes, de, xnes, pagmo_sa).
-// Inputs: CSV written by `synergy synthesize` (joint angles of the synthesis chain included), HuG-MP
-// trajectory CSVs (with the dataset's selection flags) and anything io::load_any_motion reads
-// (BVH, ASF/AMC). Captured motions are retargeted onto the synthesis arm: lengths from the first
-// motion, Θ0 per motion fitted to its first frame, positions moved into the chain's frame.
+// synergy fit: learn a synergy model's parameters from motions. It builds an in-memory study (one
+// source per --motion file, every motion in one group, one cell) and runs it through the same
+// runner as `synergy sweep` (study/sweep.hpp), so a fit retargets, names, seeds, budgets and
+// archives exactly as a study does: the arm from the motions' median segment lengths (or --chain,
+// --arm-lengths), Θ0 fitted to each motion's first frame (or its stored angles, or --start-deg),
+// the budget per training motion, run id fit.MODEL.IK.SEARCHER.sSEED.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <optional>
 
 #include "apps/cli_common.hpp"
-#include <synergy/study/sweep.hpp>
+#include <synergy/core/errors.hpp>
+#include <synergy/core/synergy_model.hpp>
 #include <synergy/io/archive.hpp>
 #include <synergy/io/json.hpp>
-#include <synergy/core/synergy_model.hpp>
-#include <synergy/io/hugmp.hpp>
 #include <synergy/io/load_motion.hpp>
-#include <synergy/io/motion_csv.hpp>
-#include <synergy/prep/retarget.hpp>
-#include <synergy/prep/segmentation.hpp>
-#include <synergy/io/text_file.hpp>
 #include <synergy/search/searcher.hpp>
+#include <synergy/study/sweep.hpp>
 
 namespace synergy::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct FitArgs {
   ChainArgs chain;
@@ -47,203 +45,145 @@ struct FitArgs {
   int population = 0;
   bool json = false;
   std::string archive;
+  std::string command;  // the command line, for provenance
 };
 
-std::string first_line(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw io::IoError(io::where(path, 0, "cannot open"));
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-bool is_synergy_csv(const std::string& path) { return first_line(path).rfind("frame,time_s", 0) == 0; }
-bool is_hugmp_csv(const std::string& path) { return first_line(path).rfind("task,repetition,motion_id", 0) == 0; }
-
-std::vector<Motion> load(const FitArgs& a) {
-  std::vector<Motion> out;
+/// The in-memory study of a fit.
+study::StudyConfig fit_study(const FitArgs& a) {
+  if (a.budget < 1) throw UsageError("--budget: " + std::to_string(a.budget) + ": must be >= 1 evaluation");
+  if (a.threads < 0) throw UsageError("--threads: " + std::to_string(a.threads) + ": must be >= 0 (0 = all cores)");
+  try {
+    (void)make_synergy_model(a.model);
+    (void)make_ik_optimiser(a.ik.name, a.ik.options);
+    (void)search::searcher_registration(a.searcher);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  study::StudyConfig c;
+  c.name = "fit";
+  c.file = "synergy fit";
+  c.text = a.command;
+  c.base_dir = c.data_root = fs::current_path().string();
+  c.output = a.archive.empty() ? std::string() : fs::absolute(a.archive).lexically_normal().string();
+  c.seed = 1;
+  c.seeds = {a.seed};
   for (const std::string& path : a.motions) {
-    std::vector<Motion> got;
-    if (io::file_extension(path) == ".csv" && is_synergy_csv(path)) {
-      got.push_back(io::read_motion_csv(path));
-    } else if (io::file_extension(path) == ".csv" && is_hugmp_csv(path)) {
-      io::HugmpSelection sel;
-      if (!a.subject.empty()) sel.subject = a.subject;
-      if (a.task >= 0) sel.task = a.task;
-      if (a.repetition >= 0) sel.repetition = a.repetition;
-      if (a.motion_id >= 0) sel.motion_id = a.motion_id;
-      if (!a.kind.empty()) sel.kind = a.kind;
-      if (!a.to.empty()) sel.to = a.to;
-      got = io::select_motions(io::read_hugmp_csv(path), sel);
-    } else {
-      got = io::load_any_motion(path);
-    }
-    for (Motion& m : got) out.push_back(std::move(m));
+    study::MotionSource s;
+    s.format = io::motion_file_format(path);
+    s.path = fs::absolute(path).lexically_normal().string();
+    s.right_arm = !a.chain.left;
+    if (!a.subject.empty()) s.select.subjects = {a.subject};
+    if (a.task >= 0) s.select.tasks = {a.task};
+    if (a.repetition >= 0) s.select.repetitions = {a.repetition};
+    if (a.motion_id >= 0) s.select.motion_ids = {a.motion_id};
+    if (!a.kind.empty()) s.select.kinds = {a.kind};
+    if (!a.to.empty()) s.select.targets = {a.to};
+    s.select.limit = a.limit;
+    c.sources.push_back(std::move(s));
   }
-  if (a.limit > 0 && static_cast<int>(out.size()) > a.limit) out.resize(static_cast<size_t>(a.limit));
-  if (out.empty()) throw UsageError("--motion: no motion matched the selection");
-  return out;
-}
-
-/// True when the motion stores the angles of exactly this chain's DoFs (a synthesised motion).
-bool has_chain_angles(const Chain& chain, const Motion& m) {
-  if (m.angles.rows() != chain.num_dofs() || m.angles.cols() < 1) return false;
-  for (int k = 0; k < chain.num_dofs(); ++k)
-    if (static_cast<size_t>(k) >= m.dof_names.size() || m.dof_names[static_cast<size_t>(k)] != chain.dof_label(k))
-      return false;
-  return true;
-}
-
-
-/// Stores the fit as one run of `a.archive` (created, or extended when it exists) and returns its id.
-std::string archive_fit(const FitArgs& a, const search::FitProblem& problem, const search::FitSummary& s) {
-  io::Provenance p = io::current_provenance();
-  std::string command = "synergy fit";
-  for (const std::string& m : a.motions) command += " --motion " + m;
-  command += " --model " + a.model + " --ik " + a.ik.name + " --searcher " + a.searcher + " --seed " +
-             std::to_string(a.seed) + " --budget " + std::to_string(a.budget);
-  p.study_file = command;
-  p.resolved_config = command;
-  p.master_seed = a.seed;
-  io::ArchiveWriterOptions wo;
-  wo.resume = true;  // add to an existing archive
-  io::ArchiveWriter writer(a.archive, p, wo);
-  std::vector<std::string> ids;
-  for (const search::Reference& r : problem.references) {
-    std::string id = io::sanitize_id(r.captured.name.empty() ? "motion" : r.captured.name);
-    for (int k = 2; std::find(ids.begin(), ids.end(), id) != ids.end(); ++k) id = io::sanitize_id(r.captured.name) + "." + std::to_string(k);
-    ids.push_back(id);
-    writer.add_motion({id, r.captured});
+  c.grouping = study::Grouping::All;
+  c.all_group_id = "fit";
+  c.models = {a.model};
+  c.iks = {a.ik.name};
+  c.searchers = {a.searcher};
+  c.budget = a.budget;
+  c.population = a.population;
+  c.ik = a.ik.options;
+  c.arm_defaults.right = !a.chain.left;
+  if (!a.chain.chain_file.empty() || !a.chain.lengths.empty())
+    c.fixed_chain = std::make_shared<const Chain>(a.chain.build());
+  for (const std::string& t : a.targets) {
+    const auto v = parse_list(t, "--target");
+    if (v.size() != 3) throw UsageError("--target: expected x,y,z in metres, got '" + t + "'");
+    c.fixed_targets.emplace_back(v[0], v[1], v[2]);
   }
-  const std::string base = "fit." + io::sanitize_id(a.model) + "." + io::sanitize_id(a.ik.name) + "." + io::sanitize_id(a.searcher) + ".s" +
-                           std::to_string(a.seed);
-  std::string run_id = base;
-  for (int k = 2; writer.is_committed(run_id); ++k) run_id = base + "." + std::to_string(k);
-  io::CellCoordinates cell;
-  cell.model = a.model;
-  cell.ik = a.ik.name;
-  cell.searcher = a.searcher;
-  cell.training_set = ids.size() == 1 ? ids.front() : "fit_" + std::to_string(ids.size()) + "_motions";
-  cell.seed = a.seed;
-  writer.submit(study::make_run_record(run_id, cell, problem, s, ids));
-  writer.finish();
-  return run_id;
+  if (!a.start.empty()) {
+    const auto v = parse_list(a.start, "--start-deg");
+    VectorQ q(static_cast<Eigen::Index>(v.size()));
+    for (size_t k = 0; k < v.size(); ++k) q[static_cast<Eigen::Index>(k)] = v[k] * std::numbers::pi / 180.0;
+    c.fixed_theta0 = q;
+  }
+  return c;
 }
 
 void run(const FitArgs& a) {
-  if (a.budget < 1) throw UsageError("--budget: " + std::to_string(a.budget) + ": must be >= 1 evaluation");
-  if (a.threads < 0) throw UsageError("--threads: " + std::to_string(a.threads) + ": must be >= 0 (0 = all cores)");
-  std::vector<Motion> motions = load(a);
-
-  // The synthesis arm: the one asked for, or the defaults when the motions were synthesised on it,
-  // or the default arm with the first captured motion's segment lengths.
-  const bool custom_chain = !a.chain.chain_file.empty() || !a.chain.lengths.empty();
-  std::shared_ptr<const Chain> chain = std::make_shared<const Chain>(a.chain.build());
-  ArmDimensions dims;
-  dims.right = !a.chain.left;
-  if (!custom_chain && !has_chain_angles(*chain, motions.front())) {
-    dims = prep::arm_dimensions_from(prep::measure_segment_lengths(motions.front()), dims);
-    chain = std::make_shared<const Chain>(default_arm_chain(dims));
-  }
-
-  std::optional<VectorQ> start;
-  if (!a.start.empty()) {
-    const auto v = parse_list(a.start, "--start-deg");
-    if (static_cast<int>(v.size()) != chain->num_dofs())
-      throw UsageError("--start-deg: the chain has " + std::to_string(chain->num_dofs()) + " DoFs, got " +
-                       std::to_string(v.size()) + " angles");
-    VectorQ q(chain->num_dofs());
-    for (int k = 0; k < chain->num_dofs(); ++k) q[k] = v[static_cast<size_t>(k)] * std::numbers::pi / 180.0;
-    start = q;
-  }
-  std::optional<Task> fixed_task;
-  if (!a.targets.empty()) {
-    Task t;
-    for (const std::string& s : a.targets) {
-      const auto v = parse_list(s, "--target");
-      if (v.size() != 3) throw UsageError("--target: expected x,y,z in metres, got '" + s + "'");
-      t.targets.push_back({Eigen::Vector3d(v[0], v[1], v[2]), -1});
+  study::StudyConfig c = fit_study(a);
+  const std::vector<study::TrainingGroup> groups = study::resolve_training_groups(c);
+  const study::TrainingGroup& group = groups.at(0);
+  if (c.fixed_theta0 && c.fixed_theta0->size() != group.chain->num_dofs())
+    throw UsageError("--start-deg: the chain has " + std::to_string(group.chain->num_dofs()) + " DoFs, got " +
+                     std::to_string(c.fixed_theta0->size()) + " angles");
+  study::StudyPlan plan = study::plan_study(c, groups);
+  if (!c.output.empty()) {
+    // An archive of independent fits: a cell it already holds gets the next free id.
+    std::error_code ec;
+    if (fs::exists(c.output, ec) || fs::exists(io::runs_folder(c.output), ec)) {
+      const io::ArchiveReader reader(c.output);
+      const std::string base = plan.cells.at(0).run_id;
+      std::string id = base;
+      for (int k = 2; reader.has_run(id); ++k) id = base + "." + std::to_string(k);
+      if (id != base) study::rename_cell(plan, 0, id);
     }
-    fixed_task = t;
   }
-
-  search::FitProblem problem;
-  problem.chain = chain;
-  problem.model = a.model;
-  problem.ik = a.ik.name;
-  problem.ik_options = a.ik.options;
-  for (Motion& m : motions) {
-    search::Reference ref;
-    if (start) {
-      ref.theta0 = *start;
-      ref.captured = std::move(m);
-    } else if (has_chain_angles(*chain, m)) {
-      ref.theta0 = m.angles.col(0);
-      ref.captured = std::move(m);
-    } else {
-      const prep::RetargetResult r = prep::fit_initial_posture(*chain, m, dims);
-      ref.theta0 = r.theta0;
-      ref.captured = prep::to_chain_frame(m, r.root);
-    }
-    ref.task = fixed_task ? *fixed_task : prep::extract_task(ref.captured);
-    if (ref.task.targets.empty())
-      throw UsageError("motion '" + ref.captured.name + "': no reach found; give --target x,y,z");
-    problem.references.push_back(std::move(ref));
-  }
-  if (const std::string e = problem.validate(); !e.empty()) throw UsageError(e);
-
-  search::Engine engine(a.threads);
-  search::SearchSettings settings;
-  settings.budget = a.budget;
-  settings.seed = a.seed;
-  settings.population = a.population;
-  if (const std::string e = settings.validate(); !e.empty()) throw UsageError(e);
-  const search::FitSummary s = search::fit(engine, problem, a.searcher, settings);
-  std::string run_id;
-  if (!a.archive.empty()) run_id = archive_fit(a, problem, s);
-  const auto model = make_synergy_model(a.model);
-  const std::vector<std::string> names = model->parameter_names(chain->num_dofs());
-  const std::vector<double> params(s.best_params.data(), s.best_params.data() + s.best_params.size());
+  study::SweepOptions opt;
+  opt.threads = a.threads;
+  opt.write_archive = !c.output.empty();
+  opt.append = true;
+  std::optional<io::RunRecord> record;
+  opt.on_record = [&record](const io::RunRecord& r) { record = r; };
+  study::run_study(c, plan, opt);
+  if (!record) throw std::logic_error("fit: the runner returned no record");
+  const io::RunRecord& r = *record;
+  if (r.status != io::RunStatus::Ok) throw Failure("fit " + r.run_id + " failed: " + r.message);
+  const std::size_t n = group.motions.size();
+  const int generations = r.history.empty() ? 0 : static_cast<int>(r.history.size()) - 1;
+  const auto pagmo = r.cell.extra.find("pagmo_seed");
+  const long long pagmo_seed = pagmo == r.cell.extra.end() ? -1 : std::stoll(pagmo->second);
+  const std::vector<double> params(r.best_parameters.data(), r.best_parameters.data() + r.best_parameters.size());
+  const int threads = search::Engine(a.threads).threads();
 
   if (a.json) {
     std::string name_list = "[";
-    for (size_t i = 0; i < names.size(); ++i) name_list += (i ? "," : "") + json_string(names[i]);
+    for (size_t i = 0; i < r.parameter_names.size(); ++i) name_list += (i ? "," : "") + json_string(r.parameter_names[i]);
     name_list += "]";
     std::cout << JsonObject()
-                     .str("searcher", s.searcher)
-                     .str("model", model->name())
-                     .str("ik", a.ik.name)
-                     .str("chain", chain->name())
-                     .integer("motions", static_cast<long long>(problem.references.size()))
-                     .num("distance", s.best_distance)
-                     .num("score", s.best_score)
+                     .str("searcher", r.cell.searcher)
+                     .str("model", r.model)
+                     .str("ik", r.ik)
+                     .str("chain", group.chain->name())
+                     .integer("motions", static_cast<long long>(n))
+                     .num("distance_m", r.best_distance)
+                     .num("score_m", r.best_distance * static_cast<double>(n))
                      .array("parameters", params)
                      .raw("parameter_names", name_list)
-                     .integer("evaluations", s.evaluations)
-                     .integer("budget", a.budget)
-                     .integer("generations", s.generations)
-                     .num("seconds", s.seconds)
-                     .integer("seed", static_cast<long long>(s.seed))
-                     .integer("pagmo_seed", s.pagmo_seed)
-                     .integer("threads", engine.threads())
-                     .str("stop", search::fit_stop_name(s.stop))
-                     .str("message", s.message)
-                     .num("initial_best", s.history.empty() ? s.best_score : s.history.front().best)
-                     .str("archive", a.archive)
-                     .str("run_id", run_id)
+                     .integer("evaluations", r.evaluations)
+                     .integer("budget", a.budget * static_cast<std::int64_t>(n))
+                     .integer("generations", generations)
+                     .num("seconds", r.wall_time_s)
+                     .integer("seed", static_cast<long long>(a.seed))
+                     .integer("pagmo_seed", pagmo_seed)
+                     .integer("threads", threads)
+                     .str("stop", r.stop_reason)
+                     .str("message", r.message)
+                     .num("initial_best_m", r.history.empty() ? r.best_distance
+                                                              : r.history.front().best / static_cast<double>(n))
+                     .str("archive", c.output)
+                     .str("run_id", c.output.empty() ? std::string() : r.run_id)
                      .dump()
               << "\n";
     return;
   }
-  std::printf("fit %s with %s (IK %s) on %zu motion(s), chain %s, seed %llu, %d thread(s)\n", model->name().c_str(),
-              s.searcher.c_str(), a.ik.name.c_str(), problem.references.size(), chain->name().c_str(),
-              static_cast<unsigned long long>(s.seed), engine.threads());
+  std::printf("fit %s with %s (IK %s) on %zu motion(s), chain %s, seed %llu, %d thread(s)\n", r.model.c_str(),
+              r.cell.searcher.c_str(), r.ik.c_str(), n, group.chain->name().c_str(),
+              static_cast<unsigned long long>(a.seed), threads);
   std::printf("distance %.4f cm (mean over %zu motion(s)), %lld of %lld evaluations, %d generations, %.2f s, stop: %s\n",
-              s.best_distance * 100.0, problem.references.size(), static_cast<long long>(s.evaluations),
-              static_cast<long long>(a.budget), s.generations, s.seconds, std::string(search::fit_stop_name(s.stop)).c_str());
-  if (s.pagmo_seed >= 0) std::printf("pagmo seed %lld (%s)\n", static_cast<long long>(s.pagmo_seed), s.message.c_str());
-  if (!run_id.empty()) std::printf("archived as run %s in %s\n", run_id.c_str(), a.archive.c_str());
+              r.best_distance * 100.0, n, static_cast<long long>(r.evaluations),
+              static_cast<long long>(a.budget * static_cast<std::int64_t>(n)), generations, r.wall_time_s,
+              r.stop_reason.c_str());
+  if (pagmo_seed >= 0) std::printf("pagmo seed %lld (%s)\n", pagmo_seed, r.message.c_str());
+  if (!c.output.empty()) std::printf("archived as run %s in %s\n", r.run_id.c_str(), c.output.c_str());
   std::printf("parameters:");
-  for (size_t i = 0; i < params.size(); ++i) std::printf(" %s=%.6g", names[i].c_str(), params[i]);
+  for (size_t i = 0; i < params.size(); ++i) std::printf(" %s=%.6g", r.parameter_names[i].c_str(), params[i]);
   std::printf("\n");
 }
 
@@ -251,11 +191,13 @@ void run(const FitArgs& a) {
 
 void add_fit_command(CLI::App& app) {
   auto a = std::make_shared<FitArgs>();
-  CLI::App* cmd = app.add_subcommand("fit", "Learn a synergy model's parameters from motions (the paper's fitting)");
+  CLI::App* cmd = app.add_subcommand(
+      "fit", "Learn a synergy model's parameters from motions (a one-cell study: same retargeting, seeds and archive)");
   a->chain.add(*cmd);
   a->ik.add(*cmd);
   cmd->add_option("--motion", a->motions,
-                  "Motion file: synergy CSV (synthesize --out), HuG-MP S0i_trajs.csv, BVH or AMC; repeatable")
+                  "Motion file: synergy CSV (synthesize --out), HuG-MP S0i_trajs.csv, a synthetic set, BVH or AMC; "
+                  "repeatable (all are fitted together)")
       ->required();
   cmd->add_option("--subject", a->subject, "HuG-MP selection: subject (S01…)");
   cmd->add_option("--task", a->task, "HuG-MP selection: task number");
@@ -263,24 +205,33 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--motion-id", a->motion_id, "HuG-MP selection: motion id");
   cmd->add_option("--kind", a->kind, "HuG-MP selection: kind (reach, return, …)");
   cmd->add_option("--to", a->to, "HuG-MP selection: end posture code (1–12, R, …)");
-  cmd->add_option("--limit", a->limit, "Use at most this many motions (0 = all)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--limit", a->limit, "Use at most this many motions of each file (0 = all)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--target", a->targets,
                   "Task target x,y,z in metres (chain frame) for every motion; repeat for a sequence "
-                  "(default: the task extracted from each motion)");
-  cmd->add_option("--start-deg", a->start, "Initial posture Θ0 in degrees for every motion (default: from the motion)");
+                  "(default: the task of each motion)");
+  cmd->add_option("--start-deg", a->start, "Initial posture Θ0 in degrees for every motion (default: fitted)");
   cmd->add_option("--model", a->model, "Synergy model: SA, SB, SC, SD or GAIN-TIME")->capture_default_str();
   cmd->add_option("--searcher", a->searcher, "Searcher: anneal (the paper's), cmaes, de, xnes, pagmo_sa or registered")
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Seed of the random streams")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed (the value of the study's seeds axis; run id …sSEED)")->capture_default_str();
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
-  cmd->add_option("--budget", a->budget, "Budget in evaluations (one motion synthesised and scored)")
+  cmd->add_option("--budget", a->budget,
+                  "Evaluations per motion (one evaluation = one motion synthesised and scored): a fit on n motions "
+                  "gets n times this")
       ->capture_default_str();
   cmd->add_option("--population", a->population, "Population size (0 = the searcher's default)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--json", a->json, "Print a JSON summary");
+  cmd->add_flag("--json", a->json, "Print a JSON summary (SI units)");
   cmd->add_option("--archive", a->archive,
                   "Also store the run in this HDF5 archive (created or extended; see docs/archive.md)");
-  cmd->callback([a] { run(*a); });
+  cmd->callback([a] {
+    a->command = "synergy fit";
+    for (const std::string& m : a->motions) a->command += " --motion " + m;
+    a->command += " --model " + a->model + " --ik " + a->ik.name + " --searcher " + a->searcher + " --seed " +
+                  std::to_string(a->seed) + " --budget " + std::to_string(a->budget);
+    run(*a);
+  });
 }
 
 }  // namespace synergy::cli

@@ -65,9 +65,9 @@ void replay(const ReplayArgs& a) {
               << "\n";
   } else {
     for (const study::SynthesisReplay& s : r.syntheses) {
-      std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %.9g m (stored %.9g m)\n",
+      std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %.9g cm (stored %.9g cm)\n",
                   run.run_id.c_str(), s.motion_id.c_str(), s.frames, s.max_position_diff, s.max_angle_diff,
-                  s.bit_identical ? "bit-identical" : "differs", s.distance, s.stored_distance);
+                  s.bit_identical ? "bit-identical" : "differs", s.distance * 100.0, s.stored_distance * 100.0);
     }
   }
   if (!r.within(a.tolerance)) {

@@ -65,27 +65,42 @@ std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOpt
   return out;
 }
 
+std::string motion_file_format(const std::string& path) {
+  const std::string ext = file_extension(path);
+  if (ext != ".bvh" && ext != ".amc" && ext != ".csv")
+    throw IoError(where(path, 0, "unknown motion file type '" + ext + "' (expected .bvh, .amc or .csv)"));
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw IoError(where(path, 0, "not found (or not a file)"));
+  if (ext == ".bvh") return "bvh";
+  if (ext == ".amc") return "amc";
+  if (ext == ".csv") {
+    const std::string head = read_text_file(path).substr(0, 4096);
+    if (looks_like_hugmp_csv(head)) return "hugmp";
+    if (looks_like_synthetic_reaching(head)) return "synthetic";
+    if (head.rfind("frame,time_s", 0) == 0) return "csv";
+  }
+  throw IoError(where(path, 1, "CSV is neither a synergy motion CSV, HuG-MP joint angles nor a synthetic reaching set"));
+}
+
 std::vector<Motion> load_any_motion(const std::string& path, const LoadOptions& options) {
-  if (auto c = load_capture(path, options)) {
+  const std::string format = motion_file_format(path);
+  if (format == "bvh" || format == "amc") {
+    const auto c = load_capture(path, options);
     Motion m = extract_arm(c->capture, c->arm);
     m.tags["format"] = c->format;
     if (c->format == "ASF/AMC") m.tags["asf"] = c->skeleton_path;
     return {std::move(m)};
   }
-  const std::string ext = file_extension(path);
-  // Extension point: one branch per further format, e.g.
-  //   if (ext == ".csv" && is_hugmp_csv(path)) return read_hugmp_motions(path, options.hugmp);
-  if (ext == ".csv") {  // HuG-MP joint angles, or the bundled synthetic reaching set
-    const std::string head = read_text_file(path).substr(0, 4096);
-    if (looks_like_hugmp_csv(head)) return read_hugmp_file(path, options.hugmp);
-    if (looks_like_synthetic_reaching(head)) {
-      std::vector<Motion> out;
-      for (SegmentedMotion& t : read_synthetic_reaching_csv(path)) out.push_back(std::move(t.motion));
-      return out;
-    }
-    throw IoError(where(path, 1, "CSV is neither HuG-MP joint angles nor a synthetic reaching set"));
+  // Extension point: one branch per further format.
+  if (format == "hugmp") return read_hugmp_file(path, options.hugmp);
+  if (format == "synthetic") {
+    std::vector<Motion> out;
+    for (SegmentedMotion& t : read_synthetic_reaching_csv(path)) out.push_back(std::move(t.motion));
+    return out;
   }
-  throw IoError(where(path, 0, "unknown motion file type '" + ext + "' (expected .bvh, .amc or .csv)"));
+  Motion m = read_motion_csv(path);
+  if (m.name.empty()) m.name = fs::path(path).stem().string();
+  return {std::move(m)};
 }
 
 }  // namespace synergy::io

@@ -13,6 +13,7 @@
 #include <synergy/io/asf_amc.hpp>
 #include <synergy/io/bvh.hpp>
 #include <synergy/io/hugmp.hpp>
+#include <synergy/io/motion_csv.hpp>
 #include <synergy/io/synthetic_csv.hpp>
 
 namespace synergy::io {
@@ -47,6 +48,12 @@ struct LoadedCapture {
 /// Loads a .bvh or .amc file with its skeleton and finds the arm; nullopt for a file type that is
 /// not skeleton-based. Throws IoError for unreadable or malformed input.
 std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOptions& options = {});
+
+/// The format of a motion file, from its extension and, for .csv, its first line: "bvh", "amc",
+/// "hugmp" (HuG-MP joint angles), "synthetic" (the bundled synthetic set) or "csv" (synergy's own
+/// motion CSV, io/motion_csv.hpp). Throws IoError naming the file when it is missing or none fits.
+/// The one dispatch of formats: a new format is a reader plus a branch here and in load_any_motion.
+std::string motion_file_format(const std::string& path);
 
 /// Every arm motion the file holds (one for BVH and AMC; many for a dataset file). Throws IoError
 /// naming the file for an unknown type or malformed content.

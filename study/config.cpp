@@ -215,10 +215,10 @@ MotionSource parse_source(Table t, const std::string& data_root) {
   MotionSource s;
   s.line = static_cast<long>(t.raw().source().begin.line);
   const auto format = t.string("format");
-  if (!format) t.fail_here(t.qualified("format") + ": missing (hugmp, synthetic, amc or bvh)");
+  if (!format) t.fail_here(t.qualified("format") + ": missing (hugmp, synthetic, amc, bvh or csv)");
   s.format = *format;
-  if (s.format != "hugmp" && s.format != "synthetic" && s.format != "amc" && s.format != "bvh")
-    t.fail(*t.get("format"), "format", "unknown format '" + s.format + "' (hugmp, synthetic, amc or bvh)");
+  if (s.format != "hugmp" && s.format != "synthetic" && s.format != "amc" && s.format != "bvh" && s.format != "csv")
+    t.fail(*t.get("format"), "format", "unknown format '" + s.format + "' (hugmp, synthetic, amc, bvh or csv)");
   const auto path = t.string("path");
   if (!path) t.fail_here(t.qualified("path") + ": missing");
   s.path = resolve_path(data_root, *path);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -36,7 +37,7 @@ struct MotionSelection {
 
 /// One [[sources]] entry.
 struct MotionSource {
-  std::string format;    ///< "hugmp", "synthetic", "amc", "bvh"
+  std::string format;    ///< "hugmp", "synthetic", "amc", "bvh", "csv" (synergy's motion CSV)
   std::string path;      ///< resolved path (file or folder)
   std::string skeleton;  ///< ASF for AMC files (empty: found beside them)
   bool right_arm = true;
@@ -89,6 +90,14 @@ struct StudyConfig {
   ControllerOptions controller;
   ArmDimensions arm_defaults;  ///< defaults for lengths a source cannot measure
   prep::RetargetOptions retarget;
+
+  /// `synergy fit` only (not in study files): a fixed synthesis chain instead of one per group from
+  /// its motions' median lengths, fixed targets instead of each motion's task, a fixed initial
+  /// posture instead of the fitted Θ0, and the id of grouping "all"'s one group.
+  std::shared_ptr<const Chain> fixed_chain;
+  std::vector<Eigen::Vector3d> fixed_targets;
+  std::optional<VectorQ> fixed_theta0;
+  std::string all_group_id = "all";
 
   /// Command-line overrides and resume extensions, recorded as comments in resolved_toml()
   /// ("--budget 3000", "resumed 2026-12-15T04:50:00Z: added cells …").

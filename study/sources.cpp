@@ -86,9 +86,9 @@ std::vector<Loaded> load_synthetic(const StudyConfig& study, const MotionSource&
   return out;
 }
 
-std::vector<Loaded> load_capture_files(const MotionSource& s) {
+std::vector<Loaded> load_capture_files(const StudyConfig& study, const MotionSource& s) {
   std::vector<std::string> files;
-  const std::string ext = s.format == "amc" ? ".amc" : ".bvh";
+  const std::string ext = "." + s.format;  // .amc, .bvh or .csv
   if (fs::is_directory(s.path)) {
     for (const auto& e : fs::directory_iterator(s.path))
       if (e.is_regular_file() && io::file_extension(e.path().string()) == ext) files.push_back(e.path().string());
@@ -126,8 +126,13 @@ std::vector<Loaded> load_capture_files(const MotionSource& s) {
         task = task_of_single_segment(reach);
         out.push_back({SegmentedMotion{std::move(reach), task}, subject, "reach"});
       } else {
-        task = prep::extract_task(m);
-        if (task.targets.empty()) continue;
+        if (study.fixed_targets.empty()) {
+          task = prep::extract_task(m);
+          if (task.targets.empty()) {
+            if (s.format == "csv") source_fail(study, s, "motion '" + m.name + "': no reach found in its hand speed");
+            continue;
+          }
+        }
         out.push_back({SegmentedMotion{std::move(m), task}, subject, "all"});
       }
     }
@@ -164,7 +169,18 @@ ArmDimensions group_dimensions(const StudyConfig& study, const std::vector<const
   return prep::arm_dimensions_from(med, defaults);
 }
 
-/// `motion` (capture frame, or a previous chain frame) retargeted onto `chain`.
+/// True when the motion stores the angles of exactly this chain's DoFs (one synthesised on it).
+bool has_chain_angles(const Chain& chain, const Motion& m) {
+  if (m.angles.rows() != chain.num_dofs() || m.angles.cols() < 1) return false;
+  for (int k = 0; k < chain.num_dofs(); ++k)
+    if (static_cast<size_t>(k) >= m.dof_names.size() || m.dof_names[static_cast<size_t>(k)] != chain.dof_label(k))
+      return false;
+  return true;
+}
+
+/// `motion` (capture frame, or a previous chain frame) retargeted onto `chain`: Θ0 fitted to its
+/// first frame, positions and targets moved into the chain's frame; a motion that stores the
+/// chain's own angles, or a study with a fixed Θ0, keeps its frame.
 TrainingMotion retarget_motion(const StudyConfig& study, const Chain& chain, const ArmDimensions& dimensions,
                                const Motion& motion, const Task& task, std::string id, std::string subject,
                                std::string target) {
@@ -172,11 +188,23 @@ TrainingMotion retarget_motion(const StudyConfig& study, const Chain& chain, con
   t.subject = std::move(subject);
   t.target = std::move(target);
   t.id = std::move(id);
-  t.fit = fit_initial_posture(chain, motion, dimensions, study.retarget);
+  if (study.fixed_theta0 || has_chain_angles(chain, motion)) {
+    // The motion is in the chain's frame already (synthesised on it, or a posture was given).
+    t.fit.dimensions = dimensions;
+    t.fit.theta0 = study.fixed_theta0 ? *study.fixed_theta0 : VectorQ(motion.angles.col(0));
+    t.fit.message = study.fixed_theta0 ? "initial posture given" : "initial posture from the motion's angles";
+  } else {
+    t.fit = fit_initial_posture(chain, motion, dimensions, study.retarget);
+  }
   t.theta0 = t.fit.theta0;
   t.captured = prep::to_chain_frame(motion, t.fit.root);
   t.captured.name = t.id;
   t.task = task;
+  if (!study.fixed_targets.empty()) {  // given in the chain's frame
+    t.task.targets.clear();
+    for (const Eigen::Vector3d& x : study.fixed_targets) t.task.targets.push_back({x, -1});
+    return t;
+  }
   for (SubMovement& sub : t.task.targets) sub.target -= t.fit.root;
   return t;
 }
@@ -190,7 +218,7 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
     std::vector<Loaded> got;
     if (s.format == "hugmp") got = load_hugmp(study, s);
     else if (s.format == "synthetic") got = load_synthetic(study, s);
-    else got = load_capture_files(s);
+    else got = load_capture_files(study, s);
     if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
     if (got.empty()) source_fail(study, s, "the selection matches no motion");
     for (Loaded& l : got) loaded.push_back(std::move(l));
@@ -219,12 +247,21 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
   for (size_t g = 0; g < keys.size(); ++g) {
     TrainingGroup group;
     group.label = keys[g];
-    group.id = io::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
+    group.id = study.grouping == Grouping::All ? study.all_group_id
+                                               : io::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos
+                                                                                    ? 0
+                                                                                    : keys[g].find(' ') + 1));
     if (group.id.empty()) group.id = "group" + std::to_string(g);
     std::vector<const Motion*> captured;
     for (const size_t i : members[g]) captured.push_back(&loaded[i].sm.motion);
-    group.dimensions = group_dimensions(study, captured);
-    auto chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
+    std::shared_ptr<const Chain> chain;
+    if (study.fixed_chain) {
+      chain = study.fixed_chain;
+      group.dimensions = study.arm_defaults;
+    } else {
+      group.dimensions = group_dimensions(study, captured);
+      chain = std::make_shared<const Chain>(default_arm_chain(group.dimensions));
+    }
     group.chain = chain;
     for (const size_t i : members[g]) {
       Loaded& l = loaded[i];

@@ -72,7 +72,9 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
               c.coordinates.extra["subject"] = g.motions.front().subject;
               c.coordinates.extra["target"] = g.motions.front().target;
             }
-            c.settings.budget = study.budget;
+            // [fit] budget is per training motion: a fit on n motions gets n times it, so every
+            // candidate is scored as often whatever the group's size (fold fits likewise).
+            c.settings.budget = study.budget * static_cast<std::int64_t>(std::max<size_t>(1, g.motions.size()));
             c.settings.seed = study.seed ^ (seed * 0x9E3779B97F4A7C15ull);
             c.settings.cell = hash_id(c.run_id);
             c.settings.population = study.population;
@@ -252,6 +254,16 @@ StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>&
   return plan;
 }
 
+void rename_cell(StudyPlan& plan, std::size_t index, std::string run_id) {
+  if (plan.generalisation || index >= plan.cells.size() || plan.jobs.size() != plan.cells.size())
+    throw std::logic_error("rename_cell: no cell " + std::to_string(index) + " in a plain sweep's plan");
+  if (const std::string e = io::validate_id(run_id); !e.empty()) throw InputError("run id: " + e);
+  SweepCell& c = plan.cells[index];
+  c.run_id = run_id;
+  c.settings.cell = hash_id(run_id);
+  plan.jobs[index].run_id = std::move(run_id);
+}
+
 double StudyPlan::work() const {
   double total = 0;
   for (const SweepJob& j : jobs) total += j.cost;
@@ -278,9 +290,9 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
   std::unique_ptr<io::ArchiveWriter> writer;
   if (options.write_archive) {
     io::ArchiveWriterOptions wo;
-    wo.resume = options.resume;
+    wo.resume = options.resume || options.append;
     writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
-    if (options.resume) check_resume(study, *writer);
+    if (options.resume && !options.append) check_resume(study, *writer);
   }
   int phases = 0;
   for (const SweepJob& j : jobs) phases = std::max(phases, j.phase + 1);
@@ -306,6 +318,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
   std::atomic<int> done{0}, failed{0};
   std::atomic<double> work_done{0.0};
   std::mutex best_mutex;  // guards `best` and `finished_runs`
+  std::mutex record_mutex;  // on_record is called by one worker at a time
   double best = std::numeric_limits<double>::infinity();
   FinishedRuns finished_runs;
   const auto start = std::chrono::steady_clock::now();
@@ -353,6 +366,10 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
       engine.execute([&] {
         search::parallel_indices(list.size(), [&](size_t k) {
           io::RunRecord record = jobs[list[k]].run(engine, finished_runs);
+          if (options.on_record) {
+            std::lock_guard lock(record_mutex);
+            options.on_record(record);
+          }
           const bool ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
           if (!ok) failed.fetch_add(1);
           {

@@ -72,6 +72,11 @@ struct SweepOptions {
   int threads = 0;            ///< 0 = all cores
   bool resume = false;        ///< keep committed runs, redo only the missing ones
   bool write_archive = true;  ///< false: run without an archive (for overhead measurements)
+  /// Add the runs to an existing archive of independent runs without comparing settings
+  /// (synergy fit --archive); the archive is created when missing.
+  bool append = false;
+  /// Called with every finished record (one call at a time, from a worker thread).
+  std::function<void(const io::RunRecord&)> on_record;
   /// Called from a monitor thread about every `progress_interval` seconds and once at the end.
   std::function<void(const SweepProgress&)> progress;
   double progress_interval = 0.5;
@@ -133,6 +138,10 @@ struct StudyPlan {
 /// generalisation study (study/generalise.hpp). Throws std::invalid_argument for a study that
 /// cannot be planned.
 StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>& groups);
+
+/// Gives cell `index` of a plain sweep's plan another run id (its random streams follow the id).
+/// synergy fit uses it to add a fit to an archive that already holds one with the same cell.
+void rename_cell(StudyPlan& plan, std::size_t index, std::string run_id);
 
 /// Runs a planned study (run_jobs on its jobs and stored groups).
 SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options);

@@ -35,10 +35,10 @@ TEST_F(FitCli, RecoversTheMotionItSynthesised) {
                                       " --target 0.35,-0.2,-0.1 --model SC --searcher cmaes --seed 4 --threads 2 "
                                       "--budget 8000 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* key : {"\"distance\":", "\"parameters\":", "\"evaluations\":", "\"seconds\":", "\"seed\":4",
+  for (const char* key : {"\"distance_m\":", "\"parameters\":", "\"evaluations\":", "\"seconds\":", "\"seed\":4",
                           "\"pagmo_seed\":", "\"searcher\":\"cmaes\""})
     EXPECT_NE(r.out.find(key), std::string::npos) << key << " missing in " << r.out;
-  EXPECT_LT(json_number_field(r.out, "distance"), 0.002) << r.out;
+  EXPECT_LT(json_number_field(r.out, "distance_m"), 0.002) << r.out;
   EXPECT_LE(json_number_field(r.out, "evaluations"), 8000);
   const CommandResult text = run_synergy("fit --motion " + csv_ + " --target 0.35,-0.2,-0.1 --model SA --budget 640");
   ASSERT_EQ(text.exit_code, 0) << text.err;
