@@ -15,6 +15,6 @@ add_executable(synergy
   cmd_fit.cpp
   cmd_options.cpp)
 target_include_directories(synergy PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(synergy PRIVATE core io prep search study CLI11::CLI11)
+target_link_libraries(synergy PRIVATE core io prep search study CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(synergy PRIVATE SYNERGY_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 synergy_target_warnings(synergy)

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
-#include <synergy/io/json.hpp>
+#include "apps/json_output.hpp"
 #include <synergy/io/archive.hpp>
 
 namespace synergy::cli {
@@ -22,51 +22,50 @@ struct MergeArgs {
   bool json = false;
 };
 
-std::string cell_json(const io::CellCoordinates& c) {
-  JsonObject o;
-  o.str("model", c.model).str("ik", c.ik).str("searcher", c.searcher).str("training_set", c.training_set);
-  o.integer("seed", static_cast<long long>(c.seed));
-  for (const auto& [k, v] : c.extra) o.str(k, v);
-  return o.dump();
+Json cell_json(const io::CellCoordinates& c) {
+  Json o;
+  o["model"] = c.model;
+  o["ik"] = c.ik;
+  o["searcher"] = c.searcher;
+  o["training_set"] = c.training_set;
+  o["seed"] = c.seed;
+  for (const auto& [k, v] : c.extra) o[k] = v;
+  return o;
 }
 
 void list(const ListArgs& a) {
   const io::ArchiveReader reader(a.archive);
   const std::vector<std::string> ids = reader.run_ids();
   if (a.json) {
-    std::string runs = "[";
-    for (size_t i = 0; i < ids.size(); ++i) {
-      const io::RunSummary s = reader.summary(ids[i]);
-      runs += (i ? "," : "") + JsonObject()
-                                   .str("run_id", s.run_id)
-                                   .raw("cell", cell_json(s.cell))
-                                   .str("status", io::run_status_name(s.status))
-                                   .str("message", s.message)
-                                   .str("stop_reason", s.stop_reason)
-                                   .num("best_distance_m", s.best_distance)
-                                   .num("wall_time_s", s.wall_time_s)
-                                   .integer("evaluations", s.evaluations)
-                                   .str("source", s.source)
-                                   .dump();
+    Json runs = Json::array();
+    for (const std::string& id : ids) {
+      const io::RunSummary s = reader.summary(id);
+      runs.push_back({{"run_id", s.run_id},
+                      {"cell", cell_json(s.cell)},
+                      {"status", io::run_status_name(s.status)},
+                      {"message", s.message},
+                      {"stop_reason", s.stop_reason},
+                      {"best_distance_m", s.best_distance},
+                      {"wall_time_s", s.wall_time_s},
+                      {"evaluations", s.evaluations},
+                      {"source", s.source}});
     }
-    runs += "]";
-    JsonObject out;
-    out.str("archive", a.archive);
+    Json out;
+    out["archive"] = a.archive;
     if (reader.has_provenance()) {
       const io::Provenance& p = reader.provenance();
-      out.raw("provenance", JsonObject()
-                                .integer("format_version", p.format_version)
-                                .str("program_version", p.program_version)
-                                .str("git_commit", p.git_commit)
-                                .boolean("git_dirty", p.git_dirty)
-                                .str("host", p.host)
-                                .str("start_time", p.start_time)
-                                .str("end_time", p.end_time)
-                                .integer("master_seed", static_cast<long long>(p.master_seed))
-                                .dump());
+      out["provenance"] = {{"format_version", p.format_version},
+                           {"program_version", p.program_version},
+                           {"git_commit", p.git_commit},
+                           {"git_dirty", p.git_dirty},
+                           {"host", p.host},
+                           {"start_time", p.start_time},
+                           {"end_time", p.end_time},
+                           {"master_seed", p.master_seed}};
     }
-    out.integer("motions", static_cast<long long>(reader.motion_ids().size()));
-    std::cout << out.raw("runs", runs).dump() << "\n";
+    out["motions"] = reader.motion_ids().size();
+    out["runs"] = std::move(runs);
+    print_json(std::cout, out);
     return;
   }
   if (reader.has_provenance()) {
@@ -103,17 +102,12 @@ void merge(const MergeArgs& a) {
   const io::ArchiveLock lock(a.archive);  // not while a sweep writes it
   const io::MergeSummary s = io::merge_archive(a.archive, a.from, options);
   if (a.json) {
-    std::string sources = "[";
-    for (size_t i = 0; i < s.sources.size(); ++i) sources += (i ? "," : "") + json_string(s.sources[i]);
-    std::cout << JsonObject()
-                     .str("archive", s.path)
-                     .integer("runs", s.runs)
-                     .integer("motions", s.motions)
-                     .integer("duplicate_runs", s.duplicate_runs)
-                     .raw("sources", sources + "]")
-                     .num("seconds", s.seconds)
-                     .dump()
-              << "\n";
+    print_json(std::cout, {{"archive", s.path},
+                           {"runs", s.runs},
+                           {"motions", s.motions},
+                           {"duplicate_runs", s.duplicate_runs},
+                           {"sources", s.sources},
+                           {"seconds", s.seconds}});
     return;
   }
   std::cout << s.path << ": " << s.runs << " runs, " << s.motions << " motions from " << s.sources.size() << " sources";

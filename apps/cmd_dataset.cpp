@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "apps/cli_common.hpp"
-#include <synergy/io/json.hpp>
+#include "apps/json_output.hpp"
 #include <synergy/io/synthetic_csv.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/io/text_file.hpp>
@@ -44,17 +44,12 @@ void info(const std::string& path, bool json) {
     frames += t.motion.frames();
   }
   if (json) {
-    std::vector<std::string> names;
-    for (const auto& [s, n] : subjects) names.push_back(s);
-    std::cout << JsonObject()
-                     .str("file", path)
-                     .str("dataset", "synthetic")
-                     .integer("trials", static_cast<long long>(trials.size()))
-                     .integer("subjects", static_cast<long long>(subjects.size()))
-                     .integer("frames", frames)
-                     .num("rate_hz", trials.front().motion.rate_hz)
-                     .dump()
-              << "\n";
+    print_json(std::cout, {{"file", path},
+                           {"dataset", "synthetic"},
+                           {"trials", trials.size()},
+                           {"subjects", subjects.size()},
+                           {"frames", frames},
+                           {"rate_hz", trials.front().motion.rate_hz}});
     return;
   }
   std::cout << path << ": SYNTHETIC reaching set, " << trials.size() << " trials, " << subjects.size()

@@ -4,7 +4,7 @@
 
 #include "apps/capture_args.hpp"
 #include "apps/cli_common.hpp"
-#include <synergy/io/json.hpp>
+#include "apps/json_output.hpp"
 
 namespace synergy::cli {
 namespace {
@@ -14,12 +14,6 @@ struct InspectArgs {
   CaptureArgs capture;
   bool json = false;
 };
-
-std::string json_strings(const std::vector<std::string>& v) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? "," : "") + json_string(v[i]);
-  return out + "]";
-}
 
 std::vector<std::string> role_list(const std::vector<Role>& roles) {
   std::vector<std::string> out;
@@ -49,35 +43,30 @@ void inspect_capture(const InspectArgs& a, const io::LoadedCapture& c) {
   for (const auto& j : s.joints()) joint_names.push_back(j.name);
   const double duration = m.frames() > 1 ? (m.frames() - 1) / m.rate_hz : 0.0;
   if (a.json) {
-    JsonObject roles;
-    for (const Role r : arm.present()) roles.str(role_name(r), s.joint(arm.joint_of(r)).name);
+    Json roles = Json::object();
+    for (const Role r : arm.present()) roles[std::string(role_name(r))] = s.joint(arm.joint_of(r)).name;
     std::vector<std::string> arm_joints;
     for (const int j : arm.arm_joints) arm_joints.push_back(s.joint(j).name);
-    std::cout << JsonObject()
-                     .str("file", a.file)
-                     .str("format", c.format)
-                     .raw("skeleton", JsonObject()
-                                          .str("path", c.skeleton_path)
-                                          .integer("joints", s.num_joints())
-                                          .integer("moving_joints", s.num_moving_joints())
-                                          .integer("channels", s.channel_count())
-                                          .str("unit", c.capture.unit)
-                                          .num("metres_per_unit", c.capture.metres_per_unit)
-                                          .raw("joint_names", json_strings(joint_names))
-                                          .dump())
-                     .num("rate_hz", m.rate_hz)
-                     .integer("frames", m.frames())
-                     .num("duration_s", duration)
-                     .raw("arm", JsonObject()
-                                     .str("side", arm.side == io::Side::Right ? "right" : "left")
-                                     .str("convention", arm.convention)
-                                     .str("trunk_joint", s.joint(arm.trunk).name)
-                                     .raw("roles", roles.dump())
-                                     .raw("lacking_roles", json_strings(role_list(arm.lacking())))
-                                     .raw("dof_joints", json_strings(arm_joints))
-                                     .dump())
-                     .dump()
-              << "\n";
+    print_json(std::cout, {{"file", a.file},
+                           {"format", c.format},
+                           {"skeleton",
+                            {{"path", c.skeleton_path},
+                             {"joints", s.num_joints()},
+                             {"moving_joints", s.num_moving_joints()},
+                             {"channels", s.channel_count()},
+                             {"unit", c.capture.unit},
+                             {"metres_per_unit", c.capture.metres_per_unit},
+                             {"joint_names", joint_names}}},
+                           {"rate_hz", m.rate_hz},
+                           {"frames", m.frames()},
+                           {"duration_s", duration},
+                           {"arm",
+                            {{"side", arm.side == io::Side::Right ? "right" : "left"},
+                             {"convention", arm.convention},
+                             {"trunk_joint", s.joint(arm.trunk).name},
+                             {"roles", roles},
+                             {"lacking_roles", role_list(arm.lacking())},
+                             {"dof_joints", arm_joints}}}});
     return;
   }
   std::cout << "file: " << a.file << "\nformat: " << c.format << "\n";
@@ -95,23 +84,18 @@ void inspect_capture(const InspectArgs& a, const io::LoadedCapture& c) {
 
 void inspect_motions(const InspectArgs& a, const std::vector<Motion>& motions) {
   if (a.json) {
-    std::string list = "[";
-    for (std::size_t i = 0; i < motions.size(); ++i) {
-      const Motion& m = motions[i];
+    Json list = Json::array();
+    for (const Motion& m : motions) {
       std::vector<Role> lacking;
       for (int r = 0; r < kRoleCount; ++r)
         if (!m.has_role(static_cast<Role>(r))) lacking.push_back(static_cast<Role>(r));
-      list += (i ? "," : "") + JsonObject()
-                                   .str("name", m.name)
-                                   .integer("frames", m.frames())
-                                   .num("rate_hz", m.rate_hz)
-                                   .raw("roles", json_strings(role_list(m.roles)))
-                                   .raw("lacking_roles", json_strings(role_list(lacking)))
-                                   .dump();
+      list.push_back({{"name", m.name},
+                      {"frames", m.frames()},
+                      {"rate_hz", m.rate_hz},
+                      {"roles", role_list(m.roles)},
+                      {"lacking_roles", role_list(lacking)}});
     }
-    std::cout << JsonObject().str("file", a.file).integer("motions", static_cast<long long>(motions.size()))
-                     .raw("motion_list", list + "]").dump()
-              << "\n";
+    print_json(std::cout, {{"file", a.file}, {"motions", motions.size()}, {"motion_list", std::move(list)}});
     return;
   }
   std::cout << "file: " << a.file << "\nmotions: " << motions.size() << "\n";

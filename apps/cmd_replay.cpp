@@ -4,8 +4,8 @@
 #include <iostream>
 
 #include "apps/cli_common.hpp"
+#include "apps/json_output.hpp"
 #include <synergy/core/errors.hpp>
-#include <synergy/io/json.hpp>
 #include <synergy/io/archive.hpp>
 #include <synergy/io/motion_csv.hpp>
 #include <synergy/study/replay.hpp>
@@ -38,31 +38,25 @@ void replay(const ReplayArgs& a) {
   });
   if (!a.out.empty()) io::write_motion_csv(a.out, study::resynthesize(run, 0));
   if (a.json) {
-    std::string items = "[";
-    for (size_t i = 0; i < r.syntheses.size(); ++i) {
-      const study::SynthesisReplay& s = r.syntheses[i];
-      items += (i ? "," : "") + JsonObject()
-                                    .str("motion_id", s.motion_id)
-                                    .integer("frames", s.frames)
-                                    .integer("stored_frames", s.stored_frames)
-                                    .num("max_position_diff_m", s.max_position_diff)
-                                    .num("max_angle_diff_rad", s.max_angle_diff)
-                                    .boolean("bit_identical", s.bit_identical)
-                                    .str("stop_reason", s.stop_reason)
-                                    .num("stored_distance_m", s.stored_distance)
-                                    .raw("distance_m", s.distance < 0 ? "null" : json_number(s.distance))
-                                    .dump();
-    }
-    std::cout << JsonObject()
-                     .str("run_id", r.run_id)
-                     .num("max_position_diff_m", r.max_position_diff)
-                     .num("max_angle_diff_rad", r.max_angle_diff)
-                     .boolean("bit_identical", r.bit_identical)
-                     .num("tolerance_m", a.tolerance)
-                     .boolean("ok", r.within(a.tolerance))
-                     .raw("syntheses", items + "]")
-                     .dump()
-              << "\n";
+    Json items = Json::array();
+    for (const study::SynthesisReplay& s : r.syntheses)
+      items.push_back({{"motion_id", s.motion_id},
+                       {"frames", s.frames},
+                       {"stored_frames", s.stored_frames},
+                       {"max_position_diff_m", s.max_position_diff},
+                       {"max_angle_diff_rad", s.max_angle_diff},
+                       {"bit_identical", s.bit_identical},
+                       {"stop_reason", s.stop_reason},
+                       {"stored_distance_m", s.stored_distance},
+                       // null without the captured motion
+                       {"distance_m", s.distance < 0 ? Json(nullptr) : Json(s.distance)}});
+    print_json(std::cout, {{"run_id", r.run_id},
+                           {"max_position_diff_m", r.max_position_diff},
+                           {"max_angle_diff_rad", r.max_angle_diff},
+                           {"bit_identical", r.bit_identical},
+                           {"tolerance_m", a.tolerance},
+                           {"ok", r.within(a.tolerance)},
+                           {"syntheses", std::move(items)}});
   } else {
     for (const study::SynthesisReplay& s : r.syntheses) {
       std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %.9g m (stored %.9g m)\n",

@@ -4,8 +4,8 @@
 #include <numbers>
 
 #include "apps/cli_common.hpp"
+#include "apps/json_output.hpp"
 #include <synergy/core/errors.hpp>
-#include <synergy/io/json.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/io/motion_csv.hpp>
@@ -62,22 +62,19 @@ void run(const SynthesizeArgs& a) {
   else if (!a.json) io::write_motion_csv(std::cout, motion);
   if (a.json) {
     const Eigen::Vector3d ee = motion.end_effector(motion.frames() - 1);
-    std::cout << JsonObject()
-                     .str("chain", chain.name())
-                     .str("ik", optimiser->name())
-                     .str("model", model->name())
-                     .array("parameters", std::vector<double>(p.data(), p.data() + p.size()))
-                     .num("rate_hz", motion.rate_hz)
-                     .integer("frames", summary.frames)
-                     .num("duration_s", motion.duration())
-                     .str("stop", stop_reason_name(summary.stop))
-                     .integer("sub_movements_begun", summary.sub_movements_begun)
-                     .num("final_error_m", summary.final_error)
-                     .array("final_end_effector_m", {ee.x(), ee.y(), ee.z()})
-                     .str("message", summary.message)
-                     .str("out", a.out)
-                     .dump()
-              << "\n";
+    print_json(std::cout, {{"chain", chain.name()},
+                           {"ik", optimiser->name()},
+                           {"model", model->name()},
+                           {"parameters", std::vector<double>(p.data(), p.data() + p.size())},
+                           {"rate_hz", motion.rate_hz},
+                           {"frames", summary.frames},
+                           {"duration_s", motion.duration()},
+                           {"stop", stop_reason_name(summary.stop)},
+                           {"sub_movements_begun", summary.sub_movements_begun},
+                           {"final_error_m", summary.final_error},
+                           {"final_end_effector_m", std::vector<double>{ee.x(), ee.y(), ee.z()}},
+                           {"message", summary.message},
+                           {"out", a.out}});
   }
   if (summary.stop == StopReason::NumericalFailure) throw Failure(summary.message);
 }

@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libtbb-dev libhdf5-dev hdf5-tools libcli11-dev libtomlplusplus-dev libpagmo-dev
+  nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   assimp-utils clang libclang-rt-14-dev
   python3-h5py python3-matplotlib python3-pandas python3-numpy

@@ -9,5 +9,5 @@ synergy_library(study
     report.cpp
     replay.cpp
   PUBLIC_LIBS core io prep search
-  # Study files are TOML (toml++).
-  PRIVATE_LIBS tomlplusplus::tomlplusplus)
+  # Study files are TOML (toml++); reports as JSON through nlohmann-json.
+  PRIVATE_LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -8,14 +8,18 @@
 #include <tuple>
 #include <set>
 
-#include <synergy/io/json.hpp>
+#include <nlohmann/json.hpp>
+
+#include <synergy/core/validation.hpp>
 
 namespace synergy::study {
 
-using cli::JsonObject;
-using cli::json_number;
-
 namespace {
+
+using Json = nlohmann::ordered_json;
+
+/// A CSV field: the shortest text that reads back to the same double; null for non-finite values.
+std::string csv_number(double x) { return std::isfinite(x) ? exact_number(x) : std::string("null"); }
 
 int model_rank(const std::string& m) {
   static const std::vector<std::string> paper{"SA", "SB", "SC", "SD"};
@@ -230,11 +234,11 @@ void write_report_csv(std::ostream& out, const Report& rep) {
   out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,change_percent\n";
   for (const DistanceStats& s : rep.cells)
     out << "distance," << s.model << ',' << s.ik << ',' << s.searcher << ',' << s.runs << ',' << s.failed << ','
-        << json_number(s.mean) << ',' << json_number(s.min) << ',' << json_number(s.max) << ",,,,,,\n";
+        << csv_number(s.mean) << ',' << csv_number(s.min) << ',' << csv_number(s.max) << ",,,,,,\n";
   const auto rows = [&](const char* name, const std::vector<Reduction>& rs) {
     for (const Reduction& r : rs)
       out << name << ",," << r.ik << ",,,,,,," << r.from << ',' << r.to << ',' << r.paired << ','
-          << json_number(r.mean_from) << ',' << json_number(r.mean_to) << ',' << json_number(-r.percent) << '\n';
+          << csv_number(r.mean_from) << ',' << csv_number(r.mean_to) << ',' << csv_number(-r.percent) << '\n';
   };
   rows("raw_vs_model", rep.raw_vs_model);
   rows("model_sequence", rep.model_sequence);
@@ -243,68 +247,59 @@ void write_report_csv(std::ostream& out, const Report& rep) {
            "gain_kept_percent\n";
     for (const TransferStats& t : rep.transfers)
       out << "transfer," << t.scheme << ',' << t.model << ',' << t.ik << ',' << t.searcher << ',' << t.paired << ','
-          << t.failed << ',' << json_number(t.transfer) << ',' << json_number(t.ceiling) << ',' << json_number(t.floor)
-          << ',' << json_number(-t.vs_floor_percent) << ',' << json_number(t.gain_kept_percent) << '\n';
+          << t.failed << ',' << csv_number(t.transfer) << ',' << csv_number(t.ceiling) << ',' << csv_number(t.floor)
+          << ',' << csv_number(-t.vs_floor_percent) << ',' << csv_number(t.gain_kept_percent) << '\n';
   }
 }
 
 void write_report_json(std::ostream& out, const Report& rep) {
-  std::string cells = "[", raw = "[", seq = "[";
-  for (size_t i = 0; i < rep.cells.size(); ++i) {
-    const DistanceStats& s = rep.cells[i];
-    cells += (i ? "," : "") + JsonObject()
-                                  .str("model", s.model)
-                                  .str("ik", s.ik)
-                                  .str("searcher", s.searcher)
-                                  .integer("runs", s.runs)
-                                  .integer("failed", s.failed)
-                                  .num("mean_m", s.mean)
-                                  .num("min_m", s.min)
-                                  .num("max_m", s.max)
-                                  .dump();
-  }
-  const auto list = [](std::string& dst, const std::vector<Reduction>& rs) {
-    for (size_t i = 0; i < rs.size(); ++i)
-      dst += (i ? "," : "") + JsonObject()
-                                  .str("label", rs[i].label)
-                                  .str("ik", rs[i].ik)
-                                  .str("from", rs[i].from)
-                                  .str("to", rs[i].to)
-                                  .integer("paired", rs[i].paired)
-                                  .num("mean_from_m", rs[i].mean_from)
-                                  .num("mean_to_m", rs[i].mean_to)
-                                  .num("change_percent", -rs[i].percent)
-                                  .dump();
+  // Non-finite numbers (a mean over no runs) come out as null.
+  Json cells = Json::array();
+  for (const DistanceStats& s : rep.cells)
+    cells.push_back({{"model", s.model},
+                     {"ik", s.ik},
+                     {"searcher", s.searcher},
+                     {"runs", s.runs},
+                     {"failed", s.failed},
+                     {"mean_m", s.mean},
+                     {"min_m", s.min},
+                     {"max_m", s.max}});
+  const auto list = [](const std::vector<Reduction>& rs) {
+    Json dst = Json::array();
+    for (const Reduction& r : rs)
+      dst.push_back({{"label", r.label},
+                     {"ik", r.ik},
+                     {"from", r.from},
+                     {"to", r.to},
+                     {"paired", r.paired},
+                     {"mean_from_m", r.mean_from},
+                     {"mean_to_m", r.mean_to},
+                     {"change_percent", -r.percent}});
+    return dst;
   };
-  list(raw, rep.raw_vs_model);
-  list(seq, rep.model_sequence);
-  std::string transfers = "[";
-  for (size_t i = 0; i < rep.transfers.size(); ++i) {
-    const TransferStats& t = rep.transfers[i];
-    transfers += (i ? "," : "") + JsonObject()
-                                      .str("scheme", t.scheme)
-                                      .str("model", t.model)
-                                      .str("ik", t.ik)
-                                      .str("searcher", t.searcher)
-                                      .integer("paired", t.paired)
-                                      .integer("failed", t.failed)
-                                      .num("transfer_m", t.transfer)
-                                      .num("ceiling_m", t.ceiling)
-                                      .num("floor_m", t.floor)
-                                      .num("change_vs_floor_percent", -t.vs_floor_percent)
-                                      .num("gain_kept_percent", t.gain_kept_percent)
-                                      .dump();
-  }
-  out << JsonObject()
-             .integer("runs", rep.runs)
-             .integer("failed", rep.failed)
-             .raw("distances", cells + "]")
-             .raw("raw_vs_model", raw + "]")
-             .raw("model_sequence", seq + "]")
-             .integer("fold_fits", rep.fold_fits)
-             .raw("transfers", transfers + "]")
-             .dump()
-      << "\n";
+  Json transfers = Json::array();
+  for (const TransferStats& t : rep.transfers)
+    transfers.push_back({{"scheme", t.scheme},
+                         {"model", t.model},
+                         {"ik", t.ik},
+                         {"searcher", t.searcher},
+                         {"paired", t.paired},
+                         {"failed", t.failed},
+                         {"transfer_m", t.transfer},
+                         {"ceiling_m", t.ceiling},
+                         {"floor_m", t.floor},
+                         {"change_vs_floor_percent", -t.vs_floor_percent},
+                         {"gain_kept_percent", t.gain_kept_percent}});
+  Json j;
+  j["runs"] = rep.runs;
+  j["failed"] = rep.failed;
+  j["distances"] = std::move(cells);
+  j["raw_vs_model"] = list(rep.raw_vs_model);
+  j["model_sequence"] = list(rep.model_sequence);
+  j["fold_fits"] = rep.fold_fits;
+  j["transfers"] = std::move(transfers);
+  // Invalid UTF-8 in a name becomes U+FFFD rather than an exception.
+  out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
 }
 
 }  // namespace synergy::study

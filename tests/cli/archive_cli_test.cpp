@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_support.hpp"
 #include <synergy/io/archive.hpp>
 #include <synergy/io/hdf5.hpp>
@@ -13,6 +15,7 @@
 namespace synergy {
 namespace {
 
+using nlohmann::json;
 using testing::run_synergy;
 using testing::TempDir;
 
@@ -49,9 +52,34 @@ TEST(CliArchive, ListShowsEveryRunWithCellStatusAndDistance) {
   EXPECT_NE(r.out.find("# 2 runs, 1 motions"), std::string::npos) << r.out;
   r = run_synergy("archive list --json " + archive);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"run_id\":\"SD.JT.annealer.captured-1.s1\""), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("\"status\":\"failed\""), std::string::npos);
-  EXPECT_NE(r.out.find("\"master_seed\":5"), std::string::npos);
+  const json list = json::parse(r.out);
+  EXPECT_EQ(list.at("archive"), archive);
+  EXPECT_EQ(list.at("motions"), 1);
+  EXPECT_EQ(list.at("provenance").at("master_seed"), 5);
+  EXPECT_TRUE(list.at("provenance").at("master_seed").is_number_integer());
+  const json& runs = list.at("runs");
+  ASSERT_TRUE(runs.is_array());
+  ASSERT_EQ(runs.size(), 2u) << r.out;
+  const auto run = [&](const std::string& id) {
+    for (const json& x : runs)
+      if (x.at("run_id") == id) return x;
+    ADD_FAILURE() << id << " missing in " << r.out;
+    return json::object();
+  };
+  const json failed = run("SD.JT.annealer.captured-1.s1");
+  EXPECT_EQ(failed.value("status", ""), "failed");
+  EXPECT_EQ(failed.value("message", ""), "numerical failure at frame 3");
+  EXPECT_EQ(failed.value("cell", json::object()).value("model", ""), "SD");
+  const json ok = run("SC.DLS.annealer.captured-1.s1");
+  EXPECT_EQ(ok.value("status", ""), "ok");
+  ASSERT_TRUE(ok.contains("best_distance_m") && ok.contains("cell"));
+  EXPECT_TRUE(ok.at("best_distance_m").is_number());
+  EXPECT_GT(ok.at("best_distance_m").get<double>(), 0.0);
+  EXPECT_EQ(ok.value("wall_time_s", 0.0), 2.25);
+  EXPECT_EQ(ok.at("evaluations"), 600);
+  EXPECT_EQ(ok.at("cell").at("ik"), "DLS");
+  EXPECT_EQ(ok.at("cell").at("seed"), 1001);
+  EXPECT_EQ(ok.at("cell").at("group"), "per_motion");
   r = run_synergy("archive list " + dir.file("absent.h5"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no archive"), std::string::npos) << r.err;
@@ -63,7 +91,21 @@ TEST(CliArchive, ReplayIsBitIdenticalAndFailsOnADifference) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("bit-identical"), std::string::npos) << r.out;
   r = run_synergy("replay --json " + dir.file("a.h5") + " SC.DLS.annealer.captured-1.s1");
-  EXPECT_NE(r.out.find("\"max_position_diff_m\":0,"), std::string::npos) << r.out;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json replay = json::parse(r.out);
+  EXPECT_EQ(replay.at("run_id"), "SC.DLS.annealer.captured-1.s1");
+  EXPECT_TRUE(replay.at("max_position_diff_m").is_number()) << r.out;
+  EXPECT_EQ(replay.at("max_position_diff_m").get<double>(), 0.0) << r.out;
+  EXPECT_EQ(replay.at("bit_identical"), true);
+  EXPECT_EQ(replay.at("ok"), true);
+  ASSERT_TRUE(replay.at("syntheses").is_array());
+  ASSERT_FALSE(replay.at("syntheses").empty());
+  for (const json& s : replay.at("syntheses")) {
+    EXPECT_EQ(s.at("max_position_diff_m").get<double>(), 0.0) << r.out;
+    EXPECT_EQ(s.at("bit_identical"), true);
+    EXPECT_EQ(s.at("motion_id"), "captured-1");
+    EXPECT_TRUE(s.at("distance_m").is_number()) << r.out;  // the captured motion is in the archive
+  }
   r = run_synergy("replay " + make_archive(dir, "t.h5", true) + " SC.DLS.annealer.captured-1.s1");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("differs from the stored motion by 1e-07 m"), std::string::npos) << r.err;
@@ -83,6 +125,15 @@ TEST(CliArchive, MergeTakesFoldersFromOtherMachines) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("3 runs, 1 motions"), std::string::npos) << r.out;
   EXPECT_EQ(io::ArchiveReader(archive).run_ids().size(), 3u);
+  r = run_synergy("archive merge " + archive + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json merged = json::parse(r.out);
+  EXPECT_EQ(merged.at("archive"), archive);
+  EXPECT_EQ(merged.at("runs"), 3) << r.out;
+  EXPECT_EQ(merged.at("motions"), 1);
+  EXPECT_TRUE(merged.at("duplicate_runs").is_number_integer());
+  EXPECT_TRUE(merged.at("sources").is_array());
+  EXPECT_TRUE(merged.at("seconds").is_number());
   r = run_synergy("archive merge " + archive + " --from " + dir.file("missing.runs"));
   EXPECT_EQ(r.exit_code, 2);
 }

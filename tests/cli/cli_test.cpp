@@ -1,16 +1,21 @@
 // The synergy command line as a user meets it: help, version, errors as one line with exit 2.
 #include <fstream>
 
+#include <map>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include <synergy/core/chain.hpp>
+#include <synergy/io/synthetic_csv.hpp>
 #include <synergy/io/text_file.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy {
 namespace {
 
+using nlohmann::json;
 using testing::run_synergy;
 
 int lines(const std::string& s) {
@@ -77,7 +82,19 @@ TEST(Cli, SynthesizeWritesACsvOfJointPositionsAndAJsonSummary) {
                              " --start-deg 0,0,10,10,0,80,0 --target 0.45,-0.15,0.05 --ik SVD --model SC"
                              " --params 1.2,0.8,1.5,1,0.6,2,0.4,3,8 --out " + out + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"stop\":\"reached\""), std::string::npos) << r.out;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("stop"), "reached") << r.out;
+  EXPECT_EQ(j.at("model"), "SC");
+  EXPECT_EQ(j.at("ik"), "SVD");
+  EXPECT_EQ(j.at("out"), out);
+  EXPECT_EQ(j.at("parameters"), json::parse("[1.2,0.8,1.5,1,0.6,2,0.4,3,8]")) << r.out;
+  EXPECT_TRUE(j.at("frames").is_number_integer());
+  EXPECT_GT(j.at("frames").get<int>(), 50);
+  EXPECT_TRUE(j.at("rate_hz").is_number());
+  EXPECT_TRUE(j.at("final_error_m").is_number());
+  EXPECT_LT(j.at("final_error_m").get<double>(), 0.01);  // reached
+  ASSERT_EQ(j.at("final_end_effector_m").size(), 3u);
+  for (const json& x : j.at("final_end_effector_m")) EXPECT_TRUE(x.is_number());
   const std::string csv = io::read_text_file(out);
   EXPECT_EQ(csv.rfind("frame,time_s,clavicle_x", 0), 0u);
   EXPECT_GT(lines(csv), 50);
@@ -85,6 +102,27 @@ TEST(Cli, SynthesizeWritesACsvOfJointPositionsAndAJsonSummary) {
   const auto f = run_synergy("synthesize --target 0.45,-0.15,0.05 --start-deg 0,0,10,10,0,80,0 --frames 120 --out " + out);
   ASSERT_EQ(f.exit_code, 0) << f.err;
   EXPECT_EQ(lines(io::read_text_file(out)), 121);
+}
+
+TEST(Cli, DatasetInfoSummarisesTheBundledSetAsJson) {
+  const std::string path = (testing::source_dir() / "datasets/synthetic_reaching/reaching.csv").string();
+  const auto r = run_synergy("dataset info " + path + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  const auto trials = io::read_synthetic_reaching_csv(path);
+  std::map<std::string, int> subjects;
+  long frames = 0;
+  for (const auto& t : trials) {
+    ++subjects[t.motion.tags.at("subject")];
+    frames += t.motion.frames();
+  }
+  EXPECT_EQ(j.at("file"), path);
+  EXPECT_EQ(j.at("dataset"), "synthetic");
+  EXPECT_EQ(j.at("trials"), trials.size());
+  EXPECT_EQ(j.at("subjects"), subjects.size());
+  EXPECT_EQ(j.at("frames"), frames);
+  EXPECT_TRUE(j.at("rate_hz").is_number());
+  EXPECT_EQ(j.at("rate_hz").get<double>(), trials.front().motion.rate_hz);
 }
 
 TEST(Cli, TheCommittedExampleChainIsThePapersArm) {

@@ -5,16 +5,16 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 
 namespace synergy::testing {
 namespace {
 
+/// The number `key` of the JSON object `json`; throws (failing the test) when it is missing or not a number.
 double json_number_field(const std::string& json, const std::string& key) {
-  const size_t at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) return -1.0;
-  return std::strtod(json.c_str() + at + key.size() + 3, nullptr);
+  return nlohmann::json::parse(json).at(key).get<double>();
 }
 
 class FitCli : public ::testing::Test {

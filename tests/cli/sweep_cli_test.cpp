@@ -1,6 +1,7 @@
 // synergy sweep / report / export as a user runs them, including SIGKILLs at injected commit
 // points and at random moments, each followed by --resume: the finished archive must hold the same
 // results as an uninterrupted sweep.
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include <synergy/io/archive.hpp>
@@ -22,6 +24,7 @@ namespace synergy {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using testing::run_synergy;
 
 class SweepCli : public ::testing::Test {
@@ -125,7 +128,38 @@ TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
   EXPECT_NE(r.out.find("raw_vs_model,,JT,"), std::string::npos);
   r = run_synergy("report " + full + " --json");
   ASSERT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.out.find("\"change_percent\":"), std::string::npos);
+  const json j = json::parse(r.out);
+  const io::ArchiveReader archive(full);
+  EXPECT_EQ(j.at("runs"), archive.run_ids().size());
+  EXPECT_EQ(j.at("failed"), 0);
+  ASSERT_EQ(j.at("distances").size(), 3u) << r.out;  // SA, SB, SC with JT and the annealer
+  for (const json& d : j.at("distances")) {
+    EXPECT_EQ(d.at("ik"), "JT");
+    EXPECT_GT(d.at("runs").get<int>(), 0);
+    EXPECT_TRUE(d.at("mean_m").is_number()) << r.out;
+    EXPECT_LE(d.at("min_m").get<double>(), d.at("mean_m").get<double>());
+    EXPECT_LE(d.at("mean_m").get<double>(), d.at("max_m").get<double>());
+  }
+  ASSERT_FALSE(j.at("raw_vs_model").empty()) << r.out;
+  for (const char* table : {"raw_vs_model", "model_sequence"})
+    for (const json& c : j.at(table)) {
+      EXPECT_TRUE(c.at("change_percent").is_number()) << r.out;
+      EXPECT_TRUE(c.at("mean_from_m").is_number());
+      EXPECT_TRUE(c.at("mean_to_m").is_number());
+      EXPECT_TRUE(c.at("paired").is_number_integer());
+    }
+  const json& raw = j.at("raw_vs_model");
+  const auto sa_sc = std::find_if(raw.begin(), raw.end(), [](const json& c) {
+    return c.at("ik") == "JT" && c.at("from") == "SA" && c.at("to") == "SC";
+  });
+  ASSERT_NE(sa_sc, raw.end()) << r.out;  // the text report's "JT (anneal): SA -> SC"
+  EXPECT_EQ(sa_sc->at("label"), "JT (anneal): SA -> SC");
+  EXPECT_EQ(j.at("model_sequence").size(), 2u) << r.out;  // SA -> SB, SB -> SC
+  // The sign of the text report: 100·(mean(to)/mean(from) − 1).
+  EXPECT_NEAR(sa_sc->at("change_percent").get<double>(),
+              100.0 * (sa_sc->at("mean_to_m").get<double>() / sa_sc->at("mean_from_m").get<double>() - 1.0), 1e-9);
+  EXPECT_EQ(j.at("fold_fits"), 0);
+  EXPECT_TRUE(j.at("transfers").is_array() && j.at("transfers").empty());
   r = run_synergy("report /nonexistent.h5");
   EXPECT_EQ(r.exit_code, 2);
   r = run_synergy("report " + full + " --csv --json");
@@ -167,6 +201,26 @@ TEST_F(SweepCli, ExportWritesTheSynthesisedMotionAsBvh) {
   EXPECT_TRUE(fs::exists(bvh));
   r = run_synergy("inspect " + bvh);
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_synergy("inspect --json " + bvh);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j.at("file"), bvh);
+  EXPECT_EQ(j.at("format"), "BVH");
+  EXPECT_EQ(j.at("frames"), full.run(run).syntheses.front().motion.frames()) << r.out;
+  EXPECT_TRUE(j.at("rate_hz").is_number());
+  EXPECT_TRUE(j.at("duration_s").is_number());
+  const json& skeleton = j.at("skeleton");
+  EXPECT_TRUE(skeleton.at("joints").is_number_integer());
+  ASSERT_TRUE(skeleton.at("joint_names").is_array());
+  EXPECT_EQ(skeleton.at("joint_names").size(), skeleton.at("joints").get<std::size_t>());
+  EXPECT_TRUE(skeleton.at("metres_per_unit").is_number());
+  const json& arm = j.at("arm");
+  EXPECT_TRUE(arm.at("side") == "right" || arm.at("side") == "left") << r.out;
+  ASSERT_TRUE(arm.at("roles").is_object());
+  EXPECT_FALSE(arm.at("roles").empty()) << r.out;
+  for (const auto& [role, joint] : arm.at("roles").items()) EXPECT_TRUE(joint.is_string()) << role;
+  EXPECT_TRUE(arm.at("lacking_roles").is_array());
+  EXPECT_TRUE(arm.at("dof_joints").is_array());
   r = run_synergy("export " + (dir_ / "full.h5").string() + " no_such_run --bvh " + bvh);
   EXPECT_EQ(r.exit_code, 2);
 }
