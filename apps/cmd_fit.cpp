@@ -14,10 +14,10 @@
 #include <optional>
 
 #include "apps/cli_common.hpp"
+#include "apps/json_output.hpp"
 #include <synergy/core/errors.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/io/archive.hpp>
-#include <synergy/io/json.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/sweep.hpp>
@@ -143,34 +143,29 @@ void run(const FitArgs& a) {
   const int threads = search::Engine(a.threads).threads();
 
   if (a.json) {
-    std::string name_list = "[";
-    for (size_t i = 0; i < r.parameter_names.size(); ++i) name_list += (i ? "," : "") + json_string(r.parameter_names[i]);
-    name_list += "]";
-    std::cout << JsonObject()
-                     .str("searcher", r.cell.searcher)
-                     .str("model", r.model)
-                     .str("ik", r.ik)
-                     .str("chain", group.chain->name())
-                     .integer("motions", static_cast<long long>(n))
-                     .num("distance_m", r.best_distance)
-                     .num("score_m", r.best_distance * static_cast<double>(n))
-                     .array("parameters", params)
-                     .raw("parameter_names", name_list)
-                     .integer("evaluations", r.evaluations)
-                     .integer("budget", a.budget * static_cast<std::int64_t>(n))
-                     .integer("generations", generations)
-                     .num("seconds", r.wall_time_s)
-                     .integer("seed", static_cast<long long>(a.seed))
-                     .integer("pagmo_seed", pagmo_seed)
-                     .integer("threads", threads)
-                     .str("stop", r.stop_reason)
-                     .str("message", r.message)
-                     .num("initial_best_m", r.history.empty() ? r.best_distance
-                                                              : r.history.front().best / static_cast<double>(n))
-                     .str("archive", c.output)
-                     .str("run_id", c.output.empty() ? std::string() : r.run_id)
-                     .dump()
-              << "\n";
+    Json j;
+    j["searcher"] = r.cell.searcher;
+    j["model"] = r.model;
+    j["ik"] = r.ik;
+    j["chain"] = group.chain->name();
+    j["motions"] = n;
+    j["distance_m"] = r.best_distance;
+    j["score_m"] = r.best_distance * static_cast<double>(n);
+    j["parameters"] = params;
+    j["parameter_names"] = r.parameter_names;
+    j["evaluations"] = r.evaluations;
+    j["budget"] = a.budget * static_cast<std::int64_t>(n);
+    j["generations"] = generations;
+    j["seconds"] = r.wall_time_s;
+    j["seed"] = a.seed;
+    j["pagmo_seed"] = pagmo_seed;
+    j["threads"] = threads;
+    j["stop"] = r.stop_reason;
+    j["message"] = r.message;
+    j["initial_best_m"] = r.history.empty() ? r.best_distance : r.history.front().best / static_cast<double>(n);
+    j["archive"] = c.output;
+    j["run_id"] = c.output.empty() ? std::string() : r.run_id;
+    print_json(std::cout, j);
     return;
   }
   std::printf("fit %s with %s (IK %s) on %zu motion(s), chain %s, seed %llu, %d thread(s)\n", r.model.c_str(),
