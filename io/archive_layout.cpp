@@ -1,6 +1,10 @@
 #include <synergy/io/archive_layout.hpp>
 
+#include <synergy/core/validation.hpp>
+
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <initializer_list>
 #include <string_view>
 #include <cstdint>
@@ -118,7 +122,21 @@ ChainRecord read_chain_group(const h5::Group& g) {
   return c;
 }
 
-const char* const kFixedCell[] = {"model", "ik", "searcher", "training_set", "seed"};
+const char* const kFixedCell[] = {"model", "ik", "searcher", "training_set", "seed", "role",
+                                  "scheme", "fold", "source_run", "sources", "weights"};
+
+/// "a;b;c" → {"a", "b", "c"} (the cell's list attributes).
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  if (s.empty()) return out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t end = s.find(';', start);
+    out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) return out;
+    start = end + 1;
+  }
+}
 
 CellCoordinates read_cell(const h5::Group& run) {
   const h5::Group g = run.open_group("cell");
@@ -128,6 +146,29 @@ CellCoordinates read_cell(const h5::Group& run) {
   c.searcher = g.attr_string("searcher");
   c.training_set = g.attr_string("training_set");
   c.seed = g.attr_uint("seed");
+  if (g.has_attr("role")) {
+    const std::string role = g.attr_string("role");
+    const auto r = parse_run_role(role);
+    if (!r) throw IoError(g.where("role '" + role + "' is neither fit, fold nor transfer"));
+    c.role = *r;
+  }
+  TransferSource& t = c.transfer;
+  if (g.has_attr("scheme")) t.scheme = g.attr_string("scheme");
+  if (g.has_attr("fold")) t.fold = g.attr_string("fold");
+  if (g.has_attr("source_run")) t.source_run = g.attr_string("source_run");
+  if (g.has_attr("sources")) t.sources = split_list(g.attr_string("sources"));
+  if (g.has_attr("weights"))
+    for (const std::string& w : split_list(g.attr_string("weights"))) {
+      char* end = nullptr;
+      const double v = std::strtod(w.c_str(), &end);
+      if (w.empty() || *end != '\0' || !std::isfinite(v)) throw IoError(g.where("weights: '" + w + "' is not a number"));
+      t.weights.push_back(v);
+    }
+  if (t.sources.empty() && !t.source_run.empty() && c.role == RunRole::Transfer) {
+    t.sources = {t.source_run};  // a single source is stored as source_run alone
+    t.weights = {1.0};
+  }
+  if (t.sources.size() != t.weights.size()) throw IoError(g.where("sources and weights differ in length"));
   for (const std::string& k : g.attr_names())
     if (std::find(std::begin(kFixedCell), std::end(kFixedCell), k) == std::end(kFixedCell))
       c.extra[k] = g.attr_string(k);
@@ -195,6 +236,21 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
   cell.set_attr("searcher", run.cell.searcher);
   cell.set_attr("training_set", run.cell.training_set);
   cell.set_attr("seed", run.cell.seed);
+  // Typed coordinates as text attributes (an ordinary fit writes none of them).
+  const TransferSource& t = run.cell.transfer;
+  if (run.cell.role != RunRole::Fit) cell.set_attr("role", std::string(run_role_name(run.cell.role)));
+  if (!t.scheme.empty()) cell.set_attr("scheme", t.scheme);
+  if (!t.fold.empty()) cell.set_attr("fold", t.fold);
+  if (!t.source_run.empty()) cell.set_attr("source_run", t.source_run);
+  if (t.sources.size() > 1) {
+    std::string ids, weights;
+    for (std::size_t i = 0; i < t.sources.size(); ++i) {
+      ids += (i ? ";" : "") + t.sources[i];
+      weights += (i ? ";" : "") + exact_number(t.weights[i]);
+    }
+    cell.set_attr("sources", ids);
+    cell.set_attr("weights", weights);
+  }
   for (const auto& [k, v] : run.cell.extra) cell.set_attr(k, v);
 
   g.write_doubles("best_parameters", to_vector(run.best_parameters));

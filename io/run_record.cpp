@@ -8,6 +8,21 @@ namespace synergy::io {
 
 std::string_view run_status_name(RunStatus status) { return status == RunStatus::Ok ? "ok" : "failed"; }
 
+std::string_view run_role_name(RunRole role) {
+  switch (role) {
+    case RunRole::Fit: return "fit";
+    case RunRole::Fold: return "fold";
+    case RunRole::Transfer: return "transfer";
+  }
+  return "fit";
+}
+
+std::optional<RunRole> parse_run_role(std::string_view name) {
+  for (const RunRole r : {RunRole::Fit, RunRole::Fold, RunRole::Transfer})
+    if (name == run_role_name(r)) return r;
+  return std::nullopt;
+}
+
 ChainRecord chain_record(const Chain& chain) {
   ChainRecord r;
   r.name = chain.name();
@@ -85,12 +100,16 @@ std::string validate(const RunRecord& run) {
   if ((run.parameter_lower.size() != 0 && static_cast<size_t>(run.parameter_lower.size()) != p) ||
       (run.parameter_upper.size() != 0 && static_cast<size_t>(run.parameter_upper.size()) != p))
     return where + "parameter bounds and best_parameters differ in length";
-  static const char* fixed[] = {"model", "ik", "searcher", "training_set", "seed"};
+  static const char* fixed[] = {"model",  "ik",   "searcher",   "training_set", "seed",
+                                "role",   "scheme", "fold", "source_run",   "sources", "weights"};
   for (const auto& [key, value] : run.cell.extra) {
     if (std::string e = validate_id(key); !e.empty()) return where + "cell key: " + e;
     for (const char* f : fixed)
       if (key == f) return where + "cell key '" + key + "' clashes with the fixed coordinate of that name";
   }
+  if (run.cell.transfer.sources.size() != run.cell.transfer.weights.size())
+    return where + "cell: " + std::to_string(run.cell.transfer.sources.size()) + " transfer sources but " +
+           std::to_string(run.cell.transfer.weights.size()) + " weights";
   if (const std::string e = run.ik_options.validate(); !e.empty()) return where + "ik_options: " + e;
   if (const std::string e = run.controller.validate(); !e.empty()) return where + "controller: " + e;
   for (size_t i = 0; i < run.syntheses.size(); ++i) {

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
+#include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -18,13 +20,31 @@
 
 namespace synergy::io {
 
-/// Where a run sits in the sweep. `extra` holds any further axis ("group" → "subject 3", …).
+/// What a run is in its study: an ordinary fit, a generalisation study's fold fit, or a transfer
+/// (another run's parameters scored on a held-out motion; study/generalise.hpp).
+enum class RunRole { Fit, Fold, Transfer };
+std::string_view run_role_name(RunRole role);  ///< "fit", "fold", "transfer"
+std::optional<RunRole> parse_run_role(std::string_view name);
+
+/// Where a generalisation run's parameters come from (empty for an ordinary fit).
+struct TransferSource {
+  std::string scheme;                ///< "leave_one_target_out", "nearest_target", …
+  std::string fold;                  ///< the fold's id, or the nearest source motion for the target maps
+  std::string source_run;            ///< transfers: the run whose parameters are used (the nearest)
+  std::vector<std::string> sources;  ///< transfers: every source run when there are several
+  std::vector<double> weights;       ///< one per source, summing to 1
+};
+
+/// Where a run sits in the sweep. `extra` holds any further coordinate as text ("group" →
+/// "subject 3", "pagmo_seed", …); the role and the transfer source are typed.
 struct CellCoordinates {
   std::string model;         ///< synergy model name ("SA", "MB-phiC", …)
   std::string ik;            ///< IK optimiser name ("JT", …)
-  std::string searcher;      ///< searcher name ("annealer", "pagmo-de", …)
+  std::string searcher;      ///< searcher name ("anneal", "cmaes", …)
   std::string training_set;  ///< id of the motions the run was fitted on
-  std::uint64_t seed = 0;    ///< the run's own seed (derived from the study seed by hashing)
+  std::uint64_t seed = 0;    ///< the value on the seeds axis
+  RunRole role = RunRole::Fit;
+  TransferSource transfer;
   std::map<std::string, std::string> extra;
 };
 

@@ -514,4 +514,15 @@ std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& 
   return {};
 }
 
+std::string SweepPoint::id() const { return model + "." + ik + "." + searcher + ".s" + std::to_string(seed); }
+
+std::vector<SweepPoint> sweep_points(const StudyConfig& study) {
+  std::vector<SweepPoint> points;
+  for (const std::string& model : study.models)
+    for (const std::string& ik : study.iks)
+      for (const std::string& searcher : study.searchers)
+        for (const std::uint64_t seed : study.seeds) points.push_back({model, ik, searcher, seed});
+  return points;
+}
+
 }  // namespace synergy::study

@@ -118,6 +118,24 @@ struct StudyConfig {
 /// first difference: "fit.budget: 3000 in the archive, 4000 now".
 std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& current);
 
+/// One point of a study's sweep axes ([sweep] models × ik × searchers × seeds): what a cell fits
+/// besides its training group. Its run id part is "MODEL.IK.SEARCHER.sSEED".
+struct SweepPoint {
+  std::string model, ik, searcher;
+  std::uint64_t seed = 0;
+  std::string id() const;
+};
+
+/// The axes' points in the study's order (models outermost, seeds innermost): the one enumeration
+/// that planning, generalisation and resume use. A new axis is a field here, its loop in
+/// for_each_point, its [sweep] key in the reader, and its part of id() (left out at its default,
+/// so existing run ids and seeds do not change).
+std::vector<SweepPoint> sweep_points(const StudyConfig& study);
+template <class F>
+void for_each_point(const StudyConfig& study, F&& f) {
+  for (const SweepPoint& p : sweep_points(study)) f(p);
+}
+
 /// Parses a study. `file` names it in errors and anchors relative paths; `data_root` (if not
 /// empty) replaces the file's [data] root. Throws IoError "file:line: key: problem".
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root = "");

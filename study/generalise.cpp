@@ -102,9 +102,9 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
   for (SweepCell& c : plan.fold_fits) {
     const TransferFold& f = *fold_of.at(c.group->id);
     c.settings.budget = per_motion * static_cast<std::int64_t>(c.group->motions.size());
-    c.coordinates.extra["role"] = "fold";
-    c.coordinates.extra["scheme"] = std::string(transfer_scheme_name(f.scheme));
-    c.coordinates.extra["fold"] = f.id;
+    c.coordinates.role = io::RunRole::Fold;
+    c.coordinates.transfer.scheme = std::string(transfer_scheme_name(f.scheme));
+    c.coordinates.transfer.fold = f.id;
     c.coordinates.extra["held_out"] = f.label;
     c.coordinates.extra["grouping"] = "fold";
     c.coordinates.extra["target"] = only(*f.test.front()).target;
@@ -116,10 +116,8 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
   using Sources = std::vector<std::pair<std::string, double>>;
   const auto add_transfer = [&](TransferScheme scheme, const std::string& fold, const Sources& sources,
                                 const TrainingGroup& test) {
-    for (const std::string& model : study.models)
-      for (const std::string& ik : study.iks)
-        for (const std::string& searcher : study.searchers)
-          for (const std::uint64_t seed : study.seeds) {
+    for_each_point(study, [&](const SweepPoint& point) {
+            const auto& [model, ik, searcher, seed] = point;
             TransferJob j;
             j.scheme = scheme;
             j.fold = fold;
@@ -133,35 +131,25 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
             j.ik = ik;
             j.searcher = searcher;
             j.seed_axis = seed;
-            j.run_id = io::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + model + "." + ik + "." +
-                                       searcher + ".s" + std::to_string(seed));
+            j.run_id = io::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + point.id());
             io::CellCoordinates& c = j.coordinates;
             c.model = model;
             c.ik = ik;
             c.searcher = searcher;
             c.training_set = test.id;  // pairs with the held-out motion's own per-motion fit
             c.seed = seed;
-            c.extra["role"] = "transfer";
-            c.extra["scheme"] = std::string(transfer_scheme_name(scheme));
-            c.extra["fold"] = fold;
-            c.extra["source_run"] = j.source_run;
-            if (j.sources.size() > 1) {
-              std::string ids, weights;
-              for (size_t i = 0; i < j.sources.size(); ++i) {
-                ids += (i ? ";" : "") + j.sources[i];
-                char w[32];
-                std::snprintf(w, sizeof w, "%s%.17g", i ? ";" : "", j.weights[i]);
-                weights += w;
-              }
-              c.extra["sources"] = ids;
-              c.extra["weights"] = weights;
-            }
+            c.role = io::RunRole::Transfer;
+            c.transfer.scheme = std::string(transfer_scheme_name(scheme));
+            c.transfer.fold = fold;
+            c.transfer.source_run = j.source_run;
+            c.transfer.sources = j.sources;
+            c.transfer.weights = j.weights;
             c.extra["grouping"] = "motion";
             c.extra["group"] = test.label;
             c.extra["subject"] = only(test).subject;
             c.extra["target"] = only(test).target;
             plan.transfers.push_back(std::move(j));
-          }
+          });
   };
   for (const TransferFold& f : plan.folds)
     for (const TrainingGroup* t : f.test) add_transfer(f.scheme, f.id, {{plan.fold_groups[f.train].id, 1.0}}, *t);

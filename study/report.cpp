@@ -83,15 +83,14 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
   for (const io::RunSummary& r : runs) {
     const Key key{r.cell.model, r.cell.ik, r.cell.searcher};
     ++rep.runs;
-    const auto role = r.cell.extra.find("role");
-    if (role != r.cell.extra.end() && role->second == "fold") {
+    if (r.cell.role == io::RunRole::Fold) {
       ++rep.fold_fits;
       if (r.status != io::RunStatus::Ok) ++rep.failed;
       continue;
     }
-    if (role != r.cell.extra.end() && role->second == "transfer") {
-      const auto scheme = r.cell.extra.find("scheme");
-      const TKey tk{scheme == r.cell.extra.end() ? "?" : scheme->second, r.cell.model, r.cell.ik, r.cell.searcher};
+    if (r.cell.role == io::RunRole::Transfer) {
+      const TKey tk{r.cell.transfer.scheme.empty() ? "?" : r.cell.transfer.scheme, r.cell.model, r.cell.ik,
+                    r.cell.searcher};
       if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
         ++transfer_failures[tk];
         ++rep.failed;

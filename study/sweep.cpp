@@ -48,17 +48,15 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
   std::vector<SweepCell> cells;
   std::set<std::string> ids;
   for (const TrainingGroup& g : groups)
-    for (const std::string& model : study.models)
-      for (const std::string& ik : study.iks)
-        for (const std::string& searcher : study.searchers)
-          for (const std::uint64_t seed : study.seeds) {
+    for_each_point(study, [&](const SweepPoint& point) {
+            const auto& [model, ik, searcher, seed] = point;
             SweepCell c;
             c.group = &g;
             c.model = model;
             c.ik = ik;
             c.searcher = searcher;
             c.seed_axis = seed;
-            c.run_id = io::sanitize_id(g.id + "." + model + "." + ik + "." + searcher + ".s" + std::to_string(seed));
+            c.run_id = io::sanitize_id(g.id + "." + point.id());
             if (!ids.insert(c.run_id).second) throw InputError("two cells share the run id '" + c.run_id + "'");
             c.coordinates.model = model;
             c.coordinates.ik = ik;
@@ -79,7 +77,7 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
             c.settings.cell = hash_id(c.run_id);
             c.settings.population = study.population;
             cells.push_back(std::move(c));
-          }
+          });
   return cells;
 }
 
@@ -374,7 +372,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
           if (!ok) failed.fetch_add(1);
           {
             std::lock_guard lock(best_mutex);
-            if (ok && record.cell.extra.count("role") == 0) best = std::min(best, record.best_distance);
+            if (ok && record.cell.role == io::RunRole::Fit) best = std::min(best, record.best_distance);
             if (phase + 1 < todo.size()) finished_runs[record.run_id] = {ok, record.best_parameters};
           }
           try {

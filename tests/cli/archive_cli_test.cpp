@@ -32,7 +32,7 @@ std::string make_archive(const TempDir& dir, const std::string& name, bool tampe
   io::commit_run(folder, ok, testing::no_sync());
   io::RunRecord failed;
   failed.run_id = "SD.JT.annealer.captured-1.s1";
-  failed.cell = {"SD", "JT", "annealer", "captured-1", 1, {}};
+  failed.cell = {"SD", "JT", "annealer", "captured-1", 1, io::RunRole::Fit, {}, {}};
   failed.status = io::RunStatus::Failed;
   failed.message = "numerical failure at frame 3";
   failed.model = "SD";

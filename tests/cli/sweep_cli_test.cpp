@@ -291,7 +291,7 @@ TEST_F(SweepCli, AGeneralisationStudyKilledDuringItsTransfersResumesToTheSameArc
     const io::RunRecord x = a.run(id), y = b.run(id);
     EXPECT_EQ(x.best_distance, y.best_distance) << id;
     EXPECT_EQ(x.best_parameters, y.best_parameters) << id;
-    transfers += x.cell.extra.count("role") && x.cell.extra.at("role") == "transfer";
+    transfers += x.cell.role == io::RunRole::Transfer;
   }
   EXPECT_EQ(transfers, 12);
   r = run_synergy("report " + full);

@@ -93,7 +93,7 @@ inline io::RunRecord real_run(const std::string& id, int variant, int frames = 1
             "annealer",
             "captured-" + std::to_string(variant),
             1000u + static_cast<unsigned>(variant),
-            {{"group", "per_motion"}, {"repetition", std::to_string(variant % 3)}}};
+            io::RunRole::Fit, {}, {{"group", "per_motion"}, {"repetition", std::to_string(variant % 3)}}};
   r.stop_reason = "stable";
   r.wall_time_s = 1.25 + variant;
   r.evaluations = 100 * generations;

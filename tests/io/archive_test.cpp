@@ -197,7 +197,7 @@ TEST(Archive, FailedRunIsStoredWithItsMessage) {
   TempDir dir("fail");
   RunRecord r;
   r.run_id = "SD.JT.de.m3.s2";
-  r.cell = {"SD", "JT", "pagmo-de", "m3", 2, {}};
+  r.cell = {"SD", "JT", "pagmo-de", "m3", 2, RunRole::Fit, {}, {}};
   r.status = RunStatus::Failed;
   r.message = "motion m3: frame 12 is not finite";
   r.model = "SD";

@@ -85,7 +85,7 @@ TEST_F(GeneraliseFixture, FoldsHoldOutExactlyTheirTargetOrSubject) {
   ASSERT_EQ(plan.fold_fits.size(), 24u);
   for (const SweepCell& c : plan.fold_fits) {
     EXPECT_EQ(c.settings.budget, 40 * static_cast<std::int64_t>(c.group->motions.size()));
-    EXPECT_EQ(c.coordinates.extra.at("role"), "fold");
+    EXPECT_EQ(c.coordinates.role, io::RunRole::Fold);
   }
   // Transfers: every motion once per scheme and model.
   ASSERT_EQ(plan.transfers.size(), 6u * 3 * 2);
@@ -151,7 +151,8 @@ TEST_F(GeneraliseFixture, InterpolatedTargetIsTheInverseSquareDistanceWeightedMe
     Eigen::VectorXd mean = Eigen::VectorXd::Zero(r.best_parameters.size());
     for (size_t i = 0; i < t.sources.size(); ++i) mean += t.weights[i] * reader.run(t.sources[i]).best_parameters;
     EXPECT_LT((r.best_parameters - mean).cwiseAbs().maxCoeff(), 1e-12) << t.run_id;
-    EXPECT_NE(r.cell.extra.at("sources").find(';'), std::string::npos);
+    EXPECT_GT(r.cell.transfer.sources.size(), 1u);
+    EXPECT_EQ(r.cell.transfer.sources.size(), r.cell.transfer.weights.size());
   }
   // A missing source makes the transfer's parameters an error, not a guess.
   std::string error;
@@ -206,8 +207,8 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
   int checked = 0;
   for (const std::string& id : reader.run_ids()) {
     const io::RunRecord t = reader.run(id);
-    if (t.cell.extra.count("role") == 0 || t.cell.extra.at("role") != "transfer") continue;
-    const io::RunRecord source = reader.run(t.cell.extra.at("source_run"));
+    if (t.cell.role != io::RunRole::Transfer) continue;
+    const io::RunRecord source = reader.run(t.cell.transfer.source_run);
     EXPECT_EQ(t.best_parameters, source.best_parameters) << id;
     EXPECT_EQ(t.cell.model, source.cell.model);
     // Independently: the objective of the held-out motion alone, at the source's parameters.
@@ -280,7 +281,7 @@ TEST_F(GeneraliseFixture, AResumedStudyReadsCommittedFitsBackForItsTransfers) {
   int fits = 0;
   for (const std::string& id : ra.run_ids()) {
     const io::RunRecord r = ra.run(id);
-    if (r.cell.extra.count("role") && r.cell.extra.at("role") == "transfer") continue;
+    if (r.cell.role == io::RunRole::Transfer) continue;
     io::commit_run(io::runs_folder(b.output), r, quick);
     ++fits;
   }
