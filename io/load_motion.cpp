@@ -65,6 +65,8 @@ std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOpt
   return out;
 }
 
+std::vector<std::string> motion_formats() { return {"bvh", "amc", "hugmp", "synthetic", "csv"}; }
+
 std::string motion_file_format(const std::string& path) {
   const std::string ext = file_extension(path);
   if (ext != ".bvh" && ext != ".amc" && ext != ".csv")

@@ -55,6 +55,9 @@ std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOpt
 /// The one dispatch of formats: a new format is a reader plus a branch here and in load_any_motion.
 std::string motion_file_format(const std::string& path);
 
+/// The format names motion_file_format returns (and study files accept as a source's format).
+std::vector<std::string> motion_formats();
+
 /// Every arm motion the file holds (one for BVH and AMC; many for a dataset file). Throws IoError
 /// naming the file for an unknown type or malformed content.
 std::vector<Motion> load_any_motion(const std::string& path, const LoadOptions& options = {});

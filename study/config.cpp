@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include <synergy/core/validation.hpp>
+#include <synergy/io/load_motion.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/search/searcher.hpp>
 
@@ -215,10 +216,13 @@ MotionSource parse_source(Table t, const std::string& data_root) {
   MotionSource s;
   s.line = static_cast<long>(t.raw().source().begin.line);
   const auto format = t.string("format");
-  if (!format) t.fail_here(t.qualified("format") + ": missing (hugmp, synthetic, amc, bvh or csv)");
+  const std::vector<std::string> formats = io::motion_formats();
+  std::string known;
+  for (const std::string& f : formats) known += (known.empty() ? "" : ", ") + f;
+  if (!format) t.fail_here(t.qualified("format") + ": missing (" + known + ")");
   s.format = *format;
-  if (s.format != "hugmp" && s.format != "synthetic" && s.format != "amc" && s.format != "bvh" && s.format != "csv")
-    t.fail(*t.get("format"), "format", "unknown format '" + s.format + "' (hugmp, synthetic, amc, bvh or csv)");
+  if (std::find(formats.begin(), formats.end(), s.format) == formats.end())
+    t.fail(*t.get("format"), "format", "unknown format '" + s.format + "' (" + known + ")");
   const auto path = t.string("path");
   if (!path) t.fail_here(t.qualified("path") + ": missing");
   s.path = resolve_path(data_root, *path);

@@ -7,4 +7,5 @@ synergy_add_test(synergy_study_tests
     sweep_test.cpp
     generalise_test.cpp
     replay_test.cpp
+    extension_test.cpp
   LIBS study)

@@ -1,0 +1,128 @@
+// Extending synergy from the user's own code (docs/extending.md): a synergy model and a searcher
+// with options, registered here and nowhere in the library, named by a study file, run through
+// the sweep, stored in the archive and replayed.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/search/searcher.hpp>
+#include <synergy/study/replay.hpp>
+#include <synergy/study/sweep.hpp>
+#include "tests/test_support.hpp"
+
+namespace synergy::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A one-parameter model the library does not have: every DoF's update scaled by g·(1 − e^(−t/τ))
+/// with a fixed τ = 0.2 s (a first-order onset instead of the paper's sigmoid).
+class OnsetModel final : public SynergyModel {
+ public:
+  std::string name() const override { return "UserOnset"; }
+  int parameter_count(int) const override { return 1; }
+  void bounds(int, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const override {
+    lower = Eigen::VectorXd::Constant(1, -5.0);
+    upper = Eigen::VectorXd::Constant(1, 5.0);
+  }
+  std::vector<std::string> parameter_names(int) const override { return {"g"}; }
+  Params neutral(int) const override { return Params::Constant(1, 1.0); }
+  void apply(double t, const VectorQ&, const VectorQ& dtheta, const Params& p, VectorQ& out) const override {
+    out = (p[0] * (1.0 - std::exp(-t / 0.2))) * dtheta;
+  }
+};
+
+/// A searcher with one option: evaluate `grid` evenly spaced gains and keep the best.
+struct GridOptions {
+  int grid = 5;
+  std::string validate() const { return check_option_ranges(*this); }
+};
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, GridOptions>
+void describe_options(V& v, O& o) {
+  v.integer(o.grid, {"grid", "", "values tried for the first parameter", Range::closed(2, 1000)});
+}
+
+class GridSearcher final : public search::Searcher {
+ public:
+  explicit GridSearcher(GridOptions o) : options_(o) {}
+  std::string name() const override { return "user_grid"; }
+  search::FitSummary fit(search::Engine& engine, search::Evaluator& evaluator,
+                         const search::SearchSettings&) override {
+    const search::Objective& objective = evaluator.objective();
+    search::FitSummary s;
+    s.searcher = name();
+    s.best_score = std::numeric_limits<double>::infinity();
+    std::vector<double> per(static_cast<size_t>(objective.num_references()));
+    for (int i = 0; i < options_.grid; ++i) {
+      Params p = objective.lower();
+      p[0] = objective.lower()[0] + (objective.upper()[0] - objective.lower()[0]) * i / (options_.grid - 1);
+      const double score = engine.execute([&] { return evaluator.score(p, per.data()); });
+      s.evaluations += objective.num_references();
+      if (score < s.best_score) {
+        s.best_score = score;
+        s.best_params = p;
+      }
+    }
+    s.best_distance = s.best_score / objective.num_references();
+    s.history.push_back({s.best_score, s.best_score, s.best_score, 0.0, 0.0, s.evaluations});
+    return s;
+  }
+
+ private:
+  GridOptions options_;
+};
+
+TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
+  register_synergy_model("UserOnset", [] { return std::make_unique<OnsetModel>(); });
+  search::register_searcher("user_grid",
+                            search::searcher_entry<GridOptions>(
+                                "tries evenly spaced gains", [](const GridOptions& o) {
+                                  return std::make_unique<GridSearcher>(o);
+                                }));
+  const fs::path dir = fs::path(::testing::TempDir()) / ("extension_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  prep::SyntheticReachingOptions o;
+  o.subjects = 1;
+  {
+    std::ofstream out(dir / "reaching.csv");
+    prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
+  }
+  std::ofstream(dir / "user.toml") << "[study]\nname = \"user\"\noutput = \"user.h5\"\n[[sources]]\n"
+                                      "format = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1]\n"
+                                      "[fit]\nbudget = 100\n[sweep]\nmodels = [\"UserOnset\", \"SA\"]\n"
+                                      "searchers = [\"user_grid\"]\n[searcher.user_grid]\ngrid = 7\n";
+  const StudyConfig study = read_study((dir / "user.toml").string());
+  EXPECT_EQ(study.searcher_options.at("user_grid").at("grid"), OptionValue(std::int64_t{7}));
+  run_sweep(study, resolve_training_groups(study), {});
+  const io::ArchiveReader reader(study.output);
+  ASSERT_EQ(reader.run_ids().size(), 2u);
+  for (const std::string& id : reader.run_ids()) {
+    const io::RunRecord run = reader.run(id);
+    EXPECT_EQ(run.status, io::RunStatus::Ok) << run.message;
+    EXPECT_EQ(run.cell.searcher, "user_grid");
+    EXPECT_EQ(run.evaluations, 7) << id;  // the study's option reached the searcher
+    EXPECT_TRUE(replay_run(run).bit_identical) << id;  // the archive names the user's model
+  }
+  EXPECT_TRUE(reader.has_run("P01_trial1_target1.UserOnset.JT.user_grid.s1"));
+  // The option is checked against the user's description like any built-in's.
+  std::ofstream(dir / "bad.toml") << "[study]\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
+                                     "[searcher.user_grid]\ngrid = 1\n";
+  try {
+    read_study((dir / "bad.toml").string());
+    ADD_FAILURE() << "grid = 1 accepted";
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:6: searcher.user_grid.grid: 1: must be in [2, 1000]"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace synergy::study
