@@ -6,6 +6,7 @@
 #include "apps/cli_common.hpp"
 #include <synergy/core/controller.hpp>
 #include <synergy/search/searcher.hpp>
+#include <synergy/study/config.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -55,6 +56,9 @@ void run(const OptionsArgs& a) {
            "reads study files (`docs/study.md`), writes and reads the archive (`docs/archive.md`) and "
            "defines the command line's flags (`--jt-gain` for `jt_gain`). Units are SI; `1` marks a "
            "fraction. *study*: whether a study file may set it.\n\n";
+  table(out, a.markdown, "[fit]: the fit settings",
+        "A study's own options (`study/config.hpp`); `synergy fit` takes them as flags.",
+        option_specs<study::StudyConfig>());
   table(out, a.markdown, "[ik]: IK optimisers", "`IkOptions` (`core/ik_optimiser.hpp`); archive group `ik/`.",
         option_specs<IkOptions>());
   table(out, a.markdown, "[controller]: the controller",

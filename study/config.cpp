@@ -318,19 +318,7 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
     c.sources.push_back(parse_source(Table(*n.as_table(), file, "sources"), c.data_root));
   }
   // [fit]
-  if (const toml::table* t = top.table("fit")) {
-    Table f(*t, file, "fit");
-    if (auto v = f.string("grouping")) {
-      if (*v == "motion") c.grouping = Grouping::Motion;
-      else if (*v == "subject") c.grouping = Grouping::Subject;
-      else if (*v == "target") c.grouping = Grouping::Target;
-      else if (*v == "all") c.grouping = Grouping::All;
-      else f.fail(*f.get("grouping"), "grouping", "expected motion, subject, target or all, got '" + *v + "'");
-    }
-    if (auto v = f.integer("budget", 1, 1'000'000'000)) c.budget = *v;
-    if (auto v = f.integer("population", 0, 100000)) c.population = static_cast<int>(*v);
-    f.finish();
-  }
+  if (const toml::table* t = top.table("fit")) parse_options(Table(*t, file, "fit"), c);
   // [sweep]
   if (const toml::table* t = top.table("sweep")) {
     Table s(*t, file, "sweep");
@@ -517,6 +505,8 @@ std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& 
     if (!a.count(key)) return key + ": not set in the archive, " + value + " now";
   return {};
 }
+
+std::string StudyConfig::validate() const { return check_option_ranges(*this); }
 
 std::string SweepPoint::id() const { return model + "." + ik + "." + searcher + ".s" + std::to_string(seed); }
 

@@ -107,6 +107,9 @@ struct StudyConfig {
   /// overrides as comment lines.
   std::string resolved_toml() const;
 
+  /// Empty when the [fit] settings are within their ranges (describe_options below).
+  std::string validate() const;
+
   /// Everything that decides how a run is made, as "table.key" → value: the master seed, the
   /// sources and their selections (paths relative to the data root), [fit], [generalise],
   /// [searcher.*], [ik], [controller] and [arm]. Not the study's name, output or data root, and not
@@ -117,6 +120,19 @@ struct StudyConfig {
 /// Empty when `current` makes every run as `recorded` did (equal run_settings), otherwise the
 /// first difference: "fit.budget: 3000 in the archive, 4000 now".
 std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& current);
+
+/// A study's own options, its [fit] table (core/options.hpp): the fit settings every cell shares.
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, StudyConfig>
+void describe_options(V& v, O& c) {
+  static constexpr const char* groupings[] = {"motion", "subject", "target", "all"};
+  v.choice(c.grouping, {"grouping", "", "which motions are fitted together: each alone, per subject, per target, or all"},
+           groupings);
+  v.integer(c.budget, {"budget", "evaluations", "evaluations per training motion: a fit on n motions gets n times this",
+                       Range::closed(1, 1e9)});
+  v.integer(c.population, {"population", "", "population size of every searcher (0: each searcher's own option)",
+                           Range::closed(0, 100000)});
+}
 
 /// One point of a study's sweep axes ([sweep] models × ik × searchers × seeds): what a cell fits
 /// besides its training group. Its run id part is "MODEL.IK.SEARCHER.sSEED".

@@ -84,9 +84,9 @@ void expect_error(const std::string& text, const std::string& fragment) {
 TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
   const std::string base = kMinimal;
   expect_error(base + "[fit]\nbudgte = 3\n", "bad.toml:9: fit.budgte: unknown key");
-  expect_error(base + "[fit]\nbudget = -3\n", "bad.toml:9: fit.budget: -3 is outside");
+  expect_error(base + "[fit]\nbudget = -3\n", "bad.toml:9: fit.budget: -3: must be in [1, 1e+09]");
   expect_error(base + "[fit]\nbudget = \"many\"\n", "bad.toml:9: fit.budget: expected an integer");
-  expect_error(base + "[fit]\ngrouping = \"day\"\n", "bad.toml:9: fit.grouping: expected motion, subject, target or all");
+  expect_error(base + "[fit]\ngrouping = \"day\"\n", "bad.toml:9: fit.grouping: 'day' is not one of motion, subject, target, all");
   expect_error(base + "[sweep]\nmodels = [\"SA\", \"SZ\"]\n", "bad.toml:9: sweep.models: unknown synergy model 'SZ'");
   expect_error(base + "[sweep]\nik = [\"JT\", \"XX\"]\n", "bad.toml:9: sweep.ik: unknown IK optimiser 'XX'");
   expect_error(base + "[sweep]\nmodels = []\n", "an axis is empty");
