@@ -7,11 +7,13 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "apps/cli_common.hpp"
 #include <synergy/core/errors.hpp>
+#include <synergy/io/text_file.hpp>
 #include <synergy/study/report.hpp>
 
 extern char** environ;
@@ -23,7 +25,9 @@ struct ReportArgs {
   std::string archive;
   bool csv = false, json = false;
   std::string versus = "SC";
+  std::string ik = "JT";
   std::string plots;
+  std::string speed_csv;
 };
 
 /// The figure script: beside the sources (SYNERGY_SCRIPTS_DIR at build time) or $SYNERGY_SCRIPTS_DIR.
@@ -42,12 +46,31 @@ void run(const ReportArgs& a) {
   if (a.csv) study::write_report_csv(std::cout, rep);
   else if (a.json) study::write_report_json(std::cout, rep);
   else study::write_report_text(std::cout, rep);
+  if (!a.speed_csv.empty() || !a.plots.empty()) {
+    // The speed profiles of Fig. 5, by the one definition (core/speed_profile.hpp).
+    const study::SpeedProfiles profiles = study::speed_profiles(reader, a.ik, a.versus);
+    const auto write = [](const std::string& path, const auto& writer) {
+      std::ostringstream text;
+      writer(text);
+      io::write_text_file_atomic(path, text.str());
+    };
+    if (!a.speed_csv.empty())
+      write(a.speed_csv, [&](std::ostream& o) { study::write_speed_table_csv(o, profiles); });
+    if (!a.plots.empty() && profiles.motions > 0) {
+      std::filesystem::create_directories(a.plots);
+      write((std::filesystem::path(a.plots) / "speed_profiles.csv").string(),
+            [&](std::ostream& o) { study::write_speed_table_csv(o, profiles); });
+      write((std::filesystem::path(a.plots) / "speed_series.csv").string(),
+            [&](std::ostream& o) { study::write_speed_series_csv(o, profiles); });
+    }
+    if (!a.csv && !a.json) study::write_speed_summary(std::cout, profiles);
+  }
   if (!a.plots.empty()) {
     const std::string script = plot_script();
     if (!std::filesystem::exists(script)) throw UsageError("--plots: figure script not found: " + script);
     // No shell: the script and its arguments go to posix_spawn as a vector, so no archive or
     // folder name is ever interpreted.
-    const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, a.plots, "--versus", a.versus};
+    const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, a.plots, "--versus", a.versus, "--ik", a.ik};
     std::vector<char*> argv;
     for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
     argv.push_back(nullptr);
@@ -74,6 +97,9 @@ void add_report_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "JSON on standard output");
   cmd->add_option("--versus", args->versus, "Model that raw SA is compared with (tables and figures)")
       ->capture_default_str();
+  cmd->add_option("--ik", args->ik, "Optimiser of the speed profiles and the model figures")->capture_default_str();
+  cmd->add_option("--speed-csv", args->speed_csv,
+                  "Write the hand speed profile table (correlation with the captured profile, reach peaks) as CSV");
   cmd->add_option("--plots", args->plots, "Also write PNG figures into this folder (needs python3-h5py, matplotlib)");
   cmd->callback([args] { run(*args); });
 }

@@ -7,6 +7,7 @@ synergy_library(core
     synergy_model.cpp
     task.cpp
     options.cpp
+    speed_profile.cpp
     motion.cpp
     distance.cpp
     controller.cpp

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures of a synergy study from its HDF5 archive (layout: docs/archive.md).
 
-    /usr/bin/python3 scripts/plot_results.py ARCHIVE OUTDIR [--versus SC] [--ik JT]
+    synergy report ARCHIVE --plots OUTDIR [--versus SC] [--ik JT]     (runs this script)
 
 Writes PNG files into OUTDIR:
   fig3_models.png       mean distance per synergy model with min-max range (paper Fig. 3)
@@ -9,8 +9,10 @@ Writes PNG files into OUTDIR:
   fig5_speed.png        hand speed over time: captured, SA and the chosen model, four motions (Fig. 5)
   fig6_skeleton.png     captured and synthesised arm at a few frames, side and front views (Fig. 6)
   fig7_generalisation.png  generalisation studies only: own fit vs each transfer scheme, per model
-and speed_profiles.csv: per motion, correlation of each model's hand speed profile with the
-captured one, and the time and height of the speed peak of its first sub-movement (the reach).
+Fig. 5 plots OUTDIR/speed_series.csv, which `synergy report --plots` writes beside
+speed_profiles.csv (per motion, the correlation of each model's hand speed profile with the
+captured one and the reach's speed peak): the hand speed profile is defined once, in C++
+(core/speed_profile.hpp).
 
 Debian's python3-h5py, python3-matplotlib and python3-numpy live under /usr/bin/python3; use that
 interpreter (another python3 may come first on PATH). Figures whose runs are missing are skipped.
@@ -83,17 +85,6 @@ def end_effector(motion_group):
     return pos[:, roles.index("end_effector"), :], float(motion_group.attrs["rate_hz"])
 
 
-def speed(points, rate):
-    """Central differences (one-sided at the ends), m/s, as core::end_effector_speed."""
-    n = len(points)
-    v = np.zeros(n)
-    for f in range(n):
-        a, b = max(f - 1, 0), min(f + 1, n - 1)
-        if b > a:
-            v[f] = np.linalg.norm(points[b] - points[a]) * rate / (b - a)
-    return v
-
-
 def fig_models(arc, ik, out):
     by_model = {}
     for _, g in arc.ok_runs():
@@ -148,58 +139,23 @@ def synthesis_motion(run_group):
     return text(s.attrs["motion_id"]), s["motion"]
 
 
-def speed_profiles(arc, ik, versus):
-    """{training_set: {"captured": (t, v), "SA": (t, v), versus: (t, v)}}"""
+def speed_profiles(outdir, versus):
+    """{training_set: {"captured": (t, v), "SA": (t, v), versus: (t, v), "target": ...}} from the
+    speed_series.csv that `synergy report --plots` writes: the hand speed profile is defined once,
+    in C++ (core/speed_profile.hpp)."""
+    path = os.path.join(outdir, "speed_series.csv")
+    if not os.path.exists(path):
+        return {}
     sets = {}
-    for _, g in arc.ok_runs():
-        m = cell(g, "model")
-        if cell(g, "ik") != ik or m not in ("SA", versus):
-            continue
-        mid, motion = synthesis_motion(g)
-        if mid not in arc.motions:
-            continue
-        entry = sets.setdefault(cell(g, "training_set"), {})
-        entry["target"] = cell(g, "target", "")
-        if "captured" not in entry:
-            ee, rate = end_effector(arc.motions[mid])
-            entry["captured"] = (np.arange(len(ee)) / rate, speed(ee, rate))
-            entry["id"] = mid
-            begins = g["syntheses"]["0"]["begin_frames"][()]
-            # The first sub-movement (the reach) ends where the second begins (reach + return tasks).
-            entry["reach_end"] = int(begins[1]) if len(begins) > 1 and begins[1] > 0 else len(ee)
-        ee, rate = end_effector(motion)
-        entry[m] = (np.arange(len(ee)) / rate, speed(ee, rate))
-    return {k: v for k, v in sets.items() if "SA" in v and versus in v}
-
-
-def write_speed_table(profiles, versus, out):
-    """Per motion and model: correlation of the hand speed with the captured one over the whole
-    motion, and the time and height of the speed peak of the first sub-movement (the reach)."""
-    rows = ["training_set,model,correlation_with_captured,reach_peak_time_s,reach_peak_speed_m_s,"
-            "captured_reach_peak_time_s,captured_reach_peak_speed_m_s"]
-    closer = 0
-    summary = {m: [] for m in ("captured", "SA", versus)}
-    for key, p in sorted(profiles.items()):
-        tc, vc = p["captured"]
-        end = p["reach_end"]
-        corr = {}
-        cap_peak = int(np.argmax(vc[:end]))
-        summary["captured"].append((tc[cap_peak], vc[cap_peak], 1.0))
-        for m in ("SA", versus):
-            t, v = p[m]
-            n = min(len(v), len(vc))
-            corr[m] = float(np.corrcoef(v[:n], vc[:n])[0, 1]) if np.std(v[:n]) > 0 else float("nan")
-            peak = int(np.argmax(v[:min(end, len(v))]))
-            summary[m].append((t[peak], v[peak], corr[m]))
-            rows.append(f"{key},{m},{corr[m]:.6f},{t[peak]:.4f},{v[peak]:.6f},{tc[cap_peak]:.4f},{vc[cap_peak]:.6f}")
-        closer += corr[versus] > corr["SA"]
-    with open(out, "w") as f:
-        f.write("\n".join(rows) + "\n")
-    for m, vals in summary.items():
-        a = np.array(vals)
-        print(f"speed profiles: {m:>8}: reach peak at {a[:, 0].mean():.3f} s, {a[:, 1].mean():.3f} m/s"
-              + ("" if m == "captured" else f", correlation with captured {a[:, 2].mean():.3f}") + " (means)")
-    return closer, len(profiles)
+    with open(path) as f:
+        next(f)
+        for line in f:
+            key, target, curve, _, t, v = line.rstrip("\n").split(",")
+            entry = sets.setdefault(key, {"target": target})
+            ts, vs = entry.setdefault(curve, ([], []))
+            ts.append(float(t))
+            vs.append(float(v))
+    return {k: v for k, v in sets.items() if "SA" in v and versus in v and "captured" in v}
 
 
 def fig_speed(profiles, versus, out):
@@ -315,12 +271,11 @@ def main():
               fig_optimisers(arc, a.versus, os.path.join(a.outdir, "fig4_optimisers.png"))):
         if f:
             written.append(f)
-    profiles = speed_profiles(arc, a.ik, a.versus)
+    profiles = speed_profiles(a.outdir, a.versus)
     if profiles:
-        closer, total = write_speed_table(profiles, a.versus, os.path.join(a.outdir, "speed_profiles.csv"))
-        written.append(os.path.join(a.outdir, "speed_profiles.csv"))
-        print(f"speed profiles: {a.versus} closer to the captured profile than SA in {closer} of {total} motions")
         written.append(fig_speed(profiles, a.versus, os.path.join(a.outdir, "fig5_speed.png")))
+    else:
+        print("plot_results: no speed_series.csv (written by synergy report --plots): Fig. 5 skipped")
     f = fig_skeleton(arc, a.ik, a.versus, os.path.join(a.outdir, "fig6_skeleton.png"))
     if f:
         written.append(f)

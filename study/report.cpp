@@ -301,4 +301,94 @@ void write_report_json(std::ostream& out, const Report& rep) {
   out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
 }
 
+SpeedProfiles speed_profiles(const io::ArchiveReader& archive, const std::string& ik, const std::string& versus) {
+  SpeedProfiles out;
+  out.versus = versus;
+  out.ik = ik;
+  std::map<std::string, std::map<std::string, SpeedProfiles::Row>> sets;  // training set → model → row
+  for (const std::string& id : archive.run_ids()) {
+    const io::RunSummary s = archive.summary(id);
+    if (s.status != io::RunStatus::Ok || s.cell.role != io::RunRole::Fit || s.cell.ik != ik) continue;
+    if (s.cell.model != "SA" && s.cell.model != versus) continue;
+    auto& models = sets[s.cell.training_set];
+    if (models.count(s.cell.model)) continue;  // the first seed or searcher
+    const io::RunRecord run = archive.run(id);
+    if (run.syntheses.size() != 1 || !archive.has_motion(run.syntheses[0].motion_id)) continue;
+    const io::SynthesisRecord& syn = run.syntheses[0];
+    const Motion captured = archive.motion(syn.motion_id).motion;
+    SpeedProfiles::Row r;
+    r.training_set = s.cell.training_set;
+    r.model = s.cell.model;
+    r.motion_id = syn.motion_id;
+    const auto target = s.cell.extra.find("target");
+    if (target != s.cell.extra.end()) r.target = target->second;
+    r.speed = hand_speed_profile(syn.motion);
+    r.captured = hand_speed_profile(captured);
+    r.rate_hz = syn.rate_hz;
+    // The reach ends where the second sub-movement begins (reach + return tasks).
+    const int reach_end = syn.task.targets.size() > 1 && syn.task.targets[1].begin_frame > 0
+                              ? syn.task.targets[1].begin_frame - 1
+                              : -1;
+    r.correlation = speed_correlation(r.speed, r.captured);
+    r.peak = speed_peak(r.speed, syn.rate_hz, 0, reach_end);
+    r.captured_peak = speed_peak(r.captured, captured.rate_hz, 0, reach_end);
+    models[r.model] = std::move(r);
+  }
+  for (auto& [set, models] : sets) {
+    if (!models.count("SA") || !models.count(versus) || versus == "SA") continue;
+    ++out.motions;
+    const double a = models.at("SA").correlation, b = models.at(versus).correlation;
+    out.closer += std::isfinite(b) && (!std::isfinite(a) || b > a);
+    out.rows.push_back(std::move(models.at("SA")));
+    out.rows.push_back(std::move(models.at(versus)));
+  }
+  return out;
+}
+
+void write_speed_table_csv(std::ostream& out, const SpeedProfiles& p) {
+  out << "training_set,model,motion_id,target,correlation_with_captured,reach_peak_time_s,reach_peak_speed_m_s,"
+         "captured_reach_peak_time_s,captured_reach_peak_speed_m_s\n";
+  for (const auto& r : p.rows)
+    out << r.training_set << ',' << r.model << ',' << r.motion_id << ',' << r.target << ',' << csv_number(r.correlation)
+        << ',' << csv_number(r.peak.time_s) << ',' << csv_number(r.peak.speed) << ','
+        << csv_number(r.captured_peak.time_s) << ',' << csv_number(r.captured_peak.speed) << '\n';
+}
+
+void write_speed_series_csv(std::ostream& out, const SpeedProfiles& p) {
+  out << "training_set,target,curve,frame,time_s,speed_m_s\n";
+  for (size_t i = 0; i < p.rows.size(); ++i) {
+    const auto& r = p.rows[i];
+    const auto curve = [&](const std::string& name, const Eigen::VectorXd& v) {
+      for (Eigen::Index f = 0; f < v.size(); ++f)
+        out << r.training_set << ',' << r.target << ',' << name << ',' << f << ',' << csv_number(static_cast<double>(f) / r.rate_hz) << ','
+            << csv_number(v[f]) << '\n';
+    };
+    if (i % 2 == 0) curve("captured", r.captured);
+    curve(r.model, r.speed);
+  }
+}
+
+void write_speed_summary(std::ostream& out, const SpeedProfiles& p) {
+  if (p.motions == 0) return;
+  out << "speed profiles: " << p.versus << " closer to the captured profile than SA in " << p.closer << " of "
+      << p.motions << " motions (" << p.ik << ")\n";
+  for (const std::string& model : {std::string("captured"), std::string("SA"), p.versus}) {
+    double t = 0, v = 0, c = 0;
+    int n = 0;
+    for (const auto& r : p.rows) {
+      if (model == "captured" ? r.model != "SA" : r.model != model) continue;
+      const SpeedPeak& peak = model == "captured" ? r.captured_peak : r.peak;
+      t += peak.time_s;
+      v += peak.speed;
+      c += model == "captured" ? 1.0 : r.correlation;
+      ++n;
+    }
+    char line[200];
+    std::snprintf(line, sizeof line, "speed profiles: %8s: reach peak at %.3f s, %.3f m/s%s (means)\n", model.c_str(),
+                  t / n, v / n,
+                  model == "captured" ? "" : (", correlation with captured " + std::to_string(c / n).substr(0, 5)).c_str());
+    out << line;
+  }
+}
+
 }  // namespace synergy::study

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <synergy/core/speed_profile.hpp>
 #include <synergy/io/archive.hpp>
 
 namespace synergy::study {
@@ -53,6 +54,33 @@ struct Report {
 /// tables; generalisation transfers in their own table; fold fits only counted); `versus` is the model raw SA is compared with.
 /// Models are ordered SA, SB, SC, SD, then the others alphabetically.
 Report build_report(const std::vector<io::RunSummary>& runs, const std::string& versus = "SC");
+
+/// The hand speed profiles (core/speed_profile.hpp) of the paper's Fig. 5: per training set with
+/// per-motion fits of SA and of `versus` under optimiser `ik` (single-synthesis runs), the
+/// correlation of each model's profile with the captured one over the whole motion and the peak
+/// of the first sub-movement (the reach: up to the frame the second target begins).
+struct SpeedProfiles {
+  struct Row {
+    std::string training_set, model, motion_id, target;
+    double correlation = 0;            ///< with the captured profile
+    SpeedPeak peak, captured_peak;     ///< of the reach
+    Eigen::VectorXd speed, captured;   ///< m/s per frame
+    double rate_hz = 100.0;
+  };
+  std::string versus, ik;
+  std::vector<Row> rows;  ///< SA then `versus` for each training set, sets sorted
+  int motions = 0;        ///< training sets with both models
+  int closer = 0;         ///< of which `versus` correlates better with the captured profile than SA
+};
+SpeedProfiles speed_profiles(const io::ArchiveReader& archive, const std::string& ik, const std::string& versus);
+
+/// speed_profiles.csv: one row per training set and model (numbers exact, SI units).
+void write_speed_table_csv(std::ostream& out, const SpeedProfiles& profiles);
+/// speed_series.csv: the profiles themselves, one row per training set, curve and frame
+/// (curve = captured or the model), for the figures.
+void write_speed_series_csv(std::ostream& out, const SpeedProfiles& profiles);
+/// The summary lines ("speed profiles: SC closer to the captured profile than SA in 13 of 14 motions").
+void write_speed_summary(std::ostream& out, const SpeedProfiles& profiles);
 
 void write_report_text(std::ostream& out, const Report& report);
 void write_report_csv(std::ostream& out, const Report& report);

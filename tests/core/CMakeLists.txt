@@ -9,6 +9,7 @@ synergy_add_test(synergy_core_tests
     synergy_model_test.cpp
     controller_test.cpp
     distance_test.cpp
+    speed_profile_test.cpp
   LIBS core orocos-kdl)
 
 # A separate binary: it replaces the global operator new to count allocations.
