@@ -59,9 +59,11 @@ void replay(const ReplayArgs& a) {
                            {"syntheses", std::move(items)}});
   } else {
     for (const study::SynthesisReplay& s : r.syntheses) {
-      std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %.9g cm (stored %.9g cm)\n",
+      char recomputed[32] = "n/a (no captured motion)";
+      if (s.distance >= 0) std::snprintf(recomputed, sizeof recomputed, "%.9g cm", s.distance * 100.0);
+      std::printf("%s  motion %s: %d frames, max |Δx| %.3g m, max |ΔΘ| %.3g rad, %s, distance %s (stored %.9g cm)\n",
                   run.run_id.c_str(), s.motion_id.c_str(), s.frames, s.max_position_diff, s.max_angle_diff,
-                  s.bit_identical ? "bit-identical" : "differs", s.distance * 100.0, s.stored_distance * 100.0);
+                  s.bit_identical ? "bit-identical" : "differs", recomputed, s.stored_distance * 100.0);
     }
   }
   if (!r.within(a.tolerance)) {
