@@ -1,5 +1,9 @@
 // synergy: the command-line tool. Subcommands are defined in cmd_*.cpp. Every error prints one line
 // on stderr; the exit code says which kind it was (docs/cli.md).
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include <synergy/build_info.hpp>
@@ -8,7 +12,34 @@
 #include <synergy/core/errors.hpp>
 #include <synergy/io/text_file.hpp>
 
+/// Parses and runs the command; returns its exit code (docs/cli.md).
+static int run_command(CLI::App& app, int argc, char** argv);
+
+namespace {
+
+volatile std::sig_atomic_t pipe_closed = 0;
+extern "C" void on_sigpipe(int) { pipe_closed = 1; }
+
+/// Standard output is checked once, at the end: a full disk or a closed file (`> /dev/full`) is a
+/// failure (exit 1) unless the command failed already; a reader that went away (`| head`) is a
+/// normal end.
+int checked_exit(int code) {
+  std::cout.flush();
+  const bool stream_failed = !std::cout;
+  errno = 0;
+  const bool flush_failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!stream_failed && !flush_failed) return code;
+  if (pipe_closed || errno == EPIPE) return code;
+  std::cerr << "synergy: cannot write standard output" << (errno ? std::string(": ") + std::strerror(errno) : "")
+            << "\n";
+  return code == 0 ? 1 : code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  // A reader that closes the pipe ends the output quietly (EPIPE noted), not with a signal.
+  std::signal(SIGPIPE, on_sigpipe);
   CLI::App app{"synergy: learn how people coordinate their arm joints, and reproduce it"};
   app.set_version_flag("--version", std::string("synergy ") + synergy::build_info::kVersion + " (" +
                                         synergy::build_info::kGitCommit +
@@ -26,6 +57,10 @@ int main(int argc, char** argv) {
   synergy::cli::add_export_command(app);
   synergy::cli::add_options_command(app);
   // Exit codes (docs/cli.md): 0 success; 1 the command ran and failed; 2 bad input; 3 internal error.
+  return checked_exit(run_command(app, argc, argv));
+}
+
+static int run_command(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

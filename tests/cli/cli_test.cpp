@@ -1,9 +1,12 @@
 // The synergy command line as a user meets it: help, version, errors as one line with exit 2.
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include <map>
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
@@ -50,6 +53,19 @@ TEST(Cli, TheOptionsPageIsGeneratedFromTheDescriptions) {
   const auto bad = run_synergy("synthesize --target 0.4,0,0 --jt-gain -1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("must be > 0"), std::string::npos) << bad.err;
+}
+
+TEST(Cli, StandardOutputErrorsAreFailuresButAClosedPipeIsNot) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  // A full disk (or any write error) on standard output: one line, exit code 1.
+  const auto full = run_synergy("options > /dev/full");
+  EXPECT_EQ(full.exit_code, 1);
+  EXPECT_NE(full.err.find("cannot write standard output"), std::string::npos) << full.err;
+  // A reader that goes away early (| head) is a normal end, not a signal.
+  const std::string piped = std::string("/bin/bash -c '") + SYNERGY_EXE +
+                           " dataset generate --subjects 1 --out - | head -c 10 > /dev/null; exit ${PIPESTATUS[0]}'";
+  const int status = std::system(piped.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
 }
 
 TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
