@@ -1,6 +1,7 @@
 // synergy report: the paper's tables from an archive, as text, CSV or JSON; figures with --plots.
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
@@ -75,9 +76,14 @@ void run(const ReportArgs& a) {
     for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
     argv.push_back(nullptr);
     std::cout.flush();
+    // The script's messages go to standard error: standard output is the report (maybe --csv).
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
     pid_t pid = 0;
-    if (const int rc = ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ); rc != 0)
-      throw Failure("--plots: cannot run /usr/bin/python3: " + std::string(std::strerror(rc)));
+    const int rc = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) throw Failure("--plots: cannot run /usr/bin/python3: " + std::string(std::strerror(rc)));
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
