@@ -1,7 +1,6 @@
 #include <synergy/study/sweep.hpp>
 
-#include <synergy/core/errors.hpp>
-
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -13,14 +12,12 @@
 #include <stdexcept>
 #include <thread>
 
-
-#include <synergy/study/generalise.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
-#include <synergy/search/annealer.hpp>
+#include <synergy/core/errors.hpp>
 #include <synergy/search/objective.hpp>
 #include <synergy/search/parallel.hpp>
-#include <synergy/search/pagmo_searchers.hpp>
+#include <synergy/study/generalise.hpp>
 
 namespace synergy::study {
 namespace {
@@ -34,7 +31,6 @@ std::uint64_t hash_id(const std::string& s) {
   }
   return h;
 }
-
 
 }  // namespace
 
