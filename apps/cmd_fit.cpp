@@ -1,9 +1,9 @@
-// synergy fit: learn a synergy model's parameters from motions. It builds an in-memory study (one
-// source per --motion file, every motion in one group, one cell) and runs it through the same
-// runner as `synergy sweep` (study/sweep.hpp), so a fit retargets, names, seeds, budgets and
-// archives exactly as a study does: the arm from the motions' median segment lengths (or --chain,
-// --arm-lengths), Θ0 fitted to each motion's first frame (or its stored angles, or --start-deg),
-// the budget per training motion, run id fit.MODEL.IK.SEARCHER.sSEED.
+// synergy fit: learn a synergy model's parameters from motions. A one-cell study (study/fit.hpp,
+// the same one the Python package's synergy.fit runs) through the runner of `synergy sweep`, so a
+// fit retargets, names, seeds, budgets and archives exactly as a study does: the arm from the
+// motions' median segment lengths (or --chain, --arm-lengths), Θ0 fitted to each motion's first
+// frame (or its stored angles, or --start-deg), the budget per training motion, run id
+// fit.MODEL.IK.SEARCHER.sSEED.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -20,7 +20,7 @@
 #include <synergy/io/archive.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/search/searcher.hpp>
-#include <synergy/study/sweep.hpp>
+#include <synergy/study/fit.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -48,8 +48,8 @@ struct FitArgs {
   std::string command;  // the command line, for provenance
 };
 
-/// The in-memory study of a fit.
-study::StudyConfig fit_study(const FitArgs& a) {
+/// The fit request of the command line (the library checks the rest, naming the field).
+study::FitRequest fit_request(const FitArgs& a) {
   if (a.budget < 1) throw UsageError("--budget: " + std::to_string(a.budget) + ": must be >= 1 evaluation");
   if (a.threads < 0) throw UsageError("--threads: " + std::to_string(a.threads) + ": must be >= 0 (0 = all cores)");
   try {
@@ -59,82 +59,56 @@ study::StudyConfig fit_study(const FitArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  study::StudyConfig c;
-  c.name = "fit";
-  c.file = "synergy fit";
-  c.text = a.command;
-  c.base_dir = c.data_root = fs::current_path().string();
-  c.output = a.archive.empty() ? std::string() : fs::absolute(a.archive).lexically_normal().string();
-  c.seed = 1;
-  c.seeds = {a.seed};
-  for (const std::string& path : a.motions) {
-    study::MotionSource s;
-    s.format = io::motion_file_format(path);
-    s.path = fs::absolute(path).lexically_normal().string();
-    s.right_arm = !a.chain.left;
-    if (!a.subject.empty()) s.select.subjects = {a.subject};
-    if (a.task >= 0) s.select.tasks = {a.task};
-    if (a.repetition >= 0) s.select.repetitions = {a.repetition};
-    if (a.motion_id >= 0) s.select.motion_ids = {a.motion_id};
-    if (!a.kind.empty()) s.select.kinds = {a.kind};
-    if (!a.to.empty()) s.select.targets = {a.to};
-    s.select.limit = a.limit;
-    c.sources.push_back(std::move(s));
-  }
-  c.grouping = study::Grouping::All;
-  c.all_group_id = "fit";
-  c.models = {a.model};
-  c.iks = {a.ik.name};
-  c.searchers = {a.searcher};
-  c.budget = a.budget;
-  c.population = a.population;
-  c.ik = a.ik.options;
-  c.arm_defaults.right = !a.chain.left;
+  study::FitRequest r;
+  r.command = a.command;
+  r.archive = a.archive;
+  r.motions = a.motions;
+  r.left_arm = a.chain.left;
+  if (!a.subject.empty()) r.select.subjects = {a.subject};
+  if (a.task >= 0) r.select.tasks = {a.task};
+  if (a.repetition >= 0) r.select.repetitions = {a.repetition};
+  if (a.motion_id >= 0) r.select.motion_ids = {a.motion_id};
+  if (!a.kind.empty()) r.select.kinds = {a.kind};
+  if (!a.to.empty()) r.select.targets = {a.to};
+  r.select.limit = a.limit;
+  r.model = a.model;
+  r.ik = a.ik.name;
+  r.ik_options = a.ik.options;
+  r.searcher = a.searcher;
+  r.seed = a.seed;
+  r.budget = a.budget;
+  r.population = a.population;
   if (!a.chain.chain_file.empty() || !a.chain.lengths.empty())
-    c.fixed_chain = std::make_shared<const Chain>(a.chain.build());
+    r.chain = std::make_shared<const Chain>(a.chain.build());
   for (const std::string& t : a.targets) {
     const auto v = parse_list(t, "--target");
     if (v.size() != 3) throw UsageError("--target: expected x,y,z in metres, got '" + t + "'");
-    c.fixed_targets.emplace_back(v[0], v[1], v[2]);
+    r.targets.emplace_back(v[0], v[1], v[2]);
   }
   if (!a.start.empty()) {
     const auto v = parse_list(a.start, "--start-deg");
     VectorQ q(static_cast<Eigen::Index>(v.size()));
     for (size_t k = 0; k < v.size(); ++k) q[static_cast<Eigen::Index>(k)] = v[k] * std::numbers::pi / 180.0;
-    c.fixed_theta0 = q;
+    r.theta0 = q;
   }
-  return c;
+  return r;
 }
 
 void run(const FitArgs& a) {
-  study::StudyConfig c = fit_study(a);
-  const std::vector<study::TrainingGroup> groups = study::resolve_training_groups(c);
-  const study::TrainingGroup& group = groups.at(0);
-  if (c.fixed_theta0 && c.fixed_theta0->size() != group.chain->num_dofs())
-    throw UsageError("--start-deg: the chain has " + std::to_string(group.chain->num_dofs()) + " DoFs, got " +
-                     std::to_string(c.fixed_theta0->size()) + " angles");
-  study::StudyPlan plan = study::plan_study(c, groups);
-  if (!c.output.empty()) {
-    // An archive of independent fits: a cell it already holds gets the next free id.
-    std::error_code ec;
-    if (fs::exists(c.output, ec) || fs::exists(io::runs_folder(c.output), ec)) {
-      const io::ArchiveReader reader(c.output);
-      const std::string base = plan.cells.at(0).run_id;
-      std::string id = base;
-      for (int k = 2; reader.has_run(id); ++k) id = base + "." + std::to_string(k);
-      if (id != base) study::rename_cell(plan, 0, id);
-    }
-  }
   study::SweepOptions opt;
   opt.threads = a.threads;
-  opt.write_archive = !c.output.empty();
-  opt.append = true;
-  std::optional<io::RunRecord> record;
-  opt.on_record = [&record](const io::RunRecord& r) { record = r; };
-  study::run_study(c, plan, opt);
-  if (!record) throw std::logic_error("fit: the runner returned no record");
-  const io::RunRecord& r = *record;
-  if (r.status != io::RunStatus::Ok) throw Failure("fit " + r.run_id + " failed: " + r.message);
+  study::FitOutcome outcome;
+  try {
+    outcome = study::run_fit(fit_request(a), opt);
+  } catch (const InputError& e) {
+    // The one library check that names a flag the CLI spells differently.
+    const std::string m = e.what();
+    if (m.rfind("theta0: ", 0) == 0) throw UsageError("--start-deg: " + m.substr(8));
+    throw;
+  }
+  const io::RunRecord& r = outcome.record;
+  const study::TrainingGroup& group = outcome.group;
+  const std::string& archive = outcome.archive;
   const std::size_t n = group.motions.size();
   const int generations = r.history.empty() ? 0 : static_cast<int>(r.history.size()) - 1;
   const auto pagmo = r.cell.extra.find("pagmo_seed");
@@ -163,8 +137,8 @@ void run(const FitArgs& a) {
     j["stop"] = r.stop_reason;
     j["message"] = r.message;
     j["initial_best_m"] = r.history.empty() ? r.best_distance : r.history.front().best / static_cast<double>(n);
-    j["archive"] = c.output;
-    j["run_id"] = c.output.empty() ? std::string() : r.run_id;
+    j["archive"] = archive;
+    j["run_id"] = archive.empty() ? std::string() : r.run_id;
     print_json(std::cout, j);
     return;
   }
@@ -176,7 +150,7 @@ void run(const FitArgs& a) {
               static_cast<long long>(a.budget * static_cast<std::int64_t>(n)), generations, r.wall_time_s,
               r.stop_reason.c_str());
   if (pagmo_seed >= 0) std::printf("pagmo seed %lld (%s)\n", pagmo_seed, r.message.c_str());
-  if (!c.output.empty()) std::printf("archived as run %s in %s\n", r.run_id.c_str(), c.output.c_str());
+  if (!archive.empty()) std::printf("archived as run %s in %s\n", r.run_id.c_str(), archive.c_str());
   std::printf("parameters:");
   for (size_t i = 0; i < params.size(); ++i) std::printf(" %s=%.6g", r.parameter_names[i].c_str(), params[i]);
   std::printf("\n");

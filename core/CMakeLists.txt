@@ -5,6 +5,7 @@ synergy_library(core
     kinematics.cpp
     ik_optimiser.cpp
     synergy_model.cpp
+    tabulated_model.cpp
     task.cpp
     options.cpp
     speed_profile.cpp

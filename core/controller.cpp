@@ -107,6 +107,9 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
   const bool scoring = frames > 0;
   const int total = scoring ? frames : options.max_frames + 1;
   const double dt = 1.0 / options.rate_hz;
+  // A tabulating model computes M and φ for this synthesis once (SynergyModel::bind).
+  const std::unique_ptr<const SynergyModel> bound = model.bind(params, n, dt, total);
+  const SynergyModel& applied = bound ? *bound : model;
   const int last_target = static_cast<int>(task.targets.size()) - 1;
   const int warmup = static_cast<int>(std::ceil(options.rate_hz));
 
@@ -165,7 +168,7 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
       summary.message = "optimiser " + optimiser.name() + " gave a non-finite velocity at frame " + std::to_string(k);
       break;
     }
-    model.apply(t, theta, v, params, v);
+    applied.apply(t, theta, v, params, v);
     theta.noalias() += dt * v;
     if (!theta.allFinite()) {
       summary.stop = StopReason::NumericalFailure;

@@ -25,6 +25,12 @@ class FactoryRegistry {
     factories_[name] = std::move(factory);
   }
 
+  /// Removes `name`; false when it was not registered.
+  bool remove(const std::string& name) {
+    std::lock_guard lock(mutex_);
+    return factories_.erase(name) > 0;
+  }
+
   /// The factory of `name`, or an empty one when there is none (a copy: it runs unlocked).
   Factory find(std::string_view name) const {
     std::lock_guard lock(mutex_);

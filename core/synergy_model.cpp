@@ -145,6 +145,17 @@ void register_synergy_model(const std::string& name, ModelFactory factory) {
   registry().add(name, std::move(factory), "register_synergy_model");
 }
 
+bool unregister_synergy_model(const std::string& name) { return registry().remove(name); }
+
+bool model_registered(std::string_view name) {
+  try {
+    (void)make_synergy_model(name);
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 std::vector<std::string> synergy_model_names() {
   std::vector<std::string> names{"SA", "SB", "SC", "SD"};
   for (const std::string& name : registry().names())

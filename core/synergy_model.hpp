@@ -45,6 +45,14 @@ class SynergyModel {
   /// ΔΘ' = S(t, Θ, ΔΘ; p). `out` may alias `dtheta`.
   virtual void apply(double t, const VectorQ& theta, const VectorQ& dtheta, const Params& p,
                      VectorQ& out) const = 0;
+  /// Once per synthesis, before its first frame: a model whose M and φ are computed elsewhere
+  /// (a Python model, core/tabulated_model.hpp) returns them as tables over t_j = j·dt,
+  /// j = 0 … frames − 1, and the controller applies those instead. The default, for models that
+  /// apply() directly, returns nullptr and costs one virtual call.
+  virtual std::unique_ptr<const SynergyModel> bind(const Params& p, int n, double dt, int frames) const {
+    (void)p, (void)n, (void)dt, (void)frames;
+    return nullptr;
+  }
 };
 
 enum class GainKind { Shared, PerDof, Full };  // MA, MB, MF
@@ -85,6 +93,10 @@ using ModelFactory = std::function<std::unique_ptr<SynergyModel>()>;
 
 /// Registers a C++ model under `name`; a study or archive then names it as a string.
 void register_synergy_model(const std::string& name, ModelFactory factory);
+/// Removes a registered model (a Python model when its interpreter ends); false when absent.
+bool unregister_synergy_model(const std::string& name);
+/// True when make_synergy_model(name) would succeed.
+bool model_registered(std::string_view name);
 /// Registered names plus the paper's SA–SD, sorted ("GAIN-TIME" combinations are always accepted).
 std::vector<std::string> synergy_model_names();
 /// Creates "SA".."SD", any "GAIN-TIME" combination ("MB-phiC"), or a registered model.

@@ -315,6 +315,17 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
     units(sg.write_ints("begin_frames", begins), "frame");
     write_chain_group(sg.create_group("chain"), s.chain);
     write_motion_group(sg.create_group("motion"), s.motion, o);
+    if (s.model_tables) {
+      // M (rows × cols, row-major) and φ (T × rows: one row per time t_j = j·dt).
+      const ModelTables& t = *s.model_tables;
+      const h5::Group mt = sg.create_group("model_tables");
+      mt.set_attr("dt_s", t.dt);
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gains = t.gains;
+      units(mt.write_doubles("gains", gains.data(), {static_cast<size_t>(gains.rows()), static_cast<size_t>(gains.cols())}),
+            "1");
+      units(mt.write_doubles("phi", t.phi.data(), {static_cast<size_t>(t.phi.cols()), static_cast<size_t>(t.phi.rows())}, o),
+            "1");
+    }
   }
 }
 
@@ -379,6 +390,22 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
     s.motion = read_motion_group(sg.open_group("motion"));
     // Format 1 has no rate per synthesis; its stored motion was synthesised at the right one.
     s.rate_hz = sg.has_attr("rate_hz") ? sg.attr_double("rate_hz") : s.motion.rate_hz;
+    if (sg.has_group("model_tables")) {
+      const h5::Group mt = sg.open_group("model_tables");
+      ModelTables t;
+      t.dt = mt.attr_double("dt_s");
+      const h5::Array<double> gains = mt.read_doubles("gains");
+      const h5::Array<double> phi = mt.read_doubles("phi");
+      if (gains.shape.size() != 2 || phi.shape.size() != 2)
+        throw IoError(mt.where("gains and phi must be two-dimensional"));
+      t.gains = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          gains.data.data(), static_cast<Eigen::Index>(gains.shape[0]), static_cast<Eigen::Index>(gains.shape[1]));
+      t.phi = Eigen::Map<const Eigen::MatrixXd>(phi.data.data(), static_cast<Eigen::Index>(phi.shape[1]),
+                                                static_cast<Eigen::Index>(phi.shape[0]));
+      if (const std::string e = t.validate(static_cast<int>(s.theta0.size())); !e.empty())
+        throw IoError(mt.where(e));
+      s.model_tables = std::move(t);
+    }
     run.syntheses.push_back(std::move(s));
   }
   return run;

@@ -17,6 +17,7 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/motion.hpp>
+#include <synergy/core/tabulated_model.hpp>
 
 namespace synergy::io {
 
@@ -96,6 +97,9 @@ struct SynthesisRecord {
   double final_error = 0.0;  ///< metres
   /// The synthesised motion (positions per role and frame, Θ per frame) at rate_hz.
   Motion motion;
+  /// For a model computed by callbacks (a Python model): the M and φ tables it applied, so the
+  /// synthesis replays where that model is not registered (core/tabulated_model.hpp).
+  std::optional<ModelTables> model_tables;
 };
 
 /// Everything one run stores.

@@ -12,7 +12,7 @@
 
 namespace synergy::search {
 
-Engine::Engine(int threads) {
+Engine::Engine(int threads, const StopFlag* stop) : stop_(stop ? stop : &own_stop_) {
   if (threads > 1024) throw InputError("threads: " + std::to_string(threads) + ": must be <= 1024");
   threads_ = threads > 0 ? threads : oneapi::tbb::info::default_concurrency();
   if (threads_ > oneapi::tbb::info::default_concurrency())
@@ -21,10 +21,11 @@ Engine::Engine(int threads) {
   arena_ = std::make_unique<oneapi::tbb::task_arena>(threads_);
 }
 
-Evaluator::Evaluator(const Objective& objective)
-    : objective_(&objective), workspaces_([&objective] { return Objective::Workspace(objective); }) {}
+Evaluator::Evaluator(const Objective& objective, const StopFlag* stop)
+    : objective_(&objective), stop_(stop), workspaces_([&objective] { return Objective::Workspace(objective); }) {}
 
 double Evaluator::score(const Params& p, double* per_reference) {
+  if (stop_ && stop_->load(std::memory_order_relaxed)) throw Stopped();
   const int refs = objective_->num_references();
   if (refs == 1) {
     per_reference[0] = objective_->evaluate(local(), p, 0);
@@ -48,6 +49,8 @@ std::vector<CellResult> run_cells(Engine& engine, const std::vector<Cell>& cells
         SearchSettings settings = cell.settings;
         out.summary = fit(engine, *cell.problem, cell.searcher, settings);
         out.ok = true;
+      } catch (const Stopped&) {
+        throw;  // a stop is not a failed cell
       } catch (const std::exception& e) {
         out.ok = false;
         out.error = e.what();

@@ -6,6 +6,7 @@
 // fixed order, and random streams are keyed by (seed, cell, member, generation).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <utility>
@@ -15,10 +16,22 @@
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <synergy/core/errors.hpp>
 #include <synergy/search/fit_summary.hpp>
 #include <synergy/search/objective.hpp>
 
 namespace synergy::search {
+
+/// A cooperative stop (Ctrl-C in Python, a time limit): set by another thread, it makes the next
+/// evaluation throw Stopped, so a fit or sweep ends within one evaluation per worker. A stopped
+/// sweep commits nothing partial; --resume finishes it.
+using StopFlag = std::atomic<bool>;
+
+/// Thrown by an evaluation once a stop was requested. Never recorded as a failed run.
+class Stopped : public Failure {
+ public:
+  Stopped() : Failure("stopped: interrupted before the work was done") {}
+};
 
 /// A thread-limited arena. Everything that runs in parallel must be called through execute().
 class Engine {
@@ -26,8 +39,15 @@ class Engine {
   /// threads ≤ 0: all hardware threads. More threads than the hardware has are allowed (a
   /// tbb::global_control raises oneTBB's worker limit while this engine lives). Throws
   /// std::invalid_argument for more than 1024.
-  explicit Engine(int threads = 0);
+  /// `stop`, when given, is the flag every evaluation in this engine watches (owned by the caller,
+  /// who may set it from any thread); otherwise the engine's own flag (request_stop()).
+  explicit Engine(int threads = 0, const StopFlag* stop = nullptr);
   int threads() const { return threads_; }
+  /// The flag the evaluations of this engine watch.
+  const StopFlag* stop_flag() const { return stop_; }
+  bool stop_requested() const { return stop_->load(std::memory_order_relaxed); }
+  /// Sets the engine's own flag (no effect on an external one).
+  void request_stop() { own_stop_.store(true, std::memory_order_relaxed); }
   template <class F>
   decltype(auto) execute(F&& f) {
     return arena_->execute(std::forward<F>(f));
@@ -35,6 +55,8 @@ class Engine {
 
  private:
   int threads_;
+  StopFlag own_stop_{false};
+  const StopFlag* stop_;
   std::unique_ptr<oneapi::tbb::global_control> limit_;
   std::unique_ptr<oneapi::tbb::task_arena> arena_;
 };
@@ -42,17 +64,19 @@ class Engine {
 /// Scores parameter vectors against one objective, one workspace per thread.
 class Evaluator {
  public:
-  explicit Evaluator(const Objective& objective);
+  /// With `stop` (Engine::stop_flag()), score() throws Stopped once the flag is set.
+  explicit Evaluator(const Objective& objective, const StopFlag* stop = nullptr);
   const Objective& objective() const { return *objective_; }
   /// Σ_r d_r: the training motions run as parallel tasks, d_r goes to per_reference[r] (size
   /// num_references()) and the sum is taken in reference order, so it is bit-identical for any
-  /// thread count. Call from inside Engine::execute.
+  /// thread count. Call from inside Engine::execute. Throws Stopped once a stop was requested.
   double score(const Params& p, double* per_reference);
   /// The calling thread's workspace.
   Objective::Workspace& local() { return workspaces_.local(); }
 
  private:
   const Objective* objective_;
+  const StopFlag* stop_;
   oneapi::tbb::enumerable_thread_specific<Objective::Workspace> workspaces_;
 };
 

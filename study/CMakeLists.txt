@@ -5,6 +5,7 @@ synergy_library(study
     config.cpp
     sources.cpp
     sweep.cpp
+    fit.cpp
     generalise.cpp
     report.cpp
     replay.cpp

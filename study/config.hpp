@@ -43,6 +43,9 @@ struct MotionSource {
   bool right_arm = true;
   MotionSelection select;
   long line = 0;         ///< line of the entry in the study file
+  /// Format "memory": motions handed over in memory (the Python package's fit of loaded
+  /// motions), used instead of reading `path`, which then only names them in messages.
+  std::shared_ptr<const std::vector<Motion>> motions;
 };
 
 enum class Grouping { Motion, Subject, Target, All };

@@ -233,6 +233,8 @@ io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, con
                     ? "weighted mean of the parameters of " + std::to_string(job.sources.size()) + " runs (nearest " +
                           job.source_run + ")"
                     : "parameters of run " + job.source_run;
+  } catch (const search::Stopped&) {
+    throw;
   } catch (const std::exception& e) {
     r = failed_run(study, job.run_id, job.coordinates, job.model, job.ik, e.what());
   }

@@ -10,6 +10,7 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
 #include <synergy/core/synergy_model.hpp>
+#include <synergy/core/tabulated_model.hpp>
 
 namespace synergy::study {
 
@@ -19,9 +20,16 @@ Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummar
                                 " syntheses, no index " + std::to_string(index));
   const io::SynthesisRecord& s = run.syntheses[index];
   const Chain chain = io::rebuild_chain(s.chain);
-  auto model = make_synergy_model(run.model);
-  auto optimiser = make_ik_optimiser(run.ik, run.ik_options);
   const int n = chain.num_dofs();
+  // A run of a model computed by callbacks (a Python model) replays from the tables it stored
+  // when that model is not registered in this process.
+  std::unique_ptr<SynergyModel> model;
+  if (s.model_tables && !model_registered(run.model))
+    model = std::make_unique<TabulatedModel>(run.model, n, *s.model_tables, run.parameter_names, run.parameter_lower,
+                                             run.parameter_upper);
+  else
+    model = make_synergy_model(run.model);
+  auto optimiser = make_ik_optimiser(run.ik, run.ik_options);
   if (s.theta0.size() != n)
     throw InputError("run '" + run.run_id + "': theta0 has " + std::to_string(s.theta0.size()) +
                                 " angles, the chain " + std::to_string(n) + " DoFs");

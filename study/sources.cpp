@@ -211,18 +211,51 @@ TrainingMotion retarget_motion(const StudyConfig& study, const Chain& chain, con
 
 }  // namespace
 
-std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
-  std::vector<Loaded> loaded;
-  for (const MotionSource& s : study.sources) {
+namespace {
+
+std::vector<Loaded> load_memory(const StudyConfig& study, const MotionSource& s) {
+  std::vector<Loaded> out;
+  for (const Motion& m : *s.motions) {
+    const std::string subject = tag(m, "subject");
+    if (!in(s.select.subjects, subject)) continue;
+    if (const std::string e = m.validate(); !e.empty()) source_fail(study, s, "motion '" + m.name + "': " + e);
+    Task task;
+    if (study.fixed_targets.empty()) {
+      task = prep::extract_task(m);
+      if (task.targets.empty()) source_fail(study, s, "motion '" + m.name + "': no reach found in its hand speed");
+    }
+    out.push_back({SegmentedMotion{m, task}, subject, "all"});
+  }
+  return out;
+}
+
+std::vector<Loaded> load_selected(const StudyConfig& study, const MotionSource& s) {
+  std::vector<Loaded> got;
+  if (s.motions) {
+    got = load_memory(study, s);
+  } else {
     if (!fs::exists(s.path)) source_fail(study, s, "not found (set [data] root or --data-root)");
-    std::vector<Loaded> got;
     if (s.format == "hugmp") got = load_hugmp(study, s);
     else if (s.format == "synthetic") got = load_synthetic(study, s);
     else got = load_capture_files(study, s);
-    if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
-    if (got.empty()) source_fail(study, s, "the selection matches no motion");
-    for (Loaded& l : got) loaded.push_back(std::move(l));
   }
+  if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
+  if (got.empty()) source_fail(study, s, "the selection matches no motion");
+  return got;
+}
+
+}  // namespace
+
+std::vector<SegmentedMotion> load_source(const StudyConfig& study, const MotionSource& source) {
+  std::vector<SegmentedMotion> out;
+  for (Loaded& l : load_selected(study, source)) out.push_back(std::move(l.sm));
+  return out;
+}
+
+std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
+  std::vector<Loaded> loaded;
+  for (const MotionSource& s : study.sources)
+    for (Loaded& l : load_selected(study, s)) loaded.push_back(std::move(l));
   // Group keys in first-appearance order.
   std::vector<std::string> keys;
   std::vector<std::vector<size_t>> members;

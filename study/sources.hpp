@@ -36,6 +36,10 @@ struct TrainingGroup {
   std::vector<TrainingMotion> motions;
 };
 
+/// The motions one source selects, each with its task (trunk frame, not yet retargeted), in
+/// the order resolve_training_groups uses them; `limit` applied. Throws IoError naming the study
+/// file and the source's line when the source cannot be read or selects nothing.
+std::vector<SegmentedMotion> load_source(const StudyConfig& study, const MotionSource& source);
 /// Loads every source, applies the selections, groups and retargets. Throws IoError naming the
 /// study file and the source's line when a source cannot be read or selects nothing.
 std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study);

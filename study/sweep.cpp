@@ -15,6 +15,7 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
 #include <synergy/core/errors.hpp>
+#include <synergy/core/tabulated_model.hpp>
 #include <synergy/search/objective.hpp>
 #include <synergy/search/parallel.hpp>
 #include <synergy/study/generalise.hpp>
@@ -123,6 +124,8 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
     sr.distance = ss.stop == StopReason::NumericalFailure ? std::numeric_limits<double>::infinity()
                                                           : distance(ref.captured, sr.motion);
     sr.stop_reason = std::string(stop_reason_name(ss.stop));
+    // A model computed by callbacks stores the tables it applied, so the run replays without it.
+    sr.model_tables = model_tables(*model, s.best_params, n, 1.0 / opt.rate_hz, sr.frames);
     sr.held_from_frame = ss.held_from_frame;
     sr.final_error = ss.final_error;
     r.syntheses.push_back(std::move(sr));
@@ -166,10 +169,12 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
     std::vector<std::string> ids;
     for (const TrainingMotion& m : cell.group->motions) ids.push_back(m.id);
     const search::Objective objective(problem);
-    search::Evaluator evaluator(objective);
+    search::Evaluator evaluator(objective, engine.stop_flag());
     auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
     const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
     r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids);
+  } catch (const search::Stopped&) {
+    throw;  // a stop is not a failed run: nothing is recorded, --resume redoes the cell
   } catch (const std::exception& e) {
     r = failed_run(study, cell.run_id, cell.coordinates, cell.model, cell.ik, e.what());
   }
@@ -280,7 +285,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
     for (const SweepJob& j : jobs)
       if (!ids.insert(j.run_id).second) throw InputError("two jobs share the run id '" + j.run_id + "'");
   }
-  search::Engine engine(options.threads);
+  search::Engine engine(options.threads, options.stop);
   std::unique_ptr<io::ArchiveWriter> writer;
   if (options.write_archive) {
     io::ArchiveWriterOptions wo;
@@ -359,6 +364,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
       const std::vector<size_t>& list = todo[phase];
       engine.execute([&] {
         search::parallel_indices(list.size(), [&](size_t k) {
+          if (engine.stop_requested()) throw search::Stopped();
           io::RunRecord record = jobs[list[k]].run(engine, finished_runs);
           if (options.on_record) {
             std::lock_guard lock(record_mutex);

@@ -80,6 +80,9 @@ struct SweepOptions {
   /// Called from a monitor thread about every `progress_interval` seconds and once at the end.
   std::function<void(const SweepProgress&)> progress;
   double progress_interval = 0.5;
+  /// When given and set (from another thread), the sweep stops within one evaluation per worker
+  /// and run_jobs throws search::Stopped; runs committed so far stay, --resume does the rest.
+  const search::StopFlag* stop = nullptr;
 };
 
 struct SweepResult {
