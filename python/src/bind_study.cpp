@@ -1,0 +1,494 @@
+// Fits, studies and archives: the study layer (study/fit.hpp, study/sweep.hpp) and the archive
+// reader, with the GIL released while C++ works and Ctrl-C honoured.
+#include "common.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include <synergy/core/errors.hpp>
+#include <synergy/core/synergy_model.hpp>
+#include <synergy/io/archive.hpp>
+#include <synergy/search/engine.hpp>
+#include <synergy/search/searcher.hpp>
+#include <synergy/study/config.hpp>
+#include <synergy/study/fit.hpp>
+#include <synergy/study/replay.hpp>
+#include <synergy/study/report.hpp>
+#include <synergy/study/sweep.hpp>
+
+namespace synergy::python {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+OptionValues option_dict(const py::handle& d, const std::string& what) {
+  OptionValues out;
+  if (!py::isinstance<py::dict>(d)) throw InputError(what + ": expected a dict of option values");
+  for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(d)) {
+    const std::string key = py::str(k);
+    if (py::isinstance<py::bool_>(v)) out[key] = v.cast<bool>();
+    else if (py::isinstance<py::int_>(v)) out[key] = v.cast<std::int64_t>();
+    else if (py::isinstance<py::float_>(v)) out[key] = v.cast<double>();
+    else if (py::isinstance<py::str>(v)) out[key] = v.cast<std::string>();
+    else throw InputError(what + "." + key + ": expected a number, bool or string");
+  }
+  return out;
+}
+
+py::dict progress_dict(const study::SweepProgress& p) {
+  py::dict d;
+  d["total"] = p.total;
+  d["skipped"] = p.skipped;
+  d["done"] = p.done;
+  d["failed"] = p.failed;
+  d["seconds"] = p.seconds;
+  d["best_distance"] = p.best_distance;
+  d["work_todo"] = p.work_todo;
+  d["work_done"] = p.work_done;
+  return d;
+}
+
+/// The progress callback of a sweep: called with the GIL held; an exception it raises stops the
+/// work (and is raised by the call that started it).
+struct ProgressRelay {
+  py::object callback;
+  search::StopFlag* stop = nullptr;
+  std::shared_ptr<std::exception_ptr> error = std::make_shared<std::exception_ptr>();
+  std::function<void(const study::SweepProgress&)> function() const {
+    if (callback.is_none()) return {};
+    return [cb = callback, stop = stop, error = error](const study::SweepProgress& p) {
+      py::gil_scoped_acquire gil;
+      if (*error) return;
+      try {
+        cb(progress_dict(p));
+      } catch (...) {
+        *error = std::current_exception();
+        stop->store(true);
+      }
+    };
+  }
+};
+
+py::dict history_dict(const std::vector<io::GenerationRecord>& h) {
+  const auto n = static_cast<py::ssize_t>(h.size());
+  py::array_t<std::int64_t> generation(n), evaluations(n);
+  py::array_t<double> best(n), mean(n), worst(n), acceptance(n), step(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const io::GenerationRecord& g = h[static_cast<size_t>(i)];
+    generation.mutable_at(i) = g.generation;
+    evaluations.mutable_at(i) = g.evaluations;
+    best.mutable_at(i) = g.best;
+    mean.mutable_at(i) = g.mean;
+    worst.mutable_at(i) = g.worst;
+    acceptance.mutable_at(i) = g.acceptance_rate;
+    step.mutable_at(i) = g.step_size;
+  }
+  py::dict d;
+  d["generation"] = generation;
+  d["evaluations"] = evaluations;
+  d["best"] = best;
+  d["mean"] = mean;
+  d["worst"] = worst;
+  d["acceptance_rate"] = acceptance;
+  d["step_size"] = step;
+  return d;
+}
+
+py::dict synthesis_dict(const io::SynthesisRecord& s) {
+  py::dict d;
+  d["motion_id"] = s.motion_id;
+  d["frames"] = s.frames;
+  d["rate_hz"] = s.rate_hz;
+  d["distance"] = s.distance;
+  d["stop_reason"] = s.stop_reason;
+  d["held_from_frame"] = s.held_from_frame;
+  d["final_error"] = s.final_error;
+  d["theta0"] = to_numpy(s.theta0);
+  py::array_t<double> targets({static_cast<py::ssize_t>(s.task.targets.size()), py::ssize_t{3}});
+  std::vector<int> begins;
+  for (size_t k = 0; k < s.task.targets.size(); ++k) {
+    for (int c = 0; c < 3; ++c) targets.mutable_at(static_cast<py::ssize_t>(k), c) = s.task.targets[k].target[c];
+    begins.push_back(s.task.targets[k].begin_frame);
+  }
+  d["targets"] = targets;
+  d["begin_frames"] = begins;
+  d["chain"] = std::make_shared<Chain>(io::rebuild_chain(s.chain));
+  d["motion"] = motion_object(s.motion);
+  if (s.model_tables) {
+    py::dict t;
+    t["dt"] = s.model_tables->dt;
+    const Eigen::MatrixXd g = s.model_tables->gains;
+    py::array_t<double> gains({g.rows(), g.cols()});
+    for (Eigen::Index i = 0; i < g.rows(); ++i)
+      for (Eigen::Index j = 0; j < g.cols(); ++j) gains.mutable_at(i, j) = g(i, j);
+    const Eigen::MatrixXd& p = s.model_tables->phi;
+    py::array_t<double> phi({p.cols(), p.rows()});  // (T, rows), as the model returned it
+    std::copy(p.data(), p.data() + p.size(), phi.mutable_data());
+    t["gains"] = gains;
+    t["phi"] = phi;
+    d["model_tables"] = t;
+  } else {
+    d["model_tables"] = py::none();
+  }
+  return d;
+}
+
+py::dict run_dict(const io::RunRecord& r) {
+  py::dict d;
+  d["run_id"] = r.run_id;
+  d["model"] = r.model;
+  d["ik"] = r.ik;
+  d["searcher"] = r.cell.searcher;
+  d["training_set"] = r.cell.training_set;
+  d["seed"] = r.cell.seed;
+  d["role"] = std::string(io::run_role_name(r.cell.role));
+  d["status"] = std::string(io::run_status_name(r.status));
+  d["message"] = r.message;
+  d["stop_reason"] = r.stop_reason;
+  d["distance"] = r.best_distance;
+  d["parameters"] = to_numpy(r.best_parameters);
+  d["parameter_names"] = r.parameter_names;
+  d["parameter_lower"] = to_numpy(r.parameter_lower);
+  d["parameter_upper"] = to_numpy(r.parameter_upper);
+  d["evaluations"] = r.evaluations;
+  d["seconds"] = r.wall_time_s;
+  d["host"] = r.host;
+  d["extra"] = r.cell.extra;
+  d["history"] = history_dict(r.history);
+  py::list syntheses;
+  for (const io::SynthesisRecord& s : r.syntheses) syntheses.append(synthesis_dict(s));
+  d["syntheses"] = syntheses;
+  return d;
+}
+
+template <class T>
+py::list strings(const std::vector<T>& v) {
+  py::list out;
+  for (const T& x : v) out.append(x);
+  return out;
+}
+
+py::dict report_dict(const study::Report& rep) {
+  py::dict out;
+  {
+    py::dict t;
+    std::vector<std::string> model, ik, searcher;
+    std::vector<int> runs, failed;
+    std::vector<double> mean, min, max;
+    for (const study::DistanceStats& s : rep.cells) {
+      model.push_back(s.model), ik.push_back(s.ik), searcher.push_back(s.searcher);
+      runs.push_back(s.runs), failed.push_back(s.failed);
+      mean.push_back(s.mean), min.push_back(s.min), max.push_back(s.max);
+    }
+    t["model"] = model, t["ik"] = ik, t["searcher"] = searcher, t["runs"] = runs, t["failed"] = failed;
+    t["mean_m"] = mean, t["min_m"] = min, t["max_m"] = max;
+    out["distance"] = t;
+  }
+  const auto reductions = [](const std::vector<study::Reduction>& rs) {
+    py::dict t;
+    std::vector<std::string> ik, from, to;
+    std::vector<int> paired;
+    std::vector<double> mean_from, mean_to, change;
+    for (const study::Reduction& r : rs) {
+      ik.push_back(r.ik), from.push_back(r.from), to.push_back(r.to), paired.push_back(r.paired);
+      mean_from.push_back(r.mean_from), mean_to.push_back(r.mean_to), change.push_back(-r.percent);
+    }
+    t["ik"] = ik, t["from"] = from, t["to"] = to, t["paired"] = paired;
+    t["mean_from_m"] = mean_from, t["mean_to_m"] = mean_to, t["change_percent"] = change;
+    return t;
+  };
+  out["raw_vs_model"] = reductions(rep.raw_vs_model);
+  out["model_sequence"] = reductions(rep.model_sequence);
+  {
+    py::dict t;
+    std::vector<std::string> scheme, model, ik, searcher;
+    std::vector<int> paired, failed;
+    std::vector<double> transfer, ceiling, floor, change, kept;
+    for (const study::TransferStats& s : rep.transfers) {
+      scheme.push_back(s.scheme), model.push_back(s.model), ik.push_back(s.ik), searcher.push_back(s.searcher);
+      paired.push_back(s.paired), failed.push_back(s.failed);
+      transfer.push_back(s.transfer), ceiling.push_back(s.ceiling), floor.push_back(s.floor);
+      change.push_back(-s.vs_floor_percent), kept.push_back(s.gain_kept_percent);
+    }
+    t["scheme"] = scheme, t["model"] = model, t["ik"] = ik, t["searcher"] = searcher, t["paired"] = paired;
+    t["failed"] = failed, t["transfer_m"] = transfer, t["ceiling_m"] = ceiling, t["floor_m"] = floor;
+    t["change_vs_floor_percent"] = change, t["gain_kept_percent"] = kept;
+    out["transfer"] = t;
+  }
+  return out;
+}
+
+/// The archive, read through io::ArchiveReader (one reader per object; not shared across threads).
+class Archive {
+ public:
+  explicit Archive(std::string path) : path_(std::move(path)), reader_(std::make_unique<io::ArchiveReader>(path_)) {}
+  const std::string& path() const { return path_; }
+  std::vector<std::string> run_ids() const { return reader_->run_ids(); }
+  std::vector<std::string> motion_ids() const { return reader_->motion_ids(); }
+  py::dict summaries() const {
+    std::vector<std::string> id, model, ik, searcher, training_set, role, status, stop, message;
+    std::vector<std::uint64_t> seed;
+    std::vector<double> dist, seconds;
+    std::vector<std::int64_t> evaluations;
+    for (const std::string& r : reader_->run_ids()) {
+      const io::RunSummary s = reader_->summary(r);
+      id.push_back(s.run_id), model.push_back(s.cell.model), ik.push_back(s.cell.ik);
+      searcher.push_back(s.cell.searcher), training_set.push_back(s.cell.training_set);
+      role.emplace_back(io::run_role_name(s.cell.role)), status.emplace_back(io::run_status_name(s.status));
+      stop.push_back(s.stop_reason), message.push_back(s.message), seed.push_back(s.cell.seed);
+      dist.push_back(s.best_distance), seconds.push_back(s.wall_time_s), evaluations.push_back(s.evaluations);
+    }
+    py::dict d;
+    d["run_id"] = id, d["model"] = model, d["ik"] = ik, d["searcher"] = searcher, d["seed"] = seed;
+    d["training_set"] = training_set, d["role"] = role, d["status"] = status, d["distance"] = dist;
+    d["evaluations"] = evaluations, d["seconds"] = seconds, d["stop_reason"] = stop, d["message"] = message;
+    return d;
+  }
+  py::dict run(const std::string& id) const { return run_dict(reader_->run(id)); }
+  py::object motion(const std::string& id) const { return motion_object(reader_->motion(id).motion); }
+  py::dict provenance() const {
+    const io::Provenance& p = reader_->provenance();
+    py::dict d;
+    d["format_version"] = p.format_version;
+    d["program_version"] = p.program_version;
+    d["git_commit"] = p.git_commit;
+    d["git_dirty"] = p.git_dirty;
+    d["hdf5_version"] = p.hdf5_version;
+    d["host"] = p.host;
+    d["start_time"] = p.start_time;
+    d["end_time"] = p.end_time;
+    d["study_file"] = p.study_file;
+    d["resolved_config"] = p.resolved_config;
+    d["master_seed"] = p.master_seed;
+    return d;
+  }
+  py::dict replay(const std::string& id) const {
+    const io::RunRecord run = reader_->run(id);
+    std::vector<io::ReferenceMotion> captured;
+    for (const io::SynthesisRecord& s : run.syntheses)
+      if (reader_->has_motion(s.motion_id)) captured.push_back(reader_->motion(s.motion_id));
+    study::ReplayResult r;
+    {
+      py::gil_scoped_release release;
+      r = study::replay_run(run, [&captured](const std::string& m) -> const Motion* {
+        for (const io::ReferenceMotion& c : captured)
+          if (c.id == m) return &c.motion;
+        return nullptr;
+      });
+    }
+    py::dict d;
+    d["run_id"] = r.run_id;
+    d["bit_identical"] = r.bit_identical;
+    d["max_position_diff"] = r.max_position_diff;
+    d["max_angle_diff"] = r.max_angle_diff;
+    py::list ss;
+    for (const study::SynthesisReplay& s : r.syntheses) {
+      py::dict e;
+      e["motion_id"] = s.motion_id;
+      e["frames"] = s.frames;
+      e["stored_frames"] = s.stored_frames;
+      e["bit_identical"] = s.bit_identical;
+      e["max_position_diff"] = s.max_position_diff;
+      e["stored_distance"] = s.stored_distance;
+      e["distance"] = s.distance;
+      ss.append(e);
+    }
+    d["syntheses"] = ss;
+    return d;
+  }
+  py::dict report(const std::string& versus) const {
+    std::vector<io::RunSummary> runs;
+    for (const std::string& id : reader_->run_ids()) runs.push_back(reader_->summary(id));
+    return report_dict(study::build_report(runs, versus));
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<io::ArchiveReader> reader_;
+};
+
+study::SweepResult run_study_config(study::StudyConfig& study, bool resume, int threads, const py::object& progress,
+                                    double interval) {
+  search::StopFlag stop{false};
+  ProgressRelay relay{progress, &stop};
+  study::SweepOptions opt;
+  opt.threads = threads;
+  opt.resume = resume;
+  opt.stop = &stop;
+  opt.progress = relay.function();
+  opt.progress_interval = interval;
+  study::SweepResult result;
+  try {
+    result = run_interruptible(stop, [&] {
+      const auto groups = study::resolve_training_groups(study);
+      const study::StudyPlan plan = study::plan_study(study, groups);
+      return study::run_study(study, plan, opt);
+    });
+  } catch (const search::Stopped&) {
+    if (*relay.error) std::rethrow_exception(*relay.error);
+    throw;
+  }
+  if (*relay.error) std::rethrow_exception(*relay.error);
+  return result;
+}
+
+py::dict sweep_result_dict(const study::StudyConfig& study, const study::SweepResult& r) {
+  py::dict d = progress_dict(r.progress);
+  d["archive"] = study.output;
+  d["archive_seconds"] = r.archive_seconds;
+  return d;
+}
+
+}  // namespace
+
+void bind_study(py::module_& m) {
+  m.def("searcher_names", &search::searcher_names, "Registered searchers (anneal, cmaes, de, xnes, pagmo_sa, …)");
+
+  m.def(
+      "_fit",
+      [](const std::vector<std::string>& files, const std::vector<std::shared_ptr<Motion>>& loaded,
+         const std::string& model, const std::string& ik, const py::object& ik_options, const std::string& searcher,
+         const py::object& searcher_options, std::uint64_t seed, std::int64_t budget, int population, int threads,
+         const py::object& chain, const py::object& targets, const py::object& theta0, bool left,
+         const std::vector<std::string>& subjects, const std::vector<int>& tasks, const std::vector<int>& repetitions,
+         const std::vector<int>& motion_ids, const std::vector<std::string>& kinds,
+         const std::vector<std::string>& to, int limit, const std::string& archive, const py::object& progress) {
+        if (threads < 0) throw InputError("threads: " + std::to_string(threads) + ": must be >= 0 (0 = all cores)");
+        study::FitRequest r;
+        r.motions = files;
+        if (!loaded.empty()) {
+          auto v = std::make_shared<std::vector<Motion>>();
+          for (const auto& p : loaded) v->push_back(*p);
+          r.loaded = std::move(v);
+        }
+        r.model = model;
+        r.ik = ik;
+        if (!ik_options.is_none()) {
+          if (const std::string e = assign_options(r.ik_options, option_dict(ik_options, "ik_options")); !e.empty())
+            throw InputError("ik_options." + e);
+        }
+        r.searcher = searcher;
+        if (!searcher_options.is_none()) r.searcher_options[searcher] = option_dict(searcher_options, "searcher_options");
+        r.seed = seed;
+        r.budget = budget;
+        r.population = population;
+        if (!chain.is_none()) r.chain = std::make_shared<const Chain>(chain.cast<const Chain&>());
+        if (!targets.is_none()) {
+          const auto t = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(targets);
+          if (!t || !((t.ndim() == 1 && t.shape(0) == 3) || (t.ndim() == 2 && t.shape(1) == 3)))
+            throw InputError("targets: expected (3,) or (k, 3) in metres");
+          const py::ssize_t k = t.ndim() == 1 ? 1 : t.shape(0);
+          for (py::ssize_t i = 0; i < k; ++i)
+            r.targets.emplace_back(t.data()[3 * i], t.data()[3 * i + 1], t.data()[3 * i + 2]);
+        }
+        if (!theta0.is_none()) {
+          const auto q = theta0.cast<std::vector<double>>();
+          r.theta0 = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));
+        }
+        r.left_arm = left;
+        r.select.subjects = subjects;
+        r.select.tasks = tasks;
+        r.select.repetitions = repetitions;
+        r.select.motion_ids = motion_ids;
+        r.select.kinds = kinds;
+        r.select.targets = to;
+        r.select.limit = limit;
+        r.archive = archive;
+        r.command = "synergy.fit (Python)";
+        search::StopFlag stop{false};
+        ProgressRelay relay{progress, &stop};
+        study::SweepOptions opt;
+        opt.threads = threads;
+        opt.stop = &stop;
+        opt.progress = relay.function();
+        study::FitOutcome out;
+        try {
+          out = run_interruptible(stop, [&] { return study::run_fit(r, opt); });
+        } catch (const search::Stopped&) {
+          if (*relay.error) std::rethrow_exception(*relay.error);
+          throw;
+        }
+        py::dict d = run_dict(out.record);
+        d["threads"] = search::Engine(threads).threads();
+        d["archive"] = out.archive;
+        d["chain"] = std::make_shared<Chain>(*out.group.chain);
+        py::list captured, ids;
+        for (const study::TrainingMotion& tm : out.group.motions) {
+          captured.append(motion_object(tm.captured));
+          ids.append(tm.id);
+        }
+        d["captured"] = captured;
+        d["motion_ids"] = ids;
+        return d;
+      },
+      py::arg("files"), py::arg("loaded"), py::arg("model"), py::arg("ik"), py::arg("ik_options"),
+      py::arg("searcher"), py::arg("searcher_options"), py::arg("seed"), py::arg("budget"), py::arg("population"),
+      py::arg("threads"), py::arg("chain"), py::arg("targets"), py::arg("theta0"), py::arg("left"),
+      py::arg("subjects"), py::arg("tasks"), py::arg("repetitions"), py::arg("motion_ids"), py::arg("kinds"),
+      py::arg("to"), py::arg("limit"), py::arg("archive"), py::arg("progress"),
+      "The compiled fit behind synergy.fit (use that).");
+
+  m.def(
+      "_run_study_file",
+      [](const std::string& path, const std::string& out, const std::string& data_root, bool resume, int threads,
+         std::int64_t budget, const py::object& progress, double interval) {
+        study::StudyConfig study = study::read_study(path, data_root);
+        if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
+        if (budget > 0) {
+          study.budget = budget;
+          study.overrides.push_back("Python overrides: budget " + std::to_string(budget));
+        }
+        const study::SweepResult r = run_study_config(study, resume, threads, progress, interval);
+        return sweep_result_dict(study, r);
+      },
+      py::arg("path"), py::arg("out"), py::arg("data_root"), py::arg("resume"), py::arg("threads"), py::arg("budget"),
+      py::arg("progress"), py::arg("interval"), "The compiled study runner behind synergy.run_study (use that).");
+  m.def(
+      "_run_study_text",
+      [](const std::string& text, const std::string& name, const std::string& base_dir, const std::string& out,
+         const std::string& data_root, bool resume, int threads, std::int64_t budget, const py::object& progress,
+         double interval) {
+        // parse_study resolves relative paths against the study file's folder: name it there.
+        const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
+        study::StudyConfig study = study::parse_study(text, file, data_root);
+        if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
+        if (budget > 0) {
+          study.budget = budget;
+          study.overrides.push_back("Python overrides: budget " + std::to_string(budget));
+        }
+        const study::SweepResult r = run_study_config(study, resume, threads, progress, interval);
+        return sweep_result_dict(study, r);
+      },
+      py::arg("text"), py::arg("name"), py::arg("base_dir"), py::arg("out"), py::arg("data_root"), py::arg("resume"),
+      py::arg("threads"), py::arg("budget"), py::arg("progress"), py::arg("interval"),
+      "The compiled study runner for a study given as TOML text (use synergy.run_study).");
+  m.def(
+      "_plan_study_text",
+      [](const std::string& text, const std::string& name, const std::string& base_dir, const std::string& data_root) {
+        const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
+        const study::StudyConfig study = study::parse_study(text, file, data_root);
+        return study.resolved_toml();
+      },
+      py::arg("text"), py::arg("name"), py::arg("base_dir"), py::arg("data_root"),
+      "Checks a study's TOML text and returns its resolved configuration (raises InputError with file:line).");
+
+  py::class_<Archive>(m, "_Archive")
+      .def(py::init<std::string>(), py::arg("path"))
+      .def_property_readonly("path", &Archive::path)
+      .def("run_ids", &Archive::run_ids)
+      .def("motion_ids", &Archive::motion_ids)
+      .def("summaries", &Archive::summaries)
+      .def("run", &Archive::run, py::arg("run_id"))
+      .def("motion", &Archive::motion, py::arg("motion_id"))
+      .def("provenance", &Archive::provenance)
+      .def("replay", &Archive::replay, py::arg("run_id"))
+      .def("report", &Archive::report, py::arg("versus") = "SC");
+}
+
+}  // namespace synergy::python

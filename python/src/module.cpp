@@ -1,0 +1,83 @@
+// synergy._synergy: the compiled half of the Python package (the pure-Python half is
+// python/synergy/__init__.py). docs/python.md shows it in use.
+#include "common.hpp"
+
+#include <synergy/build_info.hpp>
+#include <synergy/core/chain.hpp>
+#include <synergy/core/errors.hpp>
+#include <synergy/io/text_file.hpp>
+
+namespace synergy::python {
+
+namespace {
+
+PyObject* error_type = nullptr;
+PyObject* input_error_type = nullptr;
+PyObject* failure_type = nullptr;
+PyObject* internal_error_type = nullptr;
+
+PyObject* new_type(py::module_& m, const char* name, py::tuple bases, const char* doc) {
+  const std::string qualified = std::string("synergy.") + name;
+  PyObject* type = PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr);
+  if (!type) throw py::error_already_set();
+  m.add_object(name, py::handle(type));
+  return type;
+}
+
+}  // namespace
+
+void register_exceptions(py::module_& m) {
+  error_type = new_type(m, "Error", py::make_tuple(py::handle(PyExc_Exception)),
+                        "Base class of every error the synergy library raises.");
+  input_error_type = new_type(m, "InputError", py::make_tuple(py::handle(error_type), py::handle(PyExc_ValueError)),
+                              "Bad input: a name, value, file or study the caller got wrong (the CLI's exit code 2).");
+  failure_type = new_type(m, "Failure", py::make_tuple(py::handle(error_type), py::handle(PyExc_RuntimeError)),
+                          "The work ran and failed: a fit that failed, a replay that differs, an archive another "
+                          "process is writing (the CLI's exit code 1).");
+  internal_error_type = new_type(m, "InternalError", py::make_tuple(py::handle(error_type)),
+                                 "A broken invariant inside the library (the CLI's exit code 3): please report it.");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const py::error_already_set&) {
+      throw;
+    } catch (const py::builtin_exception&) {
+      throw;
+    } catch (const InputError& e) {
+      PyErr_SetString(input_error_type, e.what());
+    } catch (const io::IoError& e) {
+      PyErr_SetString(input_error_type, e.what());
+    } catch (const ChainError& e) {
+      PyErr_SetString(input_error_type, e.what());
+    } catch (const Failure& e) {
+      PyErr_SetString(failure_type, e.what());
+    } catch (const std::exception& e) {
+      PyErr_SetString(internal_error_type, (std::string("internal error: ") + e.what()).c_str());
+    }
+  });
+}
+
+py::array readonly_view(const double* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides,
+                        py::handle owner) {
+  for (py::ssize_t& s : strides) s *= static_cast<py::ssize_t>(sizeof(double));
+  py::array a(py::dtype::of<double>(), std::move(shape), std::move(strides), data, owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+py::array to_numpy(const Eigen::VectorXd& v) {
+  py::array_t<double> a(v.size());
+  std::copy(v.data(), v.data() + v.size(), a.mutable_data());
+  return a;
+}
+
+}  // namespace synergy::python
+
+PYBIND11_MODULE(_synergy, m) {
+  m.doc() = "synergy: learn and synthesise arm joint synergies (Aubry, Julliard & Gibet). See docs/python.md.";
+  m.attr("__version__") = synergy::build_info::kVersion;
+  m.attr("git_commit") = synergy::build_info::kGitCommit;
+  synergy::python::register_exceptions(m);
+  synergy::python::bind_core(m);
+  synergy::python::bind_study(m);
+}

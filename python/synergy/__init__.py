@@ -1,0 +1,332 @@
+"""synergy: learn how people coordinate their arm joints, and reproduce it.
+
+The library of the `synergy` command-line tool (Aubry, Julliard & Gibet, *Modeling joint synergies
+to synthesize realistic movements*), from Python:
+
+- captures:  ``load(path, ...)`` returns :class:`Motion` objects whose ``positions`` and ``angles``
+  are read-only numpy views of the C++ storage (no copy);
+- synthesis: ``arm_chain(...)``, ``synthesize(...)``, ``distance(a, b)``;
+- fitting:   ``fit(motions, model="SC", searcher="anneal", ...)`` runs the same one-cell study as
+  ``synergy fit`` (same seeds, same numbers) with the GIL released and every core working;
+- studies:   ``run_study(path or dict, progress=...)``, ``Archive(path)`` with pandas tables;
+- models:    ``register_model(name, parameters, gains, phi)`` adds a synergy model written in
+  Python, usable in fits and studies.
+
+Errors are :class:`InputError` (bad input, also a ``ValueError``), :class:`Failure` (the work
+failed, also a ``RuntimeError``) and :class:`InternalError`, with the CLI's one-line messages.
+Ctrl-C during a fit or study raises ``KeyboardInterrupt`` within a second. See docs/python.md.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _synergy
+from ._synergy import (
+    Chain,
+    Error,
+    Failure,
+    InputError,
+    InternalError,
+    Motion,
+    arm_chain,
+    distance,
+    frame_distances,
+    ik_names,
+    load,
+    model_names,
+    model_parameters,
+    parse_chain,
+    register_model,
+    searcher_names,
+    synthesize,
+    unregister_model,
+)
+from ._tables import study_toml
+
+if TYPE_CHECKING:
+    import pandas
+
+__version__: str = _synergy.__version__
+
+__all__ = [
+    "Archive", "Chain", "Error", "Failure", "FitResult", "InputError", "InternalError", "Motion",
+    "StudyResult", "arm_chain", "distance", "fit", "frame_distances", "ik_names", "load", "model_names",
+    "model_parameters", "parse_chain", "register_model", "run_study", "searcher_names", "study_toml",
+    "synthesize", "unregister_model",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+Progress = Callable[[dict], None]
+
+
+def _pandas() -> Any:
+    try:
+        import pandas
+    except ImportError as e:  # pragma: no cover - Debian's python3-pandas is a dependency
+        raise ImportError("synergy's tables need pandas (Debian: python3-pandas)") from e
+    return pandas
+
+
+def _list(value: Any) -> list:
+    if value is None:
+        return []
+    if isinstance(value, (str, int)):
+        return [value]
+    return list(value)
+
+
+@dataclass
+class FitResult:
+    """One fit: the best parameters, their distance and the search history.
+
+    ``distance`` is the mean over the training motions (m), ``score`` their sum (what the searcher
+    minimised); ``synthesized[i]`` is the best parameters' synthesis of ``captured[i]`` (the
+    training motion retargeted onto ``chain``)."""
+
+    run_id: str
+    model: str
+    ik: str
+    searcher: str
+    distance: float
+    parameters: np.ndarray
+    parameter_names: list
+    evaluations: int
+    generations: int
+    seconds: float
+    stop: str
+    message: str
+    seed: int
+    threads: int
+    chain: Chain
+    motion_ids: list
+    captured: list
+    synthesized: list
+    history_arrays: dict = field(repr=False)
+    archive: str = ""
+    pagmo_seed: int = -1
+
+    @property
+    def score(self) -> float:
+        return self.distance * len(self.captured)
+
+    @property
+    def params(self) -> dict:
+        """Parameters by name."""
+        return dict(zip(self.parameter_names, (float(x) for x in self.parameters)))
+
+    @property
+    def history(self) -> "pandas.DataFrame":
+        """One row per generation: evaluations so far, best/mean/worst score (m), acceptance, step."""
+        return _pandas().DataFrame(self.history_arrays)
+
+
+def fit(
+    motions: Union[PathLike, Motion, Iterable[Union[PathLike, Motion]]],
+    *,
+    model: str = "SC",
+    ik: str = "JT",
+    searcher: str = "anneal",
+    budget: int = 20000,
+    seed: int = 1,
+    threads: int = 0,
+    population: int = 0,
+    searcher_options: Optional[Mapping[str, Any]] = None,
+    ik_options: Optional[Mapping[str, Any]] = None,
+    chain: Optional[Chain] = None,
+    targets: Optional[Any] = None,
+    theta0: Optional[Sequence[float]] = None,
+    start_deg: Optional[Sequence[float]] = None,
+    left: bool = False,
+    subject: Union[str, Sequence[str], None] = None,
+    task: Union[int, Sequence[int], None] = None,
+    repetition: Union[int, Sequence[int], None] = None,
+    motion_id: Union[int, Sequence[int], None] = None,
+    kind: Union[str, Sequence[str], None] = None,
+    to: Union[str, Sequence[str], None] = None,
+    limit: int = 0,
+    archive: Optional[PathLike] = None,
+    progress: Optional[Progress] = None,
+) -> FitResult:
+    """Learn a synergy model's parameters from one or more motions, fitted together.
+
+    The same one-cell study as ``synergy fit``: ``motions`` are files (any format ``synergy fit``
+    reads, with the HuG-MP selection ``subject``, ``task``, ``repetition``, ``motion_id``, ``kind``,
+    ``to``, ``limit``) and/or loaded :class:`Motion` objects. ``budget`` is in evaluations per
+    training motion; ``threads=0`` uses every core; ``archive`` also stores the run there.
+    ``progress`` is called about twice a second with a dict (done, total, seconds, …)."""
+    items = [motions] if isinstance(motions, (str, os.PathLike, Motion)) else list(motions)
+    files = [os.fspath(m) for m in items if not isinstance(m, Motion)]
+    loaded = [m for m in items if isinstance(m, Motion)]
+    if theta0 is not None and start_deg is not None:
+        raise InputError("theta0, start_deg: give one of them")
+    if start_deg is not None:
+        theta0 = list(np.radians(np.asarray(start_deg, dtype=float)))
+    d = _synergy._fit(
+        files, loaded, model, ik, None if ik_options is None else dict(ik_options), searcher,
+        None if searcher_options is None else dict(searcher_options), int(seed), int(budget), int(population),
+        int(threads), chain, None if targets is None else np.asarray(targets, dtype=float),
+        None if theta0 is None else [float(x) for x in theta0], bool(left), _list(subject), _list(task),
+        _list(repetition), _list(motion_id), _list(kind), [str(x) for x in _list(to)], int(limit),
+        "" if archive is None else os.fspath(archive), progress)
+    history = d["history"]
+    return FitResult(
+        run_id=d["run_id"], model=d["model"], ik=d["ik"], searcher=d["searcher"], distance=d["distance"],
+        parameters=d["parameters"], parameter_names=d["parameter_names"], evaluations=d["evaluations"],
+        generations=max(len(history["generation"]) - 1, 0), seconds=d["seconds"], stop=d["stop_reason"],
+        message=d["message"], seed=int(seed), threads=d["threads"], chain=d["chain"],
+        motion_ids=d["motion_ids"], captured=d["captured"], synthesized=[s["motion"] for s in d["syntheses"]],
+        history_arrays=history, archive=d["archive"], pagmo_seed=int(d["extra"].get("pagmo_seed", -1)))
+
+
+@dataclass
+class StudyResult:
+    """What a study run did: runs done here, skipped (already committed), failed; its archive."""
+
+    archive_path: str
+    total: int
+    done: int
+    skipped: int
+    failed: int
+    seconds: float
+    best_distance: float
+    archive_seconds: float
+
+    @property
+    def archive(self) -> "Archive":
+        return Archive(self.archive_path)
+
+
+def run_study(
+    study: Union[PathLike, Mapping[str, Any]],
+    *,
+    out: Optional[PathLike] = None,
+    data_root: Optional[PathLike] = None,
+    resume: bool = False,
+    threads: int = 0,
+    budget: int = 0,
+    base_dir: Optional[PathLike] = None,
+    progress: Optional[Progress] = None,
+    progress_interval: float = 0.5,
+) -> StudyResult:
+    """Run a study: a study file (``synergy sweep STUDY``) or a study built in Python as a dict of
+    its tables (see :func:`study_toml`; relative paths are taken from ``base_dir``, default the
+    working folder). ``out`` overrides the archive path, ``budget`` the per-motion budget,
+    ``resume`` continues an interrupted study. ``progress`` gets a dict about every
+    ``progress_interval`` seconds and once at the end."""
+    root = "" if data_root is None else os.fspath(data_root)
+    o = "" if out is None else os.fspath(out)
+    if isinstance(study, Mapping):
+        name = str(study.get("study", {}).get("name", "python_study"))
+        d = _synergy._run_study_text(study_toml(study), name + ".toml", os.fspath(base_dir or os.getcwd()), o, root,
+                                     bool(resume), int(threads), int(budget), progress, float(progress_interval))
+    else:
+        d = _synergy._run_study_file(os.fspath(study), o, root, bool(resume), int(threads), int(budget), progress,
+                                     float(progress_interval))
+    return StudyResult(archive_path=d["archive"], total=d["total"], done=d["done"], skipped=d["skipped"],
+                       failed=d["failed"], seconds=d["seconds"], best_distance=d["best_distance"],
+                       archive_seconds=d["archive_seconds"])
+
+
+class Archive:
+    """An archive (docs/archive.md) — the consolidated file and its ARCHIVE.runs/ folder — with its
+    tables as pandas DataFrames. Distances in metres, times in seconds."""
+
+    def __init__(self, path: PathLike) -> None:
+        self._a = _synergy._Archive(os.fspath(path))
+
+    @property
+    def path(self) -> str:
+        return self._a.path
+
+    def __repr__(self) -> str:
+        return f"<synergy.Archive {self.path!r}: {len(self.run_ids())} runs>"
+
+    def run_ids(self) -> list:
+        return self._a.run_ids()
+
+    def motion_ids(self) -> list:
+        return self._a.motion_ids()
+
+    def provenance(self) -> dict:
+        return self._a.provenance()
+
+    def runs(self) -> "pandas.DataFrame":
+        """One row per run: run_id, model, ik, searcher, seed, training_set, role, status, distance, …"""
+        return _pandas().DataFrame(self._a.summaries())
+
+    def run(self, run_id: str) -> dict:
+        """Everything the archive stores about one run (parameters, history, syntheses)."""
+        return self._a.run(run_id)
+
+    def parameters(self, run_id: str) -> dict:
+        r = self._a.run(run_id)
+        return dict(zip(r["parameter_names"], (float(x) for x in r["parameters"])))
+
+    def history(self, run_id: Optional[str] = None) -> "pandas.DataFrame":
+        """Per-generation history of one run, or of every run (with a run_id column)."""
+        pd = _pandas()
+        ids = [run_id] if run_id is not None else self.run_ids()
+        frames = []
+        for i in ids:
+            h = pd.DataFrame(self._a.run(i)["history"])
+            h.insert(0, "run_id", i)
+            frames.append(h)
+        return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+    def synthesis(self, run_id: str, index: int = 0) -> Motion:
+        """The stored synthesised motion of a run's training motion `index`."""
+        return self._a.run(run_id)["syntheses"][index]["motion"]
+
+    def captured(self, motion_id: str) -> Motion:
+        """A captured motion as the archive stores it (in its chain's frame)."""
+        return self._a.motion(motion_id)
+
+    def positions(self, run_id: str, motion_id: Optional[str] = None) -> "pandas.DataFrame":
+        """Synthesised positions of a run in long form: motion_id, frame, time_s, role, x, y, z (m)."""
+        pd = _pandas()
+        frames = []
+        for s in self._a.run(run_id)["syntheses"]:
+            if motion_id is not None and s["motion_id"] != motion_id:
+                continue
+            m: Motion = s["motion"]
+            p = m.positions
+            f, k = p.shape[0], p.shape[1]
+            frames.append(pd.DataFrame({
+                "motion_id": s["motion_id"],
+                "frame": np.repeat(np.arange(f), k),
+                "time_s": np.repeat(np.arange(f) / m.rate_hz, k),
+                "role": np.tile(np.array(m.roles, dtype=object), f),
+                "x": p[:, :, 0].ravel(), "y": p[:, :, 1].ravel(), "z": p[:, :, 2].ravel(),
+            }))
+        if not frames:
+            raise InputError(f"run '{run_id}': no synthesis of motion '{motion_id}'")
+        return pd.concat(frames, ignore_index=True)
+
+    def speed_profiles(self, run_id: str) -> "pandas.DataFrame":
+        """Hand speed over time of each synthesis of a run and of its captured motion (m/s)."""
+        pd = _pandas()
+        frames = []
+        for s in self._a.run(run_id)["syntheses"]:
+            syn: Motion = s["motion"]
+            cap = self._a.motion(s["motion_id"])
+            n = min(syn.frames, cap.frames)
+            frames.append(pd.DataFrame({
+                "motion_id": s["motion_id"], "frame": np.arange(n), "time_s": np.arange(n) / syn.rate_hz,
+                "captured": cap.hand_speed()[:n], "synthesized": syn.hand_speed()[:n],
+            }))
+        return pd.concat(frames, ignore_index=True)
+
+    def replay(self, run_id: str) -> dict:
+        """Re-synthesises a run from the archive alone; bit_identical says whether every stored
+        position and angle came out equal (docs/archive.md)."""
+        return self._a.replay(run_id)
+
+    def report(self, versus: str = "SC") -> dict:
+        """The tables of ``synergy report`` as DataFrames: distance, raw_vs_model, model_sequence,
+        transfer (change_percent negative for a reduction, as in the CSV)."""
+        pd = _pandas()
+        return {name: pd.DataFrame(t) for name, t in self._a.report(versus).items()}
