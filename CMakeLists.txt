@@ -17,6 +17,10 @@ option(SYNERGY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see scr
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SynergyWarnings)
+# Install layout (bin, lib, include, share, share/doc/synergy); the rules are in SynergyInstall.
+include(GNUInstallDirs)
+set(SYNERGY_INSTALL_SCRIPTSDIR ${CMAKE_INSTALL_DATADIR}/synergy/scripts)
+set(SYNERGY_INSTALL_FULL_SCRIPTSDIR ${CMAKE_INSTALL_FULL_DATADIR}/synergy/scripts)
 
 # Third-party packages, all from Debian (see scripts/setup-debian.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -67,6 +71,9 @@ add_subdirectory(apps)
 if(SYNERGY_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# cmake --install: the libraries as the CMake package synergy (find_package(synergy)), their
+# headers, the command-line tool, the figure script and the docs.
+include(SynergyInstall)
 
 if(SYNERGY_BUILD_TESTS)
   enable_testing()
