@@ -16,5 +16,12 @@ add_executable(synergy
   cmd_options.cpp)
 target_include_directories(synergy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergy PRIVATE core io prep search study CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(synergy PRIVATE SYNERGY_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+# Where `report --plots` finds scripts/plot_results.py (apps/cmd_report.cpp): installed, at this path
+# relative to the executable's folder (bin -> share/synergy/scripts, computed from the install dirs
+# so a relocated prefix still works); in the build tree, the source tree's scripts/. Only
+# cmd_report.cpp needs them.
+file(RELATIVE_PATH _scripts_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${SYNERGY_INSTALL_FULL_SCRIPTSDIR})
+set_property(SOURCE cmd_report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  SYNERGY_SCRIPTS_FROM_BINDIR="${_scripts_from_bin}"
+  SYNERGY_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 synergy_target_warnings(synergy)

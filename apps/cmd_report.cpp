@@ -31,10 +31,32 @@ struct ReportArgs {
   std::string speed_csv;
 };
 
-/// The figure script: beside the sources (SYNERGY_SCRIPTS_DIR at build time) or $SYNERGY_SCRIPTS_DIR.
+/// The figure script plot_results.py, from the first of: $SYNERGY_SCRIPTS_DIR when set (and then
+/// only there: an explicit choice never silently falls back to another copy); the installed copy,
+/// SYNERGY_SCRIPTS_FROM_BINDIR relative to the running executable's folder (bin/ →
+/// share/synergy/scripts/); the source tree's scripts/ of a tool run from its build folder.
+/// Throws UsageError listing every place looked.
 std::string plot_script() {
+  namespace fs = std::filesystem;
   const char* env = std::getenv("SYNERGY_SCRIPTS_DIR");
-  return (std::filesystem::path(env ? env : SYNERGY_SCRIPTS_DIR) / "plot_results.py").string();
+  const bool from_env = env && *env;
+  std::vector<fs::path> candidates;
+  if (from_env) {
+    candidates.push_back(fs::path(env) / "plot_results.py");
+  } else {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back((exe.parent_path() / SYNERGY_SCRIPTS_FROM_BINDIR / "plot_results.py").lexically_normal());
+    candidates.push_back(fs::path(SYNERGY_SOURCE_SCRIPTS_DIR) / "plot_results.py");
+  }
+  std::string looked;
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c.string();
+    looked += (looked.empty() ? "" : ", ") + c.string();
+  }
+  throw UsageError("--plots: figure script not found: " + looked +
+                   (from_env ? " ($SYNERGY_SCRIPTS_DIR)" : " (set SYNERGY_SCRIPTS_DIR to its folder)"));
 }
 
 void run(const ReportArgs& a) {
@@ -68,7 +90,6 @@ void run(const ReportArgs& a) {
   }
   if (!a.plots.empty()) {
     const std::string script = plot_script();
-    if (!std::filesystem::exists(script)) throw UsageError("--plots: figure script not found: " + script);
     // No shell: the script and its arguments go to posix_spawn as a vector, so no archive or
     // folder name is ever interpreted.
     const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, a.plots, "--versus", a.versus, "--ik", a.ik};

@@ -192,6 +192,16 @@ TEST_F(SweepCli, FiguresRunWithoutAShellAndFollowVersus) {
   EXPECT_NE(r.out.find("speed profiles: SB closer"), std::string::npos) << r.out;  // the figures use --versus
 }
 
+TEST_F(SweepCli, PlotsLookForTheFigureScriptOnlyInSynergyScriptsDirWhenItIsSet) {
+  // An explicit folder never falls back to the installed or the source tree's copy.
+  const auto r = run_synergy("report " + (dir_ / "full.h5").string() + " --plots " + (dir_ / "no_script").string(),
+                             "SYNERGY_SCRIPTS_DIR=/nonexistent/scripts");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--plots: figure script not found: /nonexistent/scripts/plot_results.py ($SYNERGY_SCRIPTS_DIR)"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(SweepCli, DryRunListsTheRunsAndWritesNothing) {
   const std::string out = (dir_ / "dry.h5").string();
   auto r = run_synergy("sweep " + study() + " --out " + out + " --dry-run");
