@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# Installs an already-built build folder into a temporary prefix and uses it as another project
+# would: the expected files are there, the CMake package carries no build-tree paths,
+# examples/downstream builds against it with find_package(synergy) and runs a sweep of its own
+# model and searcher on the bundled synthetic set, and the installed `synergy` finds the
+# installed figure script for `report --plots` from another folder.
+#   scripts/check_install.sh [BUILD_DIR]     (default $SYNERGY_BUILD_DIR or build/)
+# SYNERGY_KEEP_INSTALL=1 keeps the temporary folder (its path is printed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+build_dir=$(realpath "${1:-${SYNERGY_BUILD_DIR:-build}}")
+start=$(date +%s)
+work=$(mktemp -d "${TMPDIR:-/tmp}/synergy_check_install.XXXXXX")
+if [[ "${SYNERGY_KEEP_INSTALL:-0}" == 1 ]]; then
+  echo "check_install: keeping $work"
+else
+  trap 'rm -rf "$work"' EXIT
+fi
+prefix=$work/prefix
+fail() {
+  echo "check_install: $*" >&2
+  exit 1
+}
+
+echo "== cmake --install $build_dir --prefix $prefix"
+[[ -f "$build_dir/CMakeCache.txt" ]] || fail "$build_dir is not a configured build folder"
+cmake --install "$build_dir" --prefix "$prefix" >"$work/install.log"
+package_dir=$(dirname "$(find "$prefix" -path '*/cmake/synergy/synergyConfig.cmake' | head -n 1)")
+[[ "$package_dir" == "$prefix"/* ]] || fail "no lib*/cmake/synergy/synergyConfig.cmake under $prefix"
+for f in bin/synergy include/synergy/build_info.hpp include/synergy/core/chain.hpp \
+  include/synergy/core/synergy_model.hpp include/synergy/io/archive.hpp include/synergy/prep/retarget.hpp \
+  include/synergy/search/searcher.hpp include/synergy/study/sweep.hpp \
+  share/synergy/scripts/plot_results.py share/doc/synergy/README.md share/doc/synergy/LICENSE \
+  share/doc/synergy/docs/extending.md; do
+  [[ -e "$prefix/$f" ]] || fail "missing $prefix/$f"
+done
+for f in synergyConfig.cmake synergyConfigVersion.cmake synergyTargets.cmake; do
+  [[ -f "$package_dir/$f" ]] || fail "missing $package_dir/$f"
+done
+for layer in core io prep search study; do
+  ls "$package_dir"/../../libsynergy_$layer.a >/dev/null 2>&1 || fail "missing libsynergy_$layer.a"
+done
+# The exported targets must point into the prefix only, never at this checkout or its build.
+if grep -rn -e "$root" -e "$build_dir" "$package_dir"; then
+  fail "the installed CMake package names build-tree paths (above)"
+fi
+
+echo "== examples/downstream against the prefix"
+# Only the prefix: no user package registry, so a build tree elsewhere cannot stand in for it.
+cmake -S examples/downstream -B "$work/downstream" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$work/downstream_configure.log" ||
+  { cat "$work/downstream_configure.log"; fail "examples/downstream does not configure"; }
+grep -q "^synergy_DIR:PATH=$package_dir\$" "$work/downstream/CMakeCache.txt" ||
+  fail "examples/downstream found another synergy: $(grep '^synergy_DIR' "$work/downstream/CMakeCache.txt")"
+cmake --build "$work/downstream" >"$work/downstream_build.log" 2>&1 ||
+  { cat "$work/downstream_build.log"; fail "examples/downstream does not build"; }
+(cd "$work" && ./downstream/downstream_sweep "$root/datasets/synthetic_reaching/reaching.csv" downstream.h5) \
+  | tee "$work/downstream.txt"
+for id in P01_trial1_target1.DownstreamRamp.JT.random_local.s1 P01_trial12_target12.SA.JT.anneal.s1; do
+  grep -q "^$id .* identical\$" "$work/downstream.txt" || fail "run $id missing or not replayed"
+done
+grep -q "^downstream: 8 runs, 0 problems" "$work/downstream.txt" || fail "examples/downstream reported problems"
+
+echo "== the installed synergy finds the installed figure script"
+# A tiny archive made by the installed tool, then report --plots from a folder that is neither
+# the checkout nor the prefix, without SYNERGY_SCRIPTS_DIR.
+installed=$prefix/bin/synergy
+script=$prefix/share/synergy/scripts/plot_results.py
+mkdir -p "$work/elsewhere"
+cd "$work/elsewhere"
+unset SYNERGY_SCRIPTS_DIR
+"$installed" sweep "$root/datasets/studies/synthetic_quick.toml" --out quick.h5 --limit 1 --budget 32 --quiet >sweep.log 2>&1 ||
+  { cat sweep.log; fail "the installed synergy sweep failed"; }
+# Which script runs: a python3 whose h5py fails on import makes the tool name the script it chose.
+mkdir -p fake_python
+echo 'raise SystemExit(7)' >fake_python/h5py.py
+rc=0
+PYTHONPATH=$PWD/fake_python "$installed" report quick.h5 --plots plots_fake >/dev/null 2>err.txt || rc=$?
+grep -qF -- "--plots: the figure script $script failed (exit code 7)" err.txt ||
+  { cat err.txt; fail "report --plots did not run the installed $script (exit $rc)"; }
+if /usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null; then
+  "$installed" report quick.h5 --plots plots >/dev/null 2>plots.log || { cat plots.log; fail "report --plots failed"; }
+  for f in fig3_models fig5_speed fig6_skeleton; do
+    [[ -s "plots/$f.png" ]] || fail "report --plots wrote no $f.png"
+  done
+elif [[ "${CI:-}" == true ]]; then
+  fail "CI needs /usr/bin/python3 with h5py and matplotlib (scripts/setup-debian.sh)"
+else
+  echo "check_install: /usr/bin/python3 lacks h5py or matplotlib: figures not drawn"
+fi
+cd "$root"
+
+# ---- Hook: Python checks against the prefix ---------------------------------------------------
+# Add checks of an installed Python package here, e.g.
+#   PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 -c "import synergy"
+# $prefix is the installed tree, $work a scratch folder removed at exit.
+# ---- end of hook ------------------------------------------------------------------------------
+
+echo "== check_install: ok in $(($(date +%s) - start)) s"
