@@ -317,13 +317,13 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
     write_motion_group(sg.create_group("motion"), s.motion, o);
     if (s.model_tables) {
       // M (rows × cols, row-major) and φ (T × rows: one row per time t_j = j·dt).
-      const ModelTables& t = *s.model_tables;
+      const ModelTables& tables = *s.model_tables;
       const h5::Group mt = sg.create_group("model_tables");
-      mt.set_attr("dt_s", t.dt);
-      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gains = t.gains;
+      mt.set_attr("dt_s", tables.dt);
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gains = tables.gains;
       units(mt.write_doubles("gains", gains.data(), {static_cast<size_t>(gains.rows()), static_cast<size_t>(gains.cols())}),
             "1");
-      units(mt.write_doubles("phi", t.phi.data(), {static_cast<size_t>(t.phi.cols()), static_cast<size_t>(t.phi.rows())}, o),
+      units(mt.write_doubles("phi", tables.phi.data(), {static_cast<size_t>(tables.phi.cols()), static_cast<size_t>(tables.phi.rows())}, o),
             "1");
     }
   }

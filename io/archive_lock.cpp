@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include <synergy/core/errors.hpp>
 #include <synergy/io/text_file.hpp>
@@ -16,6 +17,12 @@ std::string lock_file(const std::string& archive_path) { return archive_path + "
 
 ArchiveLock::ArchiveLock(const std::string& archive_path) {
   const std::string path = lock_file(archive_path);
+  // A new archive may name a folder that does not exist yet (out/ in a fresh clone).
+  if (const std::filesystem::path parent = std::filesystem::path(archive_path).parent_path(); !parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) throw IoError(parent.string() + ": cannot create the archive's folder: " + ec.message());
+  }
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw IoError(path + ": cannot create the lock file: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {

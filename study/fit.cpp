@@ -22,6 +22,13 @@ StudyConfig fit_study(const FitRequest& a) {
   (void)make_synergy_model(a.model);
   (void)make_ik_optimiser(a.ik, a.ik_options);
   (void)search::searcher_registration(a.searcher);
+  for (const auto& [name, values] : a.searcher_options) {
+    try {
+      (void)search::make_searcher(name, values);  // checks the names and values of the options
+    } catch (const InputError& e) {
+      throw InputError("searcher options: " + std::string(e.what()));
+    }
+  }
   StudyConfig c;
   c.name = "fit";
   c.file = "synergy fit";

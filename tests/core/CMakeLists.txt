@@ -10,6 +10,7 @@ synergy_add_test(synergy_core_tests
     controller_test.cpp
     distance_test.cpp
     speed_profile_test.cpp
+    tabulated_model_test.cpp
   LIBS core orocos-kdl)
 
 # A separate binary: it replaces the global operator new to count allocations.

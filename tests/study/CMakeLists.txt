@@ -8,4 +8,5 @@ synergy_add_test(synergy_study_tests
     generalise_test.cpp
     replay_test.cpp
     extension_test.cpp
+    fit_stop_test.cpp
   LIBS study)

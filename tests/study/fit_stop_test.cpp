@@ -1,0 +1,137 @@
+// study/fit.hpp (one fit as a one-cell study, from files or loaded motions), the cooperative stop
+// of a sweep (SweepOptions::stop), and runs of a callback model archived with their tables.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+
+#include <synergy/core/tabulated_model.hpp>
+#include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/study/fit.hpp>
+#include <synergy/study/replay.hpp>
+#include <synergy/study/sweep.hpp>
+#include "tests/test_support.hpp"
+
+namespace synergy::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  prep::SyntheticReachingOptions o;
+  o.subjects = 1;
+  std::ofstream out(dir / "reaching.csv");
+  prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
+  return dir;
+}
+
+TEST(Fit, LoadedMotionsFitLikeTheirFile) {
+  const fs::path dir = fresh_dir("fit_loaded");
+  FitRequest file;
+  file.motions = {(dir / "reaching.csv").string()};
+  file.select.targets = {"4"};
+  file.budget = 200;
+  const FitOutcome a = run_fit(file);
+  StudyConfig c;
+  MotionSource s;
+  s.format = "synthetic";
+  s.path = (dir / "reaching.csv").string();
+  s.select.targets = {"4"};
+  std::vector<Motion> motions;
+  for (SegmentedMotion& m : load_source(c, s)) motions.push_back(std::move(m.motion));
+  ASSERT_EQ(motions.size(), 1u);
+  FitRequest memory;
+  memory.loaded = std::make_shared<const std::vector<Motion>>(motions);
+  memory.budget = 200;
+  const FitOutcome b = run_fit(memory);
+  EXPECT_EQ(a.record.run_id, b.record.run_id);
+  EXPECT_EQ(a.record.best_distance, b.record.best_distance);
+  EXPECT_TRUE(a.record.best_parameters == b.record.best_parameters);
+  FitRequest none;
+  EXPECT_THROW(run_fit(none), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, AStopEndsTheSweepAndResumeFinishesItIdentically) {
+  const fs::path dir = fresh_dir("sweep_stop");
+  std::ofstream(dir / "s.toml") << "[study]\nname = \"s\"\noutput = \"s.h5\"\n[[sources]]\n"
+                                   "format = \"synthetic\"\npath = \"reaching.csv\"\n"
+                                   "[fit]\nbudget = 300\npopulation = 8\n[sweep]\nmodels = [\"SA\", \"SC\"]\n";
+  StudyConfig study = read_study((dir / "s.toml").string());
+  const auto groups = resolve_training_groups(study);
+  // Reference: the same study uninterrupted, into another archive.
+  StudyConfig whole = study;
+  whole.output = (dir / "whole.h5").string();
+  SweepOptions plain;
+  plain.threads = 2;
+  const SweepResult ref = run_sweep(whole, groups, plain);
+  ASSERT_GT(ref.progress.done, 4);
+
+  search::StopFlag stop{false};
+  SweepOptions o;
+  o.threads = 2;
+  o.stop = &stop;
+  o.on_record = [&stop](const io::RunRecord&) { stop.store(true); };  // stop after the first run
+  EXPECT_THROW(run_sweep(study, groups, o), search::Stopped);
+  const std::size_t committed = io::ArchiveReader(study.output).run_ids().size();
+  EXPECT_GE(committed, 1u);
+  EXPECT_LT(committed, static_cast<std::size_t>(ref.progress.done)) << "the stop did not stop the sweep";
+  for (const std::string& id : io::ArchiveReader(study.output).run_ids())
+    EXPECT_EQ(io::ArchiveReader(study.output).summary(id).status, io::RunStatus::Ok) << "a stop is not a failure";
+
+  SweepOptions resume;
+  resume.threads = 1;
+  resume.resume = true;
+  const SweepResult rest = run_sweep(study, groups, resume);
+  EXPECT_EQ(rest.progress.skipped, static_cast<int>(committed));
+  const io::ArchiveReader a(study.output), b(whole.output);
+  ASSERT_EQ(a.run_ids(), b.run_ids());
+  for (const std::string& id : a.run_ids()) {
+    EXPECT_EQ(a.summary(id).best_distance, b.summary(id).best_distance) << id;
+    EXPECT_TRUE(a.summary(id).best_parameters == b.summary(id).best_parameters) << id;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, ACallbackModelsRunsStoreTheirTablesAndReplayWithoutTheModel) {
+  const fs::path dir = fresh_dir("sweep_tables");
+  ModelCallbacks cb;
+  cb.parameters = [](int n) {
+    ParameterSpec s;
+    s.names = {"g", "T"};
+    s.lower = Eigen::Vector2d(-5, 0.05);
+    s.upper = Eigen::Vector2d(5, 2.0);
+    s.neutral = Eigen::Vector2d(1, 0.05);
+    (void)n;
+    return s;
+  };
+  cb.gains = [](const Params& p, int) -> Eigen::MatrixXd { return Eigen::MatrixXd::Constant(1, 1, p[0]); };
+  cb.phi = [](const Params& p, const Eigen::VectorXd& t, int) -> Eigen::MatrixXd {
+    return (1.0 - (-t.array() / p[1]).exp()).matrix().transpose();  // a first-order onset
+  };
+  register_synergy_model("CallbackOnset", [cb] { return std::make_unique<CallbackModel>("CallbackOnset", cb); });
+  std::ofstream(dir / "t.toml") << "[study]\nname = \"t\"\noutput = \"t.h5\"\n[[sources]]\n"
+                                   "format = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1, 12]\n"
+                                   "[fit]\nbudget = 200\npopulation = 8\n[sweep]\nmodels = [\"CallbackOnset\"]\n";
+  const StudyConfig study = read_study((dir / "t.toml").string());
+  run_sweep(study, resolve_training_groups(study), {});
+  ASSERT_TRUE(unregister_synergy_model("CallbackOnset"));
+  const io::ArchiveReader reader(study.output);
+  ASSERT_EQ(reader.run_ids().size(), 2u);
+  for (const std::string& id : reader.run_ids()) {
+    const io::RunRecord run = reader.run(id);
+    ASSERT_EQ(run.status, io::RunStatus::Ok) << run.message;
+    ASSERT_TRUE(run.syntheses.at(0).model_tables.has_value());
+    EXPECT_EQ(run.syntheses[0].model_tables->phi.cols(), run.syntheses[0].frames);
+    const ReplayResult r = replay_run(run);  // the model is gone: the stored tables replay it
+    EXPECT_TRUE(r.bit_identical) << id << ": " << r.max_position_diff;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace synergy::study
