@@ -8,13 +8,24 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+set(SYNERGY_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "The interpreter the module is built for")
 # pybind11 looks for the interpreter itself: hand it the same one.
 set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
+include(GNUInstallDirs)
 set(SYNERGY_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/site-packages" CACHE STRING
     "Where cmake --install puts the Python package, relative to the prefix (never a dpkg-managed folder)")
+# Debian's own python3 folders belong to dpkg: refuse them, whatever the prefix.
+set(_python_dest "${SYNERGY_PYTHON_INSTALL_DIR}")
+if(NOT IS_ABSOLUTE "${_python_dest}")
+  set(_python_dest "${CMAKE_INSTALL_PREFIX}/${_python_dest}")
+endif()
+if(_python_dest MATCHES "^/usr/lib/python3[.0-9]*/dist-packages")
+  message(FATAL_ERROR "SYNERGY_PYTHON_INSTALL_DIR: ${_python_dest} is a dpkg-managed folder; "
+                      "choose another prefix or -DSYNERGY_PYTHON_INSTALL_DIR=…")
+endif()
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/synergy)
 pybind11_add_module(_synergy MODULE

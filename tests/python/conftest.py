@@ -1,0 +1,46 @@
+"""Fixtures of the Python package's tests (run by CTest: tests/python/CMakeLists.txt).
+
+Tests that need the shared captures (../shared/mocap) skip cleanly without them, except under CI
+(CI=true), where a skip for a missing dataset or tool is a failure."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+SOURCE_DIR = Path(os.environ.get("SYNERGY_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+BINARY = os.environ.get("SYNERGY_BINARY", "")
+MOCAP = Path(os.environ.get("SYNERGY_MOCAP_DIR", SOURCE_DIR.parent / "shared" / "mocap"))
+SYNTHETIC = SOURCE_DIR / "datasets" / "synthetic_reaching" / "reaching.csv"
+
+
+def require(path: Path) -> Path:
+    """`path`, or a skip (a failure under CI) when it is missing."""
+    if not path.exists():
+        message = f"shared data not found: {path} (set SYNERGY_MOCAP_DIR)"
+        if os.environ.get("CI") == "true":
+            pytest.fail(message + "; CI needs it")
+        pytest.skip(message)
+    return path
+
+
+def cli(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Runs the synergy command-line tool of this build."""
+    if not BINARY:
+        pytest.fail("SYNERGY_BINARY is not set (run the tests through CTest)")
+    r = subprocess.run([BINARY, *args], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise AssertionError(f"synergy {' '.join(args)} exited {r.returncode}: {r.stderr}")
+    return r
+
+
+def cli_json(*args: str) -> dict:
+    return json.loads(cli(*args).stdout)
+
+
+@pytest.fixture
+def hugmp() -> Path:
+    return require(MOCAP / "hug_mp" / "csv" / "S01_trajs.csv")
