@@ -91,10 +91,20 @@ else
 fi
 cd "$root"
 
-# ---- Hook: Python checks against the prefix ---------------------------------------------------
-# Add checks of an installed Python package here, e.g.
-#   PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 -c "import synergy"
-# $prefix is the installed tree, $work a scratch folder removed at exit.
+# ---- The Python package against the prefix -----------------------------------------------------
+# Installed under SYNERGY_PYTHON_INSTALL_DIR (default lib/python3/site-packages), importable with
+# Debian's python3 from any folder, and fitting the bundled data.
+if [[ -d "$build_dir/python/synergy" ]]; then
+  site="$prefix/lib/python3/site-packages"
+  [[ -f "$site/synergy/__init__.py" && -f "$site/synergy/_synergy.pyi" && -f "$site/synergy/py.typed" ]] ||
+    fail "the Python package is not installed under $site"
+  (cd "$work" && PYTHONPATH="$site" /usr/bin/python3 -c "
+import synergy
+assert synergy.__file__.startswith('$site'), synergy.__file__
+r = synergy.fit('$root/datasets/synthetic_reaching/reaching.csv', subject='P01', to='1', budget=64, threads=1)
+print('check_install: python', synergy.__version__, 'from', synergy.__file__, 'fit', r.run_id, round(r.distance, 4))
+") || fail "import synergy from the installed prefix failed"
+fi
 # ---- end of hook ------------------------------------------------------------------------------
 
 echo "== check_install: ok in $(($(date +%s) - start)) s"

@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   assimp-utils clang libclang-rt-14-dev
   python3-h5py python3-matplotlib python3-pandas python3-numpy
+  pybind11-dev python3-dev python3-pytest mypy
 )
 
 missing=()
