@@ -27,10 +27,12 @@ def main() -> None:
     ap.add_argument("--motion", default="../shared/mocap/hug_mp/csv/S01_trajs.csv", help="HuG-MP subject file")
     ap.add_argument("--budget", type=int, default=20000, help="evaluations (the paper's budget by default)")
     ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--threads", type=int, default=0, help="threads of the fit (0 = all cores)")
     a = ap.parse_args()
     sel = dict(subject="S01", task=1, repetition=1, kind="reach", limit=1)
     cli = [a.synergy, "fit", "--motion", a.motion, "--subject", "S01", "--task", "1", "--repetition", "1",
-           "--kind", "reach", "--limit", "1", "--model", "SC", "--budget", str(a.budget), "--json"]
+           "--kind", "reach", "--limit", "1", "--model", "SC", "--budget", str(a.budget), "--json",
+           "--threads", str(a.threads)]
 
     import json
 
@@ -42,7 +44,7 @@ def main() -> None:
         cli_times.append(time.perf_counter() - t)
         cli_inner.append(json.loads(out)["seconds"])
         t = time.perf_counter()
-        r = synergy.fit(a.motion, model="SC", budget=a.budget, **sel)
+        r = synergy.fit(a.motion, model="SC", budget=a.budget, threads=a.threads, **sel)
         py_times.append(time.perf_counter() - t)
         py_inner.append(r.seconds)
     py, c = statistics.median(py_times), statistics.median(cli_times)
