@@ -87,24 +87,30 @@ class NullSink final : public FrameSink {
   void frame(int, const VectorQ& theta, const KinematicsWorkspace&) override { benchmark::DoNotOptimize(theta.data()); }
 };
 
-/// Exactly 150 frames of SC/JT (scoring mode, hold rule off so no frame is skipped).
-void BM_Synthesize(benchmark::State& state) {
+/// Exactly 150 frames of MODEL/IK (scoring mode, hold rule off so no frame is skipped). The
+/// ratios between optimisers are the cost model's per-frame factors (study/sweep.hpp job_cost).
+void BM_Synthesize(benchmark::State& state, const char* model_name, const char* ik) {
   const Chain chain = default_arm_chain();
   Controller controller(chain);
-  auto jt = make_ik_optimiser("JT");
-  const auto sc = make_synergy_model("SC");
-  const Params p = sc_params();
+  auto optimiser = make_ik_optimiser(ik);
+  const auto model = make_synergy_model(model_name);
+  const Params p = std::string(model_name) == "SC" ? sc_params() : model->neutral(7);
   ControllerOptions opt;
   opt.hold_on_reach = false;
   const Task task{{SubMovement{kTarget, -1}}};
   NullSink sink;
   for (auto _ : state) {
-    const SynthesisSummary s = controller.run(start_posture(), task, *jt, *sc, p, opt, 150, sink);
+    const SynthesisSummary s = controller.run(start_posture(), task, *optimiser, *model, p, opt, 150, sink);
     benchmark::DoNotOptimize(s.final_error);
   }
   state.counters["frames"] = 150;
 }
-BENCHMARK(BM_Synthesize)->Name("BM_Synthesize/SC/JT");
+BENCHMARK_CAPTURE(BM_Synthesize, SC/JT, "SC", "JT")->Name("BM_Synthesize/SC/JT");
+BENCHMARK_CAPTURE(BM_Synthesize, SC/NJT, "SC", "NJT")->Name("BM_Synthesize/SC/NJT");
+BENCHMARK_CAPTURE(BM_Synthesize, SC/SVD, "SC", "SVD")->Name("BM_Synthesize/SC/SVD");
+BENCHMARK_CAPTURE(BM_Synthesize, SC/DLS, "SC", "DLS")->Name("BM_Synthesize/SC/DLS");
+BENCHMARK_CAPTURE(BM_Synthesize, SA/JT, "SA", "JT")->Name("BM_Synthesize/SA/JT");
+BENCHMARK_CAPTURE(BM_Synthesize, SD/JT, "SD", "JT")->Name("BM_Synthesize/SD/JT");
 
 /// The paper's distance between two 150-frame, 5-point motions.
 void BM_Distance(benchmark::State& state) {

@@ -6,6 +6,7 @@ synergy_library(study
     sources.cpp
     sweep.cpp
     fit.cpp
+    schedule.cpp
     generalise.cpp
     report.cpp
     replay.cpp

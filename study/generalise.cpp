@@ -251,7 +251,8 @@ std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const Genera
   std::vector<SweepJob> jobs = sweep_jobs(study, plan.motion_fits);
   for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
   for (const TransferJob& t : plan.transfers)
-    jobs.push_back({t.run_id, 1, 1.0, [&study, &t](search::Engine&, const FinishedRuns& finished) {
+    jobs.push_back({t.run_id, 1, job_cost(1.0, t.test ? mean_frames(*t.test) : 1.0, t.ik), 1.0, t.sources,
+                    [&study, &t](search::Engine&, const FinishedRuns& finished) {
                       std::string error;
                       const Eigen::VectorXd p = transfer_parameters(t, finished, error);
                       return error.empty() ? run_transfer(study, t, p)

@@ -91,6 +91,7 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
   r.ik_options = problem.ik_options;
   r.controller = problem.controller;
   r.host = io::host_name();
+  r.cpu = io::cpu_model();
   r.status = io::RunStatus::Ok;
   r.message = s.message;
   r.stop_reason = std::string(search::fit_stop_name(s.stop));
@@ -229,11 +230,31 @@ io::Provenance study_provenance(const StudyConfig& study) {
   return p;
 }
 
+double ik_cost_factor(const std::string& ik) {
+  // BM_Synthesize/SC/<IK> of synergy_bench against JT's, medians of 5 in one run on the 2-core
+  // development VM: JT 25.0 µs, NJT 23.3, SVD 44.5, DLS 33.7 per 150 frames (SA/JT 23.3, SD/JT 26.3:
+  // models share a factor).
+  if (ik == "SVD") return 1.8;
+  if (ik == "DLS") return 1.35;
+  return 1.0;  // JT and user optimisers
+}
+
+double job_cost(double evaluations, double mean_frames, const std::string& ik) {
+  return evaluations * std::max(mean_frames, 1.0) * ik_cost_factor(ik);
+}
+
+double mean_frames(const TrainingGroup& g) {
+  double total = 0;
+  for (const TrainingMotion& m : g.motions) total += m.captured.frames();
+  return g.motions.empty() ? 1.0 : total / static_cast<double>(g.motions.size());
+}
+
 std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells) {
   std::vector<SweepJob> jobs;
   jobs.reserve(cells.size());
   for (const SweepCell& cell : cells)
-    jobs.push_back({cell.run_id, 0, static_cast<double>(cell.settings.budget),
+    jobs.push_back({cell.run_id, 0, job_cost(static_cast<double>(cell.settings.budget), mean_frames(*cell.group), cell.ik),
+                    static_cast<double>(cell.settings.budget), {},
                     [&study, &cell](search::Engine& engine, const FinishedRuns&) { return run_cell(engine, study, cell); }});
   return jobs;
 }

@@ -104,9 +104,27 @@ using FinishedRuns = std::map<std::string, FinishedRun>;
 struct SweepJob {
   std::string run_id;
   int phase = 0;
-  double cost = 1.0;  ///< relative cost for progress estimates (a fit: its budget in evaluations)
+  /// Estimated work in frame-evaluations (job_cost): what progress, ETA and the distributed
+  /// runner's largest-first order go by.
+  double cost = 1.0;
+  double evaluations = 1.0;  ///< evaluations budgeted (what --dry-run lists)
+  /// Runs whose results this job reads (a transfer: its source fits). Empty in a later phase:
+  /// every run of the earlier phases. The distributed runner starts a job once these are done.
+  std::vector<std::string> needs;
   std::function<io::RunRecord(search::Engine&, const FinishedRuns&)> run;
 };
+
+/// The cost model (docs/cluster.md): a job's work is the frames it synthesises,
+///   cost = evaluations × mean frames of its training motions × ik_cost_factor(ik),
+/// where one evaluation synthesises one training motion. A fit of n motions at budget b per
+/// motion costs b·n·mean frames; a transfer synthesises each held-out motion once. Models differ
+/// by a few percent per frame (the update is cheap next to FK and the Jacobian), so they share a
+/// factor; optimisers differ more (SVD and DLS decompose J every frame).
+double job_cost(double evaluations, double mean_frames, const std::string& ik);
+/// Mean frame count of a group's training motions (1 for an empty group).
+double mean_frames(const TrainingGroup& group);
+/// Per-frame cost of an IK optimiser relative to JT (measured with synergy_bench, docs/cluster.md).
+double ik_cost_factor(const std::string& ik);
 
 /// The jobs of a plain sweep (one phase: every cell of plan_sweep).
 std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells);

@@ -9,4 +9,5 @@ synergy_add_test(synergy_study_tests
     replay_test.cpp
     extension_test.cpp
     fit_stop_test.cpp
+    schedule_test.cpp
   LIBS study)

@@ -195,10 +195,14 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
   const SweepResult r = run_sweep(s, groups, opt);
   EXPECT_EQ(r.progress.total, 12 + 24 + 36);
   EXPECT_EQ(r.progress.failed, 0);
-  // Work: 12 fits of 80 evaluations, 24 fold fits of 40 per training motion, 36 transfers of 1.
-  double fold_work = 0;
-  for (const SweepCell& c : plan_generalisation(s, groups).fold_fits) fold_work += static_cast<double>(c.settings.budget);
-  EXPECT_EQ(r.progress.work_todo, 12 * 80.0 + fold_work + 36);
+  // Work (frame-evaluations): 12 fits of 80 evaluations, 24 fold fits of 40 per training motion,
+  // 36 transfers of one synthesis, each times its motions' mean frame count (JT: factor 1).
+  const GeneralisationPlan planned = plan_generalisation(s, groups);
+  double work = 0;
+  for (const SweepCell& c : planned.motion_fits) work += static_cast<double>(c.settings.budget) * mean_frames(*c.group);
+  for (const SweepCell& c : planned.fold_fits) work += static_cast<double>(c.settings.budget) * mean_frames(*c.group);
+  for (const TransferJob& t : planned.transfers) work += mean_frames(*t.test);
+  EXPECT_EQ(r.progress.work_todo, work);
   EXPECT_EQ(r.progress.work_done, r.progress.work_todo);
   const io::ArchiveReader reader(s.output);
   ASSERT_EQ(reader.run_ids().size(), 72u);

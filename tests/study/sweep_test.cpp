@@ -86,7 +86,15 @@ TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
   EXPECT_EQ(r.progress.total, 4);
   EXPECT_EQ(r.progress.done, 4);
   EXPECT_EQ(r.progress.failed, 0);
-  EXPECT_EQ(r.progress.work_todo, 4 * 96.0);  // progress goes by evaluations budgeted
+  // Progress goes by the cost model: evaluations budgeted × the motion's frames (JT: factor 1).
+  double work = 0;
+  for (const SweepCell& c : plan_sweep(a, groups)) {
+    EXPECT_EQ(c.settings.budget, 96);
+    double frames = 0;
+    for (const TrainingMotion& m : c.group->motions) frames += m.captured.frames();
+    work += 96.0 * frames / static_cast<double>(c.group->motions.size());
+  }
+  EXPECT_EQ(r.progress.work_todo, work);
   EXPECT_EQ(r.progress.work_done, r.progress.work_todo);
   EXPECT_EQ(r.merge.runs, 4);
   EXPECT_EQ(r.merge.motions, 2);
@@ -246,6 +254,19 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
             std::string::npos)
       << config;
   EXPECT_NE(config.find("models = ['SA', 'SC']"), std::string::npos) << config;
+}
+
+TEST(Report, RunsFromSeveralCpuModelsAreWarnedAbout) {
+  std::vector<io::RunSummary> runs(4);
+  runs[0].host = "a", runs[0].cpu = "CPU X";
+  runs[1].host = "b", runs[1].cpu = "CPU X";
+  runs[2].host = "c";  // format 1: no CPU recorded, not counted
+  runs[3].host = "d", runs[3].cpu = "CPU X";
+  EXPECT_EQ(mixed_nodes_warning(runs), "");
+  runs[3].cpu = "CPU Y";
+  EXPECT_EQ(mixed_nodes_warning(runs),
+            "report: the runs were computed on 2 CPU models: CPU X (a, b); CPU Y (d); a rerun is bit-identical only "
+            "on the same CPU model, binary and C library");
 }
 
 TEST(Report, ReductionsArePairedOverTrainingSets) {
