@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <mutex>
 
@@ -167,6 +169,53 @@ void commit_provenance(const std::string& folder, const Provenance& provenance, 
     write_provenance(f, provenance);
     f.set_attr("format", "synergy-provenance");
   });
+}
+
+std::vector<char> read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path + ": cannot open: " + std::strerror(errno));
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(path + ": cannot read");
+  return bytes;
+}
+
+void commit_run_bytes(const std::string& folder, const std::string& id, const std::vector<char>& bytes,
+                      const CommitOptions& options) {
+  if (const std::string e = validate_id(id); !e.empty()) throw IoError(folder + ": run " + e);
+  const std::string final_name = "run-" + id + ".h5";
+  fault("run:begin");
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw IoError(folder + ": cannot create the folder: " + ec.message());
+  const std::string tmp = temporary_name(folder, final_name);
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) throw IoError(tmp + ": cannot create: " + std::strerror(errno));
+      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      out.close();
+      if (!out) throw IoError(tmp + ": cannot write " + std::to_string(bytes.size()) + " bytes: " + std::strerror(errno));
+    }
+    fault("run:written");
+    {
+      // The bytes came from another process: they must be a run file of exactly this run.
+      const h5::File f = h5::File::open_read(tmp);
+      if (!f.has_attr("format") || f.attr_string("format") != "synergy-run" || !f.has_group("runs"))
+        throw IoError(tmp + ": the received bytes are not a synergy run file");
+      const std::vector<std::string> runs = f.open_group("runs").children();
+      if (runs.size() != 1 || runs.front() != id)
+        throw IoError(tmp + ": the received run file does not hold exactly run '" + id + "'");
+    }
+    if (options.sync) sync_path(tmp, false);
+    fault("run:synced");
+    rename_into_place(tmp, (fs::path(folder) / final_name).string());
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fault("run:renamed");
+  if (options.sync) sync_path(folder, true);
+  fault("run:committed");
 }
 
 std::vector<std::string> committed_run_ids(const std::string& folder) { return ids_with(folder, "run-"); }

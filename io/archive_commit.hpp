@@ -27,6 +27,13 @@ struct CommitOptions {
 /// existing commit of the same id is replaced atomically. Creates FOLDER if needed.
 void commit_run(const std::string& folder, const RunRecord& run, const CommitOptions& options = {});
 void commit_motion(const std::string& folder, const ReferenceMotion& motion, const CommitOptions& options = {});
+/// Commits the bytes of a run file committed elsewhere (a distributed sweep's rank on local disk)
+/// as FOLDER/run-<id>.h5, with the same temporary name, fsync and rename as commit_run. The bytes
+/// are checked first: they must open as a run file holding exactly run `id`.
+void commit_run_bytes(const std::string& folder, const std::string& id, const std::vector<char>& bytes,
+                      const CommitOptions& options = {});
+/// The bytes of a file (a committed run file to send elsewhere); throws IoError.
+std::vector<char> read_file_bytes(const std::string& path);
 void commit_provenance(const std::string& folder, const Provenance& provenance, const CommitOptions& options = {});
 
 /// Ids of the runs committed in FOLDER (from the file names; a name exists only once complete).

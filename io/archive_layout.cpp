@@ -226,6 +226,7 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
   g.set_attr("ik", run.ik);
   g.set_attr("best_distance_m", run.best_distance);
   g.set_attr("host", run.host);
+  if (!run.cpu.empty()) g.set_attr("cpu", run.cpu);
   g.set_attr("rank", static_cast<std::int64_t>(run.rank));
   g.set_attr("evaluation", run.evaluation);
   g.set_attr("warm_start", run.warm_start);
@@ -364,6 +365,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
   run.ik_options = read_options<IkOptions>(g.open_group("ik"));
   run.controller = read_options<ControllerOptions>(g.open_group("controller"), {"rate_hz"});
   if (g.has_attr("host")) run.host = g.attr_string("host");
+  if (g.has_attr("cpu")) run.cpu = g.attr_string("cpu");
   if (g.has_attr("rank")) run.rank = to_int(g.attr_int("rank"), g, "rank");
   if (g.has_attr("evaluation")) run.evaluation = g.attr_string("evaluation");
   if (g.has_attr("warm_start")) run.warm_start = g.attr_string("warm_start");
@@ -423,6 +425,9 @@ RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
   s.wall_time_s = g.attr_double("wall_time_s");
   s.evaluations = g.attr_int("evaluations");
   s.best_parameters = to_eigen(g.read_doubles("best_parameters").data);
+  if (g.has_attr("host")) s.host = g.attr_string("host");
+  if (g.has_attr("cpu")) s.cpu = g.attr_string("cpu");
+  if (g.has_attr("rank")) s.rank = to_int(g.attr_int("rank"), g, "rank");
   s.source = g.file_name();
   return s;
 }

@@ -31,6 +31,8 @@ struct RunSummary {
   double wall_time_s = 0.0;
   std::int64_t evaluations = 0;
   Eigen::VectorXd best_parameters;
+  std::string host, cpu;  ///< where it was computed (empty in format 1)
+  int rank = -1;          ///< MPI rank, −1 outside MPI
   std::string source;  ///< file it was read from
 };
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id);

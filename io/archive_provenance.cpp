@@ -1,5 +1,8 @@
 #include <synergy/io/archive_provenance.hpp>
 
+#include <fstream>
+#include <sstream>
+
 #include <unistd.h>
 
 #include <ctime>
@@ -25,6 +28,22 @@ void check_format(const h5::Group& root) {
                              std::to_string(kArchiveFormatVersion) + ")"));
 }
 
+
+std::string cpu_model() {
+  static const std::string model = [] {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon == std::string::npos) break;
+      std::string v = line.substr(colon + 1);
+      const std::size_t a = v.find_first_not_of(" \t"), b = v.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+    }
+  return std::string();
+  }();
+  return model;
+}
 
 std::string utc_now() {
   const std::time_t now = std::time(nullptr);
@@ -58,6 +77,12 @@ void write_provenance(const h5::Group& root, const Provenance& p) {
   root.set_attr("study_file", p.study_file);
   root.set_attr("resolved_config", p.resolved_config);
   root.set_attr("master_seed", p.master_seed);
+  if (p.ranks > 0) {
+    root.set_attr("mpi_ranks", static_cast<std::int64_t>(p.ranks));
+    std::string hosts;
+    for (const std::string& h : p.hosts) hosts += (hosts.empty() ? "" : ",") + h;
+    root.set_attr("mpi_hosts", hosts);
+  }
 }
 
 Provenance read_provenance(const h5::Group& root) {
@@ -74,6 +99,14 @@ Provenance read_provenance(const h5::Group& root) {
   p.study_file = root.attr_string("study_file");
   p.resolved_config = root.attr_string("resolved_config");
   p.master_seed = root.attr_uint("master_seed");
+  if (root.has_attr("mpi_ranks")) {
+    const std::int64_t ranks = root.attr_int("mpi_ranks");
+    if (ranks < 1 || ranks > 1'000'000) throw IoError(root.where("mpi_ranks: " + std::to_string(ranks) + ": out of range"));
+    p.ranks = static_cast<int>(ranks);
+    std::stringstream hosts(root.attr_string("mpi_hosts"));
+    for (std::string h; std::getline(hosts, h, ',');)
+      if (!h.empty()) p.hosts.push_back(h);
+  }
   return p;
 }
 

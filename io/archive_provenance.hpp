@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <synergy/io/hdf5.hpp>
 
@@ -25,12 +26,18 @@ struct Provenance {
   std::string study_file;       ///< the study file verbatim
   std::string resolved_config;  ///< the configuration after defaults and overrides
   std::uint64_t master_seed = 0;
+  /// A distributed sweep (cluster/): how many ranks ran it and every host, sorted; 0 and empty
+  /// otherwise. A resumed study keeps the largest rank count and every host it ever ran on.
+  int ranks = 0;
+  std::vector<std::string> hosts;
 };
 
 /// Provenance of this build and host, start_time = now.
 Provenance current_provenance();
 /// Now as ISO 8601 UTC with seconds.
 std::string utc_now();
+/// This host's CPU model name (/proc/cpuinfo's first "model name"), empty when unknown.
+std::string cpu_model();
 /// This host's name, with characters outside [A-Za-z0-9.-] replaced by '_' ("unknown" if none).
 std::string host_name();
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <set>
 
 #include <synergy/core/errors.hpp>
 
@@ -58,6 +59,25 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
 void ArchiveWriter::set_resolved_config(std::string resolved_config) {
   std::lock_guard lock(mutex_);
   provenance_.resolved_config = std::move(resolved_config);
+  commit_provenance(folder_, provenance_, options_.commit);
+}
+
+void ArchiveWriter::adopt(const std::string& run_id) {
+  std::error_code ec;
+  if (!fs::is_regular_file(run_file(folder_, run_id), ec))
+    throw IoError(run_file(folder_, run_id) + ": a rank reported this run committed, but the file is not there "
+                                              "(is ARCHIVE.runs/ on a filesystem every rank shares? else use --runs-dir)");
+  std::lock_guard lock(mutex_);
+  committed_.insert(run_id);
+  ++stats_.runs;
+}
+
+void ArchiveWriter::set_cluster(int ranks, const std::vector<std::string>& hosts) {
+  std::lock_guard lock(mutex_);
+  provenance_.ranks = std::max(provenance_.ranks, ranks);
+  std::set<std::string> all(provenance_.hosts.begin(), provenance_.hosts.end());
+  all.insert(hosts.begin(), hosts.end());
+  provenance_.hosts.assign(all.begin(), all.end());
   commit_provenance(folder_, provenance_, options_.commit);
 }
 

@@ -58,6 +58,12 @@ class ArchiveWriter {
   void add_motion(ReferenceMotion motion);
   /// Queues a finished run. Throws IoError for an invalid record or an earlier writer failure.
   void submit(RunRecord run);
+  /// Records a run that another process committed into folder() itself (a distributed sweep's
+  /// rank); throws IoError when its file is not there.
+  void adopt(const std::string& run_id);
+  /// A distributed sweep: records its rank count and hosts in the provenance (kept and extended
+  /// across resumes) and commits the provenance.
+  void set_cluster(int ranks, const std::vector<std::string>& hosts);
   /// Waits until everything queued is committed.
   void flush();
   /// flush(), records the end time, and merges into the archive (when merge_on_finish). Throws

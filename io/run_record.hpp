@@ -127,6 +127,7 @@ struct RunRecord {
 
   // Where and how the run was computed (archive format 2).
   std::string host;                   ///< host that computed it
+  std::string cpu;                    ///< that host's CPU model (cpu_model()), empty when unknown
   int rank = -1;                      ///< MPI rank, −1 outside MPI
   std::string evaluation = "scalar";  ///< how the search evaluated (scalar, or a batched path)
   std::string warm_start;             ///< run id whose parameters seeded the search, empty if none

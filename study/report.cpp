@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <map>
 #include <optional>
-#include <tuple>
 #include <set>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -226,6 +226,21 @@ void write_report_text(std::ostream& out, const Report& rep) {
       out << line;
     }
   }
+}
+
+std::string mixed_nodes_warning(const std::vector<io::RunSummary>& runs) {
+  std::map<std::string, std::set<std::string>> hosts_by_cpu;
+  for (const io::RunSummary& r : runs)
+    if (!r.cpu.empty()) hosts_by_cpu[r.cpu].insert(r.host);
+  if (hosts_by_cpu.size() < 2) return {};
+  std::string what;
+  for (const auto& [cpu, hosts] : hosts_by_cpu) {
+    std::string h;
+    for (const std::string& x : hosts) h += (h.empty() ? "" : ", ") + x;
+    what += (what.empty() ? "" : "; ") + cpu + " (" + h + ")";
+  }
+  return "report: the runs were computed on " + std::to_string(hosts_by_cpu.size()) + " CPU models: " + what +
+         "; a rerun is bit-identical only on the same CPU model, binary and C library";
 }
 
 void write_report_csv(std::ostream& out, const Report& rep) {

@@ -55,6 +55,11 @@ struct Report {
 /// Models are ordered SA, SB, SC, SD, then the others alphabetically.
 Report build_report(const std::vector<io::RunSummary>& runs, const std::string& versus = "SC");
 
+/// A warning when the runs were computed on more than one CPU model ("report: the runs were
+/// computed on 2 CPU models: … (hosts …); results are bit-identical only on identical nodes"),
+/// empty otherwise. Runs that do not record their CPU (format 1) are not counted.
+std::string mixed_nodes_warning(const std::vector<io::RunSummary>& runs);
+
 /// The hand speed profiles (core/speed_profile.hpp) of the paper's Fig. 5: per training set with
 /// per-motion fits of SA and of `versus` under optimiser `ik` (single-synthesis runs), the
 /// correlation of each model's profile with the captured one over the whole motion and the peak

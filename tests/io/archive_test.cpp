@@ -403,3 +403,50 @@ TEST(Archive, SizeAndCommitTimePerRun) {
 
 }  // namespace
 }  // namespace synergy::io
+
+namespace synergy::io {
+namespace {
+
+// A distributed sweep's pieces (cluster/, docs/cluster.md): a run file committed by another
+// rank's bytes, adopted runs, the CPU of every run, and the cluster's provenance.
+TEST(ArchiveCluster, RunBytesFromAnotherRankAreCheckedThenCommitted) {
+  synergy::testing::TempDir dir("bytes");
+  RunRecord run = synergy::testing::real_run("SC.JT.anneal.m0.s1", 0);
+  run.rank = 3;
+  run.cpu = "Test CPU @ 1 GHz";
+  const std::string local = dir.file("rank3");
+  commit_run(local, run, synergy::testing::no_sync());
+  const std::vector<char> bytes = read_file_bytes(run_file(local, run.run_id));
+  const std::string archive = dir.file("a.h5");
+  // The wrong id, or bytes that are no run file, are refused and leave nothing behind.
+  EXPECT_THROW(commit_run_bytes(runs_folder(archive), "other.run", bytes, synergy::testing::no_sync()), IoError);
+  std::vector<char> garbage(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2));
+  EXPECT_THROW(commit_run_bytes(runs_folder(archive), run.run_id, garbage, synergy::testing::no_sync()), IoError);
+  EXPECT_TRUE(committed_run_ids(runs_folder(archive)).empty());
+  EXPECT_EQ(std::distance(fs::directory_iterator(runs_folder(archive)), fs::directory_iterator{}), 0);
+  commit_run_bytes(runs_folder(archive), run.run_id, bytes, synergy::testing::no_sync());
+  {
+    ArchiveWriterOptions o;
+    o.resume = true;
+    o.commit = synergy::testing::no_sync();
+    ArchiveWriter w(archive, current_provenance(), o);
+    EXPECT_THROW(w.adopt("never.committed"), IoError);
+    w.adopt(run.run_id);
+    w.set_cluster(4, {"node2", "node1"});
+    w.set_cluster(2, {"node3"});  // a resume on fewer ranks keeps every host and the largest count
+    const MergeSummary m = w.finish();
+    EXPECT_EQ(m.runs, 1);
+  }
+  const ArchiveReader reader(archive);
+  EXPECT_EQ(reader.provenance().ranks, 4);
+  EXPECT_EQ(reader.provenance().hosts, (std::vector<std::string>{"node1", "node2", "node3"}));
+  const RunRecord back = reader.run(run.run_id);
+  EXPECT_EQ(back.rank, 3);
+  EXPECT_EQ(back.cpu, run.cpu);
+  const RunSummary s = reader.summary(run.run_id);
+  EXPECT_EQ(s.cpu, run.cpu);
+  EXPECT_EQ(s.rank, 3);
+}
+
+}  // namespace
+}  // namespace synergy::io
