@@ -23,6 +23,12 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Ends the command with this exit code and no message (the message was printed elsewhere, e.g.
+/// by MPI rank 0 for every rank).
+struct ExitCode {
+  int code;
+};
+
 /// "1.5,2,-3" → numbers; `what` names the option in errors.
 std::vector<double> parse_list(const std::string& text, const std::string& what);
 

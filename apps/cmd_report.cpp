@@ -66,6 +66,7 @@ void run(const ReportArgs& a) {
   for (const std::string& id : reader.run_ids()) runs.push_back(reader.summary(id));
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");
   const study::Report rep = study::build_report(runs, a.versus);
+  if (const std::string w = study::mixed_nodes_warning(runs); !w.empty()) std::cerr << w << "\n";
   if (a.csv) study::write_report_csv(std::cout, rep);
   else if (a.json) study::write_report_json(std::cout, rep);
   else study::write_report_text(std::cout, rep);

@@ -11,7 +11,12 @@
 
 #include <unistd.h>
 
+#include <csignal>
+#include <signal.h>
+
 #include "apps/cli_common.hpp"
+#include <synergy/cluster/mpi_sweep.hpp>
+#include <synergy/core/errors.hpp>
 #include <synergy/io/archive.hpp>
 #include <synergy/study/generalise.hpp>
 #include <synergy/study/sweep.hpp>
@@ -31,7 +36,27 @@ struct SweepArgs {
   bool no_archive = false;
   bool quiet = false;
   bool dry_run = false;
+  bool mpi = false;
+  std::string runs_dir;
 };
+
+/// SIGTERM (a batch system's time limit) and SIGINT set this: every worker ends its current
+/// evaluation, what is committed stays, and --resume finishes the study.
+search::StopFlag stop_signal{false};
+void on_stop_signal(int sig) {
+  if (stop_signal.exchange(true)) {  // a second signal: stop now, the default way
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+}
 
 /// sweep --dry-run: every run the study would make, its phase and estimated work, and whether the
 /// archive already holds it; nothing is run or written.
@@ -42,18 +67,22 @@ void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
     for (const std::string& id : io::ArchiveReader(study.output).run_ids()) committed.insert(id);
   std::size_t width = 6;
   for (const study::SweepJob& j : plan.jobs) width = std::max(width, j.run_id.size());
-  double todo = 0;
+  double todo = 0, budgeted = 0;
   std::size_t done = 0;
-  std::printf("%-*s  %5s  %12s  %s\n", static_cast<int>(width), "run_id", "phase", "evaluations", "archive");
+  // work: the cost model's frame-evaluations (docs/cluster.md), what the ETA and the distributed
+  // runner's largest-first order go by.
+  std::printf("%-*s  %5s  %12s  %14s  %s\n", static_cast<int>(width), "run_id", "phase", "evaluations", "work",
+              "archive");
   for (const study::SweepJob& j : plan.jobs) {
     const bool have = committed.count(j.run_id) > 0;
+    budgeted += j.evaluations;
     if (have) ++done;
-    else todo += j.cost;
-    std::printf("%-*s  %5d  %12.0f  %s\n", static_cast<int>(width), j.run_id.c_str(), j.phase, j.cost,
-                have ? "committed" : "-");
+    else todo += j.evaluations;
+    std::printf("%-*s  %5d  %12.0f  %14.0f  %s\n", static_cast<int>(width), j.run_id.c_str(), j.phase, j.evaluations,
+                j.cost, have ? "committed" : "-");
   }
   std::printf("# %zu runs, %.0f evaluations budgeted; %zu already in %s, %.0f evaluations to do\n", plan.jobs.size(),
-              plan.work(), done, study.output.c_str(), todo);
+              budgeted, done, study.output.c_str(), todo);
 }
 
 std::string duration(double s) {
@@ -81,7 +110,68 @@ std::string progress_line(const study::SweepProgress& p) {
   return buf;
 }
 
+#ifdef SYNERGY_HAVE_MPI
+void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
+  int code = 0;
+  {
+    cluster::MpiSession session;
+    cluster::MpiSweepOptions o;
+    o.threads = a.threads;
+    o.resume = a.resume;
+    o.runs_dir = a.runs_dir;
+    // "%r" in --runs-dir is the rank (several ranks on one node, each its own folder).
+    for (std::size_t at; (at = o.runs_dir.find("%r")) != std::string::npos;)
+      o.runs_dir.replace(at, 2, std::to_string(session.rank()));
+    o.quiet = a.quiet;
+    o.stop = &stop_signal;
+    o.progress_interval = ::isatty(STDERR_FILENO) ? 1.0 : 10.0;
+    if (session.rank() == 0 && !a.quiet)
+      std::cerr << "sweep: study '" << study.name << "' from " << a.study << " on " << session.size() << " MPI ranks"
+                << (a.threads ? " × " + std::to_string(a.threads) + " threads" : "") << "\n";
+    // Errors are printed here, before MPI_Finalize: the launcher stops forwarding output after it.
+    const auto fail = [&](int c, const std::string& line) {
+      if (session.rank() == 0) std::cerr << "synergy: " << line << "\n" << std::flush;
+      code = c;
+    };
+    try {
+      const cluster::MpiSweepResult r = cluster::run_study_mpi(session, study, o);
+      if (session.rank() == 0) {
+        std::cerr << "sweep: " << r.done << " runs in " << duration(r.seconds) << " (" << r.failed << " failed, "
+                  << r.skipped << " already done); ranks' busy time: slowest/mean = "
+                  << std::to_string(r.balance).substr(0, 5) << "; "
+                  << static_cast<long long>(std::llround(r.jobs_per_second)) << " jobs handed out per second\n";
+        std::cout << "archive: " << study.output << "; see: synergy report " << study.output << "\n" << std::flush;
+      }
+    } catch (const cluster::QuietExit& e) {
+      code = e.code;
+    } catch (const Failure& e) {
+      fail(1, e.what());
+    } catch (const InputError& e) {
+      fail(2, e.what());
+    } catch (const io::IoError& e) {
+      fail(2, e.what());
+    } catch (const ChainError& e) {
+      fail(2, e.what());
+    } catch (const std::exception& e) {
+      fail(3, std::string("internal error: ") + e.what());
+    }
+  }
+  if (code != 0) throw ExitCode(code);
+}
+#endif
+
 void run(const SweepArgs& a) {
+  int launched = 0;
+  if (cluster::launched_with_several_ranks(&launched) && !a.mpi)
+    throw UsageError("sweep: started as one of " + std::to_string(launched) +
+                     " MPI ranks without --mpi: every rank would run the whole study; add --mpi (docs/cluster.md)");
+#ifndef SYNERGY_HAVE_MPI
+  if (a.mpi)
+    throw UsageError("--mpi: this synergy was built without MPI; install libopenmpi-dev and openmpi-bin (Debian) and "
+                     "rebuild (cmake -DSYNERGY_MPI=ON), see docs/cluster.md");
+#endif
+  if (!a.runs_dir.empty() && !a.mpi) throw UsageError("--runs-dir: only with --mpi (each rank's local folder)");
+  install_stop_handlers();
   study::StudyConfig study = study::read_study(a.study, a.data_root);
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
@@ -99,6 +189,13 @@ void run(const SweepArgs& a) {
   if (!a.data_root.empty()) overrides += " --data-root " + a.data_root;
   if (a.threads > 0) overrides += " --threads " + std::to_string(a.threads);
   if (!overrides.empty()) study.overrides.push_back("command-line overrides:" + overrides);
+  if (a.mpi) {
+    if (a.no_archive || a.dry_run) throw UsageError("--mpi: not with --no-archive or --dry-run");
+#ifdef SYNERGY_HAVE_MPI
+    run_mpi(a, study);
+#endif
+    return;
+  }
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
   const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;
@@ -136,7 +233,14 @@ void run(const SweepArgs& a) {
       }
     };
   }
-  const study::SweepResult r = study::run_study(study, plan, opt);
+  opt.stop = &stop_signal;
+  study::SweepResult r;
+  try {
+    r = study::run_study(study, plan, opt);
+  } catch (const search::Stopped&) {
+    if (tty && !a.quiet) std::fprintf(stderr, "\n");
+    throw Failure("sweep stopped by a signal; the runs committed so far stay, finish with --resume");
+  }
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   std::cerr << "sweep: " << r.progress.done << " runs in " << duration(r.progress.seconds) << " ("
             << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";
@@ -163,6 +267,11 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--resume", args->resume, "Continue an interrupted sweep: redo only runs not yet committed");
   cmd->add_flag("--no-archive", args->no_archive, "Run without writing an archive (timing)");
   cmd->add_flag("--quiet", args->quiet, "No progress output");
+  cmd->add_flag("--mpi", args->mpi,
+                "Run over the MPI ranks this process is one of (mpirun -np N synergy sweep STUDY --mpi; docs/cluster.md)");
+  cmd->add_option("--runs-dir", args->runs_dir,
+                  "With --mpi, no shared filesystem: each rank commits its runs in this local folder (%r: the rank) "
+                  "and streams them to rank 0");
   cmd->add_flag("--dry-run", args->dry_run,
                 "List the runs (run ids, phase, estimated work, already committed or not) without running anything");
   cmd->callback([args] { run(*args); });

@@ -69,6 +69,8 @@ static int run_command(CLI::App& app, int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const synergy::cli::ExitCode& e) {
+    return e.code;
   } catch (const CLI::ParseError& e) {
     std::cerr << "synergy: " << e.what() << " (run 'synergy --help')\n";
     return 2;

@@ -11,6 +11,7 @@ PACKAGES=(
   assimp-utils clang libclang-rt-14-dev
   python3-h5py python3-matplotlib python3-pandas python3-numpy
   pybind11-dev python3-dev python3-pytest mypy
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

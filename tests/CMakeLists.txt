@@ -28,3 +28,10 @@ add_subdirectory(cli)
 if(SYNERGY_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+# Distributed sweeps against single-process ones (scripts/check_mpi.sh, docs/cluster.md): about
+# 40 s on 2 cores; the HuG-MP part needs ../shared/mocap (skipped without it, a failure under CI).
+if(SYNERGY_HAVE_MPI)
+  add_test(NAME mpi.check_mpi COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_mpi.sh --hugmp ${CMAKE_BINARY_DIR})
+  set_tests_properties(mpi.check_mpi PROPERTIES LABELS mpi TIMEOUT 900 PROCESSORS 2
+                       ENVIRONMENT "SYNERGY_MOCAP_DIR=${SYNERGY_MOCAP_DIR}")
+endif()
