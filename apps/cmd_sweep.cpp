@@ -139,7 +139,12 @@ void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
         std::cerr << "sweep: " << r.done << " runs in " << duration(r.seconds) << " (" << r.failed << " failed, "
                   << r.skipped << " already done); ranks' busy time: slowest/mean = "
                   << std::to_string(r.balance).substr(0, 5) << "; "
-                  << static_cast<long long>(std::llround(r.jobs_per_second)) << " jobs handed out per second\n";
+                  << static_cast<long long>(std::llround(r.jobs_per_second)) << " jobs handed out per second; coordinator "
+                  << static_cast<long long>(std::llround(r.coordinator_seconds_per_job * 1e6)) << " µs per job (at most "
+                  << (r.coordinator_seconds_per_job > 0
+                          ? std::to_string(static_cast<long long>(std::llround(1.0 / r.coordinator_seconds_per_job)))
+                          : std::string("-"))
+                  << " per second)\n";
         std::cout << "archive: " << study.output << "; see: synergy report " << study.output << "\n" << std::flush;
       }
     } catch (const cluster::QuietExit& e) {

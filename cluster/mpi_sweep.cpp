@@ -38,6 +38,7 @@ constexpr int kResult = 2;  // worker → 0: a finished job (Result), then wants
 constexpr int kJob = 3;     // 0 → worker: a job (index + the finished runs it needs)
 constexpr int kStop = 4;    // 0 → worker: no more work
 constexpr int kError = 5;   // worker → 0: a fatal error (the message)
+constexpr int kAck = 6;     // 0 → worker: a run streamed from local disk is committed (its id)
 
 void check(int rc, const char* what) {
   if (rc != MPI_SUCCESS) throw Failure(std::string("MPI: ") + what + " failed");
@@ -153,6 +154,7 @@ struct Result {
   double busy = 0;          ///< seconds the rank spent on it
   std::vector<char> file;   ///< local-disk mode: the committed run file
   std::string run_id;
+  std::string error;        ///< the job threw (a commit failed): travels as kError, not packed
 
   std::vector<char> pack() const {
     Packer p;
@@ -294,7 +296,7 @@ std::vector<study::TrainingGroup> resolve_collectively(const MpiSession& s, cons
   int len = static_cast<int>(error.size());
   check(MPI_Bcast(&len, 1, MPI_INT, first, MPI_COMM_WORLD), "MPI_Bcast");
   check(MPI_Bcast(&kind, 1, MPI_INT, first, MPI_COMM_WORLD), "MPI_Bcast");
-  std::string message(static_cast<std::size_t>(len), '\0');
+  std::string message = s.rank() == first ? error : std::string(static_cast<std::size_t>(len), '\0');
   check(MPI_Bcast(message.data(), len, MPI_CHAR, first, MPI_COMM_WORLD), "MPI_Bcast");
   if (s.rank() != 0) throw QuietExit{kind == 1 ? 2 : kind == 2 ? 1 : 3};
   const std::string line = "rank " + std::to_string(first) + " on " + s.hosts()[static_cast<std::size_t>(first)] +
@@ -304,36 +306,132 @@ std::vector<study::TrainingGroup> resolve_collectively(const MpiSession& s, cons
   throw std::runtime_error(line);
 }
 
-/// The work loop of a rank other than 0.
+/// A rank's job slots: as many jobs at once as its engine has threads, each on a thread of its
+/// own that runs it in the shared engine (cells and their members nest there, as in a sweep
+/// without MPI). Only the rank's main thread talks MPI; it starts jobs here and collects results.
+class Slots {
+ public:
+  using Run = std::function<Result(std::uint64_t job, const study::FinishedRuns& needs)>;
+  Slots(int count, Run run) : run_(std::move(run)) {
+    for (int i = 0; i < count; ++i) threads_.emplace_back([this] { loop(); });
+  }
+  ~Slots() {
+    {
+      std::lock_guard lock(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+  int count() const { return static_cast<int>(threads_.size()); }
+  void start(std::uint64_t job, study::FinishedRuns needs) {
+    {
+      std::lock_guard lock(m_);
+      queue_.emplace_back(job, std::move(needs));
+      ++busy_;
+    }
+    cv_.notify_all();
+  }
+  int busy() const {
+    std::lock_guard lock(m_);
+    return busy_;
+  }
+  /// Finished results (waiting up to `wait` for one when there are none yet).
+  std::vector<Result> take(std::chrono::microseconds wait) {
+    std::unique_lock lock(m_);
+    if (done_.empty() && wait.count() > 0) done_cv_.wait_for(lock, wait, [&] { return !done_.empty(); });
+    std::vector<Result> out(std::make_move_iterator(done_.begin()), std::make_move_iterator(done_.end()));
+    done_.clear();
+    busy_ -= static_cast<int>(out.size());
+    return out;
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      std::pair<std::uint64_t, study::FinishedRuns> job;
+      {
+        std::unique_lock lock(m_);
+        cv_.wait(lock, [&] { return !queue_.empty() || quit_; });
+        if (quit_) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      Result r;
+      try {
+        r = run_(job.first, job.second);
+      } catch (const std::exception& e) {
+        r = Result{};
+        r.job = job.first;
+        r.stopped = true;
+        r.error = e.what();
+      }
+      {
+        std::lock_guard lock(m_);
+        done_.push_back(std::move(r));
+      }
+      done_cv_.notify_all();
+    }
+  }
+  Run run_;
+  mutable std::mutex m_;
+  std::condition_variable cv_, done_cv_;
+  std::deque<std::pair<std::uint64_t, study::FinishedRuns>> queue_;
+  std::deque<Result> done_;
+  int busy_ = 0;
+  bool quit_ = false;
+  std::vector<std::thread> threads_;
+};
+
+/// The work loop of a rank other than 0: its slots run jobs, its main thread talks to rank 0.
 void worker(const MpiSession& s, const study::StudyConfig& study, const study::StudyPlan& plan,
             const MpiSweepOptions& options) {
   search::Engine engine(options.threads, options.stop);
-  send(0, kReady, {});
-  std::string pending_local;  // local-disk mode: our copy of the last run, deleted once rank 0 answers
-  for (;;) {
-    int tag = 0, from = 0;
-    const std::vector<char> msg = receive_blocking(0, &tag, &from);
-    if (!pending_local.empty()) {
-      std::error_code ec;
-      fs::remove(pending_local, ec);  // rank 0 committed it before answering
-      pending_local.clear();
+  Slots slots(engine.threads(), [&](std::uint64_t index, const study::FinishedRuns& needs) {
+    return run_here(study, plan.jobs[index], index, engine, needs, options, s.rank());
+  });
+  {
+    Packer p;
+    p.u64(static_cast<std::uint64_t>(slots.count()));
+    send(0, kReady, p.data());
+  }
+  // Every job's outcome goes back, so rank 0 knows when nothing of ours runs.
+  const auto report = [](const Result& r) {
+    if (r.error.empty()) {
+      send(0, kResult, r.pack());
+    } else {
+      Packer p;
+      p.str(r.error);
+      send(0, kError, p.data());  // rank 0 stops the study
     }
-    if (tag == kStop) return;
+  };
+  for (;;) {
+    for (const Result& r : slots.take(std::chrono::microseconds(0))) report(r);
+    int flag = 0;
+    MPI_Status st;
+    check(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+    if (!flag) {
+      // Nothing from rank 0: wait a little for a local result instead of spinning.
+      if (slots.busy() > 0) {
+        for (const Result& r : slots.take(std::chrono::microseconds(500))) report(r);
+      } else {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      }
+      continue;
+    }
+    int tag = 0, from = 0;
+    const std::vector<char> msg = receive(st, &tag, &from);
+    if (tag == kStop) return;  // rank 0 sends it once no job of ours runs
+    if (tag == kAck) {
+      std::error_code ec;
+      fs::remove(io::run_file(options.runs_dir, Unpacker(msg).str()), ec);  // rank 0 has committed it
+      continue;
+    }
     if (tag != kJob) throw Failure("MPI: rank " + std::to_string(s.rank()) + " got an unexpected message");
     study::FinishedRuns finished;
     const std::uint64_t index = unpack_job(msg, finished);
     if (index >= plan.jobs.size()) throw Failure("MPI: job index out of range");
-    Result r;
-    try {
-      r = run_here(study, plan.jobs[index], index, engine, finished, options, s.rank());
-    } catch (const std::exception& e) {
-      Packer p;
-      p.str(std::string(e.what()));
-      send(0, kError, p.data());
-      continue;  // rank 0 answers with kStop
-    }
-    if (!options.runs_dir.empty() && !r.stopped) pending_local = io::run_file(options.runs_dir, r.run_id);
-    send(0, kResult, r.pack());
+    slots.start(index, std::move(finished));
   }
 }
 
@@ -439,84 +537,39 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
     }
   }
 
-  // The local worker: one job at a time from `local_job`, results into `local_done`.
-  std::mutex m;
-  std::condition_variable cv;
-  std::optional<std::pair<std::uint64_t, study::FinishedRuns>> local_job;
-  std::deque<Result> local_done;
-  std::exception_ptr local_error;
-  bool local_quit = false;
+  // Rank 0's own slots: jobs run there and go through the writer.
   search::Engine engine(options.threads, options.stop);
-  std::thread local([&] {
-    for (;;) {
-      std::pair<std::uint64_t, study::FinishedRuns> job;
-      {
-        std::unique_lock lock(m);
-        cv.wait(lock, [&] { return local_job.has_value() || local_quit; });
-        if (local_quit) return;
-        job = std::move(*local_job);
-        local_job.reset();
-      }
-      const auto t0 = Clock::now();
-      Result r;
-      try {
-        const study::SweepJob& j = plan.jobs[job.first];
-        r.job = job.first;
-        r.run_id = j.run_id;
-        io::RunRecord record;
-        bool stopped = false;
-        try {
-          if (engine.stop_requested()) throw search::Stopped();
-          record = j.run(engine, job.second);
-        } catch (const search::Stopped&) {
-          stopped = true;
-        }
-        if (stopped) {
-          r.stopped = true;
-        } else {
-          record.rank = 0;
-          r.ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
-          r.fit = record.cell.role == io::RunRole::Fit;
-          r.distance = record.best_distance;
-          r.parameters = record.best_parameters;
-          writer->submit(std::move(record));
-        }
-      } catch (...) {
-        std::lock_guard lock(m);
-        local_error = std::current_exception();
-        Result stopped;
-        stopped.job = job.first;
-        stopped.stopped = true;
-        local_done.push_back(std::move(stopped));
-        return;
-      }
+  Slots local(engine.threads(), [&](std::uint64_t index, const study::FinishedRuns& needs) {
+    const study::SweepJob& j = plan.jobs[index];
+    const auto t0 = Clock::now();
+    Result r;
+    r.job = index;
+    r.run_id = j.run_id;
+    io::RunRecord record;
+    try {
+      if (engine.stop_requested()) throw search::Stopped();
+      record = j.run(engine, needs);
+    } catch (const search::Stopped&) {
+      r.stopped = true;
       r.busy = std::chrono::duration<double>(Clock::now() - t0).count();
-      std::lock_guard lock(m);
-      local_done.push_back(std::move(r));
+      return r;
     }
+    record.rank = 0;
+    r.ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
+    r.fit = record.cell.role == io::RunRole::Fit;
+    r.distance = record.best_distance;
+    r.parameters = record.best_parameters;
+    writer->submit(std::move(record));
+    r.busy = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
   });
-  const auto stop_local = [&] {
-    {
-      std::lock_guard lock(m);
-      local_quit = true;
-    }
-    cv.notify_all();
-    if (local.joinable()) local.join();
-  };
-  // However the coordinator leaves (an exception included), the local worker is stopped first.
-  struct JoinLocal {
-    const decltype(stop_local)& stop;
-    ~JoinLocal() { stop(); }
-  } join_local{stop_local};
 
   MpiSweepResult result;
   result.total = static_cast<int>(plan.jobs.size());
   result.skipped = static_cast<int>(queue.skipped());
   result.runs_per_rank.assign(static_cast<std::size_t>(s.size()), 0);
   result.busy_per_rank.assign(static_cast<std::size_t>(s.size()), 0.0);
-  std::vector<bool> idle(static_cast<std::size_t>(s.size()), false);  // waiting for a job
-  std::vector<bool> stopped_rank(static_cast<std::size_t>(s.size()), false);
-  bool local_busy = false, local_idle = true;
+  std::vector<int> free_slots(static_cast<std::size_t>(s.size()), 0);  // jobs each rank can take now
   int running_remote = 0;
   double work_done = 0, best = std::numeric_limits<double>::infinity();
   std::string fatal;  // a rank's commit failed
@@ -552,25 +605,15 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
   };
   const auto stop_requested = [&] { return (options.stop && options.stop->load()) || !fatal.empty(); };
 
+  double handling = 0;  // seconds the coordinator spent on iterations that did something
   for (;;) {
     bool progressed = false;
-    // Results of the local worker.
-    {
-      std::lock_guard lock(m);
-      while (!local_done.empty()) {
-        record_result(0, local_done.front());
-        local_done.pop_front();
-        local_busy = false;
-        local_idle = true;
-        progressed = true;
-      }
-      if (local_error && fatal.empty()) {
-        try {
-          std::rethrow_exception(local_error);
-        } catch (const std::exception& e) {
-          fatal = std::string("rank 0 on ") + s.host() + ": " + e.what();
-        }
-      }
+    const auto iteration = Clock::now();
+    // Results of rank 0's slots.
+    for (const Result& r : local.take(std::chrono::microseconds(0))) {
+      if (!r.error.empty() && fatal.empty()) fatal = "rank 0 on " + s.host() + ": " + r.error;
+      record_result(0, r);
+      progressed = true;
     }
     // Messages from the other ranks.
     for (;;) {
@@ -582,72 +625,79 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
       const std::vector<char> msg = receive(st, &tag, &from);
       progressed = true;
       if (tag == kReady) {
-        idle[static_cast<std::size_t>(from)] = true;
+        free_slots[static_cast<std::size_t>(from)] += static_cast<int>(Unpacker(msg).u64());
       } else if (tag == kResult) {
         Result r = Result::unpack(msg);
         --running_remote;
         if (!r.stopped) {
           try {
-            if (options.runs_dir.empty()) writer->adopt(r.run_id);
-            else {
+            if (options.runs_dir.empty()) {
+              writer->adopt(r.run_id);
+            } else {
               io::commit_run_bytes(writer->folder(), r.run_id, r.file);
               writer->adopt(r.run_id);
+              Packer p;
+              p.str(r.run_id);
+              send(from, kAck, p.data());
             }
           } catch (const std::exception& e) {
             if (fatal.empty()) fatal = e.what();
           }
         }
         record_result(from, r);
-        idle[static_cast<std::size_t>(from)] = true;
+        ++free_slots[static_cast<std::size_t>(from)];
       } else if (tag == kError) {
-        Unpacker u(msg);
+        // A job whose commit failed: the study stops (its slot is not given back).
         --running_remote;
-        if (fatal.empty()) fatal = "rank " + std::to_string(from) + " on " + s.hosts()[static_cast<std::size_t>(from)] + ": " + u.str();
-        idle[static_cast<std::size_t>(from)] = true;
-        stopped_rank[static_cast<std::size_t>(from)] = true;
+        if (fatal.empty())
+          fatal = "rank " + std::to_string(from) + " on " + s.hosts()[static_cast<std::size_t>(from)] + ": " +
+                  Unpacker(msg).str();
       }
     }
-    // Hand out work.
+    // Hand out work: rank 0's slots first, then the others', largest ready job first.
     if (!stop_requested()) {
       for (int r = 0; r < s.size(); ++r) {
-        const bool free = r == 0 ? (local_idle && !local_busy) : idle[static_cast<std::size_t>(r)];
-        if (!free) continue;
-        const std::optional<std::size_t> next = queue.next();
-        if (!next) break;
-        const study::FinishedRuns needs = needed_runs(plan.jobs[*next], finished, phase_of);
-        ++handed;
-        progressed = true;
-        if (r == 0) {
-          {
-            std::lock_guard lock(m);
-            local_job.emplace(*next, needs);
+        for (;;) {
+          const int room = r == 0 ? local.count() - local.busy() : free_slots[static_cast<std::size_t>(r)];
+          if (room <= 0) break;
+          const std::optional<std::size_t> next = queue.next();
+          if (!next) break;
+          study::FinishedRuns needs = needed_runs(plan.jobs[*next], finished, phase_of);
+          ++handed;
+          progressed = true;
+          if (r == 0) {
+            local.start(*next, std::move(needs));
+          } else {
+            send(r, kJob, pack_job(*next, needs));
+            --free_slots[static_cast<std::size_t>(r)];
+            ++running_remote;
           }
-          local_idle = false;
-          local_busy = true;
-          cv.notify_all();
-        } else {
-          send(r, kJob, pack_job(*next, needs));
-          idle[static_cast<std::size_t>(r)] = false;
-          ++running_remote;
         }
       }
     }
-    const bool nothing_running = running_remote == 0 && !local_busy;
+    const bool nothing_running = running_remote == 0 && local.busy() == 0;
     if (nothing_running && (queue.done() || stop_requested())) break;
-    if (nothing_running && local_idle && queue.running() == 0 && queue.waiting() > 0)
+    if (nothing_running && queue.running() == 0 && queue.waiting() > 0)
       throw std::logic_error("MPI coordinator: " + std::to_string(queue.waiting()) + " jobs wait but none can start");
+    if (progressed) handling += std::chrono::duration<double>(Clock::now() - iteration).count();
     if (std::chrono::duration<double>(Clock::now() - last_progress).count() >= options.progress_interval) {
       progress(false);
       last_progress = Clock::now();
     }
-    if (!progressed) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    if (!progressed) {
+      // Wait a little for rank 0's own results instead of spinning.
+      for (const Result& r : local.take(std::chrono::microseconds(200))) {
+        if (!r.error.empty() && fatal.empty()) fatal = "rank 0 on " + s.host() + ": " + r.error;
+        record_result(0, r);
+      }
+    }
   }
-  stop_local();
   // Every other rank waits for a job: release them.
   for (int r = 1; r < s.size(); ++r) send(r, kStop, {});
   released = true;
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   result.jobs_per_second = result.seconds > 0 ? static_cast<double>(handed) / result.seconds : 0;
+  result.coordinator_seconds_per_job = handed > 0 ? handling / static_cast<double>(handed) : 0;
   double max_busy = 0, sum_busy = 0;
   for (const double b : result.busy_per_rank) max_busy = std::max(max_busy, b), sum_busy += b;
   result.balance = sum_busy > 0 ? max_busy / (sum_busy / s.size()) : 1.0;

@@ -54,7 +54,10 @@ struct MpiSweepResult {
   int total = 0, skipped = 0, done = 0, failed = 0;
   double seconds = 0;
   double balance = 1.0;            ///< slowest rank's busy time / mean busy time
-  double jobs_per_second = 0;      ///< jobs handed out per second of the coordinator's wall time
+  double jobs_per_second = 0;      ///< jobs handed out per second of the study's wall time
+  /// Coordinator time (receiving results, choosing and sending jobs) per job handed out: its
+  /// inverse is the most jobs per second rank 0 could hand out.
+  double coordinator_seconds_per_job = 0;
   std::vector<int> runs_per_rank;  ///< rank 0 only
   std::vector<double> busy_per_rank;
 };

@@ -7,7 +7,8 @@
 #   4. a rank SIGKILLed mid-study (OpenMPI ends the job), resumed on 3 ranks: the same report;
 #   5. SIGTERM to mpirun: the ranks stop, exit non-zero, and --resume finishes to the same report;
 #   6. under mpirun without --mpi, the sweep refuses;
-#   7. (--hugmp) a small HuG-MP study on 2 ranks, when ../shared/mocap is there.
+#   7. a source no rank can read: one line naming the rank, its host and the file, exit 2;
+#   8. (--hugmp) a small HuG-MP study on 2 ranks, when ../shared/mocap is there.
 #
 #   scripts/check_mpi.sh [--hugmp] [BUILD_DIR]      (default $SYNERGY_BUILD_DIR or build/)
 # Skips (exit 0) where mpirun is missing, except under CI (CI=true), where that fails.
@@ -41,7 +42,8 @@ trap 'rm -rf "$work"' EXIT
 # the shared-memory transport's single-copy mechanism (CMA) needs ptrace rights a container
 # usually lacks, so it is turned off (docs/cluster.md).
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
-mpi=(mpirun --oversubscribe --bind-to none)
+# -q: mpirun's own notice about a rank's non-zero exit would follow synergy's one-line message.
+mpi=(mpirun -q --oversubscribe --bind-to none)
 [[ $(id -u) -eq 0 ]] && mpi+=(--allow-run-as-root)
 
 report() { "$synergy" report "$1" --csv; }
@@ -59,7 +61,16 @@ quick=$root/datasets/studies/synthetic_quick.toml
 echo "== 1. synthetic study, 2 ranks × 1 thread"
 "${mpi[@]}" -np 2 "$synergy" sweep "$quick" --mpi --threads 1 --out "$work/mpi.h5" --quiet --budget 600 >/dev/null
 same "$work/single.h5" "$work/mpi.h5" "2 ranks"
-"$synergy" archive info "$work/mpi.h5" 2>/dev/null | grep -q "ranks" || true
+# The provenance names the rank count and the host; every run its rank and CPU.
+/usr/bin/python3 - "$work/mpi.h5" <<'PY' || fail "the archive does not record the ranks"
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    assert f.attrs["mpi_ranks"] == 2, f.attrs["mpi_ranks"]
+    assert f.attrs["mpi_hosts"], "no hosts"
+    ranks = {int(g.attrs["rank"]) for g in f["runs"].values()}
+    assert ranks <= {0, 1} and len(ranks) >= 1, ranks
+    assert all(g.attrs["cpu"] for g in f["runs"].values())
+PY
 
 echo "== 2. the generalisation study (fits, then transfers), 2 ranks"
 gen=$root/datasets/studies/synthetic_generalisation.toml
@@ -107,8 +118,23 @@ rc=0
 [[ $rc -ne 0 ]] && grep -q "without --mpi" "$work/refused.log" || { cat "$work/refused.log" >&2; fail "not refused"; }
 [[ ! -e "$work/refused.h5" && ! -e "$work/refused.h5.runs" ]] || fail "a refused sweep wrote an archive"
 
+echo "== 7. a source no rank can read: one line naming rank and host, exit 2, no hang"
+cat >"$work/missing.toml" <<TOML
+[study]
+name = "missing"
+output = "$work/missing.h5"
+[[sources]]
+format = "synthetic"
+path = "$work/no_such_reaching.csv"
+TOML
+rc=0
+timeout 120 "${mpi[@]}" -np 2 "$synergy" sweep "$work/missing.toml" --mpi --quiet >/dev/null 2>"$work/missing.log" || rc=$?
+[[ $rc -eq 2 ]] || { cat "$work/missing.log" >&2; fail "a missing source: exit $rc, not 2"; }
+[[ $(grep -c '^synergy: ' "$work/missing.log") -eq 1 ]] && grep -q "^synergy: rank 0 on .*no_such_reaching.csv" "$work/missing.log" ||
+  { cat "$work/missing.log" >&2; fail "a missing source is not one line naming the rank, host and file"; }
+
 if [[ $hugmp -eq 1 ]]; then
-  echo "== 7. a small HuG-MP study, 2 ranks"
+  echo "== 8. a small HuG-MP study, 2 ranks"
   mocap=${SYNERGY_MOCAP_DIR:-$root/../shared/mocap}
   if [[ ! -d "$mocap/hug_mp" ]]; then
     [[ "${CI:-}" == true ]] && fail "CI needs $mocap/hug_mp"

@@ -202,6 +202,21 @@ TEST_F(SweepCli, PlotsLookForTheFigureScriptOnlyInSynergyScriptsDirWhenItIsSet) 
       << r.err;
 }
 
+TEST_F(SweepCli, UnderAnMpiLauncherWithoutMpiTheSweepRefuses) {
+  // What mpirun (OpenMPI) or srun (a Slurm step) sets in every rank's environment.
+  for (const char* env : {"OMPI_COMM_WORLD_SIZE=4", "SLURM_STEP_NUM_TASKS=2", "PMIX_SIZE=3"}) {
+    const std::string out = (dir_ / "refused.h5").string();
+    const auto r = run_synergy("sweep " + study() + " --out " + out, env);
+    EXPECT_EQ(r.exit_code, 2) << env << ": " << r.err;
+    EXPECT_NE(r.err.find("MPI ranks without --mpi"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out) || fs::exists(out + ".runs")) << env;
+  }
+  // One rank is no distributed launch.
+  EXPECT_EQ(run_synergy("sweep " + study() + " --dry-run --out " + (dir_ / "one.h5").string(), "OMPI_COMM_WORLD_SIZE=1")
+                .exit_code,
+            0);
+}
+
 TEST_F(SweepCli, DryRunListsTheRunsAndWritesNothing) {
   const std::string out = (dir_ / "dry.h5").string();
   auto r = run_synergy("sweep " + study() + " --out " + out + " --dry-run");
