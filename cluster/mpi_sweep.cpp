@@ -386,7 +386,9 @@ class Slots {
 /// The work loop of a rank other than 0: its slots run jobs, its main thread talks to rank 0.
 void worker(const MpiSession& s, const study::StudyConfig& study, const study::StudyPlan& plan,
             const MpiSweepOptions& options) {
-  search::Engine engine(options.threads, options.stop);
+  // One slot per engine thread, each an external caller of the engine: all its slots reserved.
+  const int slot_count = search::Engine(options.threads).threads();
+  search::Engine engine(options.threads, options.stop, slot_count);
   Slots slots(engine.threads(), [&](std::uint64_t index, const study::FinishedRuns& needs) {
     return run_here(study, plan.jobs[index], index, engine, needs, options, s.rank());
   });
@@ -538,7 +540,9 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
   }
 
   // Rank 0's own slots: jobs run there and go through the writer.
-  search::Engine engine(options.threads, options.stop);
+  // One slot per engine thread, each an external caller of the engine: all its slots reserved.
+  const int slot_count = search::Engine(options.threads).threads();
+  search::Engine engine(options.threads, options.stop, slot_count);
   Slots local(engine.threads(), [&](std::uint64_t index, const study::FinishedRuns& needs) {
     const study::SweepJob& j = plan.jobs[index];
     const auto t0 = Clock::now();

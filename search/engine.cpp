@@ -2,6 +2,7 @@
 
 #include <synergy/core/errors.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -12,13 +13,14 @@
 
 namespace synergy::search {
 
-Engine::Engine(int threads, const StopFlag* stop) : stop_(stop ? stop : &own_stop_) {
+Engine::Engine(int threads, const StopFlag* stop, int callers) : stop_(stop ? stop : &own_stop_) {
   if (threads > 1024) throw InputError("threads: " + std::to_string(threads) + ": must be <= 1024");
   threads_ = threads > 0 ? threads : oneapi::tbb::info::default_concurrency();
   if (threads_ > oneapi::tbb::info::default_concurrency())
     limit_ = std::make_unique<oneapi::tbb::global_control>(oneapi::tbb::global_control::max_allowed_parallelism,
                                                            static_cast<size_t>(threads_));
-  arena_ = std::make_unique<oneapi::tbb::task_arena>(threads_);
+  const int reserved = std::clamp(callers, 1, threads_);
+  arena_ = std::make_unique<oneapi::tbb::task_arena>(threads_, static_cast<unsigned>(reserved));
 }
 
 Evaluator::Evaluator(const Objective& objective, const StopFlag* stop)

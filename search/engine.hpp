@@ -41,7 +41,11 @@ class Engine {
   /// std::invalid_argument for more than 1024.
   /// `stop`, when given, is the flag every evaluation in this engine watches (owned by the caller,
   /// who may set it from any thread); otherwise the engine's own flag (request_stop()).
-  explicit Engine(int threads = 0, const StopFlag* stop = nullptr);
+  /// `callers`: how many threads of the caller's own may run work in the engine at once (its
+  /// arena's slots reserved for them). 1 is the usual one caller; a runner that calls execute()
+  /// from `threads` threads of its own at once (cluster/'s job slots) reserves them all, so each
+  /// runs its job instead of queueing behind the others.
+  explicit Engine(int threads = 0, const StopFlag* stop = nullptr, int callers = 1);
   int threads() const { return threads_; }
   /// The flag the evaluations of this engine watch.
   const StopFlag* stop_flag() const { return stop_; }
