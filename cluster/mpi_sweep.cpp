@@ -413,8 +413,12 @@ void worker(const MpiSession& s, const study::StudyConfig& study, const study::S
     MPI_Status st;
     check(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
     if (!flag) {
-      // Nothing from rank 0: wait a little for a local result instead of spinning.
-      if (slots.busy() > 0) {
+      // Nothing from rank 0. With every slot busy, rank 0 owes us nothing until we report (a job
+      // comes only in answer to a result), so sleep until a job ends: a waking poller would take
+      // CPU from the jobs of this node. Otherwise an answer is due soon: poll briefly.
+      if (slots.busy() == slots.count()) {
+        for (const Result& r : slots.take(std::chrono::microseconds(50'000))) report(r);
+      } else if (slots.busy() > 0) {
         for (const Result& r : slots.take(std::chrono::microseconds(500))) report(r);
       } else {
         std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -689,8 +693,9 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
       last_progress = Clock::now();
     }
     if (!progressed) {
-      // Wait a little for rank 0's own results instead of spinning.
-      for (const Result& r : local.take(std::chrono::microseconds(200))) {
+      // Wait a little for rank 0's own results instead of spinning: 1 ms at most, what a rank
+      // that reported may wait for its next job (under 1% of a typical fit).
+      for (const Result& r : local.take(std::chrono::microseconds(1000))) {
         if (!r.error.empty() && fatal.empty()) fatal = "rank 0 on " + s.host() + ": " + r.error;
         record_result(0, r);
       }
