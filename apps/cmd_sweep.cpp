@@ -85,15 +85,6 @@ void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
               budgeted, done, study.output.c_str(), todo);
 }
 
-std::string duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
-  return buf;
-}
-
 std::string progress_line(const study::SweepProgress& p) {
   const int todo = p.total - p.skipped;
   const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
@@ -104,7 +95,7 @@ std::string progress_line(const study::SweepProgress& p) {
                                      : NAN;
   char buf[256];
   std::snprintf(buf, sizeof buf, "runs %d/%d%s, %.2f runs/s, ETA %s, best %s cm%s", p.done + p.skipped, p.total,
-                p.skipped ? (" (" + std::to_string(p.skipped) + " resumed)").c_str() : "", rate, duration(eta).c_str(),
+                p.skipped ? (" (" + std::to_string(p.skipped) + " resumed)").c_str() : "", rate, study::duration_text(eta).c_str(),
                 std::isfinite(p.best_distance) ? std::to_string(p.best_distance * 100).substr(0, 6).c_str() : "-",
                 p.failed ? (", " + std::to_string(p.failed) + " failed").c_str() : "");
   return buf;
@@ -136,7 +127,7 @@ void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
     try {
       const cluster::MpiSweepResult r = cluster::run_study_mpi(session, study, o);
       if (session.rank() == 0) {
-        std::cerr << "sweep: " << r.done << " runs in " << duration(r.seconds) << " (" << r.failed << " failed, "
+        std::cerr << "sweep: " << r.done << " runs in " << study::duration_text(r.seconds) << " (" << r.failed << " failed, "
                   << r.skipped << " already done); ranks' busy time: slowest/mean = "
                   << std::to_string(r.balance).substr(0, 5) << "; "
                   << static_cast<long long>(std::llround(r.jobs_per_second)) << " jobs handed out per second; coordinator "
@@ -247,7 +238,7 @@ void run(const SweepArgs& a) {
     throw Failure("sweep stopped by a signal; the runs committed so far stay, finish with --resume");
   }
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
-  std::cerr << "sweep: " << r.progress.done << " runs in " << duration(r.progress.seconds) << " ("
+  std::cerr << "sweep: " << r.progress.done << " runs in " << study::duration_text(r.progress.seconds) << " ("
             << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";
   if (!a.no_archive)
     std::cout << "archive: " << r.merge.path << " (" << r.merge.runs << " runs, " << r.merge.motions

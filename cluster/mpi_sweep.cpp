@@ -12,6 +12,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -227,12 +228,12 @@ study::FinishedRuns needed_runs(const study::SweepJob& job, const study::Finishe
   return out;
 }
 
-/// Runs one job on this rank: the record, committed (shared: into ARCHIVE.runs/; local: into
-/// runs_dir, its bytes in the result). Never throws for a failed fit (that is a failed record);
-/// throws IoError when the commit fails.
-Result run_here(const study::StudyConfig& study, const study::SweepJob& job, std::uint64_t index,
-                search::Engine& engine, const study::FinishedRuns& finished, const MpiSweepOptions& options,
-                int rank) {
+/// Runs one job on this rank and hands its record to `commit` (which may add the run file's
+/// bytes to the result). Never throws for a failed fit (that is a failed record); a commit error
+/// propagates.
+Result run_job(const study::SweepJob& job, std::uint64_t index, search::Engine& engine,
+               const study::FinishedRuns& finished, int rank,
+               const std::function<void(io::RunRecord&&, Result&)>& commit) {
   const auto start = Clock::now();
   Result r;
   r.job = index;
@@ -243,31 +244,32 @@ Result run_here(const study::StudyConfig& study, const study::SweepJob& job, std
     record = job.run(engine, finished);
   } catch (const search::Stopped&) {
     r.stopped = true;
-    r.busy = std::chrono::duration<double>(Clock::now() - start).count();
-    return r;
   }
-  record.rank = rank;
-  r.ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
-  r.fit = record.cell.role == io::RunRole::Fit;
-  r.distance = record.best_distance;
-  r.parameters = record.best_parameters;
-  if (options.runs_dir.empty()) {
-    io::commit_run(io::runs_folder(study.output), record);
-  } else {
-    io::commit_run(options.runs_dir, record);
-    r.file = io::read_file_bytes(io::run_file(options.runs_dir, record.run_id));
+  if (!r.stopped) {
+    record.rank = rank;
+    r.ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
+    r.fit = record.cell.role == io::RunRole::Fit;
+    r.distance = record.best_distance;
+    r.parameters = record.best_parameters;
+    commit(std::move(record), r);
   }
   r.busy = std::chrono::duration<double>(Clock::now() - start).count();
   return r;
 }
 
-std::string duration_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
-  return buf;
+/// A rank other than 0 commits itself: into the shared ARCHIVE.runs/, or into runs_dir with the
+/// file's bytes in the result for rank 0.
+Result run_here(const study::StudyConfig& study, const study::SweepJob& job, std::uint64_t index,
+                search::Engine& engine, const study::FinishedRuns& finished, const MpiSweepOptions& options,
+                int rank) {
+  return run_job(job, index, engine, finished, rank, [&](io::RunRecord&& record, Result& r) {
+    if (options.runs_dir.empty()) {
+      io::commit_run(io::runs_folder(study.output), record);
+    } else {
+      io::commit_run(options.runs_dir, record);
+      r.file = io::read_file_bytes(io::run_file(options.runs_dir, record.run_id));
+    }
+  });
 }
 
 /// Every rank resolves the sources; a failure anywhere is agreed on and reported once by rank 0
@@ -548,28 +550,9 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
   const int slot_count = search::Engine(options.threads).threads();
   search::Engine engine(options.threads, options.stop, slot_count);
   Slots local(engine.threads(), [&](std::uint64_t index, const study::FinishedRuns& needs) {
-    const study::SweepJob& j = plan.jobs[index];
-    const auto t0 = Clock::now();
-    Result r;
-    r.job = index;
-    r.run_id = j.run_id;
-    io::RunRecord record;
-    try {
-      if (engine.stop_requested()) throw search::Stopped();
-      record = j.run(engine, needs);
-    } catch (const search::Stopped&) {
-      r.stopped = true;
-      r.busy = std::chrono::duration<double>(Clock::now() - t0).count();
-      return r;
-    }
-    record.rank = 0;
-    r.ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
-    r.fit = record.cell.role == io::RunRole::Fit;
-    r.distance = record.best_distance;
-    r.parameters = record.best_parameters;
-    writer->submit(std::move(record));
-    r.busy = std::chrono::duration<double>(Clock::now() - t0).count();
-    return r;
+    // Rank 0's own runs go through its writer.
+    return run_job(plan.jobs[index], index, engine, needs, 0,
+                   [&](io::RunRecord&& record, Result&) { writer->submit(std::move(record)); });
   });
 
   MpiSweepResult result;
@@ -607,7 +590,7 @@ MpiSweepResult coordinate(MpiSession& s, const study::StudyConfig& study, const 
     if (s.size() > 8) per_rank += " …";
     std::fprintf(stderr, "sweep: runs %d/%d (%d resumed), work %.0f%%, ETA %s, best %s cm, runs per rank [%s]%s\n",
                  result.done + result.skipped, result.total, result.skipped,
-                 work_todo > 0 ? 100.0 * work_done / work_todo : 100.0, final_line ? "0s" : duration_text(eta).c_str(),
+                 work_todo > 0 ? 100.0 * work_done / work_todo : 100.0, final_line ? "0s" : study::duration_text(eta).c_str(),
                  std::isfinite(best) ? std::to_string(best * 100).substr(0, 6).c_str() : "-", per_rank.c_str(),
                  result.failed ? (", " + std::to_string(result.failed) + " failed").c_str() : "");
   };

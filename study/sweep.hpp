@@ -121,6 +121,8 @@ struct SweepJob {
 /// by a few percent per frame (the update is cheap next to FK and the Jacobian), so they share a
 /// factor; optimisers differ more (SVD and DLS decompose J every frame).
 double job_cost(double evaluations, double mean_frames, const std::string& ik);
+/// A duration for progress lines: "42s", "3m07s", "2h05m"; "?" when unknown (NaN, negative).
+std::string duration_text(double seconds);
 /// Mean frame count of a group's training motions (1 for an empty group).
 double mean_frames(const TrainingGroup& group);
 /// Per-frame cost of an IK optimiser relative to JT (measured with synergy_bench, docs/cluster.md).

@@ -32,22 +32,6 @@ namespace {
 
 using MotionPtr = std::shared_ptr<Motion>;
 
-/// A Python dict of options → OptionValues (bool before int: a Python bool is an int).
-OptionValues option_dict(const py::object& d, const char* what) {
-  OptionValues out;
-  if (d.is_none()) return out;
-  if (!py::isinstance<py::dict>(d)) throw InputError(std::string(what) + ": expected a dict of option values");
-  for (const auto& [k, v] : d.cast<py::dict>()) {
-    const std::string key = py::str(k);
-    if (py::isinstance<py::bool_>(v)) out[key] = v.cast<bool>();
-    else if (py::isinstance<py::int_>(v)) out[key] = v.cast<std::int64_t>();
-    else if (py::isinstance<py::float_>(v)) out[key] = v.cast<double>();
-    else if (py::isinstance<py::str>(v)) out[key] = v.cast<std::string>();
-    else throw InputError(std::string(what) + "." + key + ": expected a number, bool or string");
-  }
-  return out;
-}
-
 template <class T>
 T options_from(const py::object& d, const char* what) {
   T o;
@@ -321,18 +305,16 @@ void bind_core(py::module_& m) {
          const py::object& params, const std::string& ik, const py::object& ik_options, double rate_hz, int frames,
          const py::object& begin_frames, const py::object& controller) {
         const Eigen::VectorXd q = vector_from(theta0, "theta0");
-        const auto t = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(targets);
-        if (!t || !((t.ndim() == 1 && t.shape(0) == 3) || (t.ndim() == 2 && t.shape(1) == 3)))
-          throw InputError("targets: expected (3,) or (k, 3) in metres");
+        const std::vector<Eigen::Vector3d> points = targets_from(targets);
         Task task;
-        const py::ssize_t k = t.ndim() == 1 ? 1 : t.shape(0);
+        const auto k = static_cast<py::ssize_t>(points.size());
         std::vector<int> begins(static_cast<size_t>(k), -1);
         if (!begin_frames.is_none()) begins = begin_frames.cast<std::vector<int>>();
         if (static_cast<py::ssize_t>(begins.size()) != k)
           throw InputError("begin_frames: " + std::to_string(begins.size()) + " values for " + std::to_string(k) +
                            " targets");
         for (py::ssize_t i = 0; i < k; ++i)
-          task.targets.push_back({Eigen::Vector3d(t.data()[3 * i], t.data()[3 * i + 1], t.data()[3 * i + 2]),
+          task.targets.push_back({points[static_cast<size_t>(i)],
                                   begins[static_cast<size_t>(i)]});
         auto mod = make_synergy_model(model);
         const Params p = params.is_none() ? mod->neutral(chain.num_dofs()) : vector_from(params, "params");

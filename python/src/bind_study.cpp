@@ -27,20 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-OptionValues option_dict(const py::handle& d, const std::string& what) {
-  OptionValues out;
-  if (!py::isinstance<py::dict>(d)) throw InputError(what + ": expected a dict of option values");
-  for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(d)) {
-    const std::string key = py::str(k);
-    if (py::isinstance<py::bool_>(v)) out[key] = v.cast<bool>();
-    else if (py::isinstance<py::int_>(v)) out[key] = v.cast<std::int64_t>();
-    else if (py::isinstance<py::float_>(v)) out[key] = v.cast<double>();
-    else if (py::isinstance<py::str>(v)) out[key] = v.cast<std::string>();
-    else throw InputError(what + "." + key + ": expected a number, bool or string");
-  }
-  return out;
-}
-
 py::dict progress_dict(const study::SweepProgress& p) {
   py::dict d;
   d["total"] = p.total;
@@ -379,14 +365,7 @@ void bind_study(py::module_& m) {
         r.budget = budget;
         r.population = population;
         if (!chain.is_none()) r.chain = std::make_shared<const Chain>(chain.cast<const Chain&>());
-        if (!targets.is_none()) {
-          const auto t = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(targets);
-          if (!t || !((t.ndim() == 1 && t.shape(0) == 3) || (t.ndim() == 2 && t.shape(1) == 3)))
-            throw InputError("targets: expected (3,) or (k, 3) in metres");
-          const py::ssize_t k = t.ndim() == 1 ? 1 : t.shape(0);
-          for (py::ssize_t i = 0; i < k; ++i)
-            r.targets.emplace_back(t.data()[3 * i], t.data()[3 * i + 1], t.data()[3 * i + 2]);
-        }
+        if (!targets.is_none()) r.targets = targets_from(targets);
         if (!theta0.is_none()) {
           const auto q = theta0.cast<std::vector<double>>();
           r.theta0 = Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size()));

@@ -6,12 +6,15 @@
 #include <exception>
 #include <future>
 #include <thread>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <synergy/core/motion.hpp>
+#include <synergy/core/options.hpp>
 #include <synergy/search/engine.hpp>
 
 namespace synergy::python {
@@ -74,6 +77,13 @@ py::array readonly_view(const double* data, std::vector<py::ssize_t> shape, std:
 
 /// A copy of an Eigen vector or matrix as numpy (row-major for matrices).
 py::array to_numpy(const Eigen::VectorXd& v);
+
+/// A Python dict of options → OptionValues (bool before int: a Python bool is an int); None is
+/// empty. `what` names the argument in errors.
+OptionValues option_dict(const py::handle& d, const std::string& what);
+
+/// Targets given as (3,) or (k, 3) in metres.
+std::vector<Eigen::Vector3d> targets_from(const py::handle& targets);
 
 void bind_core(py::module_& m);
 void bind_study(py::module_& m);

@@ -71,6 +71,31 @@ py::array to_numpy(const Eigen::VectorXd& v) {
   return a;
 }
 
+OptionValues option_dict(const py::handle& d, const std::string& what) {
+  OptionValues out;
+  if (d.is_none()) return out;
+  if (!py::isinstance<py::dict>(d)) throw InputError(what + ": expected a dict of option values");
+  for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(d)) {
+    const std::string key = py::str(k);
+    if (py::isinstance<py::bool_>(v)) out[key] = v.cast<bool>();
+    else if (py::isinstance<py::int_>(v)) out[key] = v.cast<std::int64_t>();
+    else if (py::isinstance<py::float_>(v)) out[key] = v.cast<double>();
+    else if (py::isinstance<py::str>(v)) out[key] = v.cast<std::string>();
+    else throw InputError(what + "." + key + ": expected a number, bool or string");
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> targets_from(const py::handle& targets) {
+  const auto t = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(targets);
+  if (!t || !((t.ndim() == 1 && t.shape(0) == 3) || (t.ndim() == 2 && t.shape(1) == 3)))
+    throw InputError("targets: expected (3,) or (k, 3) in metres");
+  const py::ssize_t k = t.ndim() == 1 ? 1 : t.shape(0);
+  std::vector<Eigen::Vector3d> out;
+  for (py::ssize_t i = 0; i < k; ++i) out.emplace_back(t.data()[3 * i], t.data()[3 * i + 1], t.data()[3 * i + 2]);
+  return out;
+}
+
 }  // namespace synergy::python
 
 PYBIND11_MODULE(_synergy, m) {
