@@ -29,6 +29,20 @@ inline void happens_after(void* token) {
 inline void happens_before(void*) {}
 inline void happens_after(void*) {}
 #endif
+/// Scope guards, so the edges hold when a body throws: oneTBB waits for every task of a
+/// cancelled parallel_for before it rethrows, and the caller then frees what the tasks wrote.
+struct PublishOnExit {
+  PublishOnExit() = default;
+  PublishOnExit(const PublishOnExit&) = delete;
+  PublishOnExit& operator=(const PublishOnExit&) = delete;
+  ~PublishOnExit() { happens_before(&tsan_token); }
+};
+struct AcquireOnExit {
+  AcquireOnExit() = default;
+  AcquireOnExit(const AcquireOnExit&) = delete;
+  AcquireOnExit& operator=(const AcquireOnExit&) = delete;
+  ~AcquireOnExit() { happens_after(&tsan_token); }
+};
 }  // namespace detail
 
 /// body(i) for every i in [0, n), in parallel inside the current arena (nested calls share it).
@@ -37,12 +51,12 @@ void parallel_indices(Index n, const Body& body) {
   const Body* b = &body;  // captured by value: a task touches nothing before its happens_after
   const auto task = [b](Index i) {
     detail::happens_after(&detail::tsan_token);
+    const detail::PublishOnExit publish;  // also when the body throws (a stop, a failure)
     (*b)(i);
-    detail::happens_before(&detail::tsan_token);
   };
   detail::happens_before(&detail::tsan_token);  // after everything the tasks will read is written
+  const detail::AcquireOnExit join;  // the tasks' writes are visible here, also when one threw
   oneapi::tbb::parallel_for(Index{0}, n, task);
-  detail::happens_after(&detail::tsan_token);
 }
 
 }  // namespace synergy::search
