@@ -9,6 +9,7 @@ synergy_library(io
     asf_amc.cpp
     arm_extraction.cpp
     bvh_writer.cpp
+    bvh_rig.cpp
     load_motion.cpp
     motion_csv.cpp
     hugmp.cpp

@@ -169,7 +169,7 @@ RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, con
     return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
   };
   for (int s = 0; s < options.starts; ++s) {
-    VectorQ theta = zero;
+    VectorQ theta = s == 0 && options.initial ? *options.initial : zero;
     if (s > 0)
       for (int k = 0; k < n; ++k) {
         const double u = uniform();
@@ -244,6 +244,35 @@ RetargetResult retarget(const Motion& motion, const ArmDimensions& defaults, con
   RetargetResult res = fit_initial_posture(chain, motion, dims, options);
   if (chain_out) *chain_out = std::move(chain);
   return res;
+}
+
+TrackResult track_motion(const Chain& chain, const Motion& motion, const VectorQ& start,
+                         const RetargetOptions& options) {
+  if (start.size() != chain.num_dofs())
+    throw InputError("track_motion: start posture has " + std::to_string(start.size()) + " angles, chain '" +
+                     chain.name() + "' has " + std::to_string(chain.num_dofs()) + " DoFs");
+  const int frames = motion.frames();
+  TrackResult t;
+  t.root.resize(3, frames);
+  t.angles.resize(chain.num_dofs(), frames);
+  t.rms.resize(frames);
+  RetargetOptions o = options;
+  o.starts = 1;
+  o.initial = start;
+  double sum = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    o.frame = f;
+    const RetargetResult r = fit_initial_posture(chain, motion, ArmDimensions{}, o);
+    t.root.col(f) = r.root;
+    t.angles.col(f) = r.theta0;
+    t.rms[f] = r.rms_residual;
+    t.max_residual = std::max(t.max_residual, r.max_residual);
+    t.clavicle_fixed = r.clavicle_fixed;
+    sum += r.rms_residual;
+    o.initial = r.theta0;
+  }
+  t.mean_rms = frames > 0 ? sum / frames : 0.0;
+  return t;
 }
 
 Motion to_chain_frame(const Motion& motion, const Eigen::Vector3d& root) {

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -42,7 +43,9 @@ struct RetargetOptions {
   double tolerance = 1e-10;      ///< stop when the cost decreases by less than this (m²)
   double initial_damping = 1e-3; ///< LM λ at the start (m²)
   double regularisation = 1e-6;  ///< ε (m²/rad²): picks the smallest Θ among equal fits (redundant DoFs)
-  int starts = 6;                ///< deterministic starting postures tried (first is Θ = 0)
+  int starts = 6;                ///< deterministic starting postures tried (first is Θ = 0 or `initial`)
+  /// The first start when given (a warm start, e.g. the previous frame's fit when tracking).
+  std::optional<VectorQ> initial;
   /// Empty when valid, otherwise "field: value: reason".
   std::string validate() const;
 };
@@ -75,6 +78,21 @@ RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, con
 /// fits Θ0. The built chain is returned through `chain_out` when given.
 RetargetResult retarget(const Motion& motion, const ArmDimensions& defaults = {}, const RetargetOptions& options = {},
                         Chain* chain_out = nullptr);
+
+/// A captured motion followed frame by frame on a chain (the captured export of a run on the
+/// synthesised motion's rig): per frame, the fit of fit_initial_posture warm-started from the
+/// previous frame's angles (frame 0 from `start`), so the angles move continuously.
+struct TrackResult {
+  Eigen::Matrix3Xd root;    ///< per frame, where the chain's root goes (see RetargetResult::root)
+  Eigen::MatrixXd angles;   ///< dofs × frames, radians
+  Eigen::VectorXd rms;      ///< per frame, RMS point residual (m)
+  double max_residual = 0;  ///< largest point residual over all frames (m)
+  double mean_rms = 0;      ///< mean over frames of the RMS residual (m)
+  bool clavicle_fixed = false;
+};
+/// `start` has the chain's DoF count (e.g. the run's Θ0). Throws InputError as fit_initial_posture.
+TrackResult track_motion(const Chain& chain, const Motion& motion, const VectorQ& start,
+                         const RetargetOptions& options = {});
 
 /// Copy of `motion` moved into the chain's frame (positions − root), so that it can be compared
 /// with motions synthesised on the retargeted chain.

@@ -1,6 +1,7 @@
 // Helpers shared by the test suites: where the shared captures are, and skipping without them.
 #pragma once
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -18,10 +19,15 @@ inline std::filesystem::path source_dir() { return SYNERGY_SOURCE_DIR; }
 
 }  // namespace synergy::testing
 
-/// Skips the current test when a shared capture file or folder is missing.
+/// Skips the current test when a shared capture file or folder is missing; under CI (CI=true) a
+/// missing capture fails the test instead, so CI never passes by skipping.
 #define SYNERGY_REQUIRE_MOCAP(relative)                                                        \
   do {                                                                                         \
-    if (!std::filesystem::exists(::synergy::testing::mocap_dir() / (relative)))                \
+    if (!std::filesystem::exists(::synergy::testing::mocap_dir() / (relative))) {              \
+      const char* ci_ = std::getenv("CI");                                                     \
+      if (ci_ && std::string(ci_) == "true")                                                   \
+        GTEST_FAIL() << "CI needs the shared mocap data: " << (::synergy::testing::mocap_dir() / (relative)); \
       GTEST_SKIP() << "shared mocap data not found: " << (::synergy::testing::mocap_dir() / (relative)) \
                    << " (set SYNERGY_MOCAP_DIR)";                                              \
+    }                                                                                          \
   } while (0)

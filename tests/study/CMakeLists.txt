@@ -1,5 +1,5 @@
 # Tests of study/: study files and their resolution into training groups, the sweep runner,
-# generalisation, reports and replay.
+# generalisation, reports and replay; the BVH rig export of real runs (bvh_rig_test.cpp).
 synergy_add_test(synergy_study_tests
   LABELS study
   SOURCES
@@ -10,4 +10,5 @@ synergy_add_test(synergy_study_tests
     extension_test.cpp
     fit_stop_test.cpp
     schedule_test.cpp
+    bvh_rig_test.cpp
   LIBS study)
