@@ -16,6 +16,8 @@ set(SYNERGY_SANITIZE "" CACHE STRING "Sanitizers to build with: empty, 'address;
 option(SYNERGY_BUILD_PYTHON "Build the Python package (python/, pybind11; docs/python.md)" ON)
 set(SYNERGY_MPI "AUTO" CACHE STRING "Distributed sweeps over MPI (cluster/, docs/cluster.md): AUTO (when found), ON or OFF")
 set_property(CACHE SYNERGY_MPI PROPERTY STRINGS AUTO ON OFF)
+set(SYNERGY_VIEWER "AUTO" CACHE STRING "The browser viewer's bundle (viewer/, Node.js + esbuild; synergy view): AUTO (when viewer/node_modules is installed), ON or OFF")
+set_property(CACHE SYNERGY_VIEWER PROPERTY STRINGS AUTO ON OFF)
 option(SYNERGY_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
 # The Python module links the static libraries into a shared object: they must be PIC.
@@ -29,6 +31,8 @@ include(SynergyWarnings)
 include(GNUInstallDirs)
 set(SYNERGY_INSTALL_SCRIPTSDIR ${CMAKE_INSTALL_DATADIR}/synergy/scripts)
 set(SYNERGY_INSTALL_FULL_SCRIPTSDIR ${CMAKE_INSTALL_FULL_DATADIR}/synergy/scripts)
+set(SYNERGY_INSTALL_VIEWERDIR ${CMAKE_INSTALL_DATADIR}/synergy/viewer)
+set(SYNERGY_INSTALL_FULL_VIEWERDIR ${CMAKE_INSTALL_FULL_DATADIR}/synergy/viewer)
 
 # Third-party packages, all from Debian (see scripts/setup-debian.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -90,6 +94,8 @@ add_subdirectory(prep)
 add_subdirectory(search)
 add_subdirectory(study)
 add_subdirectory(cluster)
+# The browser viewer's JavaScript (three.js + viewer/src, bundled by esbuild) for synergy view.
+add_subdirectory(viewer)
 add_subdirectory(apps)
 if(SYNERGY_BUILD_PYTHON)
   add_subdirectory(python)

@@ -13,7 +13,8 @@ add_executable(synergy
   cmd_convert.cpp
   cmd_dataset.cpp
   cmd_fit.cpp
-  cmd_options.cpp)
+  cmd_options.cpp
+  cmd_view.cpp)
 target_include_directories(synergy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(synergy PRIVATE core io prep search study cluster CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Where `report --plots` finds scripts/plot_results.py (apps/cmd_report.cpp): installed, at this path
@@ -24,4 +25,13 @@ file(RELATIVE_PATH _scripts_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${SYNERGY_INST
 set_property(SOURCE cmd_report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   SYNERGY_SCRIPTS_FROM_BINDIR="${_scripts_from_bin}"
   SYNERGY_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+# Where `view` finds the viewer bundle (apps/cmd_view.cpp): installed, share/synergy/viewer relative
+# to bin; in the build tree, the bundle viewer/CMakeLists.txt builds.
+file(RELATIVE_PATH _viewer_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${SYNERGY_INSTALL_FULL_VIEWERDIR})
+set_property(SOURCE cmd_view.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  SYNERGY_VIEWER_FROM_BINDIR="${_viewer_from_bin}"
+  SYNERGY_BUILD_VIEWER_DIR="${SYNERGY_VIEWER_BUILD_DIR}")
+if(TARGET synergy_viewer)
+  add_dependencies(synergy synergy_viewer)
+endif()
 synergy_target_warnings(synergy)

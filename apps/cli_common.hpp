@@ -96,6 +96,7 @@ void add_fit_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 void add_options_command(CLI::App& app);
 
 }  // namespace synergy::cli

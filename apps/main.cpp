@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   synergy::cli::add_sweep_command(app);
   synergy::cli::add_report_command(app);
   synergy::cli::add_export_command(app);
+  synergy::cli::add_view_command(app);
   synergy::cli::add_options_command(app);
   // Exit codes (docs/cli.md): 0 success; 1 the command ran and failed; 2 bad input; 3 internal error.
   return checked_exit(run_command(app, argc, argv));

@@ -3,7 +3,8 @@
 # would: the expected files are there, the CMake package carries no build-tree paths,
 # examples/downstream builds against it with find_package(synergy) and runs a sweep of its own
 # model and searcher on the bundled synthetic set, and the installed `synergy` finds the
-# installed figure script for `report --plots` from another folder.
+# installed figure script for `report --plots` and the installed viewer bundle for `view` from
+# another folder.
 #   scripts/check_install.sh [BUILD_DIR]     (default $SYNERGY_BUILD_DIR or build/)
 # SYNERGY_KEEP_INSTALL=1 keeps the temporary folder (its path is printed).
 set -euo pipefail
@@ -88,6 +89,22 @@ elif [[ "${CI:-}" == true ]]; then
   fail "CI needs /usr/bin/python3 with h5py and matplotlib (scripts/setup-debian.sh)"
 else
   echo "check_install: /usr/bin/python3 lacks h5py or matplotlib: figures not drawn"
+fi
+# The viewer: the installed tool inlines the installed bundle, whose licence travels with it.
+if [[ -f "$build_dir/viewer/synergy-viewer.js" ]]; then
+  echo "== the installed synergy view inlines the installed viewer bundle"
+  [[ -f "$prefix/share/synergy/viewer/synergy-viewer.js" && -f "$prefix/share/synergy/viewer/LICENSE.three.txt" ]] ||
+    fail "the viewer bundle or its licence is not installed under $prefix/share/synergy/viewer"
+  unset SYNERGY_VIEWER_DIR
+  mv "$build_dir/viewer/synergy-viewer.js" "$work/bundle.moved"
+  rc=0
+  (cd "$work/elsewhere" && "$installed" view quick.h5 --out quick.html >view.log 2>&1) || rc=$?
+  mv "$work/bundle.moved" "$build_dir/viewer/synergy-viewer.js"
+  [[ $rc == 0 ]] || { cat "$work/elsewhere/view.log"; fail "the installed synergy view failed"; }
+  grep -qF "$(head -c 200 "$prefix/share/synergy/viewer/synergy-viewer.js")" "$work/elsewhere/quick.html" ||
+    fail "synergy view did not inline the installed bundle"
+elif [[ "${CI:-}" == true ]]; then
+  fail "CI needs the viewer bundle ($build_dir/viewer/synergy-viewer.js; scripts/setup-viewer.sh)"
 fi
 cd "$root"
 

@@ -12,7 +12,11 @@ PACKAGES=(
   python3-h5py python3-matplotlib python3-pandas python3-numpy
   pybind11-dev python3-dev python3-pytest mypy
   libopenmpi-dev openmpi-bin
+  chromium
 )
+# The viewer's bundle needs Node.js and npm (scripts/setup-viewer.sh); the machine's own are used
+# when present, Debian's otherwise.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then PACKAGES+=(nodejs npm); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

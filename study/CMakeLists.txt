@@ -1,5 +1,5 @@
 # study: study files and their resolution into training groups, the sweep runner, generalisation
-# studies, reports and replay. Between search/io/prep and the command-line tool.
+# studies, reports, replay and the browser viewer's page. Between search/io/prep and the command-line tool.
 synergy_library(study
   SOURCES
     config.cpp
@@ -10,6 +10,7 @@ synergy_library(study
     generalise.cpp
     report.cpp
     replay.cpp
+    view.cpp
   PUBLIC_LIBS core io prep search
   # Study files are TOML (toml++); reports as JSON through nlohmann-json.
   PRIVATE_LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

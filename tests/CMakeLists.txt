@@ -35,3 +35,10 @@ if(SYNERGY_HAVE_MPI)
   set_tests_properties(mpi.check_mpi PROPERTIES LABELS mpi TIMEOUT 900 PROCESSORS 2
                        ENVIRONMENT "SYNERGY_MOCAP_DIR=${SYNERGY_MOCAP_DIR}")
 endif()
+# The viewer page in headless Chromium (scripts/check_viewer.sh, viewer/test/page_test.mjs): about
+# 10 s; skipped (exit 77) without Chromium, Node.js, viewer/node_modules or ../shared/mocap, a
+# failure under CI.
+add_test(NAME viewer.check_viewer COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_viewer.sh ${CMAKE_BINARY_DIR}
+                                          ${CMAKE_BINARY_DIR}/tests/viewer_out)
+set_tests_properties(viewer.check_viewer PROPERTIES LABELS viewer TIMEOUT 300 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "SYNERGY_MOCAP_DIR=${SYNERGY_MOCAP_DIR}")

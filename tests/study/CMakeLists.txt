@@ -1,5 +1,5 @@
 # Tests of study/: study files and their resolution into training groups, the sweep runner,
-# generalisation, reports and replay; the BVH rig export of real runs (bvh_rig_test.cpp).
+# generalisation, reports and replay; the BVH rig export of real runs (bvh_rig_test.cpp); the viewer page (view_test.cpp).
 synergy_add_test(synergy_study_tests
   LABELS study
   SOURCES
@@ -11,4 +11,5 @@ synergy_add_test(synergy_study_tests
     fit_stop_test.cpp
     schedule_test.cpp
     bvh_rig_test.cpp
-  LIBS study)
+    view_test.cpp
+  LIBS study nlohmann_json::nlohmann_json)

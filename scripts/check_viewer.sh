@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# The browser test of `synergy view` (CTest: viewer.check_viewer). Fits two models on real HuG-MP
+# reaches into an archive whose name is hostile markup, writes its page, reads the expectations
+# from the archive with h5py, and drives the page in headless Chromium (viewer/test/page_test.mjs).
+#   scripts/check_viewer.sh [--archive ARCHIVE] [BUILD_DIR] [OUT_DIR]
+# With --archive, the page of that archive is tested instead (its last run against its first),
+# which is how docs/results.md's page figures were measured (the figures line at the end).
+# Skips (exit 77) where Chromium, Node.js, the viewer's npm packages or ../shared/mocap are
+# missing, except under CI (CI=true), where that fails.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+given=""
+if [[ "${1:-}" == --archive ]]; then given="$2"; shift 2; fi
+build="$(cd "${1:-$root/build}" && pwd)"
+out="${2:-$(mktemp -d)}"
+mkdir -p "$out"
+synergy="$build/apps/synergy"
+mocap="${SYNERGY_MOCAP_DIR:-$root/../shared/mocap}"
+chromium="${CHROMIUM:-/usr/bin/chromium}"
+
+skip() {
+  if [[ "${CI:-}" == true ]]; then echo "check_viewer: FAIL: $1" >&2; exit 1; fi
+  echo "check_viewer: skipped: $1"
+  exit 77
+}
+[[ -x "$chromium" ]] || skip "no Chromium at $chromium (Debian: chromium; scripts/setup-debian.sh)"
+command -v node >/dev/null || skip "no Node.js (Debian: nodejs)"
+[[ -d "$root/viewer/node_modules/puppeteer-core" ]] || skip "viewer/node_modules missing (scripts/setup-viewer.sh)"
+[[ -f "$build/viewer/synergy-viewer.js" ]] || skip "the viewer bundle was not built ($build/viewer/synergy-viewer.js)"
+[[ -n "$given" || -f "$mocap/hug_mp/csv/S01_trajs.csv" ]] || skip "no HuG-MP capture at $mocap/hug_mp"
+/usr/bin/python3 -c "import h5py" 2>/dev/null || skip "no h5py for /usr/bin/python3 (Debian: python3-h5py)"
+
+# Markup, quotes and an ampersand in the archive's name: the page must show it as text.
+if [[ -n "$given" ]]; then
+  archive="$given"
+else
+  archive="$out/q'\"<img src=x onerror=window.__pwned=1>&amp;.h5"
+  rm -rf "$archive" "$archive.runs"
+  for model in SA SC; do
+    "$synergy" fit --motion "$mocap/hug_mp/csv/S01_trajs.csv" --subject S01 --limit 2 --model "$model" \
+      --budget 400 --threads 1 --archive "$archive" >/dev/null
+  done
+fi
+page="$out/view.html"
+"$synergy" view "$archive" --out "$page"
+
+/usr/bin/python3 - "$archive" "$out/expect.json" <<'EOF'
+import json, os, sys
+import h5py
+path, expect = sys.argv[1], sys.argv[2]
+with h5py.File(path, "r") as f:
+    runs = sorted(f["runs"].keys())
+    run = runs[-1]  # SC: fit.SC.… sorts after fit.SA.…
+    s = f["runs"][run]["syntheses"]["0"]
+    motion = s.attrs["motion_id"]
+    motion = motion.decode() if isinstance(motion, bytes) else motion
+    # Another run of the same motion to compare with.
+    same = [r for r in runs[:-1] if any((lambda m: (m.decode() if isinstance(m, bytes) else m) == motion)(g.attrs["motion_id"])
+                                       for g in f["runs"][r]["syntheses"].values())]
+    roles = [r.decode() if isinstance(r, bytes) else r for r in s["motion"]["roles"][()]]
+    pos = s["motion"]["positions"][()]
+    hand = pos[-1, roles.index("end_effector"), :].tolist()
+    json.dump({"title": os.path.basename(path), "runs": runs, "run": run, "last_frame": pos.shape[0] - 1,
+               "hand": hand, "compare": same[0] if same else None}, open(expect, "w"))
+EOF
+
+CHROMIUM="$chromium" node "$root/viewer/test/page_test.mjs" "$page" "$out/expect.json" "$out"
