@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The browser test of `synergy view` (CTest: viewer.check_viewer). Fits two models on real HuG-MP
-# reaches into an archive whose name is hostile markup, writes its page, reads the expectations
-# from the archive with h5py, and drives the page in headless Chromium (viewer/test/page_test.mjs).
+# reaches into an archive whose name and one run id are hostile markup, writes its page, reads the
+# expectations from the archive with h5py, and drives the page in headless Chromium
+# (viewer/test/page_test.mjs).
 #   scripts/check_viewer.sh [--archive ARCHIVE] [BUILD_DIR] [OUT_DIR]
 # With --archive, the page of that archive is tested instead (its last run against its first),
 # which is how docs/results.md's page figures were measured (the figures line at the end).
@@ -40,6 +41,19 @@ else
     "$synergy" fit --motion "$mocap/hug_mp/csv/S01_trajs.csv" --subject S01 --limit 2 --model "$model" \
       --budget 400 --threads 1 --archive "$archive" >/dev/null
   done
+  # A hostile run id too: the SA run renamed (group and run_id attribute) to markup, as an archive
+  # edited elsewhere could be. Today's reader accepts it (validate_id is not applied on reading),
+  # so the page must keep it text. The consolidated archive alone is read (its .runs/ folder, which
+  # still holds the run under its old id, is removed).
+  rm -rf "$archive.runs" "$archive.lock"
+  /usr/bin/python3 - "$archive" <<'EOF'
+import sys
+import h5py
+with h5py.File(sys.argv[1], "r+") as f:
+    hostile = "<img src=x onerror=window.__pwned=1> sa"
+    f["runs"].move("fit.SA.JT.anneal.s1", hostile)
+    f["runs"][hostile].attrs["run_id"] = hostile
+EOF
 fi
 page="$out/view.html"
 "$synergy" view "$archive" --out "$page"

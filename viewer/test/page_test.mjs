@@ -5,7 +5,8 @@
 // EXPECT.json: {title, runs: [ids], run, last_frame, hand: [x, y, z], compare (a run id or null)}.
 // Checks: a WebGL context exists; no console errors; the run table lists every run; clicking a
 // run's row and scrubbing the timeline to the last frame puts the synthesised hand where the
-// archive says; screenshots at two frames differ around the hand; a hostile title stays text.
+// archive says; screenshots at two frames differ around the hand; a hostile archive name and run
+// id stay text.
 // Prints one JSON line of figures (load time, milliseconds per played frame).
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -150,6 +151,9 @@ try {
       label: getComputedStyle(document.querySelectorAll('#stage .label')[1]).display }));
     check(state.sel.b === j && state.b !== null && state.label !== 'none', `comparison with ${expected.compare} shows a second arm`);
   }
+
+  const after = await page.evaluate(() => ({ pwned: window.__pwned === 1, images: document.querySelectorAll('img').length }));
+  check(!after.pwned && after.images === 0, 'after every interaction, still no markup from the archive ran');
 
   const msPerFrame = await page.evaluate(() => window.synergyViewer.timeFrames(300));
   figures = { load_ms: loadMs, ms_per_frame: Number(msPerFrame.toFixed(3)), page_bytes: readFileSync(pagePath).length,
