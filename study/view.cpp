@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -116,11 +117,7 @@ std::string base64(const void* data, std::size_t size) {
 
 ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& title, const ViewSelection& sel,
                          const std::string& bundle) {
-  if (bundle.find("</script") != std::string::npos)
-    throw InputError("viewer bundle contains \"</script\" and cannot be inlined");
   if (sel.max_runs < 1) throw InputError("--max-runs must be at least 1, got " + std::to_string(sel.max_runs));
-  if (!(sel.max_megabytes > 0.0)) throw InputError("--max-mb must be > 0");
-
   std::vector<std::string> ids = sel.runs;
   if (ids.empty()) ids = reader.run_ids();
   for (const std::string& id : ids)
@@ -138,17 +135,33 @@ ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& tit
     throw InputError(title + ": " + std::to_string(chosen.size()) + " runs selected, more than --max-runs " +
                      std::to_string(sel.max_runs) +
                      ": name runs (synergy archive list), narrow with --model, --ik or --motion, or raise --max-runs");
+  std::vector<io::RunRecord> runs;
+  std::map<std::string, Motion> captured;
+  for (const std::string& id : chosen) {
+    runs.push_back(reader.run(id));
+    for (const io::SynthesisRecord& s : runs.back().syntheses)
+      if (!captured.count(s.motion_id) && reader.has_motion(s.motion_id))
+        captured.emplace(s.motion_id, reader.motion(s.motion_id).motion);
+  }
+  return build_view_page(runs, captured, title, sel, bundle);
+}
+
+ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<std::string, Motion>& captured_motions,
+                         const std::string& title, const ViewSelection& sel, const std::string& bundle) {
+  if (bundle.find("</script") != std::string::npos)
+    throw InputError("viewer bundle contains \"</script\" and cannot be inlined");
+  if (!(sel.max_megabytes > 0.0)) throw InputError("--max-mb must be > 0");
+  if (runs.empty()) throw InputError(title + ": no run to show");
 
   ViewPage page;
   json doc;
   doc["format"] = "synergy-view-1";
   doc["title"] = title;
   doc["generator"] = std::string("synergy ") + build_info::kVersion;
-  json runs = json::array();
+  json runs_json = json::array();
   json motions = json::object();
   std::set<std::string> motion_ids;
-  for (const std::string& id : chosen) {
-    const io::RunRecord r = reader.run(id);
+  for (const io::RunRecord& r : runs) {
     json j;
     j["id"] = r.run_id;
     j["model"] = r.cell.model;
@@ -181,8 +194,8 @@ ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& tit
       for (const SubMovement& t : s.task.targets)
         targets.push_back({{"target", {t.target.x(), t.target.y(), t.target.z()}}, {"begin_frame", t.begin_frame}});
       sj["targets"] = targets;
-      if (reader.has_motion(s.motion_id)) {
-        const Motion captured = reader.motion(s.motion_id).motion;
+      if (const auto c = captured_motions.find(s.motion_id); c != captured_motions.end()) {
+        const Motion& captured = c->second;
         if (motion_ids.insert(s.motion_id).second) motions[s.motion_id] = motion_json(captured);
         try {
           sj["frame_distance"] = vector_b64(frame_distances(s.motion, captured));
@@ -194,11 +207,11 @@ ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& tit
       ++page.syntheses;
     }
     j["syntheses"] = syn;
-    runs.push_back(std::move(j));
+    runs_json.push_back(std::move(j));
   }
-  doc["runs"] = runs;
+  doc["runs"] = runs_json;
   doc["motions"] = motions;
-  page.runs = static_cast<int>(chosen.size());
+  page.runs = static_cast<int>(runs.size());
   page.motions = static_cast<int>(motion_ids.size());
 
   const std::string data = script_safe_json(doc.dump(-1, ' ', false, json::error_handler_t::replace));

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstddef>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,6 +45,11 @@ struct ViewPage {
 /// max_megabytes, a bundle that contains "</script".
 ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& title, const ViewSelection& sel,
                          const std::string& bundle);
+
+/// The page of `runs` (already selected: sel.runs, models, iks and max_runs are not applied here),
+/// with the captured motions of their syntheses looked up by motion id in `captured`.
+ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<std::string, Motion>& captured,
+                         const std::string& title, const ViewSelection& sel, const std::string& bundle);
 
 /// Text safe inside HTML elements and quoted attributes (& < > " ' escaped).
 std::string html_escape(std::string_view text);

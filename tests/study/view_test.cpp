@@ -136,6 +136,24 @@ TEST(View, AHostileArchiveStaysTextAndTheDataReadsBack) {
   EXPECT_EQ(data["runs"][0]["syntheses"][0]["frames"], r.syntheses[0].motion.frames());
 }
 
+// Run ids from an archive are plain (io::validate_id), but the page does not rely on it: a record
+// with a hostile id, straight to the page builder, stays text too.
+TEST(View, AHostileRunIdStaysText) {
+  const FitOutcome& fit = one_fit();
+  const io::ArchiveReader reader(fit.archive);
+  io::RunRecord r = reader.run(fit.record.run_id);
+  r.run_id = kHostile;
+  r.cell.model = kHostile;
+  const std::map<std::string, Motion> captured{
+      {r.syntheses.front().motion_id, reader.motion(r.syntheses.front().motion_id).motion}};
+  const ViewPage page = build_view_page({r}, captured, "t", ViewSelection{}, kBundle);
+  EXPECT_EQ(page.html.find("<script>window.__pwned"), std::string::npos);
+  const nlohmann::json data = page_data(page.html);
+  EXPECT_EQ(data["runs"][0]["id"], kHostile);
+  EXPECT_EQ(data["runs"][0]["model"], kHostile);
+  EXPECT_EQ(data["motions"].size(), 1u);
+}
+
 TEST(View, SelectionsAreCheckedAndFiltered) {
   const std::string path = cloned_archive("view_select", 4);
   const io::ArchiveReader reader(path);
