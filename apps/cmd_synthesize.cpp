@@ -58,6 +58,8 @@ void run(const SynthesizeArgs& a) {
   const Motion motion = a.frames > 0
                             ? synthesize_frames(chain, theta0, task, *optimiser, *model, p, a.controller, a.frames, &summary)
                             : synthesize(chain, theta0, task, *optimiser, *model, p, a.controller, &summary);
+  // A failed synthesis writes nothing (no partial CSV): the message says where it failed.
+  if (summary.stop == StopReason::NumericalFailure) throw Failure(summary.message);
   if (!a.out.empty()) io::write_motion_csv(a.out, motion);
   else if (!a.json) io::write_motion_csv(std::cout, motion);
   if (a.json) {
@@ -76,7 +78,6 @@ void run(const SynthesizeArgs& a) {
                            {"message", summary.message},
                            {"out", a.out}});
   }
-  if (summary.stop == StopReason::NumericalFailure) throw Failure(summary.message);
 }
 
 }  // namespace
@@ -94,8 +95,9 @@ void add_synthesize_command(CLI::App& app) {
   cmd->add_option("--params", args->params, "Model parameters, comma-separated (default: the neutral model)");
   cmd->add_option("--rate", args->controller.rate_hz, "Frame rate f in Hz (dt = 1/f)")->capture_default_str();
   cmd->add_option("--frames", args->frames,
-                  "Scoring mode: synthesise exactly this many frames, holding once the last target is reached")
-      ->check(CLI::NonNegativeNumber);
+                  "Scoring mode: synthesise exactly this many frames (at most " + std::to_string(kMaxScoringFrames) +
+                      "), holding once the last target is reached")
+      ->check(CLI::Range(0, kMaxScoringFrames));
   cmd->add_option("--max-frames", args->controller.max_frames, "Free mode: frame limit")->capture_default_str();
   cmd->add_option("--tolerance", args->controller.reach_tolerance, "Reach tolerance in metres")
       ->capture_default_str();

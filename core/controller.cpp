@@ -194,7 +194,9 @@ Motion synthesize(const Chain& chain, const VectorQ& theta0, const Task& task, I
 Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& task, IkOptimiser& optimiser,
                          const SynergyModel& model, const Params& params, const ControllerOptions& options,
                          int frames, SynthesisSummary* summary) {
-  if (frames < 1) throw InputError("synthesize_frames: frames must be >= 1, got " + std::to_string(frames));
+  if (frames < 1 || frames > kMaxScoringFrames)
+    throw InputError("synthesize_frames: frames must be in [1, " + std::to_string(kMaxScoringFrames) + "], got " +
+                     std::to_string(frames));
   Controller controller(chain);
   MotionSink sink(chain, frames);
   const SynthesisSummary s = controller.run(theta0, task, optimiser, model, params, options, frames, sink);

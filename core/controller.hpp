@@ -106,7 +106,11 @@ Motion synthesize(const Chain& chain, const VectorQ& theta0, const Task& task,
                   IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
                   const ControllerOptions& options = {}, SynthesisSummary* summary = nullptr);
 
-/// Scoring mode: exactly `frames` frames (hold rule applies).
+/// The most frames a scoring-mode synthesis may have (10^6: 2.8 hours at 100 Hz, 176 MB stored for
+/// the paper's arm), so that a mistyped count is refused instead of exhausting memory.
+inline constexpr int kMaxScoringFrames = 1'000'000;
+
+/// Scoring mode: exactly `frames` frames (hold rule applies), 1 ≤ frames ≤ kMaxScoringFrames.
 Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& task,
                          IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
                          const ControllerOptions& options, int frames,

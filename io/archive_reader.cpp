@@ -35,6 +35,10 @@ ArchiveReader::ArchiveReader(const std::string& path) {
       provenance_ = read_provenance(h5::File::open_read(provenance_file(folder_)));
       has_provenance_ = true;
     }
+    // A folder given by name must look like one a writer made, so that any directory is not
+    // silently read as an empty archive.
+    if (file_path_.empty() && !has_provenance_ && folder_runs_.empty() && folder_motions_.empty())
+      throw IoError(path + ": not an archive's runs folder (no provenance.h5, run-*.h5 or motion-*.h5 in it)");
   }
 }
 

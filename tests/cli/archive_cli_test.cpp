@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -83,6 +86,44 @@ TEST(CliArchive, ListShowsEveryRunWithCellStatusAndDistance) {
   r = run_synergy("archive list " + dir.file("absent.h5"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no archive"), std::string::npos) << r.err;
+}
+
+TEST(CliArchive, AFolderThatIsNoArchiveIsRefusedNotListedEmpty) {
+  TempDir dir("cli_not_archive");
+  const auto r = run_synergy("archive list " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.err.find("not an archive's runs folder"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+// synergy view: the page of an archive with the viewer bundle found through SYNERGY_VIEWER_DIR (a
+// stand-in script: the real bundle and the browser are scripts/check_viewer.sh's), written
+// atomically, refused with one line when the selection or the file name is wrong.
+TEST(CliArchive, ViewWritesOnePageAndRefusesBadSelections) {
+  TempDir dir("cli_view");
+  const std::string archive = make_archive(dir, "view.h5", false);
+  std::ofstream(dir.file("synergy-viewer.js")) << "window.viewerLoaded = 1;";
+  const std::string env = "SYNERGY_VIEWER_DIR=" + dir.path().string();
+  auto r = run_synergy("view " + archive + " --out " + dir.file("page.html"), env);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 runs, 1 syntheses, 1 captured motions"), std::string::npos) << r.out;
+  std::ifstream in(dir.file("page.html"));
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(html.find("window.viewerLoaded = 1;"), std::string::npos);
+  EXPECT_NE(html.find("SC.DLS.annealer.captured-1.s1"), std::string::npos);
+  for (const std::string& bad : {"view " + archive + " --out " + dir.file("p.txt"),
+                                 "view " + archive + " no_such_run --out " + dir.file("p.html"),
+                                 "view " + archive + " --model SB --out " + dir.file("p.html"),
+                                 "view " + archive + " --max-runs 1 --out " + dir.file("p.html"),
+                                 "view " + archive + " --max-mb 0.001 --out " + dir.file("p.html")}) {
+    r = run_synergy(bad, env);
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("p.html"))) << bad;
+  }
+  r = run_synergy("view " + archive + " --out " + dir.file("p.html"), "SYNERGY_VIEWER_DIR=" + dir.file("none"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the viewer bundle synergy-viewer.js was not found"), std::string::npos) << r.err;
 }
 
 TEST(CliArchive, ReplayIsBitIdenticalAndFailsOnADifference) {

@@ -76,7 +76,8 @@ TEST(Cli, UsageErrorsAreOneLineWithExitCode2) {
                                  "synthesize --target 0.3,-0.2,0 --params 1,2",
                                  "synthesize --target 0.3,-0.2,0 --rate -5",
                                  "synthesize --target 0.3,-0.2,x",
-                                 "synthesize --target 0.3,-0.2,0 --chain /nonexistent.chain"}) {
+                                 "synthesize --target 0.3,-0.2,0 --chain /nonexistent.chain",
+                                 "synthesize --target 0.3,-0.2,0 --frames 2000000000"}) {
     const auto r = run_synergy(args);
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;

@@ -193,6 +193,23 @@ TEST(Archive, CommittedRunReadsBackFieldByField) {
   }
 }
 
+TEST(Archive, AnyOtherFolderIsNotReadAsAnEmptyArchive) {
+  TempDir dir("not_archive");
+  const auto expect_refused = [](const std::string& path) {
+    try {
+      const ArchiveReader reader(path);
+      ADD_FAILURE() << path << " read as an archive of " << reader.run_ids().size() << " runs";
+    } catch (const IoError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path + ": not an archive's runs folder (no provenance.h5, run-*.h5 or motion-*.h5 in it)");
+    }
+  };
+  expect_refused(dir.path().string());
+  std::ofstream(dir.file("notes.txt")) << "not a run\n";
+  expect_refused(dir.path().string());
+  EXPECT_THROW(ArchiveReader(dir.file("missing.h5")), IoError);
+}
+
 TEST(Archive, FailedRunIsStoredWithItsMessage) {
   TempDir dir("fail");
   RunRecord r;
