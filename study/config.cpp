@@ -291,7 +291,13 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
   // [study]
   if (const toml::table* t = top.table("study")) {
     Table s(*t, file, "study");
-    if (auto v = s.string("name")) c.name = *v;
+    if (auto v = s.string("name")) {
+      c.name = *v;
+      // The name is the default archive's file name (NAME.h5 beside the study file): one plain word
+      // of a file name, never a path that leaves the study's folder.
+      if (c.name.empty() || c.name == "." || c.name == ".." || c.name.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
+        s.fail(*s.get("name"), "name", "'" + c.name + "' must be a file name without '/' (set output for a path)");
+    }
     if (auto v = s.integer("seed", 0, std::numeric_limits<std::int64_t>::max())) c.seed = static_cast<std::uint64_t>(*v);
     if (auto v = s.string("output")) c.output = *v;
     s.finish();

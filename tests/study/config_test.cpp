@@ -115,6 +115,10 @@ TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
   expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\ntasks = [0]\n", "sources.tasks: 0 is outside");
   expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\nsubject = [\"S01\"]\n",
                "bad.toml:5: sources.subject: unknown key");
+  // The name makes the default archive's file name: it may not lead out of the study's folder.
+  for (const char* name : {"../../x", "a/b", "..", ""})
+    expect_error(std::string("[study]\nname = \"") + name + "\"\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\n",
+                 std::string("bad.toml:2: study.name: '") + name + "' must be a file name without '/'");
 }
 
 TEST_F(StudyDir, ResolvesGroupsOnOneChainEachWithTheirTasks) {
