@@ -70,9 +70,20 @@ Motion read_motion_group(const h5::Group& g) {
     if (!role) throw IoError(g.where("unknown role '" + r + "'"));
     roles.push_back(*role);
   }
-  const h5::Array<double> pos = g.read_doubles("positions");
-  if (pos.shape.size() != 3 || pos.shape[1] != roles.size() || pos.shape[2] != 3)
+  // Shapes are checked against the roles and the limits before anything is read.
+  const std::vector<std::size_t> shape = g.open_dataset("positions").shape();
+  if (shape.size() != 3 || shape[1] != roles.size() || shape[2] != 3)
     throw IoError(g.where("positions must be frames × " + std::to_string(roles.size()) + " × 3"));
+  if (shape[0] > static_cast<std::size_t>(kMaxStoredFrames))
+    throw IoError(g.where("positions declare " + std::to_string(shape[0]) + " frames, more than the limit of " +
+                          std::to_string(kMaxStoredFrames)));
+  if (g.has("angles")) {
+    const std::vector<std::size_t> a = g.open_dataset("angles").shape();
+    if (a.size() != 2 || a[0] != shape[0] || a[1] > static_cast<std::size_t>(kMaxDofs))
+      throw IoError(g.where("angles must be frames × dofs (" + std::to_string(shape[0]) + " × at most " +
+                            std::to_string(kMaxDofs) + ")"));
+  }
+  const h5::Array<double> pos = g.read_doubles("positions");
   const int frames = static_cast<int>(pos.shape[0]);
   m.resize(frames, roles);
   if (!pos.data.empty()) std::copy(pos.data.begin(), pos.data.end(), m.positions.data());
@@ -330,10 +341,20 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
   }
 }
 
+namespace {
+/// A run's run_id attribute, which must name its group (a renamed or edited group is refused).
+std::string checked_run_id(const h5::Group& g, const std::string& group_name) {
+  const std::string id = g.attr_string("run_id");
+  if (id != group_name)
+    throw IoError(g.where("run_id '" + id + "' disagrees with its group's name '" + group_name + "'"));
+  return id;
+}
+}  // namespace
+
 RunRecord read_run(const h5::Group& runs, const std::string& id) {
   const h5::Group g = runs.open_group(id);
   RunRecord run;
-  run.run_id = g.attr_string("run_id");
+  run.run_id = checked_run_id(g, id);
   run.status = parse_status(g);
   run.message = g.attr_string("message");
   run.stop_reason = g.attr_string("stop_reason");
@@ -416,7 +437,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
   const h5::Group g = runs.open_group(id);
   RunSummary s;
-  s.run_id = g.attr_string("run_id");
+  s.run_id = checked_run_id(g, id);
   s.cell = read_cell(g);
   s.status = parse_status(g);
   s.message = g.attr_string("message");

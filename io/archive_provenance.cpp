@@ -22,6 +22,12 @@ std::string host_name() {
 
 void check_format(const h5::Group& root) {
   if (!root.has_attr("format_version")) throw IoError(root.where("not a synergy archive (no format_version)"));
+  // Format 2 files say what they are; format 1 archives may not.
+  if (root.has_attr("format")) {
+    const std::string f = root.attr_string("format");
+    if (f != "synergy-archive" && f != "synergy-run" && f != "synergy-motion" && f != "synergy-provenance")
+      throw IoError(root.where("format '" + f + "' is not a synergy archive's (synergy-archive, -run, -motion or -provenance)"));
+  }
   const std::int64_t v = root.attr_int("format_version");
   if (v > kArchiveFormatVersion)
     throw IoError(root.where("archive format " + std::to_string(v) + " is newer than this program's (" +

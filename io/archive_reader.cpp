@@ -35,9 +35,13 @@ ArchiveReader::ArchiveReader(const std::string& path) {
       provenance_ = read_provenance(h5::File::open_read(provenance_file(folder_)));
       has_provenance_ = true;
     }
-    // A folder given by name must look like one a writer made, so that any directory is not
-    // silently read as an empty archive.
-    if (file_path_.empty() && !has_provenance_ && folder_runs_.empty() && folder_motions_.empty())
+    // A folder named directly must look like one a writer made, so that any directory is not
+    // silently read as an empty archive. ARCHIVE.runs/ of a study killed before its first commit
+    // is empty and reads as such (found from ARCHIVE, or named with its .runs suffix).
+    const bool named_folder = fs::is_directory(path, ec);
+    const bool runs_suffix = fs::path(path).lexically_normal().filename().string().ends_with(".runs") ||
+                             fs::path(path).lexically_normal().parent_path().filename().string().ends_with(".runs");
+    if (named_folder && !runs_suffix && !has_provenance_ && folder_runs_.empty() && folder_motions_.empty())
       throw IoError(path + ": not an archive's runs folder (no provenance.h5, run-*.h5 or motion-*.h5 in it)");
   }
 }

@@ -431,6 +431,27 @@ Dataset Group::open_dataset(const std::string& name) const {
 
 namespace {
 
+/// The most elements one dataset read allocates (2^27: 1 GiB of doubles, far beyond any archive's
+/// dataset), so that a corrupted or hostile shape is refused before memory is taken, and the count
+/// cannot overflow.
+constexpr std::size_t kMaxReadElements = std::size_t{1} << 27;
+
+std::size_t checked_element_count(const Dataset& d, const std::vector<std::size_t>& shape) {
+  std::size_t n = 1;
+  bool empty = false;
+  for (const std::size_t dim : shape) empty |= dim == 0;
+  if (empty) return 0;
+  std::string text;
+  for (const std::size_t dim : shape) text += (text.empty() ? "" : " x ") + std::to_string(dim);
+  for (const std::size_t dim : shape) {
+    if (n > kMaxReadElements / dim)
+      throw Hdf5Error(d.where("dataset of shape " + text + " is larger than the reader's limit of " +
+                              std::to_string(kMaxReadElements) + " elements"));
+    n *= dim;
+  }
+  return n;
+}
+
 template <typename T>
 Array<T> read_numeric(const Group& g, const std::string& name, hid_t mem_type) {
   Dataset d = g.open_dataset(name);
@@ -439,7 +460,7 @@ Array<T> read_numeric(const Group& g, const std::string& name, hid_t mem_type) {
   if (c != H5T_INTEGER && c != H5T_FLOAT) throw Hdf5Error(d.where("dataset is not numeric"));
   Array<T> out;
   out.shape = d.shape();
-  out.data.resize(element_count(out.shape));
+  out.data.resize(checked_element_count(d, out.shape));
   if (!out.data.empty())
     check_status(H5Dread(d.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data.data()), d.file_name(), d.path(),
                  "cannot read dataset");
@@ -462,7 +483,7 @@ std::vector<std::string> Group::read_strings(const std::string& name) const {
   if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) <= 0)
     throw Hdf5Error(d.where("dataset is not an array of variable-length strings"));
   const std::vector<std::size_t> shape = d.shape();
-  const std::size_t n = element_count(shape);
+  const std::size_t n = checked_element_count(d, shape);
   std::vector<std::string> out;
   if (n == 0) return out;
   Handle mem = utf8_string_type();

@@ -23,4 +23,5 @@ synergy_add_test(synergy_io_tests
 synergy_add_test(synergy_archive_tests
   LABELS io
   SOURCES archive_test.cpp archive_kill_test.cpp
-  LIBS io)
+  # Raw HDF5 too: tests edit archives behind the io layer's back to check that it refuses them.
+  LIBS io HDF5::HDF5)

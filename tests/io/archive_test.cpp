@@ -11,6 +11,10 @@
 #include <iostream>
 #include <thread>
 
+#include <functional>
+
+#include <hdf5.h>
+
 #include "archive_fixtures.hpp"
 #include <synergy/io/hdf5.hpp>
 #include <synergy/core/errors.hpp>
@@ -208,6 +212,107 @@ TEST(Archive, AnyOtherFolderIsNotReadAsAnEmptyArchive) {
   std::ofstream(dir.file("notes.txt")) << "not a run\n";
   expect_refused(dir.path().string());
   EXPECT_THROW(ArchiveReader(dir.file("missing.h5")), IoError);
+  // The runs folder of a study killed before its first commit is empty, and reads as empty.
+  fs::create_directories(dir.file("killed.h5.runs"));
+  EXPECT_TRUE(ArchiveReader(dir.file("killed.h5")).run_ids().empty());
+  EXPECT_TRUE(ArchiveReader(dir.file("killed.h5.runs")).run_ids().empty());
+  EXPECT_TRUE(ArchiveReader(dir.file("killed.h5.runs") + "/").run_ids().empty());
+}
+
+/// A consolidated archive of one run and its motion, edited afterwards by `edit` (raw HDF5).
+std::string edited_archive(const TempDir& dir, const std::string& name, const std::function<void(hid_t)>& edit) {
+  const std::string archive = dir.file(name);
+  commit_provenance(runs_folder(archive), current_provenance(), synergy::testing::no_sync());
+  commit_motion(runs_folder(archive), {"captured-0", synergy::testing::captured_motion(0, 60)}, synergy::testing::no_sync());
+  commit_run(runs_folder(archive), synergy::testing::real_run("SC.JT.annealer.m0.s1", 0, 60, 4), synergy::testing::no_sync());
+  merge_archive(archive, {}, synergy::testing::no_sync());
+  fs::remove_all(runs_folder(archive));
+  const hid_t f = H5Fopen(archive.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  EXPECT_GE(f, 0);
+  edit(f);
+  H5Fclose(f);
+  return archive;
+}
+
+void set_string_attr(hid_t object, const char* name, const std::string& value) {
+  H5Adelete(object, name);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size());
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  H5Awrite(a, type, value.data());
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+/// An empty dataset of `dims` in place of `path` (HDF5 allocates no storage until written).
+void replace_with_empty(hid_t file, const std::string& path, std::vector<hsize_t> dims) {
+  H5Ldelete(file, path.c_str(), H5P_DEFAULT);
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t d = H5Dcreate2(file, path.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  H5Dclose(d);
+  H5Sclose(space);
+}
+
+template <typename F>
+void expect_refusal(F f, const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one containing '" << needle << "'";
+  } catch (const IoError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(needle), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  }
+}
+
+TEST(Archive, EditedFilesThatDisagreeWithThemselvesAreRefused) {
+  TempDir dir("edited");
+  // A run whose run_id attribute does not name its group.
+  std::string a = edited_archive(dir, "renamed.h5", [](hid_t f) {
+    H5Lmove(f, "/runs/SC.JT.annealer.m0.s1", f, "/runs/other", H5P_DEFAULT, H5P_DEFAULT);
+  });
+  expect_refusal([&] { (void)ArchiveReader(a).run("other"); }, "run_id 'SC.JT.annealer.m0.s1' disagrees with its group's name 'other'");
+  expect_refusal([&] { (void)ArchiveReader(a).summary("other"); }, "disagrees with its group's name");
+  // A file that says it is something else.
+  a = edited_archive(dir, "format.h5", [](hid_t f) { set_string_attr(f, "format", "other-format"); });
+  expect_refusal([&] { ArchiveReader r(a); }, "format 'other-format' is not a synergy archive's");
+}
+
+TEST(Archive, DeclaredSizesAreCheckedBeforeAnythingIsRead) {
+  TempDir dir("sizes");
+  const auto timed = [](const std::function<void()>& f, const std::string& needle) {
+    const auto t0 = std::chrono::steady_clock::now();
+    expect_refusal(f, needle);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0) << needle;
+  };
+  // 50,000,000 frames of 5 points, declared in a 1 MB file: refused at once, nothing allocated.
+  std::string a = edited_archive(dir, "frames.h5", [](hid_t f) {
+    replace_with_empty(f, "/motions/captured-0/positions", {50'000'000, 5, 3});
+  });
+  timed([&] { (void)ArchiveReader(a).motion("captured-0"); }, "positions declare 50000000 frames, more than the limit of 10000000");
+  EXPECT_LT(fs::file_size(a), 4'000'000u);
+  // 2^31 frames in a synthesis.
+  a = edited_archive(dir, "frames31.h5", [](hid_t f) {
+    replace_with_empty(f, "/runs/SC.JT.annealer.m0.s1/syntheses/0/motion/positions", {hsize_t{1} << 31, 5, 3});
+  });
+  timed([&] { (void)ArchiveReader(a).run("SC.JT.annealer.m0.s1"); }, "positions declare 2147483648 frames");
+  // Any dataset: a count over the reader's limit (or one that would overflow) is refused.
+  a = edited_archive(dir, "params.h5", [](hid_t f) {
+    replace_with_empty(f, "/runs/SC.JT.annealer.m0.s1/best_parameters", {hsize_t{1} << 40});
+  });
+  timed([&] { (void)ArchiveReader(a).summary("SC.JT.annealer.m0.s1"); }, "is larger than the reader's limit of 134217728 elements");
+  a = edited_archive(dir, "overflow.h5", [](hid_t f) {
+    replace_with_empty(f, "/runs/SC.JT.annealer.m0.s1/parameter_lower", {hsize_t{1} << 32, hsize_t{1} << 32, 16});
+  });
+  timed([&] { (void)ArchiveReader(a).run("SC.JT.annealer.m0.s1"); }, "4294967296 x 4294967296 x 16 is larger than the reader's limit");
+  // Angles that disagree with the positions.
+  a = edited_archive(dir, "angles.h5", [](hid_t f) {
+    replace_with_empty(f, "/motions/captured-0/angles", {59, 7});
+  });
+  timed([&] { (void)ArchiveReader(a).motion("captured-0"); }, "angles must be frames × dofs (60 × at most 24)");
 }
 
 TEST(Archive, FailedRunIsStoredWithItsMessage) {
