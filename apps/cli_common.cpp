@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include <synergy/io/text_file.hpp>
 
@@ -85,6 +87,32 @@ void OptionFlags::add(const OptionInfo& i, CLI::Option* option, bool numeric) {
 void IkArgs::add(CLI::App& app) {
   app.add_option("--ik", name, "IK optimiser: JT, NJT, SVD, DLS or a registered name")->capture_default_str();
   add_option_flags(app, options);
+}
+
+ShippedFile find_shipped_file(const char* env_var, const std::string& name, const std::string& from_bindir,
+                              const std::string& tree_dir) {
+  namespace fs = std::filesystem;
+  ShippedFile out;
+  const char* env = std::getenv(env_var);
+  out.from_env = env && *env;
+  std::vector<fs::path> candidates;
+  if (out.from_env) {
+    candidates.push_back(fs::path(env) / name);
+  } else {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back((exe.parent_path() / from_bindir / name).lexically_normal());
+    candidates.push_back(fs::path(tree_dir) / name);
+  }
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) {
+      out.path = c.string();
+      return out;
+    }
+    out.looked += (out.looked.empty() ? "" : ", ") + c.string();
+  }
+  return out;
 }
 
 }  // namespace synergy::cli

@@ -85,6 +85,19 @@ struct IkArgs {
   void add(CLI::App& app);
 };
 
+/// A file the tool ships beside itself (the figure script, the viewer bundle), looked for in the
+/// first of: $ENV_VAR/NAME when the variable is set (and then only there: an explicit choice never
+/// silently falls back to another copy); FROM_BINDIR/NAME relative to the running executable's
+/// folder (the installed copy); TREE_DIR/NAME (the source or build tree of a tool run from its
+/// build folder). `path` is empty when none exists; `looked` lists every place, comma-separated.
+struct ShippedFile {
+  std::string path;
+  std::string looked;
+  bool from_env = false;
+};
+ShippedFile find_shipped_file(const char* env_var, const std::string& name, const std::string& from_bindir,
+                              const std::string& tree_dir);
+
 /// Registration of each subcommand (defined in cmd_<name>.cpp).
 void add_synthesize_command(CLI::App& app);
 void add_archive_command(CLI::App& app);

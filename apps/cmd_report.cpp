@@ -31,32 +31,14 @@ struct ReportArgs {
   std::string speed_csv;
 };
 
-/// The figure script plot_results.py, from the first of: $SYNERGY_SCRIPTS_DIR when set (and then
-/// only there: an explicit choice never silently falls back to another copy); the installed copy,
-/// SYNERGY_SCRIPTS_FROM_BINDIR relative to the running executable's folder (bin/ →
-/// share/synergy/scripts/); the source tree's scripts/ of a tool run from its build folder.
-/// Throws UsageError listing every place looked.
+/// The figure script plot_results.py (find_shipped_file: $SYNERGY_SCRIPTS_DIR, the installed
+/// share/synergy/scripts/, the source tree's scripts/). Throws UsageError listing every place looked.
 std::string plot_script() {
-  namespace fs = std::filesystem;
-  const char* env = std::getenv("SYNERGY_SCRIPTS_DIR");
-  const bool from_env = env && *env;
-  std::vector<fs::path> candidates;
-  if (from_env) {
-    candidates.push_back(fs::path(env) / "plot_results.py");
-  } else {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) candidates.push_back((exe.parent_path() / SYNERGY_SCRIPTS_FROM_BINDIR / "plot_results.py").lexically_normal());
-    candidates.push_back(fs::path(SYNERGY_SOURCE_SCRIPTS_DIR) / "plot_results.py");
-  }
-  std::string looked;
-  for (const fs::path& c : candidates) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) return c.string();
-    looked += (looked.empty() ? "" : ", ") + c.string();
-  }
-  throw UsageError("--plots: figure script not found: " + looked +
-                   (from_env ? " ($SYNERGY_SCRIPTS_DIR)" : " (set SYNERGY_SCRIPTS_DIR to its folder)"));
+  const ShippedFile f = find_shipped_file("SYNERGY_SCRIPTS_DIR", "plot_results.py", SYNERGY_SCRIPTS_FROM_BINDIR,
+                                          SYNERGY_SOURCE_SCRIPTS_DIR);
+  if (!f.path.empty()) return f.path;
+  throw UsageError("--plots: figure script not found: " + f.looked +
+                   (f.from_env ? " ($SYNERGY_SCRIPTS_DIR)" : " (set SYNERGY_SCRIPTS_DIR to its folder)"));
 }
 
 void run(const ReportArgs& a) {

@@ -24,37 +24,21 @@ struct ViewArgs {
   study::ViewSelection select;
 };
 
-/// The viewer bundle synergy-viewer.js, from the first of: $SYNERGY_VIEWER_DIR when set (and then
-/// only there); the installed copy, SYNERGY_VIEWER_FROM_BINDIR relative to the running
-/// executable's folder (bin/ → share/synergy/viewer/); the build tree's viewer/ of a tool run
-/// from its build folder. Throws UsageError listing every place looked and how to build it.
+/// The viewer bundle synergy-viewer.js (find_shipped_file: $SYNERGY_VIEWER_DIR, the installed
+/// share/synergy/viewer/, the build tree's viewer/). Throws UsageError listing every place looked
+/// and how to build it.
 std::string viewer_bundle() {
-  const char* env = std::getenv("SYNERGY_VIEWER_DIR");
-  const bool from_env = env && *env;
-  std::vector<fs::path> candidates;
-  if (from_env) {
-    candidates.push_back(fs::path(env) / "synergy-viewer.js");
-  } else {
-    std::error_code ec;
-    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) candidates.push_back((exe.parent_path() / SYNERGY_VIEWER_FROM_BINDIR / "synergy-viewer.js").lexically_normal());
-    candidates.push_back(fs::path(SYNERGY_BUILD_VIEWER_DIR) / "synergy-viewer.js");
-  }
-  std::string looked;
-  for (const fs::path& c : candidates) {
-    std::error_code ec;
-    if (fs::is_regular_file(c, ec)) {
-      std::ifstream in(c, std::ios::binary);
-      std::ostringstream text;
-      text << in.rdbuf();
-      if (!in.good() && !in.eof()) throw Failure("cannot read the viewer bundle " + c.string());
-      return text.str();
-    }
-    looked += (looked.empty() ? "" : ", ") + c.string();
-  }
-  throw UsageError("the viewer bundle synergy-viewer.js was not found (" + looked + ")" +
-                   (from_env ? " ($SYNERGY_VIEWER_DIR)"
-                             : ": run scripts/setup-viewer.sh (Node.js and npm) and rebuild, or set SYNERGY_VIEWER_DIR"));
+  const ShippedFile f = find_shipped_file("SYNERGY_VIEWER_DIR", "synergy-viewer.js", SYNERGY_VIEWER_FROM_BINDIR,
+                                          SYNERGY_BUILD_VIEWER_DIR);
+  if (f.path.empty())
+    throw UsageError("the viewer bundle synergy-viewer.js was not found (" + f.looked + ")" +
+                     (f.from_env ? " ($SYNERGY_VIEWER_DIR)"
+                                 : ": run scripts/setup-viewer.sh (Node.js and npm) and rebuild, or set SYNERGY_VIEWER_DIR"));
+  std::ifstream in(f.path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in.good() && !in.eof()) throw Failure("cannot read the viewer bundle " + f.path);
+  return text.str();
 }
 
 void run(ViewArgs& a) {
