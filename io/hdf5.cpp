@@ -437,16 +437,15 @@ namespace {
 constexpr std::size_t kMaxReadElements = std::size_t{1} << 27;
 
 std::size_t checked_element_count(const Dataset& d, const std::vector<std::size_t>& shape) {
+  if (std::find(shape.begin(), shape.end(), std::size_t{0}) != shape.end()) return 0;
   std::size_t n = 1;
-  bool empty = false;
-  for (const std::size_t dim : shape) empty |= dim == 0;
-  if (empty) return 0;
-  std::string text;
-  for (const std::size_t dim : shape) text += (text.empty() ? "" : " x ") + std::to_string(dim);
   for (const std::size_t dim : shape) {
-    if (n > kMaxReadElements / dim)
+    if (n > kMaxReadElements / dim) {
+      std::string text;
+      for (const std::size_t x : shape) text += (text.empty() ? "" : " x ") + std::to_string(x);
       throw Hdf5Error(d.where("dataset of shape " + text + " is larger than the reader's limit of " +
                               std::to_string(kMaxReadElements) + " elements"));
+    }
     n *= dim;
   }
   return n;

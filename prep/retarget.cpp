@@ -114,6 +114,9 @@ RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, con
                                 motion.name + "' of " + std::to_string(motion.frames()) + " frames");
   const int f = options.frame;
   const int n = chain.num_dofs();
+  if (options.initial && options.initial->size() != n)
+    throw InputError("retarget: initial posture has " + std::to_string(options.initial->size()) + " angles, chain '" +
+                     chain.name() + "' has " + std::to_string(n) + " DoFs");
   RetargetResult res;
   res.dimensions = dimensions;
 
@@ -248,9 +251,6 @@ RetargetResult retarget(const Motion& motion, const ArmDimensions& defaults, con
 
 TrackResult track_motion(const Chain& chain, const Motion& motion, const VectorQ& start,
                          const RetargetOptions& options) {
-  if (start.size() != chain.num_dofs())
-    throw InputError("track_motion: start posture has " + std::to_string(start.size()) + " angles, chain '" +
-                     chain.name() + "' has " + std::to_string(chain.num_dofs()) + " DoFs");
   const int frames = motion.frames();
   TrackResult t;
   t.root.resize(3, frames);

@@ -116,6 +116,22 @@ TEST(Retarget, RejectsMotionsItCannotAnchorOrFit) {
   o = {};
   o.starts = 0;
   EXPECT_FALSE(o.validate().empty());
+  o = {};
+  o.initial = VectorQ::Zero(3);  // the chain has 7 DoFs
+  EXPECT_THROW(fit_initial_posture(c, ok, ArmDimensions{}, o), std::invalid_argument);
+  EXPECT_THROW(track_motion(c, ok, VectorQ::Zero(3)), std::invalid_argument);
+}
+
+TEST(Retarget, TrackingAMotionOfTheChainReproducesItFrameByFrame) {
+  const Chain c = default_arm_chain();
+  std::vector<VectorQ> thetas;
+  for (int f = 0; f < 20; ++f) thetas.push_back(posture({5, 3, 30.0 + 2 * f, 10, 5, 40.0 + f, 10}));
+  const Motion m = motion_of(c, thetas, Eigen::Vector3d::Zero(), kAll);
+  const TrackResult t = track_motion(c, m, thetas[0]);
+  ASSERT_EQ(t.angles.cols(), 20);
+  EXPECT_LT(t.max_residual, 1e-4);
+  EXPECT_NEAR(t.mean_rms, t.rms.mean(), 1e-15);
+  for (int f = 0; f < 20; ++f) EXPECT_NEAR(t.angles(2, f), thetas[static_cast<std::size_t>(f)][2], 1e-3) << f;
 }
 
 void report(const char* source, const std::vector<double>& res) {
