@@ -35,6 +35,7 @@ Json cell_json(const io::CellCoordinates& c) {
 
 void list(const ListArgs& a) {
   const io::ArchiveReader reader(a.archive);
+  if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   const std::vector<std::string> ids = reader.run_ids();
   if (a.json) {
     Json runs = Json::array();

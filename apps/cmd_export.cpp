@@ -28,6 +28,7 @@ struct ExportArgs {
 void run(const ExportArgs& a) {
   if (a.bvh.empty() && a.csv.empty()) throw UsageError("give --bvh FILE and/or --csv FILE");
   const io::ArchiveReader reader(a.archive);
+  if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   if (!reader.has_run(a.run)) throw UsageError(a.archive + ": no run '" + a.run + "' (see: synergy archive list)");
   const io::RunRecord r = reader.run(a.run);
   if (r.syntheses.empty()) throw UsageError("run '" + a.run + "' has no synthesised motion (status " +

@@ -23,6 +23,7 @@ struct ReplayArgs {
 
 void replay(const ReplayArgs& a) {
   const io::ArchiveReader reader(a.archive);
+  if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   const io::RunRecord run = reader.run(a.run);
   if (run.syntheses.empty())
     throw UsageError("run '" + a.run + "' stores no synthesised motion (status " +

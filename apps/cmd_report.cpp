@@ -44,6 +44,7 @@ std::string plot_script() {
 void run(const ReportArgs& a) {
   if (a.csv && a.json) throw UsageError("--csv and --json exclude each other");
   const io::ArchiveReader reader(a.archive);
+  if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   std::vector<io::RunSummary> runs;
   for (const std::string& id : reader.run_ids()) runs.push_back(reader.summary(id));
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");

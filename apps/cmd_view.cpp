@@ -46,6 +46,7 @@ void run(ViewArgs& a) {
   if (ext != ".html" && ext != ".htm") throw UsageError("--out: '" + a.out + "': expected a .html file");
   const std::string bundle = viewer_bundle();
   const io::ArchiveReader reader(a.archive);
+  if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   a.select.runs = a.runs;
   const std::string title = fs::path(a.archive).filename().string();
   const study::ViewPage page = study::build_view_page(reader, title, a.select, bundle);

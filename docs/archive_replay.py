@@ -14,6 +14,11 @@ import sys
 import h5py
 import numpy as np
 
+def text(value):
+    """A string attribute: format 3 stores fixed-length UTF-8, which h5py returns as bytes."""
+    return value.decode("utf-8") if isinstance(value, (bytes, np.bytes_)) else str(value)
+
+
 ALIASES = {"SA": "MA-phiA", "SB": "MB-phiA", "SC": "MB-phiB", "SD": "MB-phiC"}
 
 
@@ -107,10 +112,10 @@ def replay(run, s):
     rate = s.attrs["rate_hz"] if "rate_hz" in s.attrs else s["motion"].attrs["rate_hz"]
     dt, tol = 1.0 / rate, c["reach_tolerance"]
     clamp, hold = bool(c["clamp_limits"]), bool(c["hold_on_reach"])
-    opt = optimiser(run["ik"].attrs["name"], run["ik"].attrs)
+    opt = optimiser(text(run["ik"].attrs["name"]), run["ik"].attrs)
     p = run["best_parameters"][()]
     theta = s["theta0"][()].copy()
-    syn = model(run.attrs["model"], p, len(theta))
+    syn = model(text(run.attrs["model"]), p, len(theta))
     targets, begins = s["targets"][()], s["begin_frames"][()]
     frames, last = int(s.attrs["frames"]), len(targets) - 1
     if clamp:

@@ -14,6 +14,7 @@ synergy_library(io
     motion_csv.cpp
     hugmp.cpp
     synthetic_csv.cpp
+    integrity.cpp
     hdf5.cpp
     run_record.cpp
     archive_provenance.cpp

@@ -1,6 +1,7 @@
 #include <synergy/io/archive_commit.hpp>
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -16,6 +17,7 @@
 #include <mutex>
 
 #include <synergy/io/archive_layout.hpp>
+#include <synergy/io/integrity.hpp>
 
 namespace synergy::io {
 namespace fs = std::filesystem;
@@ -52,24 +54,68 @@ EnvKill& env_kill() {
   return k;
 }
 
-/// Writes FOLDER/final_name through a temporary file: write, close, fsync, rename, fsync FOLDER.
-template <typename WriteFn>
-void commit_file(const std::string& folder, const std::string& final_name, const std::string& step,
-                 const CommitOptions& options, WriteFn&& write) {
-  fault(step + ":begin");
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) throw IoError(folder + ": cannot create the folder: " + ec.message());
-  const std::string tmp = temporary_name(folder, final_name);
-  try {
-    {
-      h5::File f = h5::File::create(tmp, true);
-      fault(step + ":open");
-      write(f);
-      f.close();
+struct WriteFailure {
+  std::string step;
+  long from = 0;  ///< the first write that fails; every later one fails too (a full disk stays full)
+  int error = 0;
+  long seen = 0;
+};
+WriteFailure& write_failure() {
+  static WriteFailure w = [] {
+    WriteFailure f;
+    if (const char* v = std::getenv("SYNERGY_ARCHIVE_ENOSPC_AT")) {
+      const std::string s = v;
+      const size_t colon = s.rfind(':');
+      if (colon != std::string::npos && colon > 0) {
+        f.step = s.substr(0, colon);
+        f.from = std::strtol(s.c_str() + colon + 1, nullptr, 10);
+        f.error = ENOSPC;
+      }
     }
+    return f;
+  }();
+  return w;
+}
+
+/// The errno an injected failure gives the write of STEP, or 0.
+int injected_write_error(const std::string& step) {
+  std::lock_guard lock(hook_mutex());
+  WriteFailure& w = write_failure();
+  if (w.from <= 0 || w.step != step) return 0;
+  return ++w.seen >= w.from ? w.error : 0;
+}
+
+/// Writes all of `bytes` to a new file `path`, checking every write, the fsync and the close.
+void write_bytes(const std::string& path, const std::vector<char>& bytes, const std::string& step, bool sync) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(path + ": cannot create: " + std::strerror(errno));
+  auto fail = [&](const std::string& what, int e) {
+    ::close(fd);
+    throw IoError(path + ": " + what + ": " + std::strerror(e));
+  };
+  if (const int e = injected_write_error(step)) fail("cannot write " + std::to_string(bytes.size()) + " bytes", e);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) fail("cannot write " + std::to_string(bytes.size()) + " bytes", errno);
+    if (n == 0) fail("cannot write " + std::to_string(bytes.size()) + " bytes", EIO);
+    done += static_cast<std::size_t>(n);
+  }
+  if (sync && ::fsync(fd) != 0) fail("fsync failed", errno);
+  if (::close(fd) != 0) throw IoError(path + ": close failed: " + std::strerror(errno));
+}
+
+/// Commits the file image `bytes` as FOLDER/final_name: free space checked, a temporary file
+/// written with checked writes, fsync'd, renamed into place, and FOLDER fsync'd.
+void commit_image(const std::string& folder, const std::string& final_name, const std::vector<char>& bytes,
+                  const std::string& step, const CommitOptions& options) {
+  check_free_space(folder, bytes.size());
+  const std::string tmp = temporary_name(folder, final_name);
+  std::error_code ec;
+  try {
+    write_bytes(tmp, bytes, step, options.sync);
     fault(step + ":written");
-    if (options.sync) sync_path(tmp, false);
     fault(step + ":synced");
     rename_into_place(tmp, (fs::path(folder) / final_name).string());
   } catch (...) {
@@ -79,6 +125,24 @@ void commit_file(const std::string& folder, const std::string& final_name, const
   fault(step + ":renamed");
   if (options.sync) sync_path(folder, true);
   fault(step + ":committed");
+}
+
+/// Builds FOLDER/final_name in memory with `write` and commits it (commit_image).
+template <typename WriteFn>
+void commit_file(const std::string& folder, const std::string& final_name, const std::string& step,
+                 const CommitOptions& options, WriteFn&& write) {
+  fault(step + ":begin");
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw IoError(folder + ": cannot create the folder: " + ec.message());
+  std::vector<char> image;
+  {
+    h5::File f = h5::File::create_image((fs::path(folder) / final_name).string());
+    fault(step + ":open");
+    write(f);
+    image = f.close_to_image();
+  }
+  commit_image(folder, final_name, image, step, options);
 }
 
 std::vector<std::string> ids_with(const std::string& folder, const std::string& prefix) {
@@ -108,6 +172,28 @@ void fault(std::string_view step) {
     if (e.at > 0 && step == e.step && ++e.seen == e.at) raise(SIGKILL);
   }
   if (h && *h) (*h)(step);
+}
+
+void check_free_space(const std::string& folder, std::size_t bytes) {
+  struct statvfs st {};
+  if (::statvfs(folder.c_str(), &st) != 0) return;  // no figure: the checked writes still catch a full disk
+  const unsigned long long free_bytes = static_cast<unsigned long long>(st.f_bavail) * st.f_frsize;
+  const unsigned long long need = bytes + kFreeSpaceMarginBytes;
+  if (free_bytes < need)
+    throw IoError(folder + ": disk full: " + std::to_string(free_bytes / 1024) + " KiB free, " +
+                  std::to_string(need / 1024) + " KiB needed to commit " + std::to_string(bytes / 1024) +
+                  " KiB with a margin (free some space and resume)");
+}
+
+void set_archive_write_failure(const std::string& step, long from, int error) {
+  std::lock_guard lock(hook_mutex());
+  WriteFailure& w = write_failure();
+  w = WriteFailure{step, from, error, 0};
+}
+
+void write_image(const std::string& folder, const std::string& final_name, const std::vector<char>& image,
+                 const std::string& step, const CommitOptions& options) {
+  commit_image(folder, final_name, image, step, options);
 }
 
 void sync_path(const std::string& path, bool directory) {
@@ -183,39 +269,24 @@ void commit_run_bytes(const std::string& folder, const std::string& id, const st
                       const CommitOptions& options) {
   if (const std::string e = validate_id(id); !e.empty()) throw IoError(folder + ": run " + e);
   const std::string final_name = "run-" + id + ".h5";
+  const std::string name = (fs::path(folder) / final_name).string() + " (received)";
   fault("run:begin");
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw IoError(folder + ": cannot create the folder: " + ec.message());
-  const std::string tmp = temporary_name(folder, final_name);
-  try {
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) throw IoError(tmp + ": cannot create: " + std::strerror(errno));
-      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-      out.close();
-      if (!out) throw IoError(tmp + ": cannot write " + std::to_string(bytes.size()) + " bytes: " + std::strerror(errno));
-    }
-    fault("run:written");
-    {
-      // The bytes came from another process: they must be a run file of exactly this run.
-      const h5::File f = h5::File::open_read(tmp);
-      if (!f.has_attr("format") || f.attr_string("format") != "synergy-run" || !f.has_group("runs"))
-        throw IoError(tmp + ": the received bytes are not a synergy run file");
-      const std::vector<std::string> runs = f.open_group("runs").children();
-      if (runs.size() != 1 || runs.front() != id)
-        throw IoError(tmp + ": the received run file does not hold exactly run '" + id + "'");
-    }
-    if (options.sync) sync_path(tmp, false);
-    fault("run:synced");
-    rename_into_place(tmp, (fs::path(folder) / final_name).string());
-  } catch (...) {
-    fs::remove(tmp, ec);
-    throw;
+  // The bytes came from another process: they must be a sealed run file of exactly this run.
+  if (const IntegrityCheck c = check_image(bytes); c.state != Integrity::kVerified)
+    throw IoError(name + ": the received bytes are not a sealed synergy run file" +
+                  (c.problem.empty() ? std::string() : " (" + c.problem + ")"));
+  {
+    const h5::File f = h5::File::open_image(name, bytes);
+    if (!f.has_attr("format") || f.attr_string("format") != "synergy-run" || !f.has_group("runs"))
+      throw IoError(name + ": the received bytes are not a synergy run file");
+    const std::vector<std::string> runs = f.open_group("runs").children();
+    if (runs.size() != 1 || runs.front() != id)
+      throw IoError(name + ": the received run file does not hold exactly run '" + id + "'");
   }
-  fault("run:renamed");
-  if (options.sync) sync_path(folder, true);
-  fault("run:committed");
+  commit_image(folder, final_name, bytes, "run", options);
 }
 
 std::vector<std::string> committed_run_ids(const std::string& folder) { return ids_with(folder, "run-"); }

@@ -29,7 +29,7 @@ void commit_run(const std::string& folder, const RunRecord& run, const CommitOpt
 void commit_motion(const std::string& folder, const ReferenceMotion& motion, const CommitOptions& options = {});
 /// Commits the bytes of a run file committed elsewhere (a distributed sweep's rank on local disk)
 /// as FOLDER/run-<id>.h5, with the same temporary name, fsync and rename as commit_run. The bytes
-/// are checked first: they must open as a run file holding exactly run `id`.
+/// are checked first: their integrity record must match, and they must hold exactly run `id`.
 void commit_run_bytes(const std::string& folder, const std::string& id, const std::vector<char>& bytes,
                       const CommitOptions& options = {});
 /// The bytes of a file (a committed run file to send elsewhere); throws IoError.
@@ -48,6 +48,16 @@ std::string motion_file(const std::string& folder, const std::string& id);
 std::string provenance_file(const std::string& folder);
 
 // Building blocks of a commit, shared with merge_archive (io/archive_merge.hpp).
+/// Free space kept on a disk beyond the file being committed.
+inline constexpr std::size_t kFreeSpaceMarginBytes = std::size_t{1} << 20;
+/// Throws IoError ("disk full: ...") when FOLDER's filesystem has less than `bytes` plus
+/// kFreeSpaceMarginBytes available to this user.
+void check_free_space(const std::string& folder, std::size_t bytes);
+/// Commits a sealed file image as FOLDER/final_name (free space checked, temporary file written
+/// with checked writes, fsync, rename, fsync of FOLDER); `step` names the fault-hook steps
+/// ("merge" gives merge:written, merge:renamed, ...).
+void write_image(const std::string& folder, const std::string& final_name, const std::vector<char>& image,
+                 const std::string& step, const CommitOptions& options);
 /// A unique temporary name in FOLDER for FINAL_NAME: ".tmp~HOST~PID~N~FINAL_NAME".
 std::string temporary_name(const std::string& folder, const std::string& final_name);
 /// fsync of a file or a folder; throws IoError.
@@ -62,5 +72,10 @@ void fault(std::string_view step);
 /// "merge:renamed") on the committing thread. The environment variable SYNERGY_ARCHIVE_KILL_AT
 /// ="STEP:N" makes the process SIGKILL itself at the N-th time it reaches STEP. Null removes it.
 void set_archive_fault_hook(std::function<void(std::string_view step)> hook);
+/// Test hook: from the `from`-th file written by commit step `step` ("run", "motion",
+/// "provenance", "merge") on, the write fails with `error` (ENOSPC: a disk that filled up and
+/// stays full); from = 0 removes it. The environment variable SYNERGY_ARCHIVE_ENOSPC_AT="STEP:N"
+/// sets it to ENOSPC for any synergy process.
+void set_archive_write_failure(const std::string& step, long from, int error);
 
 }  // namespace synergy::io

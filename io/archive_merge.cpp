@@ -1,5 +1,7 @@
 #include <synergy/io/archive_merge.hpp>
 
+#include <synergy/io/archive_layout.hpp>
+
 #include <chrono>
 #include <filesystem>
 #include <set>
@@ -43,65 +45,70 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
 
   const std::string dir = fs::absolute(archive_path).parent_path().string();
   remove_stale_temporaries(dir);  // an earlier merge that was killed
-  const std::string tmp = temporary_name(dir, fs::path(archive_path).filename().string());
   std::set<std::string> runs, motions, archived;
-  try {
-    {
-      h5::File out = h5::File::create(tmp, true);
-      provenance.format_version = kArchiveFormatVersion;  // its runs may be of format 1 or 2
-      write_provenance(out, provenance);
-      out.set_attr("format", "synergy-archive");
-      out.set_attr("merged_time", utc_now());
-      const h5::Group out_runs = out.create_group("runs");
-      const h5::Group out_motions = out.create_group("motions");
-      std::vector<std::string> sources;
-      if (have_archive) {
-        sources.push_back(archive_path);
-        const h5::File in = h5::File::open_read(archive_path);
-        check_format(in);
-        if (in.has_group("motions")) {
-          const h5::Group g = in.open_group("motions");
-          for (const std::string& id : g.children())
-            if (motions.insert(id).second) g.copy_to(id, out_motions, id);
-        }
-        if (in.has_group("runs")) {
-          const h5::Group g = in.open_group("runs");
-          for (const std::string& id : g.children())
-            if (runs.insert(id).second) g.copy_to(id, out_runs, id);
-        }
-        archived = runs;
-      }
-      for (const std::string& folder : folders) {
-        sources.push_back(folder);
-        for (const std::string& id : committed_motion_ids(folder)) {
-          if (!motions.insert(id).second) continue;
-          const h5::File in = h5::File::open_read(motion_file(folder, id));
-          in.open_group("motions").copy_to(id, out_motions, id);
-        }
-        for (const std::string& id : committed_run_ids(folder)) {
-          if (!runs.insert(id).second) {
-            // The study's own folder is kept after merging, so its runs are expected in the archive.
-            if (!(folder == own && archived.count(id))) ++summary.duplicate_runs;
-            continue;
-          }
-          const h5::File in = h5::File::open_read(run_file(folder, id));
-          check_format(in);
-          in.open_group("runs").copy_to(id, out_runs, id);
-        }
-      }
-      out.write_strings("merged_sources", sources);
-      summary.sources = sources;
-      out.close();
+  // Verified sources are copied object by object (H5Ocopy: chunks and compression kept); an
+  // unverified one (format 1 or 2, or an archive edited elsewhere, which may hold variable-length
+  // strings) is read and rewritten, so that the merged archive is all format 3.
+  auto copy_run = [&](const h5::File& in, const h5::Group& out_runs, const std::string& id) {
+    const h5::Group g = in.open_group("runs");
+    if (in.verified())
+      g.copy_to(id, out_runs, id);
+    else
+      write_run(out_runs, read_run(g, id), options.datasets);
+  };
+  auto copy_motion = [&](const h5::File& in, const h5::Group& out_motions, const std::string& id) {
+    const h5::Group g = in.open_group("motions");
+    if (in.verified())
+      g.copy_to(id, out_motions, id);
+    else
+      write_motion(out_motions, read_motion(g, id), options.datasets);
+  };
+  std::vector<char> image;
+  {
+    h5::File out = h5::File::create_image(archive_path);
+    provenance.format_version = kArchiveFormatVersion;  // its runs may be of earlier formats
+    write_provenance(out, provenance);
+    out.set_attr("format", "synergy-archive");
+    out.set_attr("merged_time", utc_now());
+    const h5::Group out_runs = out.create_group("runs");
+    const h5::Group out_motions = out.create_group("motions");
+    std::vector<std::string> sources;
+    if (have_archive) {
+      sources.push_back(archive_path);
+      const h5::File in = h5::File::open_read(archive_path, h5::StaleFiles::kProbe);
+      check_format(in);
+      if (in.has_group("motions"))
+        for (const std::string& id : in.open_group("motions").children())
+          if (motions.insert(id).second) copy_motion(in, out_motions, id);
+      if (in.has_group("runs"))
+        for (const std::string& id : in.open_group("runs").children())
+          if (runs.insert(id).second) copy_run(in, out_runs, id);
+      archived = runs;
     }
-    fault("merge:written");
-    if (options.sync) sync_path(tmp, false);
-    rename_into_place(tmp, archive_path);
-  } catch (...) {
-    fs::remove(tmp, ec);
-    throw;
+    for (const std::string& folder : folders) {
+      sources.push_back(folder);
+      for (const std::string& id : committed_motion_ids(folder)) {
+        if (!motions.insert(id).second) continue;
+        const h5::File in = h5::File::open_read(motion_file(folder, id));
+        check_format(in);
+        copy_motion(in, out_motions, id);
+      }
+      for (const std::string& id : committed_run_ids(folder)) {
+        if (!runs.insert(id).second) {
+          // The study's own folder is kept after merging, so its runs are expected in the archive.
+          if (!(folder == own && archived.count(id))) ++summary.duplicate_runs;
+          continue;
+        }
+        const h5::File in = h5::File::open_read(run_file(folder, id));
+        check_format(in);
+        copy_run(in, out_runs, id);
+      }
+    }
+    out.write_strings("merged_sources", sources);
+    summary.sources = sources;
+    image = out.close_to_image();
   }
-  fault("merge:renamed");
-  if (options.sync) sync_path(dir, true);
+  write_image(dir, fs::path(archive_path).filename().string(), image, "merge", options);
   summary.runs = static_cast<int>(runs.size());
   summary.motions = static_cast<int>(motions.size());
   summary.run_ids = std::move(runs);

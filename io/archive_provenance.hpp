@@ -11,7 +11,7 @@
 namespace synergy::io {
 
 /// Version of the layout written by this code; readers refuse newer major layouts.
-inline constexpr int kArchiveFormatVersion = 2;
+inline constexpr int kArchiveFormatVersion = 3;
 
 /// Root attributes of an archive: which code, where, when and from what study.
 struct Provenance {

@@ -18,7 +18,10 @@ ArchiveReader::ArchiveReader(const std::string& path) {
   if (file_path_.empty() && folder_.empty())
     throw IoError(path + ": no archive there (neither the file nor " + runs_folder(path) + ")");
   if (!file_path_.empty()) {
-    file_ = std::make_shared<h5::File>(h5::File::open_read(file_path_));
+    file_ = std::make_shared<h5::File>(h5::File::open_read(file_path_, h5::StaleFiles::kProbe));
+    if (!file_->verified() && file_->unverified_reason() != "no integrity record")
+      integrity_warning_ = file_path_ + ": warning: read unverified: " + file_->unverified_reason() +
+                           " (edited by another program, or corrupt)";
     provenance_ = read_provenance(*file_);
     has_provenance_ = true;
     if (file_->has_group("runs"))

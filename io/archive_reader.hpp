@@ -29,6 +29,9 @@ class ArchiveReader {
   RunRecord run(const std::string& id) const;
   RunSummary summary(const std::string& id) const;
   ReferenceMotion motion(const std::string& id) const;
+  /// Non-empty when the consolidated file's integrity record does not match its bytes (edited by
+  /// another program, or corrupt): it was read unverified, after a full parse in a child process.
+  const std::string& integrity_warning() const { return integrity_warning_; }
 
  private:
   std::string file_path_;  // empty when there is no consolidated file
@@ -37,6 +40,7 @@ class ArchiveReader {
   std::set<std::string> file_runs_, folder_runs_, file_motions_, folder_motions_;
   Provenance provenance_;
   bool has_provenance_ = false;
+  std::string integrity_warning_;
 };
 
 }  // namespace synergy::io

@@ -38,7 +38,7 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
   bool keep = false;
   if (options_.resume) {
     if (have_archive) {
-      const h5::File f = h5::File::open_read(archive_);
+      const h5::File f = h5::File::open_read(archive_, h5::StaleFiles::kProbe);
       if (f.has_group("runs"))
         for (const std::string& id : f.open_group("runs").children()) committed_.insert(id);
       if (f.has_group("motions"))

@@ -2,9 +2,24 @@
 
 #include <hdf5.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <type_traits>
+
+#include <synergy/io/integrity.hpp>
 
 namespace synergy::io::h5 {
 namespace {
@@ -45,12 +60,26 @@ void check_status(herr_t status, const std::string& file, const std::string& pat
   if (status < 0) fail(file + ":" + path + ": " + what);
 }
 
+/// Variable-length UTF-8 strings: read from files of format 1 and 2 only (never written).
 Handle utf8_string_type() {
   Handle type(H5Tcopy(H5T_C_S1));
   H5Tset_size(type.id(), H5T_VARIABLE);
   H5Tset_cset(type.id(), H5T_CSET_UTF8);
   return type;
 }
+
+/// Fixed-length UTF-8 strings of `size` bytes, NUL-padded (what format 3 writes).
+Handle fixed_string_type(std::size_t size) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.id(), std::max<std::size_t>(size, 1));
+  H5Tset_strpad(type.id(), H5T_STR_NULLPAD);
+  H5Tset_cset(type.id(), H5T_CSET_UTF8);
+  return type;
+}
+
+/// The largest string attribute written (an attribute lives in its object's header, whose
+/// messages are at most 64 KiB in the earliest file format).
+constexpr std::size_t kMaxStringAttributeBytes = 60000;
 
 Handle link_create_list() {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
@@ -187,9 +216,15 @@ T read_scalar_attr(const Object& o, const std::string& name, hid_t mem_type, con
 }  // namespace
 
 void Object::set_attr(const std::string& name, const std::string& value) const {
-  Handle type = utf8_string_type();
-  const char* p = value.c_str();
-  write_scalar_attr(*this, name, type.id(), type.id(), &p);
+  if (value.find('\0') != std::string::npos)
+    throw Hdf5Error(where("attribute '" + name + "': strings with a NUL byte cannot be stored"));
+  if (value.size() > kMaxStringAttributeBytes)
+    throw Hdf5Error(where("attribute '" + name + "': " + std::to_string(value.size()) +
+                          " bytes is longer than an archive stores in one attribute (" +
+                          std::to_string(kMaxStringAttributeBytes) + ")"));
+  Handle type = fixed_string_type(value.size());
+  const char empty = '\0';
+  write_scalar_attr(*this, name, type.id(), type.id(), value.empty() ? &empty : value.data());
 }
 
 void Object::set_attr(const std::string& name, double value) const {
@@ -250,7 +285,11 @@ std::string Object::attr_string(const std::string& name) const {
   Handle attr = open_attribute(*this, name);
   Handle type(H5Aget_type(attr.id()));
   if (H5Tget_class(type.id()) != H5T_STRING) throw Hdf5Error(where("attribute '" + name + "' is not a string"));
+  if (attribute_points(*this, attr, name) != 1)
+    throw Hdf5Error(where("attribute '" + name + "' is not a single string"));
   if (H5Tis_variable_str(type.id()) > 0) {
+    if (verified_)
+      throw Hdf5Error(where("attribute '" + name + "' is a variable-length string, which format 3 never stores"));
     Handle mem = utf8_string_type();
     char* p = nullptr;
     check_status(H5Aread(attr.id(), mem.id(), &p), file_, path_, "cannot read attribute '" + name + "'");
@@ -259,9 +298,11 @@ std::string Object::attr_string(const std::string& name) const {
     return value;
   }
   const size_t size = H5Tget_size(type.id());
+  if (size == 0 || size > kMaxStringAttributeBytes + 1)
+    throw Hdf5Error(where("attribute '" + name + "': a string of " + std::to_string(size) + " bytes"));
   std::string value(size, '\0');
-  Handle mem(H5Tcopy(H5T_C_S1));
-  H5Tset_size(mem.id(), size);
+  // Read with the stored type itself (padding kept), then cut at the first NUL.
+  Handle mem(H5Tcopy(type.id()));
   check_status(H5Aread(attr.id(), mem.id(), value.data()), file_, path_, "cannot read attribute '" + name + "'");
   value.resize(std::min(value.find('\0'), value.size()));
   return value;
@@ -310,14 +351,14 @@ Group Group::create_group(const std::string& name) const {
   Handle lcpl = link_create_list();
   Handle g(check_id(H5Gcreate2(id(), name.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), file_, child_path(name),
                     "cannot create group"));
-  return Group(std::move(g), file_, child_path(name));
+  return Group(std::move(g), file_, child_path(name), verified_);
 }
 
 Group Group::open_group(const std::string& name) const {
   quiet();
   if (!has(name)) throw Hdf5Error(where("missing group '" + name + "'"));
   Handle g(check_id(H5Gopen2(id(), name.c_str(), H5P_DEFAULT), file_, child_path(name), "cannot open group"));
-  return Group(std::move(g), file_, child_path(name));
+  return Group(std::move(g), file_, child_path(name), verified_);
 }
 
 bool Group::has(const std::string& name) const {
@@ -389,7 +430,7 @@ Dataset Group::write_doubles(const std::string& name, const double* data, const 
   if (element_count(shape) > 0)
     check_status(H5Dwrite(d.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file_, path,
                  "cannot write dataset");
-  return Dataset(std::move(d), file_, path);
+  return Dataset(std::move(d), file_, path, verified_);
 }
 
 Dataset Group::write_ints(const std::string& name, const std::int64_t* data, const std::vector<std::size_t>& shape,
@@ -400,25 +441,29 @@ Dataset Group::write_ints(const std::string& name, const std::int64_t* data, con
   if (element_count(shape) > 0)
     check_status(H5Dwrite(d.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file_, path,
                  "cannot write dataset");
-  return Dataset(std::move(d), file_, path);
+  return Dataset(std::move(d), file_, path, verified_);
 }
 
 Dataset Group::write_strings(const std::string& name, const std::vector<std::string>& values) const {
   quiet();
   const std::string path = child_path(name);
-  Handle type = utf8_string_type();
+  std::size_t width = 1;
+  for (const std::string& v : values) {
+    if (v.find('\0') != std::string::npos) throw Hdf5Error(where(name + ": strings with a NUL byte cannot be stored"));
+    width = std::max(width, v.size());
+  }
+  Handle type = fixed_string_type(width);
   const hsize_t dims[1] = {values.size()};
   Handle space(H5Screate_simple(1, dims, nullptr));
   Handle lcpl = link_create_list();
   Handle d(check_id(H5Dcreate2(id(), name.c_str(), type.id(), space.id(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), file_,
                     path, "cannot create dataset"));
-  std::vector<const char*> pointers;
-  pointers.reserve(values.size());
-  for (const std::string& v : values) pointers.push_back(v.c_str());
+  std::vector<char> buffer(values.size() * width, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) std::copy(values[i].begin(), values[i].end(), buffer.begin() + i * width);
   if (!values.empty())
-    check_status(H5Dwrite(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()), file_, path,
+    check_status(H5Dwrite(d.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), file_, path,
                  "cannot write dataset");
-  return Dataset(std::move(d), file_, path);
+  return Dataset(std::move(d), file_, path, verified_);
 }
 
 Dataset Group::open_dataset(const std::string& name) const {
@@ -426,7 +471,7 @@ Dataset Group::open_dataset(const std::string& name) const {
   if (!has(name)) throw Hdf5Error(where("missing dataset '" + name + "'"));
   const std::string path = child_path(name);
   Handle d(check_id(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), file_, path, "cannot open dataset"));
-  return Dataset(std::move(d), file_, path);
+  return Dataset(std::move(d), file_, path, verified_);
 }
 
 namespace {
@@ -479,20 +524,37 @@ Array<std::int64_t> Group::read_ints(const std::string& name) const {
 std::vector<std::string> Group::read_strings(const std::string& name) const {
   Dataset d = open_dataset(name);
   Handle type(H5Dget_type(d.id()));
-  if (H5Tget_class(type.id()) != H5T_STRING || H5Tis_variable_str(type.id()) <= 0)
-    throw Hdf5Error(d.where("dataset is not an array of variable-length strings"));
+  if (H5Tget_class(type.id()) != H5T_STRING) throw Hdf5Error(d.where("dataset is not an array of strings"));
+  const bool variable = H5Tis_variable_str(type.id()) > 0;
+  if (variable && verified_)
+    throw Hdf5Error(d.where("dataset of variable-length strings, which format 3 never stores"));
   const std::vector<std::size_t> shape = d.shape();
+  if (shape.size() != 1) throw Hdf5Error(d.where("an array of strings has 1 dimension, not " + shape_text(shape)));
   const std::size_t n = checked_element_count(d, shape);
   std::vector<std::string> out;
   if (n == 0) return out;
-  Handle mem = utf8_string_type();
-  std::vector<char*> pointers(n, nullptr);
-  check_status(H5Dread(d.id(), mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()), file_, d.path(),
-               "cannot read dataset");
   out.reserve(n);
-  for (char* p : pointers) out.emplace_back(p ? p : "");
-  Handle space(H5Dget_space(d.id()));
-  H5Dvlen_reclaim(mem.id(), space.id(), H5P_DEFAULT, pointers.data());
+  if (variable) {
+    Handle mem = utf8_string_type();
+    std::vector<char*> pointers(n, nullptr);
+    check_status(H5Dread(d.id(), mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data()), file_, d.path(),
+                 "cannot read dataset");
+    for (char* p : pointers) out.emplace_back(p ? p : "");
+    Handle space(H5Dget_space(d.id()));
+    H5Dvlen_reclaim(mem.id(), space.id(), H5P_DEFAULT, pointers.data());
+    return out;
+  }
+  const std::size_t width = H5Tget_size(type.id());
+  if (width == 0 || width > (kMaxReadElements * 8) / n)
+    throw Hdf5Error(d.where("strings of " + std::to_string(width) + " bytes each are larger than the reader's limit"));
+  std::vector<char> buffer(n * width, '\0');
+  Handle mem(H5Tcopy(type.id()));
+  check_status(H5Dread(d.id(), mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), file_, d.path(),
+               "cannot read dataset");
+  for (std::size_t i = 0; i < n; ++i) {
+    const char* p = buffer.data() + i * width;
+    out.emplace_back(p, strnlen(p, width));
+  }
   return out;
 }
 
@@ -506,28 +568,263 @@ void Group::copy_to(const std::string& name, const Group& destination, const std
 
 // ---- files -----------------------------------------------------------------------------------
 
+namespace {
+
+/// Core-driver files need distinct names while open; the name in messages stays the caller's.
+std::string image_name(const std::string& name) {
+  static std::atomic<unsigned long> counter{0};
+  return name + "#image" + std::to_string(counter.fetch_add(1));
+}
+
+Handle image_access_list() {
+  Handle fapl = file_access_list();
+  // 1 MiB growth steps, no backing store: the caller writes the bytes itself.
+  H5Pset_fapl_core(fapl.id(), std::size_t{1} << 20, 0);
+  return fapl;
+}
+
+std::vector<char> read_bytes(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Hdf5Error(path + ": cannot open: " + std::strerror(errno));
+  std::vector<char> bytes;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) bytes.reserve(static_cast<std::size_t>(st.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      throw Hdf5Error(path + ": cannot read: " + std::strerror(e));
+    }
+    if (n == 0) break;
+    bytes.insert(bytes.end(), buffer, buffer + n);
+  }
+  ::close(fd);
+  return bytes;
+}
+
+Handle open_image_handle(const std::string& name, const std::vector<char>& image) {
+  quiet();
+  if (image.empty()) throw Hdf5Error(name + ": empty file, not an HDF5 file");
+  Handle fapl = image_access_list();
+  check_status(H5Pset_file_image(fapl.id(), const_cast<char*>(image.data()), image.size()), name, "/",
+               "cannot hand the file's bytes to HDF5");
+  return Handle(
+      check_id(H5Fopen(image_name(name).c_str(), H5F_ACC_RDONLY, fapl.id()), name, "/", "cannot open the file for reading"));
+}
+
+// ---- the probe: read everything, in a child process ----
+
+/// Reads every attribute of `object`; throws Hdf5Error on failure.
+void read_all_attributes(hid_t object, const std::string& where);
+
+std::vector<char> read_buffer(std::size_t element_size, hssize_t points, const std::string& where) {
+  if (points < 0) throw Hdf5Error(where + ": cannot size the data" + hdf5_reason());
+  const auto n = static_cast<std::size_t>(points);
+  if (element_size == 0 || (n > 0 && element_size > (kMaxReadElements * 8) / n))
+    throw Hdf5Error(where + ": " + std::to_string(n) + " elements of " + std::to_string(element_size) +
+                    " bytes are larger than the reader's limit");
+  return std::vector<char>(std::max<std::size_t>(n * element_size, 1));
+}
+
+herr_t probe_attribute(hid_t object, const char* name, const H5A_info_t*, void* data) {
+  const std::string& where = *static_cast<const std::string*>(data);
+  Handle attr(H5Aopen(object, name, H5P_DEFAULT));
+  if (!attr.valid()) return -1;
+  Handle type(H5Aget_type(attr.id()));
+  Handle space(H5Aget_space(attr.id()));
+  if (!type.valid() || !space.valid()) return -1;
+  Handle mem(H5Tget_native_type(type.id(), H5T_DIR_ASCEND));
+  if (!mem.valid()) return -1;
+  std::vector<char> buffer = read_buffer(H5Tget_size(mem.id()), H5Sget_simple_extent_npoints(space.id()),
+                                         where + ": attribute '" + name + "'");
+  if (H5Aread(attr.id(), mem.id(), buffer.data()) < 0) return -1;
+  if (H5Tdetect_class(mem.id(), H5T_VLEN) > 0 || H5Tis_variable_str(mem.id()) > 0)
+    H5Dvlen_reclaim(mem.id(), space.id(), H5P_DEFAULT, buffer.data());
+  return 0;
+}
+
+void read_all_attributes(hid_t object, const std::string& where) {
+  hsize_t index = 0;
+  std::string w = where;
+  if (H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, &index, probe_attribute, &w) < 0)
+    throw Hdf5Error(where + ": cannot read its attributes" + hdf5_reason());
+}
+
+void read_whole_dataset(hid_t dataset, const std::string& where) {
+  Handle type(H5Dget_type(dataset));
+  Handle space(H5Dget_space(dataset));
+  if (!type.valid() || !space.valid()) throw Hdf5Error(where + ": cannot read its type and shape" + hdf5_reason());
+  Handle mem(H5Tget_native_type(type.id(), H5T_DIR_ASCEND));
+  if (!mem.valid()) throw Hdf5Error(where + ": a type this reader cannot hold" + hdf5_reason());
+  const hssize_t points = H5Sget_simple_extent_npoints(space.id());
+  std::vector<char> buffer = read_buffer(H5Tget_size(mem.id()), points, where);
+  if (points > 0) {
+    if (H5Dread(dataset, mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+      throw Hdf5Error(where + ": cannot read the dataset" + hdf5_reason());
+    if (H5Tdetect_class(mem.id(), H5T_VLEN) > 0 || H5Tis_variable_str(mem.id()) > 0)
+      H5Dvlen_reclaim(mem.id(), space.id(), H5P_DEFAULT, buffer.data());
+  }
+}
+
+struct ProbeState {
+  std::string file;
+  std::string error;
+};
+
+herr_t probe_object(hid_t root, const char* name, const H5O_info_t* info, void* data) {
+  auto* state = static_cast<ProbeState*>(data);
+  const std::string where = state->file + ":/" + (std::strcmp(name, ".") == 0 ? "" : name);
+  try {
+    Handle object(H5Oopen(root, name, H5P_DEFAULT));
+    if (!object.valid()) throw Hdf5Error(where + ": cannot open" + hdf5_reason());
+    read_all_attributes(object.id(), where);
+    if (info->type == H5O_TYPE_DATASET) read_whole_dataset(object.id(), where);
+  } catch (const std::exception& e) {
+    state->error = e.what();
+    return -1;
+  }
+  return 0;
+}
+
+/// The child's work: open the image and read every object; "" or the first error.
+std::string probe_here(const std::string& name, const std::vector<char>& image) {
+  try {
+    Handle file = open_image_handle(name, image);
+    ProbeState state{name, {}};
+    const herr_t status = H5Ovisit2(file.id(), H5_INDEX_NAME, H5_ITER_INC, probe_object, &state, H5O_INFO_BASIC);
+    if (!state.error.empty()) return state.error;
+    if (status < 0) return name + ": cannot list the file's objects" + hdf5_reason();
+    return {};
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+}  // namespace
+
+std::string probe_in_child(const std::string& name, const std::vector<char>& image, double timeout_s) {
+  quiet();
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) throw Hdf5Error(name + ": cannot make a pipe to check the file: " + std::strerror(errno));
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int e = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw Hdf5Error(name + ": cannot fork to check the file: " + std::strerror(e));
+  }
+  if (pid == 0) {
+    // The child: no output of its own (a sanitizer's report of a libhdf5 fault included, unless
+    // SYNERGY_PROBE_STDERR is set), one message back, and _exit so nothing of the parent's runs.
+    ::close(fds[0]);
+    if (std::getenv("SYNERGY_PROBE_STDERR") == nullptr) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      if (null >= 0) ::dup2(null, 2);
+    }
+    const std::string error = probe_here(name, image);
+    std::size_t done = 0;
+    while (done < error.size()) {
+      const ssize_t n = ::write(fds[1], error.data() + done, error.size() - done);
+      if (n <= 0) break;
+      done += static_cast<std::size_t>(n);
+    }
+    ::_exit(error.empty() ? 0 : 3);
+  }
+  ::close(fds[1]);
+  std::string message;
+  bool timed_out = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int r = ::poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) break;
+    if (r == 0) continue;
+    char buffer[4096];
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // end of file: the child is done
+    if (message.size() < 4096) message.append(buffer, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    char text[96];
+    std::snprintf(text, sizeof text, "libhdf5 did not finish reading it within %g s (corrupt file?)", timeout_s);
+    return text;
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 3 && !message.empty()) return message;
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    return "libhdf5 crashed reading it (signal " + std::to_string(sig) + ", " + strsignal(sig) + "): the file is corrupt";
+  }
+  return "libhdf5 failed reading it (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+         "): the file is corrupt";
+}
+
 File File::create(const std::string& path, bool overwrite) {
   quiet();
   Handle fapl = file_access_list();
   Handle f(check_id(H5Fcreate(path.c_str(), overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL, H5P_DEFAULT, fapl.id()), path,
                     "/", "cannot create the file"));
-  return File(std::move(f), path, "/");
+  return File(std::move(f), path, false, "written without an integrity record");
 }
 
-File File::open_read(const std::string& path) {
+File File::create_image(const std::string& name) {
   quiet();
-  if (!std::filesystem::exists(path)) throw Hdf5Error(path + ": no such file");
-  Handle fapl = file_access_list();
-  Handle f(check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id()), path, "/", "cannot open the file for reading"));
-  return File(std::move(f), path, "/");
+  Handle fapl = image_access_list();
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE));
+  check_status(H5Pset_userblock(fcpl.id(), kIntegrityBlockBytes), name, "/", "cannot reserve the integrity block");
+  Handle f(check_id(H5Fcreate(image_name(name).c_str(), H5F_ACC_EXCL, fcpl.id(), fapl.id()), name, "/",
+                    "cannot create the file in memory"));
+  return File(std::move(f), name, true);
 }
 
-File File::open_write(const std::string& path) {
+std::vector<char> File::close_to_image() {
   quiet();
-  if (!std::filesystem::exists(path)) throw Hdf5Error(path + ": no such file");
-  Handle fapl = file_access_list();
-  Handle f(check_id(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id()), path, "/", "cannot open the file for writing"));
-  return File(std::move(f), path, "/");
+  if (!handle_.valid()) throw Hdf5Error(file_ + ": the file is closed");
+  check_status(H5Fflush(id(), H5F_SCOPE_GLOBAL), file_, "/", "cannot flush the file");
+  const ssize_t size = H5Fget_file_image(id(), nullptr, 0);
+  if (size < 0) fail(file_ + ": cannot size the file's image");
+  // libhdf5's image starts at the superblock (whose base address says the user block is there);
+  // the file on disk is the user block followed by that image.
+  std::vector<char> image(kIntegrityBlockBytes + static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(id(), image.data() + kIntegrityBlockBytes, static_cast<std::size_t>(size)) != size)
+    fail(file_ + ": cannot copy the file's image");
+  close();
+  seal_image(image);
+  return image;
+}
+
+File File::open_image(const std::string& name, const std::vector<char>& image, StaleFiles stale) {
+  const IntegrityCheck check = check_image(image);
+  if (check.state == Integrity::kVerified) return File(open_image_handle(name, image), name, true);
+  if (check.state == Integrity::kStale && stale == StaleFiles::kRefuse)
+    throw Hdf5Error(name + ": corrupt: " + check.problem);
+  const std::string why = check.state == Integrity::kStale ? check.problem : "no integrity record";
+  if (const std::string problem = probe_in_child(name, image); !problem.empty())
+    throw Hdf5Error(problem.rfind(name, 0) == 0 ? problem : name + ": " + problem);
+  return File(open_image_handle(name, image), name, false, why);
+}
+
+File File::open_read(const std::string& path, StaleFiles stale) {
+  quiet();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Hdf5Error(path + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw Hdf5Error(path + ": not a file");
+  return open_image(path, read_bytes(path), stale);
 }
 
 File::~File() = default;

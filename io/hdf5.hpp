@@ -3,6 +3,10 @@
 // chunked and deflate-compressed when large. Every handle closes itself; every failure throws
 // Hdf5Error naming the file, the object path and HDF5's own reason. Files are written in the
 // earliest (1.8-compatible) format without SWMR, the only mode that survives kills (docs/archive.md).
+// Archive files are built in memory (File::create_image), sealed with an integrity record
+// (io/integrity.hpp) and written by the caller with checked writes; they are read back by
+// File::open_read, which gives libhdf5 only bytes it has verified, and parses any file it cannot
+// verify in a forked child first, so that a libhdf5 crash on a corrupt file is an error, not a signal.
 #pragma once
 
 #include <cstddef>
@@ -94,15 +98,19 @@ class Object {
 
   /// "file:/path: message" for error messages.
   std::string where(const std::string& message) const;
+  /// Whether this object's file was verified by its integrity record: strings must then be
+  /// fixed-length (variable-length ones, kept in libhdf5's global heap, are refused unread).
+  bool verified() const { return verified_; }
 
  protected:
-  Object(Handle handle, std::string file, std::string path)
-      : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)) {}
+  Object(Handle handle, std::string file, std::string path, bool verified)
+      : handle_(std::move(handle)), file_(std::move(file)), path_(std::move(path)), verified_(verified) {}
   std::string child_path(const std::string& name) const;
 
   Handle handle_;
   std::string file_;
   std::string path_;
+  bool verified_ = false;
 };
 
 class Dataset : public Object {
@@ -138,7 +146,7 @@ class Group : public Object {
                      const DatasetOptions& options = {}) const {
     return write_ints(name, data.data(), {data.size()}, options);
   }
-  /// 1-D array of variable-length UTF-8 strings.
+  /// 1-D array of fixed-length UTF-8 strings (as long as the longest, NUL-padded).
   Dataset write_strings(const std::string& name, const std::vector<std::string>& values) const;
 
   Array<double> read_doubles(const std::string& name) const;
@@ -154,24 +162,54 @@ class Group : public Object {
   using Object::Object;
 };
 
+/// What File::open_read does with a file whose integrity record does not match its bytes.
+enum class StaleFiles {
+  kRefuse,  ///< an error naming the mismatch (committed run, motion and provenance files)
+  kProbe,   ///< read it as an unverified file (a consolidated archive edited by another program)
+};
+
 /// An HDF5 file; the File is its root group "/". Closing is explicit (close()) so that errors are
 /// reported; the destructor closes silently.
 class File : public Group {
  public:
-  /// Creates `path`, failing if it exists unless `overwrite`.
+  /// Creates `path` on disk, failing if it exists unless `overwrite` (no integrity record: for
+  /// tests and tools; archive files are made with create_image).
   static File create(const std::string& path, bool overwrite = false);
-  static File open_read(const std::string& path);
-  static File open_write(const std::string& path);
+  /// Creates a file in memory, named `name` in messages, with room for an integrity record;
+  /// close_to_image() returns its sealed bytes.
+  static File create_image(const std::string& name);
+  /// Opens `path` for reading: reads its bytes, checks its integrity record, and opens the image
+  /// in memory. A verified file is opened directly. A file without a record (format 1 or 2, or
+  /// written elsewhere), or with a stale one under StaleFiles::kProbe, is first parsed in full by a
+  /// forked child process (every attribute and dataset read, at most 20 s); a crash or hang there
+  /// is an Hdf5Error here. A stale record under kRefuse is an Hdf5Error naming the mismatch.
+  static File open_read(const std::string& path, StaleFiles stale = StaleFiles::kRefuse);
+  /// Opens a file image already in memory, with the same checks as open_read.
+  static File open_image(const std::string& name, const std::vector<char>& image,
+                         StaleFiles stale = StaleFiles::kRefuse);
 
   File(File&&) noexcept = default;
   File& operator=(File&&) noexcept = default;
   ~File();
   /// Flushes and closes every object of the file; throws Hdf5Error on failure.
   void close();
+  /// For a file made by create_image: flushes, closes, and returns its bytes with the integrity
+  /// record sealed (io/integrity.hpp).
+  std::vector<char> close_to_image();
+  /// For an opened file: "" when verified, else why not ("no integrity record", or the mismatch).
+  const std::string& unverified_reason() const { return unverified_reason_; }
 
  private:
-  using Group::Group;
+  File(Handle handle, std::string file, bool verified, std::string unverified_reason = {})
+      : Group(std::move(handle), std::move(file), "/", verified), unverified_reason_(std::move(unverified_reason)) {}
+  std::string unverified_reason_;
 };
+
+/// Parses `image` completely in a forked child process (every group, attribute and dataset
+/// read), so that a libhdf5 crash or hang on corrupt bytes happens there: returns "" when the child
+/// read it all, else one line saying what happened (the child's error, "libhdf5 crashed (signal
+/// 11, Segmentation fault)", or "libhdf5 did not finish within 20 s").
+std::string probe_in_child(const std::string& name, const std::vector<char>& image, double timeout_s = 20);
 
 /// Whether HDF5 recognises `path` as an HDF5 file (false for missing or foreign files).
 bool is_hdf5_file(const std::string& path);

@@ -17,6 +17,7 @@
 
 #include "archive_fixtures.hpp"
 #include <synergy/io/hdf5.hpp>
+#include <synergy/io/integrity.hpp>
 #include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
@@ -31,13 +32,15 @@ namespace fs = std::filesystem;
 TEST(Hdf5, AttributesAndArraysRoundTripExactly) {
   TempDir dir("h5");
   const std::string path = dir.file("t.h5");
-  const std::string big_text(200 * 1024, 'x');  // beyond HDF5's 64 KiB compact-attribute limit
+  const std::string big_text(50 * 1024, 'x');  // near the 60,000-byte limit of one string attribute
   std::vector<double> ramp(20000);
   for (size_t i = 0; i < ramp.size(); ++i) ramp[i] = 0.001 * static_cast<double>(i % 100);
   {
     h5::File f = h5::File::create(path);
     f.set_attr("text", "Θ₀ in radians");
     f.set_attr("big", big_text);
+    EXPECT_THROW(f.set_attr("huge", std::string(60001, 'x')), h5::Hdf5Error);  // one header message at most
+    EXPECT_THROW(f.set_attr("nul", std::string("a\0b", 3)), h5::Hdf5Error);
     f.set_attr("pi", 3.141592653589793);
     f.set_attr("tiny", 5e-324);
     f.set_attr("count", std::int64_t{-42});
@@ -219,7 +222,15 @@ TEST(Archive, AnyOtherFolderIsNotReadAsAnEmptyArchive) {
   EXPECT_TRUE(ArchiveReader(dir.file("killed.h5.runs") + "/").run_ids().empty());
 }
 
-/// A consolidated archive of one run and its motion, edited afterwards by `edit` (raw HDF5).
+/// Recomputes a file's integrity record after an edit, as a deliberate forger would.
+void reseal(const std::string& path) {
+  std::vector<char> bytes = read_file_bytes(path);
+  seal_image(bytes);
+  std::ofstream(path, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+/// A consolidated archive of one run and its motion, edited afterwards by `edit` (raw HDF5) and
+/// resealed.
 std::string edited_archive(const TempDir& dir, const std::string& name, const std::function<void(hid_t)>& edit) {
   const std::string archive = dir.file(name);
   commit_provenance(runs_folder(archive), current_provenance(), synergy::testing::no_sync());
@@ -231,6 +242,7 @@ std::string edited_archive(const TempDir& dir, const std::string& name, const st
   EXPECT_GE(f, 0);
   edit(f);
   H5Fclose(f);
+  reseal(archive);  // a consistent edit: the bytes reach the validation layer, not only the checksum
   return archive;
 }
 
