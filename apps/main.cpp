@@ -81,6 +81,9 @@ static int run_command(CLI::App& app, int argc, char** argv) {
   } catch (const synergy::ChainError& e) {
     std::cerr << "synergy: " << e.what() << "\n";
     return 2;
+  } catch (const synergy::io::WriteError& e) {
+    std::cerr << "synergy: " << e.what() << "\n";
+    return 1;
   } catch (const synergy::io::IoError& e) {
     std::cerr << "synergy: " << e.what() << "\n";
     return 2;

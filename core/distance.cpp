@@ -32,7 +32,12 @@ Motion resample(const Motion& motion, double rate_hz) {
     return copy;
   }
   const double duration = motion.duration();
-  const int m = static_cast<int>(std::floor(duration * rate_hz + 1e-9)) + 1;
+  // At most 10^7 frames (the archive's limit of a stored motion), checked before any cast.
+  const double frames = std::floor(duration * rate_hz + 1e-9) + 1.0;
+  if (!std::isfinite(frames) || frames > 1e7)
+    throw InputError("resample: " + std::to_string(n) + " frames at " + std::to_string(motion.rate_hz) + " Hz to " +
+                     std::to_string(rate_hz) + " Hz would give more than 10^7 frames");
+  const int m = static_cast<int>(frames);
   Motion out;
   out.name = motion.name;
   out.tags = motion.tags;

@@ -86,12 +86,15 @@ int injected_write_error(const std::string& step) {
 }
 
 /// Writes all of `bytes` to a new file `path`, checking every write, the fsync and the close.
-void write_bytes(const std::string& path, const std::vector<char>& bytes, const std::string& step, bool sync) {
+/// Errors name `final_path`, the file the user knows, and the temporary file written.
+void write_bytes(const std::string& path, const std::string& final_path, const std::vector<char>& bytes,
+                 const std::string& step, bool sync) {
+  const std::string temp = " (its temporary file " + fs::path(path).filename().string() + ")";
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(path + ": cannot create: " + std::strerror(errno));
+  if (fd < 0) throw WriteError(final_path + ": cannot create" + temp + ": " + std::strerror(errno));
   auto fail = [&](const std::string& what, int e) {
     ::close(fd);
-    throw IoError(path + ": " + what + ": " + std::strerror(e));
+    throw WriteError(final_path + ": " + what + temp + ": " + std::strerror(e));
   };
   if (const int e = injected_write_error(step)) fail("cannot write " + std::to_string(bytes.size()) + " bytes", e);
   std::size_t done = 0;
@@ -103,7 +106,7 @@ void write_bytes(const std::string& path, const std::vector<char>& bytes, const 
     done += static_cast<std::size_t>(n);
   }
   if (sync && ::fsync(fd) != 0) fail("fsync failed", errno);
-  if (::close(fd) != 0) throw IoError(path + ": close failed: " + std::strerror(errno));
+  if (::close(fd) != 0) throw WriteError(final_path + ": close failed" + temp + ": " + std::strerror(errno));
 }
 
 /// Commits the file image `bytes` as FOLDER/final_name: free space checked, a temporary file
@@ -114,7 +117,7 @@ void commit_image(const std::string& folder, const std::string& final_name, cons
   const std::string tmp = temporary_name(folder, final_name);
   std::error_code ec;
   try {
-    write_bytes(tmp, bytes, step, options.sync);
+    write_bytes(tmp, (fs::path(folder) / final_name).string(), bytes, step, options.sync);
     fault(step + ":written");
     fault(step + ":synced");
     rename_into_place(tmp, (fs::path(folder) / final_name).string());
@@ -180,7 +183,7 @@ void check_free_space(const std::string& folder, std::size_t bytes) {
   const unsigned long long free_bytes = static_cast<unsigned long long>(st.f_bavail) * st.f_frsize;
   const unsigned long long need = bytes + kFreeSpaceMarginBytes;
   if (free_bytes < need)
-    throw IoError(folder + ": disk full: " + std::to_string(free_bytes / 1024) + " KiB free, " +
+    throw WriteError(folder + ": disk full: " + std::to_string(free_bytes / 1024) + " KiB free, " +
                   std::to_string(need / 1024) + " KiB needed to commit " + std::to_string(bytes / 1024) +
                   " KiB with a margin (free some space and resume)");
 }
@@ -198,11 +201,11 @@ void write_image(const std::string& folder, const std::string& final_name, const
 
 void sync_path(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
-  if (fd < 0) throw IoError(path + ": cannot open to sync: " + std::strerror(errno));
+  if (fd < 0) throw WriteError(path + ": cannot open to sync: " + std::strerror(errno));
   const int rc = ::fsync(fd);
   const int err = errno;
   ::close(fd);
-  if (rc != 0) throw IoError(path + ": fsync failed: " + std::strerror(err));
+  if (rc != 0) throw WriteError(path + ": fsync failed: " + std::strerror(err));
 }
 
 std::string temporary_name(const std::string& folder, const std::string& final_name) {
@@ -214,7 +217,7 @@ std::string temporary_name(const std::string& folder, const std::string& final_n
 
 void rename_into_place(const std::string& from, const std::string& to) {
   if (std::rename(from.c_str(), to.c_str()) != 0)
-    throw IoError(to + ": cannot rename " + from + " into place: " + std::strerror(errno));
+    throw WriteError(to + ": cannot rename " + from + " into place: " + std::strerror(errno));
 }
 
 std::string run_file(const std::string& folder, const std::string& id) {

@@ -60,10 +60,18 @@ void write_motion_group(const h5::Group& g, const Motion& m, const h5::DatasetOp
   for (const auto& [k, v] : m.tags) tags.set_attr(k, v);
 }
 
+/// A stored frame rate: finite, in [kMinRateHz, kMaxRateHz].
+double checked_rate(const h5::Group& g, double rate_hz) {
+  if (!(rate_hz >= kMinRateHz && rate_hz <= kMaxRateHz))
+    throw IoError(g.where("rate_hz " + std::to_string(rate_hz) + " is outside [" + std::to_string(kMinRateHz) + ", " +
+                          std::to_string(kMaxRateHz) + "] Hz"));
+  return rate_hz;
+}
+
 Motion read_motion_group(const h5::Group& g) {
   Motion m;
   m.name = g.attr_string("name");
-  m.rate_hz = g.attr_double("rate_hz");
+  m.rate_hz = checked_rate(g, g.attr_double("rate_hz"));
   std::vector<Role> roles;
   for (const std::string& r : g.read_strings("roles")) {
     const auto role = parse_role(r);
@@ -412,7 +420,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
     s.chain = read_chain_group(sg.open_group("chain"));
     s.motion = read_motion_group(sg.open_group("motion"));
     // Format 1 has no rate per synthesis; its stored motion was synthesised at the right one.
-    s.rate_hz = sg.has_attr("rate_hz") ? sg.attr_double("rate_hz") : s.motion.rate_hz;
+    s.rate_hz = sg.has_attr("rate_hz") ? checked_rate(sg, sg.attr_double("rate_hz")) : s.motion.rate_hz;
     if (sg.has_group("model_tables")) {
       const h5::Group mt = sg.open_group("model_tables");
       ModelTables t;

@@ -16,6 +16,9 @@ namespace synergy::io {
 /// The most frames a stored motion may declare (10^7: 28 hours at 100 Hz); a reader refuses a
 /// larger positions dataset before reading it.
 inline constexpr int kMaxStoredFrames = 10'000'000;
+/// The frame rates a stored motion or synthesis may have (Hz); others are refused on reading.
+inline constexpr double kMinRateHz = 0.1;
+inline constexpr double kMaxRateHz = 100'000.0;
 
 /// Writes /runs/<id> below `runs` (the "runs" group). Throws IoError when validate(run) fails.
 void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOptions& options = {});

@@ -46,22 +46,15 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
   const std::string dir = fs::absolute(archive_path).parent_path().string();
   remove_stale_temporaries(dir);  // an earlier merge that was killed
   std::set<std::string> runs, motions, archived;
-  // Verified sources are copied object by object (H5Ocopy: chunks and compression kept); an
-  // unverified one (format 1 or 2, or an archive edited elsewhere, which may hold variable-length
-  // strings) is read and rewritten, so that the merged archive is all format 3.
+  // Every run and motion is read through the validating reader and written anew, never copied
+  // object by object (H5Ocopy): on a corrupt file whose integrity record was recomputed, libhdf5's
+  // copy crashes where the reader refuses, and a source of format 1 or 2 (or an archive edited
+  // elsewhere) may hold variable-length strings, which the merged archive, all format 3, must not.
   auto copy_run = [&](const h5::File& in, const h5::Group& out_runs, const std::string& id) {
-    const h5::Group g = in.open_group("runs");
-    if (in.verified())
-      g.copy_to(id, out_runs, id);
-    else
-      write_run(out_runs, read_run(g, id), options.datasets);
+    write_run(out_runs, read_run(in.open_group("runs"), id), options.datasets);
   };
   auto copy_motion = [&](const h5::File& in, const h5::Group& out_motions, const std::string& id) {
-    const h5::Group g = in.open_group("motions");
-    if (in.verified())
-      g.copy_to(id, out_motions, id);
-    else
-      write_motion(out_motions, read_motion(g, id), options.datasets);
+    write_motion(out_motions, read_motion(in.open_group("motions"), id), options.datasets);
   };
   std::vector<char> image;
   {

@@ -814,7 +814,9 @@ File File::open_image(const std::string& name, const std::vector<char>& image, S
   if (check.state == Integrity::kStale && stale == StaleFiles::kRefuse)
     throw Hdf5Error(name + ": corrupt: " + check.problem);
   const std::string why = check.state == Integrity::kStale ? check.problem : "no integrity record";
-  if (const std::string problem = probe_in_child(name, image); !problem.empty())
+  // 10 s, and 1 s more per 4 MiB: a large archive of format 1 or 2 takes seconds to read in full.
+  const double timeout_s = 10.0 + static_cast<double>(image.size()) / (4 << 20);
+  if (const std::string problem = probe_in_child(name, image, timeout_s); !problem.empty())
     throw Hdf5Error(problem.rfind(name, 0) == 0 ? problem : name + ": " + problem);
   return File(open_image_handle(name, image), name, false, why);
 }

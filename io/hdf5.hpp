@@ -181,7 +181,8 @@ class File : public Group {
   /// Opens `path` for reading: reads its bytes, checks its integrity record, and opens the image
   /// in memory. A verified file is opened directly. A file without a record (format 1 or 2, or
   /// written elsewhere), or with a stale one under StaleFiles::kProbe, is first parsed in full by a
-  /// forked child process (every attribute and dataset read, at most 20 s); a crash or hang there
+  /// forked child process (every attribute and dataset read, within 10 s plus 1 s per 4 MiB); a
+  /// crash or hang there
   /// is an Hdf5Error here. A stale record under kRefuse is an Hdf5Error naming the mismatch.
   static File open_read(const std::string& path, StaleFiles stale = StaleFiles::kRefuse);
   /// Opens a file image already in memory, with the same checks as open_read.
@@ -208,8 +209,8 @@ class File : public Group {
 /// Parses `image` completely in a forked child process (every group, attribute and dataset
 /// read), so that a libhdf5 crash or hang on corrupt bytes happens there: returns "" when the child
 /// read it all, else one line saying what happened (the child's error, "libhdf5 crashed (signal
-/// 11, Segmentation fault)", or "libhdf5 did not finish within 20 s").
-std::string probe_in_child(const std::string& name, const std::vector<char>& image, double timeout_s = 20);
+/// 11, Segmentation fault)", or "libhdf5 did not finish reading it within 10 s").
+std::string probe_in_child(const std::string& name, const std::vector<char>& image, double timeout_s = 10);
 
 /// Whether HDF5 recognises `path` as an HDF5 file (false for missing or foreign files).
 bool is_hdf5_file(const std::string& path);

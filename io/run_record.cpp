@@ -1,5 +1,7 @@
 #include <synergy/io/run_record.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
@@ -48,15 +50,15 @@ Chain rebuild_chain(const ChainRecord& r) {
   const size_t joints = r.joint_names.size();
   const size_t dofs = r.dof_names.size();
   if (r.joint_roles.size() != joints || r.joint_offsets.size() != joints)
-    throw std::invalid_argument("chain '" + r.name + "': joint arrays differ in length");
+    throw InputError("chain '" + r.name + "': joint arrays differ in length");
   if (r.dof_joint.size() != dofs || r.dof_axes.size() != dofs || r.dof_lower.size() != dofs ||
       r.dof_upper.size() != dofs)
-    throw std::invalid_argument("chain '" + r.name + "': DoF arrays differ in length");
+    throw InputError("chain '" + r.name + "': DoF arrays differ in length");
   std::vector<Joint> js(joints);
   for (size_t j = 0; j < joints; ++j) {
     js[j].name = r.joint_names[j];
     const auto role = parse_role(r.joint_roles[j]);
-    if (!role) throw std::invalid_argument("chain '" + r.name + "': unknown role '" + r.joint_roles[j] + "'");
+    if (!role) throw InputError("chain '" + r.name + "': unknown role '" + r.joint_roles[j] + "'");
     js[j].role = *role;
     js[j].offset = r.joint_offsets[j];
   }
@@ -64,7 +66,7 @@ Chain rebuild_chain(const ChainRecord& r) {
   for (size_t k = 0; k < dofs; ++k) {
     const std::int64_t j = r.dof_joint[k];
     if (j < previous || j >= static_cast<std::int64_t>(joints))
-      throw std::invalid_argument("chain '" + r.name + "': DoF " + std::to_string(k + 1) + " names joint " +
+      throw InputError("chain '" + r.name + "': DoF " + std::to_string(k + 1) + " names joint " +
                                   std::to_string(j) + " (joints must be in order, 0.." + std::to_string(joints) + ")");
     previous = j;
     js[static_cast<size_t>(j)].dofs.push_back({r.dof_names[k], r.dof_axes[k], r.dof_lower[k], r.dof_upper[k]});

@@ -46,19 +46,19 @@ void write_text_file_atomic(const std::string& path, const std::string& content)
       const int e = errno;
       ::close(fd);
       ::unlink(tmp.c_str());
-      throw IoError(where(path, 0, std::string("write failed: ") + std::strerror(e)));
+      throw WriteError(where(path, 0, std::string("write failed: ") + std::strerror(e)));
     }
     done += static_cast<size_t>(w);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const int e = errno;
     ::unlink(tmp.c_str());
-    throw IoError(where(path, 0, std::string("fsync/close failed: ") + std::strerror(e)));
+    throw WriteError(where(path, 0, std::string("fsync/close failed: ") + std::strerror(e)));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int e = errno;
     ::unlink(tmp.c_str());
-    throw IoError(where(path, 0, std::string("rename failed: ") + std::strerror(e)));
+    throw WriteError(where(path, 0, std::string("rename failed: ") + std::strerror(e)));
   }
 }
 

@@ -14,6 +14,13 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A write that failed on a good input (disk full, an I/O error, a failed fsync or rename): the
+/// command ran and failed (exit code 1, docs/cli.md) rather than being given bad input.
+class WriteError : public IoError {
+ public:
+  using IoError::IoError;
+};
+
 /// Formats "path:line: message" (or "path: message" when line ≤ 0).
 std::string where(const std::string& path, long line, const std::string& message);
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -90,6 +91,31 @@ TEST_F(SweepCli, KilledAtEachCommitStepThenResumedGivesTheSameArchive) {
     ASSERT_EQ(resumed.exit_code, 0) << step << "\n" << resumed.err;
     expect_same_as_full(out);
   }
+}
+
+TEST_F(SweepCli, ADiskThatFillsUpEndsTheSweepInOneLineAndResumeFinishesIt) {
+  // The fifth run file and every write after it fail with ENOSPC (io/archive_commit.hpp), as on a
+  // disk that filled up; then a merge that runs out of space; both resume once space is freed.
+  const std::string out = (dir_ / "full_disk.h5").string();
+  const auto full = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet",
+                                "SYNERGY_ARCHIVE_ENOSPC_AT=run:5");
+  EXPECT_EQ(full.exit_code, 1) << full.err;
+  std::vector<std::string> errors;
+  std::istringstream lines(full.err);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("synergy: ", 0) == 0) errors.push_back(line);
+  ASSERT_EQ(errors.size(), 1u) << full.err;
+  EXPECT_NE(errors[0].find("No space left on device"), std::string::npos) << errors[0];
+  EXPECT_NE(errors[0].find(".h5.runs/run-"), std::string::npos) << errors[0];  // names the run file
+  EXPECT_EQ(io::committed_run_ids(io::runs_folder(out)).size(), 4u);
+  const auto resumed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet --resume",
+                                   "SYNERGY_ARCHIVE_ENOSPC_AT=merge:1");
+  EXPECT_EQ(resumed.exit_code, 1) << resumed.err;
+  EXPECT_NE(resumed.err.find("No space left on device"), std::string::npos) << resumed.err;
+  EXPECT_FALSE(fs::exists(out));  // no partial archive
+  const auto merged = run_synergy("archive merge " + out);
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  expect_same_as_full(out);
 }
 
 TEST_F(SweepCli, KilledAtRandomMomentsThenResumedGivesTheSameArchive) {
