@@ -23,6 +23,7 @@ void run(const ConvertArgs& a) {
   if (ext != ".bvh" && ext != ".csv") throw UsageError("convert: OUT must end in .bvh or .csv, got '" + a.out + "'");
   const std::vector<Motion> motions = io::load_any_motion(a.in, a.capture.options());
   for (const Motion& m : motions) {
+    if (const auto w = m.tags.find("warnings"); w != m.tags.end()) std::cerr << w->second << "\n";
     std::string path = a.out;
     if (motions.size() > 1) {
       const std::filesystem::path p(a.out);

@@ -39,6 +39,7 @@ void inspect_capture(const InspectArgs& a, const io::LoadedCapture& c) {
   const io::Skeleton& s = c.capture.skeleton;
   const io::SkeletonMotion& m = c.capture.motion;
   const io::ArmMapping& arm = c.arm;
+  for (const std::string& w : arm.warnings) std::cerr << w << "\n";
   std::vector<std::string> joint_names;
   for (const auto& j : s.joints()) joint_names.push_back(j.name);
   const double duration = m.frames() > 1 ? (m.frames() - 1) / m.rate_hz : 0.0;

@@ -195,7 +195,13 @@ void run(const SweepArgs& a) {
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
   const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;
-  for (const auto& g : groups) motions += g.motions.size();
+  std::set<std::string> warnings;  // once each, in order
+  for (const auto& g : groups) {
+    motions += g.motions.size();
+    for (const auto& m : g.motions)
+      if (const auto w = m.captured.tags.find("warnings"); w != m.captured.tags.end()) warnings.insert(w->second);
+  }
+  for (const std::string& w : warnings) std::cerr << w << "\n";
   const study::StudyPlan plan = study::plan_study(study, groups);  // once: folds retarget their motions
   if (!plan.generalisation) {
     std::cerr << "sweep: " << motions << " motions in " << groups.size() << " training groups ("

@@ -187,6 +187,17 @@ ArmMapping find_arm(const Skeleton& s, const ArmOptions& o) {
   SkeletonPose rest;
   evaluate_rest_pose(s, rest);
   const auto P = [&](int j) { return rest.position[static_cast<std::size_t>(j)]; };
+  // Legal but suspicious: an arm segment of zero length in the rest pose (a zero-length or
+  // zero-direction ASF bone, a zero BVH offset) gives a degenerate chain; say so.
+  for (int r = 1, from = m.joint[0]; r < kRoleCount; ++r) {
+    const int to = m.joint[static_cast<std::size_t>(r)];
+    if (to < 0) continue;
+    if (from >= 0 && (P(to) - P(from)).norm() < 1e-4)
+      m.warnings.push_back(where(s.name(), 0, std::string("warning: the arm segment from the ") + role_names[r - 1] +
+                                                  " '" + s.joint(from).name + "' to the " + role_names[r] + " '" +
+                                                  s.joint(to).name + "' has zero length in the rest pose"));
+    from = to;
+  }
   const Eigen::Vector3d up = Eigen::Vector3d::Unit(s.up_axis());
   Eigen::Vector3d left;
   const Side other_side = o.side == Side::Right ? Side::Left : Side::Right;
@@ -255,6 +266,11 @@ Motion extract_arm(const Capture& c, const ArmMapping& m) {
   std::string lacking;
   for (const Role r : m.lacking()) lacking += (lacking.empty() ? "" : ",") + std::string(role_name(r));
   out.tags["lacking_roles"] = lacking;
+  if (!m.warnings.empty()) {
+    std::string text;
+    for (const std::string& w : m.warnings) text += (text.empty() ? "" : "\n") + w;
+    out.tags["warnings"] = text;
+  }
   if (const std::string e = out.validate(); !e.empty()) throw IoError(where(c.motion.source, 0, "extracted arm: " + e));
   return out;
 }

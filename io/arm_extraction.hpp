@@ -45,6 +45,10 @@ struct ArmMapping {
   Eigen::Vector3d origin_in_trunk = Eigen::Vector3d::Zero();
   /// Joints from the arm's first role joint to the end effector's parent (their channels are the arm's DoFs).
   std::vector<int> arm_joints;
+  /// Legal but suspicious findings, one line each ("skeleton: warning: the arm segment from the
+  /// shoulder 'rhumerus' to the elbow 'rradius' has zero length in the rest pose"); extract_arm
+  /// copies them into the motion's tag "warnings" (lines joined by newlines).
+  std::vector<std::string> warnings;
 
   int joint_of(Role r) const { return joint[static_cast<std::size_t>(r)]; }
   std::vector<Role> present() const;

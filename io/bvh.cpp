@@ -200,6 +200,8 @@ class BvhParser {
     return true;
   }
 
+  static constexpr double kMaxChannelValue = 1e6;
+
   void parse_values(std::string_view line, double* out, int frame) {
     int count = 0;
     std::size_t i = 0;
@@ -221,6 +223,11 @@ class BvhParser {
       if (!std::isfinite(v))
         s_.fail("frame " + std::to_string(frame + 1) + ", value " + std::to_string(count + 1) + ": non-finite " +
                 quoted(tok));
+      // Finite is not enough: a rotation of 1e308 degrees has no meaningful sine, and nothing a
+      // capture measures is a million units (a kilometre in millimetres, 2,778 turns) or more.
+      if (std::abs(v) > kMaxChannelValue)
+        s_.fail("frame " + std::to_string(frame + 1) + ", value " + std::to_string(count + 1) + ": " + quoted(tok) +
+                " is out of range (|value| <= 1e6)");
       out[count++] = v;
       i = e;
     }

@@ -810,12 +810,24 @@ std::vector<char> File::close_to_image() {
 
 File File::open_image(const std::string& name, const std::vector<char>& image, StaleFiles stale) {
   const IntegrityCheck check = check_image(image);
-  if (check.state == Integrity::kVerified) return File(open_image_handle(name, image), name, true);
+  // SYNERGY_UNTRUSTED=1: files from elsewhere, whose record may have been recomputed after an edit
+  // (a forger's, or a fuzzer's): libhdf5 has memory-safety bugs on crafted metadata, so every file
+  // is parsed in a child first, verified or not.
+  static const bool untrusted = [] {
+    const char* v = std::getenv("SYNERGY_UNTRUSTED");
+    return v != nullptr && *v != '\0' && std::strcmp(v, "0") != 0;
+  }();
+  const double timeout_s = 10.0 + static_cast<double>(image.size()) / (4 << 20);
+  if (check.state == Integrity::kVerified) {
+    if (untrusted)
+      if (const std::string problem = probe_in_child(name, image, timeout_s); !problem.empty())
+        throw Hdf5Error(problem.rfind(name, 0) == 0 ? problem : name + ": " + problem);
+    return File(open_image_handle(name, image), name, true);
+  }
   if (check.state == Integrity::kStale && stale == StaleFiles::kRefuse)
     throw Hdf5Error(name + ": corrupt: " + check.problem);
   const std::string why = check.state == Integrity::kStale ? check.problem : "no integrity record";
   // 10 s, and 1 s more per 4 MiB: a large archive of format 1 or 2 takes seconds to read in full.
-  const double timeout_s = 10.0 + static_cast<double>(image.size()) / (4 << 20);
   if (const std::string problem = probe_in_child(name, image, timeout_s); !problem.empty())
     throw Hdf5Error(problem.rfind(name, 0) == 0 ? problem : name + ": " + problem);
   return File(open_image_handle(name, image), name, false, why);

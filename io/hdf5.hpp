@@ -183,7 +183,9 @@ class File : public Group {
   /// written elsewhere), or with a stale one under StaleFiles::kProbe, is first parsed in full by a
   /// forked child process (every attribute and dataset read, within 10 s plus 1 s per 4 MiB); a
   /// crash or hang there
-  /// is an Hdf5Error here. A stale record under kRefuse is an Hdf5Error naming the mismatch.
+  /// is an Hdf5Error here. A stale record under kRefuse is an Hdf5Error naming the mismatch. With
+  /// the environment variable SYNERGY_UNTRUSTED=1, verified files are parsed in a child first too
+  /// (files from elsewhere, whose record may have been recomputed after a crafted edit).
   static File open_read(const std::string& path, StaleFiles stale = StaleFiles::kRefuse);
   /// Opens a file image already in memory, with the same checks as open_read.
   static File open_image(const std::string& name, const std::vector<char>& image,

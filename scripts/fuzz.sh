@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Fuzz the text parsers (BVH, ASF, AMC) with libFuzzer + AddressSanitizer.
-#   scripts/fuzz.sh [PARSER...] [-t SECONDS]     PARSER: bvh asf amc (default: all), 60 s each
+# Fuzz the text parsers (BVH, ASF, AMC) and the archive reader with libFuzzer + AddressSanitizer.
+#   scripts/fuzz.sh [PARSER...] [-t SECONDS]     PARSER: bvh asf amc archive (default: all), 60 s each
+# The archive harness (fuzz/fuzz_archive.cpp) seals each input with a fresh integrity record, so
+# mutations reach libhdf5 and the validation layer; libhdf5 itself is not instrumented.
 # Builds build-fuzz/ with clang (-DSYNERGY_FUZZ=ON), seeds each run from fuzz/corpus/<parser> and
 # tests/io/data/<parser>, keeps the grown corpus in build-fuzz/corpus/<parser>, and writes crashing
 # inputs to build-fuzz/artifacts/<parser>/. Keep each crash (after fixing it) as a regression input:
@@ -13,11 +15,11 @@ parsers=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     -t) seconds="$2"; shift 2 ;;
-    bvh|asf|amc) parsers+=("$1"); shift ;;
-    *) echo "usage: $0 [bvh] [asf] [amc] [-t SECONDS]" >&2; exit 2 ;;
+    bvh|asf|amc|archive) parsers+=("$1"); shift ;;
+    *) echo "usage: $0 [bvh] [asf] [amc] [archive] [-t SECONDS]" >&2; exit 2 ;;
   esac
 done
-[[ ${#parsers[@]} -eq 0 ]] && parsers=(bvh asf amc)
+[[ ${#parsers[@]} -eq 0 ]] && parsers=(bvh asf amc archive)
 build=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$build" -DSYNERGY_FUZZ=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSYNERGY_BUILD_TESTS=OFF -DSYNERGY_BUILD_BENCHMARKS=OFF -DSYNERGY_WERROR=OFF >/dev/null
@@ -28,7 +30,11 @@ for p in "${parsers[@]}"; do
   seeds=(fuzz/corpus/"$p")
   [[ -d tests/io/data/$p ]] && seeds+=(tests/io/data/"$p")
   echo "== fuzz_$p for ${seconds}s"
-  "$build/fuzz/fuzz_$p" "$build/corpus/$p" "${seeds[@]}" -max_total_time="$seconds" -max_len=65536 \
-    -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$build/artifacts/$p/" -print_final_stats=1 || status=1
+  max_len=65536
+  extra=()
+  # Archive seeds are whole run files (~70 KB); libhdf5 keeps free lists that LeakSanitizer reports.
+  [[ $p == archive ]] && { max_len=262144; extra=(-detect_leaks=0); }
+  "$build/fuzz/fuzz_$p" "$build/corpus/$p" "${seeds[@]}" -max_total_time="$seconds" -max_len="$max_len" \
+    -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$build/artifacts/$p/" -print_final_stats=1 "${extra[@]}" || status=1
 done
 exit $status

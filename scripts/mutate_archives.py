@@ -3,6 +3,8 @@
 
     scripts/mutate_archives.py --synergy build/apps/synergy --archive study.h5 \\
         --count 2000 --seed 1 --work /tmp/mutations [--legacy old.h5] [--json out.json]
+    scripts/mutate_archives.py --synergy build/apps/synergy --make-archive STUDY.toml \\
+        --count 60 --seed 1 --work /tmp/mutations      (what CTest runs: io.mutate_archives)
 
 Builds COUNT cases from the archive's committed run files and its consolidated file (and, with
 --legacy, from an archive of format 1 or 2, whose files carry no integrity record), each with 1 to
@@ -68,9 +70,12 @@ def flip(data, rng, start):
     return data
 
 
+ENV = dict(os.environ)
+
+
 def run(cmd, timeout):
     try:
-        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=timeout)
+        p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=timeout, env=ENV)
     except subprocess.TimeoutExpired:
         return "hang", ""
     err = p.stderr.decode("utf-8", "replace").strip()
@@ -95,16 +100,44 @@ def sources(archive):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--synergy", required=True)
-    ap.add_argument("--archive", required=True, help="a study's archive with its .runs folder (format 3)")
+    ap.add_argument("--archive", help="a study's archive with its .runs folder (format 3)")
+    ap.add_argument("--make-archive", metavar="STUDY",
+                    help="instead of --archive: sweep STUDY into WORK/source.h5 first, and without --legacy "
+                         "make the legacy kind from its files with their integrity records removed")
     ap.add_argument("--legacy", help="an archive of format 1 or 2 with its .runs folder")
     ap.add_argument("--count", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--work", required=True)
     ap.add_argument("--timeout", type=float, default=20.0)
+    ap.add_argument("--untrusted", action="store_true",
+                    help="run synergy with SYNERGY_UNTRUSTED=1 (every file parsed in a child first)")
     ap.add_argument("--json")
     ap.add_argument("--keep", help="copy the inputs of signals, hangs and contained crashes here")
     ap.add_argument("--kinds", default="stale,resealed,legacy", help="which kinds of case, in turn")
     a = ap.parse_args()
+    if a.make_archive:
+        os.makedirs(a.work, exist_ok=True)
+        a.archive = os.path.join(a.work, "source.h5")
+        shutil.rmtree(a.archive + ".runs", ignore_errors=True)
+        for leftover in (a.archive, a.archive + ".lock"):
+            if os.path.exists(leftover):
+                os.remove(leftover)
+        subprocess.run([a.synergy, "sweep", a.make_archive, "--out", a.archive, "--quiet"], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        if not a.legacy:
+            # Files without an integrity record, as formats 1 and 2 wrote them (fixed-length strings).
+            a.legacy = os.path.join(a.work, "stripped.h5")
+            shutil.rmtree(a.legacy + ".runs", ignore_errors=True)
+            shutil.copytree(a.archive + ".runs", a.legacy + ".runs")
+            shutil.copy(a.archive, a.legacy)
+            for path in [a.legacy] + [os.path.join(a.legacy + ".runs", n) for n in os.listdir(a.legacy + ".runs")]:
+                data = bytearray(open(path, "rb").read())
+                data[:BLOCK] = b"\0" * BLOCK
+                open(path, "wb").write(data)
+    if not a.archive:
+        ap.error("give --archive or --make-archive")
+    if a.untrusted:
+        ENV["SYNERGY_UNTRUSTED"] = "1"
     rng = random.Random(a.seed)
     kinds = [k for k in a.kinds.split(",") if k != "legacy" or a.legacy]
     pools = {"stale": sources(a.archive), "resealed": sources(a.archive)}

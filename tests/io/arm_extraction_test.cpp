@@ -149,6 +149,17 @@ TEST(ArmExtraction, ReportsLackingRolesAndRejectsArmlessSkeletons) {
   ArmOptions left;
   left.side = Side::Left;
   testing::expect_io_error([&] { find_arm(c.skeleton, left); }, "noclav.bvh", "no left arm found");
+  EXPECT_TRUE(m.warnings.empty());
+  EXPECT_EQ(arm.tags.count("warnings"), 0u);
+  // A zero-length forearm is legal but suspicious: a warning, carried to the motion's tags.
+  std::string zero = text;
+  zero.replace(zero.find("OFFSET -25 0 0"), 14, "OFFSET 0 0 0");
+  const Capture z = parse_bvh(zero, "zero.bvh", cm);
+  const ArmMapping zm = find_arm(z.skeleton);
+  ASSERT_EQ(zm.warnings.size(), 1u);
+  EXPECT_EQ(zm.warnings[0], "zero.bvh: warning: the arm segment from the elbow 'RightForeArm' to the wrist "
+                            "'RightHand' has zero length in the rest pose");
+  EXPECT_EQ(extract_arm(z, zm).tags.at("warnings"), zm.warnings[0]);
 }
 
 TEST(LoadMotion, FindsTheAsfBesideAnAmcAndRejectsUnknownTypes) {

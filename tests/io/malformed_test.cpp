@@ -49,6 +49,8 @@ TEST(Malformed, BvhCasesThrowNamingTheLine) {
       {"long frame", kHeader + "MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0 0\n", "frame 1 has more than 3 values"},
       {"text in frame", kHeader + "MOTION\nFrames: 1\nFrame Time: 0.1\n0 abc 0\n", "value 2: not a number: 'abc'"},
       {"nan in frame", kHeader + "MOTION\nFrames: 1\nFrame Time: 0.1\n0 NaN 0\n", "non-finite 'NaN'"},
+      {"1e308 in a frame", kHeader + "MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 1e308\n", "value 3: '1e308' is out of range (|value| <= 1e6)"},
+      {"huge negative value", kHeader + "MOTION\nFrames: 1\nFrame Time: 0.1\n-2e6 0 0\n", "value 1: '-2e6' is out of range"},
       {"truncated frames", kHeader + "MOTION\nFrames: 3\nFrame Time: 0.1\n10 10 10\n10 10 10\n", "file ends after 2 of 3 frames"},
       {"extra frames", kHeader + "MOTION\nFrames: 1\nFrame Time: 0.1\n0 0 0\n1 1 1\n", "data after the 1 declared frames"},
       {"binary", std::string("HIERARCHY\nROOT \x01\xff\n{\nOFFSET 0 0 0\nCHANNELS 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n\x80\n"), "can hold at most 0"},
