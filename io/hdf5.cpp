@@ -206,6 +206,9 @@ T read_scalar_attr(const Object& o, const std::string& name, hid_t mem_type, con
   Handle type(H5Aget_type(attr.id()));
   const H5T_class_t c = H5Tget_class(type.id());
   if (c != H5T_INTEGER && c != H5T_FLOAT) throw Hdf5Error(o.where("attribute '" + name + "' is not a number"));
+  if (H5Tget_size(type.id()) < 1 || H5Tget_size(type.id()) > 16)
+    throw Hdf5Error(o.where("attribute '" + name + "' is a number of " + std::to_string(H5Tget_size(type.id())) +
+                            " bytes (corrupt file?)"));
   if (attribute_points(o, attr, name) != 1)
     throw Hdf5Error(o.where("attribute '" + name + "' is not a single " + std::string(kind)));
   T value{};
@@ -327,6 +330,9 @@ std::vector<double> Object::attr_doubles(const std::string& name) const {
   Handle space(H5Aget_space(attr.id()));
   if (H5Sget_simple_extent_type(space.id()) == H5S_NULL) return {};
   const hssize_t n = attribute_points(*this, attr, name);
+  Handle type(H5Aget_type(attr.id()));
+  if (H5Tget_class(type.id()) != H5T_FLOAT || H5Tget_size(type.id()) > 16 || n > (1 << 20))
+    throw Hdf5Error(where("attribute '" + name + "' is not a short array of numbers"));
   std::vector<double> value(static_cast<size_t>(n));
   if (n > 0)
     check_status(H5Aread(attr.id(), H5T_NATIVE_DOUBLE, value.data()), file_, path_,
@@ -496,15 +502,46 @@ std::size_t checked_element_count(const Dataset& d, const std::vector<std::size_
   return n;
 }
 
+/// A dataset's storage, as its layout declares it, cannot be much larger than its data: a
+/// corrupt size (libhdf5 then allocates and reads gigabytes for a few numbers) is refused first.
+void check_storage_size(const Dataset& d, std::size_t data_bytes) {
+  const hsize_t limit = 2 * static_cast<hsize_t>(data_bytes) + (hsize_t{1} << 16);
+  const hsize_t storage = H5Dget_storage_size(d.id());
+  if (storage > limit)
+    throw Hdf5Error(d.where("dataset declares " + std::to_string(storage) + " bytes of storage for " +
+                            std::to_string(data_bytes) + " bytes of data (corrupt file?)"));
+  // Each chunk too: a chunk record's size is what libhdf5 allocates before it reads the chunk.
+  Handle dcpl(H5Dget_create_plist(d.id()));
+  if (!dcpl.valid() || H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return;
+  Handle space(H5Dget_space(d.id()));
+  hsize_t chunks = 0;
+  if (H5Dget_num_chunks(d.id(), space.id(), &chunks) < 0) fail(d.where("cannot count the dataset's chunks"));
+  for (hsize_t i = 0; i < chunks; ++i) {
+    hsize_t size = 0;
+    haddr_t address = 0;
+    unsigned mask = 0;
+    if (H5Dget_chunk_info(d.id(), space.id(), i, nullptr, &mask, &address, &size) < 0)
+      fail(d.where("cannot read the dataset's chunk index"));
+    if (size > limit)
+      throw Hdf5Error(d.where("a chunk declares " + std::to_string(size) + " bytes for " + std::to_string(data_bytes) +
+                              " bytes of data (corrupt file?)"));
+  }
+}
+
 template <typename T>
 Array<T> read_numeric(const Group& g, const std::string& name, hid_t mem_type) {
   Dataset d = g.open_dataset(name);
   Handle type(H5Dget_type(d.id()));
   const H5T_class_t c = H5Tget_class(type.id());
   if (c != H5T_INTEGER && c != H5T_FLOAT) throw Hdf5Error(d.where("dataset is not numeric"));
+  // Numbers of 1 to 16 bytes; a corrupt type size would make libhdf5 convert gigabytes.
+  const std::size_t element_bytes = H5Tget_size(type.id());
+  if (element_bytes < 1 || element_bytes > 16)
+    throw Hdf5Error(d.where("a number of " + std::to_string(element_bytes) + " bytes (corrupt file?)"));
   Array<T> out;
   out.shape = d.shape();
   out.data.resize(checked_element_count(d, out.shape));
+  check_storage_size(d, out.data.size() * element_bytes);
   if (!out.data.empty())
     check_status(H5Dread(d.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data.data()), d.file_name(), d.path(),
                  "cannot read dataset");
@@ -547,6 +584,7 @@ std::vector<std::string> Group::read_strings(const std::string& name) const {
   const std::size_t width = H5Tget_size(type.id());
   if (width == 0 || width > (kMaxReadElements * 8) / n)
     throw Hdf5Error(d.where("strings of " + std::to_string(width) + " bytes each are larger than the reader's limit"));
+  check_storage_size(d, n * width);
   std::vector<char> buffer(n * width, '\0');
   Handle mem(H5Tcopy(type.id()));
   check_status(H5Dread(d.id(), mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), file_, d.path(),

@@ -7,6 +7,7 @@
 #include <hdf5.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -229,6 +230,23 @@ TEST(Integrity, ALibhdf5CrashOnAnUnverifiedFileIsAnError) {
   const std::string m = error_of([&] { merge_archive(dir.file("a.h5"), {}, synergy::testing::no_sync()); });
   EXPECT_NE(m.find("run-P01_trial12_target12.SC.JT.anneal.s1.h5: libhdf5 "), std::string::npos) << m;
   EXPECT_FALSE(fs::exists(dir.file("a.h5")));
+}
+
+TEST(Integrity, AResealedFileDeclaringAHugeNumberTypeIsRefusedAtOnce) {
+  // Bit flips in a format 3 run file, its record recomputed (scripts/mutate_archives.py, seed 1,
+  // case 1111): an integer type of 2^31 + 8 bytes, for which libhdf5 would allocate and convert
+  // 2 GB, taking seconds to tens of seconds, before it refused.
+  const std::string path = std::string(SYNERGY_SOURCE_DIR) + "/tests/io/data/corpus/huge-number-resealed-run.h5";
+  ASSERT_TRUE(fs::exists(path)) << path;
+  TempDir dir("huge");
+  const std::string folder = dir.file("a.h5.runs");
+  fs::create_directories(folder);
+  fs::copy_file(path, folder + "/run-P01_trial1_target1.SA.JT.anneal.s1.h5");
+  EXPECT_EQ(check_image(bytes_of(path)).state, Integrity::kVerified);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string e = error_of([&] { (void)ArchiveReader(folder).run("P01_trial1_target1.SA.JT.anneal.s1"); });
+  EXPECT_NE(e.find("/history/evaluations: a number of 2147483656 bytes (corrupt file?)"), std::string::npos) << e;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
 }
 
 TEST(Integrity, ADiskThatFillsUpFailsTheCommitAndLeavesNothingBehind) {
