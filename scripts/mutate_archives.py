@@ -71,6 +71,9 @@ def flip(data, rng, start):
 
 
 ENV = dict(os.environ)
+# Under AddressSanitizer: libhdf5's own small leaks on corrupt inputs are not what this run counts.
+ENV["LSAN_OPTIONS"] = ":".join(filter(None, [os.environ.get("LSAN_OPTIONS", ""), "print_suppressions=0:suppressions=" + os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "tests", "lsan_hdf5.supp")]))
 
 
 def run(cmd, timeout):
