@@ -91,6 +91,16 @@ def run(cmd, timeout):
     return "other", f"exit {p.returncode}: {err[-300:]}"
 
 
+def keep(folder, name, case, consolidated):
+    """Copies a case's input (its flipped archive, or its runs folder) to FOLDER/NAME."""
+    os.makedirs(folder, exist_ok=True)
+    dst = os.path.join(folder, name)
+    if consolidated:
+        shutil.copy(case, dst + ".h5")
+    else:
+        shutil.copytree(case + ".runs", dst + ".h5.runs", dirs_exist_ok=True)
+
+
 def sources(archive):
     folder = archive + ".runs"
     runs = sorted(os.path.join(folder, n) for n in os.listdir(folder) if n.startswith("run-") and n.endswith(".h5"))
@@ -194,22 +204,12 @@ def main():
                 key = "hang_contained" if "did not finish" in detail else "crash_contained"
                 summary["contained"][key] = summary["contained"].get(key, 0) + 1
                 if a.keep:
-                    os.makedirs(a.keep, exist_ok=True)
-                    dst = os.path.join(a.keep, f"contained{i:05d}-{kind}")
-                    if consolidated:
-                        shutil.copy(case, dst + ".h5")
-                    else:
-                        shutil.copytree(case + ".runs", dst + ".h5.runs", dirs_exist_ok=True)
+                    keep(a.keep, f"contained{i:05d}-{kind}", case, consolidated)
             if outcome in ("signal", "hang", "other"):
                 summary["failures"].append({"case": i, "kind": kind, "source": src, "command": name,
                                             "outcome": outcome, "detail": detail})
                 if a.keep:
-                    os.makedirs(a.keep, exist_ok=True)
-                    dst = os.path.join(a.keep, f"case{i:05d}-{kind}")
-                    if consolidated:
-                        shutil.copy(case, dst + ".h5")
-                    else:
-                        shutil.copytree(case + ".runs", dst + ".h5.runs", dirs_exist_ok=True)
+                    keep(a.keep, f"case{i:05d}-{kind}", case, consolidated)
         shutil.rmtree(case + ".runs", ignore_errors=True)
         for leftover in (case, case + ".lock"):
             if os.path.exists(leftover):
