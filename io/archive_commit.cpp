@@ -15,6 +15,7 @@
 #include <iterator>
 #include <memory>
 #include <mutex>
+#include <utility>
 
 #include <synergy/io/archive_layout.hpp>
 #include <synergy/io/integrity.hpp>
@@ -33,6 +34,16 @@ std::shared_ptr<std::function<void(std::string_view)>>& hook() {
   return h;
 }
 
+/// "STEP:N" from environment variable `name`: {STEP, N}, or {"", 0} when unset or malformed.
+std::pair<std::string, long> env_step_count(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v) return {};
+  const std::string s = v;
+  const size_t colon = s.rfind(':');
+  if (colon == std::string::npos || colon == 0) return {};
+  return {s.substr(0, colon), std::strtol(s.c_str() + colon + 1, nullptr, 10)};
+}
+
 struct EnvKill {
   std::string step;
   long at = 0;
@@ -40,16 +51,8 @@ struct EnvKill {
 };
 EnvKill& env_kill() {
   static EnvKill k = [] {
-    EnvKill e;
-    if (const char* v = std::getenv("SYNERGY_ARCHIVE_KILL_AT")) {
-      const std::string s = v;
-      const size_t colon = s.rfind(':');
-      if (colon != std::string::npos && colon > 0) {
-        e.step = s.substr(0, colon);
-        e.at = std::strtol(s.c_str() + colon + 1, nullptr, 10);
-      }
-    }
-    return e;
+    auto [step, at] = env_step_count("SYNERGY_ARCHIVE_KILL_AT");
+    return EnvKill{std::move(step), at, 0};
   }();
   return k;
 }
@@ -62,17 +65,8 @@ struct WriteFailure {
 };
 WriteFailure& write_failure() {
   static WriteFailure w = [] {
-    WriteFailure f;
-    if (const char* v = std::getenv("SYNERGY_ARCHIVE_ENOSPC_AT")) {
-      const std::string s = v;
-      const size_t colon = s.rfind(':');
-      if (colon != std::string::npos && colon > 0) {
-        f.step = s.substr(0, colon);
-        f.from = std::strtol(s.c_str() + colon + 1, nullptr, 10);
-        f.error = ENOSPC;
-      }
-    }
-    return f;
+    auto [step, from] = env_step_count("SYNERGY_ARCHIVE_ENOSPC_AT");
+    return WriteFailure{std::move(step), from, from > 0 ? ENOSPC : 0, 0};
   }();
   return w;
 }
