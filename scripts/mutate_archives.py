@@ -72,6 +72,9 @@ def flip(data, rng, start):
 
 ENV = dict(os.environ)
 # Under AddressSanitizer: libhdf5's own small leaks on corrupt inputs are not what this run counts.
+# Under ASan: a huge allocation that libhdf5 asks for on corrupt metadata returns NULL, as the
+# release allocator's does (libhdf5 then fails the read), instead of aborting the process.
+ENV["ASAN_OPTIONS"] = ":".join(filter(None, [os.environ.get("ASAN_OPTIONS", ""), "allocator_may_return_null=1"]))
 ENV["LSAN_OPTIONS"] = ":".join(filter(None, [os.environ.get("LSAN_OPTIONS", ""), "print_suppressions=0:suppressions=" + os.path.join(
     os.path.dirname(os.path.abspath(__file__)), "..", "tests", "lsan_hdf5.supp")]))
 
@@ -161,7 +164,7 @@ def main():
     summary = {"cases": 0, "by_kind": {}, "outcomes": {}, "contained": {}, "failures": []}
     for i in range(a.count):
         kind = kinds[i % len(kinds)]
-        runs, keep = pools[kind]
+        runs, extras = pools[kind]
         case = os.path.join(a.work, f"case{i:05d}.h5")
         shutil.rmtree(case + ".runs", ignore_errors=True)
         if os.path.exists(case):
@@ -177,7 +180,7 @@ def main():
         else:
             src = rng.choice(runs)
             os.makedirs(case + ".runs")
-            for k in keep:
+            for k in extras:
                 shutil.copy(k, case + ".runs")
             data = open(src, "rb").read()
             start = BLOCK if data[:len(MAGIC)] == MAGIC else 0
