@@ -658,6 +658,20 @@ Handle open_image_handle(const std::string& name, const std::vector<char>& image
 /// Reads every attribute of `object`; throws Hdf5Error on failure.
 void read_all_attributes(hid_t object, const std::string& where);
 
+/// The memory type the reader itself reads a value of file type `type` into (Group's read_*
+/// functions): strings as UTF-8 (variable-length or a copy of the fixed type), integers as int64,
+/// floats as double, anything else as its native type. The child then goes through libhdf5's same
+/// conversions, where a corrupt file's faults are (a variable-length string converted to UTF-8
+/// overran a buffer in the parent while its native read in the child did not).
+Handle reader_memory_type(hid_t type) {
+  switch (H5Tget_class(type)) {
+    case H5T_STRING: return H5Tis_variable_str(type) > 0 ? utf8_string_type() : Handle(H5Tcopy(type));
+    case H5T_INTEGER: return Handle(H5Tcopy(H5T_NATIVE_INT64));
+    case H5T_FLOAT: return Handle(H5Tcopy(H5T_NATIVE_DOUBLE));
+    default: return Handle(H5Tget_native_type(type, H5T_DIR_ASCEND));
+  }
+}
+
 std::vector<char> read_buffer(std::size_t element_size, hssize_t points, const std::string& where) {
   if (points < 0) throw Hdf5Error(where + ": cannot size the data" + hdf5_reason());
   const auto n = static_cast<std::size_t>(points);
@@ -674,7 +688,7 @@ herr_t probe_attribute(hid_t object, const char* name, const H5A_info_t*, void* 
   Handle type(H5Aget_type(attr.id()));
   Handle space(H5Aget_space(attr.id()));
   if (!type.valid() || !space.valid()) return -1;
-  Handle mem(H5Tget_native_type(type.id(), H5T_DIR_ASCEND));
+  Handle mem = reader_memory_type(type.id());
   if (!mem.valid()) return -1;
   std::vector<char> buffer = read_buffer(H5Tget_size(mem.id()), H5Sget_simple_extent_npoints(space.id()),
                                          where + ": attribute '" + name + "'");
@@ -695,7 +709,7 @@ void read_whole_dataset(hid_t dataset, const std::string& where) {
   Handle type(H5Dget_type(dataset));
   Handle space(H5Dget_space(dataset));
   if (!type.valid() || !space.valid()) throw Hdf5Error(where + ": cannot read its type and shape" + hdf5_reason());
-  Handle mem(H5Tget_native_type(type.id(), H5T_DIR_ASCEND));
+  Handle mem = reader_memory_type(type.id());
   if (!mem.valid()) throw Hdf5Error(where + ": a type this reader cannot hold" + hdf5_reason());
   const hssize_t points = H5Sget_simple_extent_npoints(space.id());
   std::vector<char> buffer = read_buffer(H5Tget_size(mem.id()), points, where);
