@@ -5,6 +5,7 @@
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
 
+#include <synergy/core/batch_scorer.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
 #include "tests/kdl_reference.hpp"
@@ -123,6 +124,94 @@ void BM_Distance(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(distance(a, b));
 }
 BENCHMARK(BM_Distance);
+
+
+/// The captured motion the evaluation benchmarks score against: 150 frames of SC/JT.
+Motion bench_captured() {
+  const Chain chain = default_arm_chain();
+  auto jt = make_ik_optimiser("JT");
+  const auto sc = make_synergy_model("SC");
+  Params p = sc_params();
+  p[7] = 1.0;
+  return synthesize_frames(chain, start_posture(), Task{{SubMovement{kTarget, -1}}}, *jt, *sc, p, {}, 150);
+}
+
+/// `count` parameter vectors of MODEL within ±1% of SC's benchmark vector (or the model's neutral).
+Eigen::MatrixXd bench_vectors(const SynergyModel& model, int count) {
+  const Params centre = model.name() == "SC" ? sc_params() : model.neutral(7);
+  Eigen::MatrixXd m(centre.size(), count);
+  for (int c = 0; c < count; ++c)
+    for (Eigen::Index i = 0; i < centre.size(); ++i)
+      m(i, c) = centre[i] * (1.0 + 0.01 * std::sin(1.7 * static_cast<double>(c * 31 + i)));
+  return m;
+}
+
+/// One scalar evaluation as the objective makes it: a 150-frame scoring synthesis with the
+/// distance streamed (score_against), hold rule off so every frame is computed.
+void BM_EvaluateScalar(benchmark::State& state, const char* model_name, const char* ik) {
+  const Chain chain = default_arm_chain();
+  Controller controller(chain);
+  auto optimiser = make_ik_optimiser(ik);
+  const auto model = make_synergy_model(model_name);
+  const Motion captured = bench_captured();
+  ControllerOptions opt;
+  opt.hold_on_reach = false;
+  const Task task{{SubMovement{kTarget, -1}}};
+  const Eigen::MatrixXd p = bench_vectors(*model, 8);
+  int c = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(score_against(controller, captured, start_posture(), task, *optimiser, *model,
+                                           p.col(c), opt));
+    c = (c + 1) % 8;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["frames"] = 150;
+}
+BENCHMARK_CAPTURE(BM_EvaluateScalar, SC/JT, "SC", "JT")->Name("BM_EvaluateScalar/SC/JT");
+BENCHMARK_CAPTURE(BM_EvaluateScalar, SC/NJT, "SC", "NJT")->Name("BM_EvaluateScalar/SC/NJT");
+BENCHMARK_CAPTURE(BM_EvaluateScalar, SC/SVD, "SC", "SVD")->Name("BM_EvaluateScalar/SC/SVD");
+BENCHMARK_CAPTURE(BM_EvaluateScalar, SC/DLS, "SC", "DLS")->Name("BM_EvaluateScalar/SC/DLS");
+BENCHMARK_CAPTURE(BM_EvaluateScalar, SD/JT, "SD", "JT")->Name("BM_EvaluateScalar/SD/JT");
+
+/// K vectors in one batch (core/batch_scorer.hpp), same motion and options as BM_EvaluateScalar:
+/// CPU time per batch; items_per_second counts vectors, so 1/items_per_second is the time per
+/// evaluation, distance included.
+void BM_EvaluateBatch(benchmark::State& state, std::string model_name, std::string ik, SimdIsa isa) {
+  const Chain chain = default_arm_chain();
+  auto optimiser = make_ik_optimiser(ik);
+  const auto model = make_synergy_model(model_name);
+  const Motion captured = bench_captured();
+  ControllerOptions opt;
+  opt.hold_on_reach = false;
+  const Task task{{SubMovement{kTarget, -1}}};
+  BatchScorer scorer(chain, captured, start_posture(), task, *optimiser, *model, opt, isa);
+  const int k = scorer.lanes();
+  const Eigen::MatrixXd p = bench_vectors(*model, k);
+  std::vector<double> out(static_cast<size_t>(k));
+  for (auto _ : state) {
+    scorer.score(p, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * k);
+  state.counters["vectors"] = k;
+  state.counters["frames"] = 150;
+}
+
+const bool batch_benchmarks_registered = [] {
+  const SimdIsa best = default_simd_isa();
+  const std::string k = std::to_string(simd_lanes(best));
+  for (const auto& [model, ik] : std::vector<std::pair<std::string, std::string>>{
+           {"SC", "JT"}, {"SC", "NJT"}, {"SC", "SVD"}, {"SC", "DLS"}, {"SA", "JT"}, {"SD", "JT"}})
+    benchmark::RegisterBenchmark(("BM_EvaluateBatch/" + k + "/" + model + "/" + ik).c_str(), BM_EvaluateBatch, model,
+                                 ik, best);
+  // The same kernel on the narrower instruction sets this machine also runs.
+  for (const SimdIsa isa : {SimdIsa::Avx2, SimdIsa::Generic})
+    if (isa != best && simd_isa_available(isa))
+      benchmark::RegisterBenchmark(("BM_EvaluateBatch/" + std::to_string(simd_lanes(isa)) + "/" +
+                                    std::string(simd_isa_name(isa)) + "/SC/JT").c_str(),
+                                   BM_EvaluateBatch, "SC", "JT", isa);
+  return true;
+}();
 
 }  // namespace
 }  // namespace synergy

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +48,15 @@ void describe_options(V& v, O& o) {
   v.real(o.dls_damping, {"dls_damping", "m", "DLS damping μ", Range::non_negative()});
 }
 
+/// How the batched kernel (core/batch_scorer.hpp) computes a built-in optimiser: its law and its
+/// constants (JT λ; NJT ω; SVD λ and σ_min; DLS λ and μ).
+struct BatchIkForm {
+  enum class Kind { JT, NJT, SVD, DLS };
+  Kind kind = Kind::JT;
+  double gain = 0.0;
+  double extra = 0.0;
+};
+
 /// Interface of an IK optimiser. Implementations must be stateless during velocities() apart from
 /// preallocated members, so one instance per thread is enough and calls never allocate.
 class IkOptimiser {
@@ -56,6 +66,9 @@ class IkOptimiser {
   /// Joint velocities v (size J.cols()) for Jacobian J and task-space error dx. Returns false on
   /// a numerical failure (non-finite result); v is then zero.
   virtual bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) = 0;
+  /// The batched kernel's form of this optimiser; nullopt (the default, for user optimisers) keeps
+  /// every evaluation on the scalar path.
+  virtual std::optional<BatchIkForm> batch_form() const { return std::nullopt; }
 };
 
 class JacobianTranspose final : public IkOptimiser {
@@ -63,6 +76,7 @@ class JacobianTranspose final : public IkOptimiser {
   explicit JacobianTranspose(double gain) : gain_(gain) {}
   std::string name() const override { return "JT"; }
   bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+  std::optional<BatchIkForm> batch_form() const override { return BatchIkForm{BatchIkForm::Kind::JT, gain_, 0.0}; }
 
  private:
   double gain_;
@@ -73,6 +87,7 @@ class NormalisedTranspose final : public IkOptimiser {
   explicit NormalisedTranspose(double speed) : speed_(speed) {}
   std::string name() const override { return "NJT"; }
   bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+  std::optional<BatchIkForm> batch_form() const override { return BatchIkForm{BatchIkForm::Kind::NJT, speed_, 0.0}; }
 
  private:
   double speed_;
@@ -85,6 +100,7 @@ class PseudoInverse final : public IkOptimiser {
   PseudoInverse(double gain, double min_singular) : gain_(gain), min_singular_(min_singular) {}
   std::string name() const override { return "SVD"; }
   bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+  std::optional<BatchIkForm> batch_form() const override { return BatchIkForm{BatchIkForm::Kind::SVD, gain_, min_singular_}; }
 
  private:
   double gain_;
@@ -96,6 +112,7 @@ class DampedLeastSquares final : public IkOptimiser {
   DampedLeastSquares(double gain, double damping) : gain_(gain), damping_(damping) {}
   std::string name() const override { return "DLS"; }
   bool velocities(const Jacobian& jacobian, const Eigen::Vector3d& dx, VectorQ& v) override;
+  std::optional<BatchIkForm> batch_form() const override { return BatchIkForm{BatchIkForm::Kind::DLS, gain_, damping_}; }
 
  private:
   double gain_;

@@ -11,6 +11,7 @@ synergy_add_test(synergy_core_tests
     distance_test.cpp
     speed_profile_test.cpp
     tabulated_model_test.cpp
+    batch_scorer_test.cpp
   LIBS core orocos-kdl)
 
 # A separate binary: it replaces the global operator new to count allocations.

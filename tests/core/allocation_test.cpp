@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <synergy/core/batch_scorer.hpp>
 #include <synergy/core/controller.hpp>
 
 namespace {
@@ -104,6 +105,30 @@ TEST(Allocation, ScoringAgainstACapturedMotionAllocatesNothing) {
     EXPECT_EQ(counter.count(), 0) << model_name;
     EXPECT_EQ(d, 0.0);
   }
+}
+
+
+TEST(Allocation, BatchedScoringAllocatesNothing) {
+  const Chain chain = default_arm_chain();
+  VectorQ q0(7);
+  q0 << 0, 0, 10 * std::numbers::pi / 180, 0.2, 0, 1.4, 0;
+  const Task task{{SubMovement{Eigen::Vector3d(0.35, -0.1, 0.05), -1}, SubMovement{Eigen::Vector3d(0.3, -0.2, -0.3), 90}}};
+  auto jt = make_ik_optimiser("JT");
+  for (const char* ik : {"JT", "NJT", "SVD", "DLS"})
+    for (const char* model_name : {"SA", "SD", "MF-phiB"}) {
+      const auto model = make_synergy_model(model_name);
+      auto optimiser = make_ik_optimiser(ik);
+      const Motion captured = synthesize_frames(chain, q0, task, *jt, *model, model->neutral(7), {}, 150);
+      BatchScorer scorer(chain, captured, q0, task, *optimiser, *model, {});
+      Eigen::MatrixXd p(model->parameter_count(7), 11);
+      for (int c = 0; c < 11; ++c) p.col(c) = model->neutral(7) * (1.0 - 0.01 * c);
+      double out[11];
+      scorer.score(p, out);
+      AllocationCounter counter;
+      scorer.score(p, out);
+      EXPECT_EQ(counter.count(), 0) << ik << "/" << model_name;
+      EXPECT_TRUE(std::isfinite(out[10])) << ik << "/" << model_name;
+    }
 }
 
 }  // namespace

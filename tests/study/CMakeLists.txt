@@ -12,4 +12,5 @@ synergy_add_test(synergy_study_tests
     schedule_test.cpp
     bvh_rig_test.cpp
     view_test.cpp
+    batch_real_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
