@@ -19,6 +19,7 @@ using SvdLane = bool (*)(const double* jacobian, const double* dx, double* v, in
                          double min_singular);
 
 inline constexpr int kMaxTargets = 64;  ///< targets of one task the kernel takes (checked)
+inline constexpr int kMaxLanes = 8;     ///< the widest kernel's lanes (AVX-512)
 
 struct Setup {
   // The chain (core/kinematics.cpp's forward kinematics).
@@ -51,7 +52,6 @@ struct Setup {
   // The model: parameters gains, then offsets, then slopes (core/synergy_model.hpp).
   Gain gain_kind = Gain::Shared;
   Time time_kind = Time::Constant;
-  int parameters = 0;
 };
 
 /// Scores `lanes` vectors: lane_params[i * lanes + l] is parameter i of lane l; out[l] the distance.

@@ -9,7 +9,6 @@
 
 #include <synergy/core/batch_kernel.hpp>
 #include <synergy/core/errors.hpp>
-#include <synergy/core/validation.hpp>
 
 namespace synergy {
 namespace {
@@ -78,7 +77,7 @@ std::string_view simd_isa_name(SimdIsa isa) {
   return "unknown";
 }
 
-int simd_lanes(SimdIsa isa) { return isa == SimdIsa::Avx512 ? 8 : isa == SimdIsa::Avx2 ? 4 : 2; }
+int simd_lanes(SimdIsa isa) { return isa == SimdIsa::Avx512 ? batch_detail::kMaxLanes : isa == SimdIsa::Avx2 ? 4 : 2; }
 
 bool simd_isa_available(SimdIsa isa) { return built_for(isa) && cpu_has(isa); }
 
@@ -114,19 +113,9 @@ BatchScorer::BatchScorer(const Chain& chain, const Motion& captured, const Vecto
   if (!form || composed == nullptr)
     throw InputError("batched scoring: optimiser " + optimiser.name() + " with model " + model.name() +
                      " has no batched kernel (user optimisers and models keep the scalar path)");
-  // What Controller::run and score_against check.
+  check_synthesis_inputs(chain, theta0, task, options);
+  check_scoring_target(captured, options);
   const int n = chain.num_dofs();
-  if (theta0.size() != n)
-    throw InputError("initial posture has " + std::to_string(theta0.size()) + " angles, chain '" + chain.name() +
-                     "' has " + std::to_string(n) + " DoFs");
-  if (!theta0.allFinite()) throw InputError("initial posture is not finite");
-  if (const std::string e = task.validate(); !e.empty()) throw InputError(e);
-  if (const std::string e = options.validate(); !e.empty()) throw InputError("controller options: " + e);
-  if (captured.frames() < 1) throw InputError("captured motion '" + captured.name + "' has no frames");
-  if (options.rate_hz != captured.rate_hz)
-    throw InputError("scoring at " + exact_number(options.rate_hz) + " Hz against '" + captured.name +
-                     "', captured at " + exact_number(captured.rate_hz) +
-                     " Hz: a scoring synthesis runs at its captured motion's rate (scoring_options)");
   if (static_cast<int>(task.targets.size()) > batch_detail::kMaxTargets)
     throw InputError("batched scoring: a task of " + std::to_string(task.targets.size()) + " targets (at most " +
                      std::to_string(batch_detail::kMaxTargets) + ")");
@@ -191,7 +180,6 @@ BatchScorer::BatchScorer(const Chain& chain, const Motion& captured, const Vecto
     case TimeKind::PerDofSigmoid: s.time_kind = batch_detail::Time::PerDofSigmoid; break;
   }
   parameter_count_ = model.parameter_count(n);
-  s.parameters = parameter_count_;
   lane_params_.assign(static_cast<size_t>(parameter_count_) * static_cast<size_t>(lanes_), 0.0);
 }
 
@@ -205,7 +193,7 @@ void BatchScorer::score(const Eigen::Ref<const Eigen::MatrixXd>& params, double*
                      std::to_string(params.rows()));
   const int count = static_cast<int>(params.cols());
   const size_t K = static_cast<size_t>(lanes_);
-  double lane_out[8];
+  double lane_out[batch_detail::kMaxLanes];
   for (int first = 0; first < count; first += lanes_) {
     // A short last batch repeats its last vector in the spare lanes, whose results are dropped.
     for (size_t l = 0; l < K; ++l) {

@@ -89,6 +89,25 @@ std::string_view stop_reason_name(StopReason reason) {
 
 std::string ControllerOptions::validate() const { return check_option_ranges(*this); }
 
+void check_synthesis_inputs(const Chain& chain, const VectorQ& theta0, const Task& task,
+                            const ControllerOptions& options) {
+  const int n = chain.num_dofs();
+  if (theta0.size() != n)
+    throw InputError("initial posture has " + std::to_string(theta0.size()) + " angles, chain '" + chain.name() +
+                     "' has " + std::to_string(n) + " DoFs");
+  if (!theta0.allFinite()) throw InputError("initial posture is not finite");
+  if (const std::string e = task.validate(); !e.empty()) throw InputError(e);
+  if (const std::string e = options.validate(); !e.empty()) throw InputError("controller options: " + e);
+}
+
+void check_scoring_target(const Motion& captured, const ControllerOptions& options) {
+  if (captured.frames() < 1) throw InputError("captured motion '" + captured.name + "' has no frames");
+  if (options.rate_hz != captured.rate_hz)
+    throw InputError("scoring at " + exact_number(options.rate_hz) + " Hz against '" + captured.name +
+                     "', captured at " + exact_number(captured.rate_hz) +
+                     " Hz: a scoring synthesis runs at its captured motion's rate (scoring_options)");
+}
+
 Controller::Controller(const Chain& chain) : chain_(&chain), ws_(chain) {}
 
 SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOptimiser& optimiser,
@@ -96,12 +115,7 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
                                  const ControllerOptions& options, int frames, FrameSink& sink) {
   const Chain& chain = *chain_;
   const int n = chain.num_dofs();
-  if (theta0.size() != n)
-    throw InputError("initial posture has " + std::to_string(theta0.size()) + " angles, chain '" +
-                                chain.name() + "' has " + std::to_string(n) + " DoFs");
-  if (!theta0.allFinite()) throw InputError("initial posture is not finite");
-  if (const std::string e = task.validate(); !e.empty()) throw InputError(e);
-  if (const std::string e = options.validate(); !e.empty()) throw InputError("controller options: " + e);
+  check_synthesis_inputs(chain, theta0, task, options);
   check_parameters(model, n, params);
 
   const bool scoring = frames > 0;
@@ -213,11 +227,7 @@ ControllerOptions scoring_options(const ControllerOptions& options, const Motion
 double score_against(Controller& controller, const Motion& captured, const VectorQ& theta0, const Task& task,
                      IkOptimiser& optimiser, const SynergyModel& model, const Params& params,
                      const ControllerOptions& options, SynthesisSummary* summary) {
-  if (captured.frames() < 1) throw InputError("captured motion '" + captured.name + "' has no frames");
-  if (options.rate_hz != captured.rate_hz)
-    throw InputError("scoring at " + exact_number(options.rate_hz) + " Hz against '" + captured.name +
-                                "', captured at " + exact_number(captured.rate_hz) +
-                                " Hz: a scoring synthesis runs at its captured motion's rate (scoring_options)");
+  check_scoring_target(captured, options);
   ScoreSink sink(controller.chain(), captured);
   const SynthesisSummary s =
       controller.run(theta0, task, optimiser, model, params, options, captured.frames(), sink);

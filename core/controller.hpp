@@ -116,6 +116,14 @@ Motion synthesize_frames(const Chain& chain, const VectorQ& theta0, const Task& 
                          const ControllerOptions& options, int frames,
                          SynthesisSummary* summary = nullptr);
 
+/// What every synthesis checks before its first frame (Controller::run, BatchScorer): Θ0's size
+/// and finiteness, the task and the options. Throws InputError naming the problem.
+void check_synthesis_inputs(const Chain& chain, const VectorQ& theta0, const Task& task,
+                            const ControllerOptions& options);
+/// What a scoring synthesis against `captured` checks (score_against, BatchScorer): it has frames
+/// and options.rate_hz is its rate. Throws InputError.
+void check_scoring_target(const Motion& captured, const ControllerOptions& options);
+
 /// The options of a scoring-mode synthesis against `captured`: `options` at the captured motion's
 /// rate. A synthesis is scored at the rate its captured motion was recorded at, and the archive
 /// records that rate with every synthesis (docs/archive.md).
