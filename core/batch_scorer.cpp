@@ -14,6 +14,7 @@ namespace synergy {
 namespace {
 
 using batch_detail::Setup;
+static_assert(kMaxBatchLanes == batch_detail::kMaxLanes);
 static_assert(batch_detail::kMaxDofs == kMaxDofs && batch_detail::kMaxJoints == kMaxJoints &&
               batch_detail::kRoleCount == kRoleCount);
 
@@ -184,6 +185,16 @@ BatchScorer::BatchScorer(const Chain& chain, const Motion& captured, const Vecto
 }
 
 BatchScorer::~BatchScorer() = default;
+BatchScorer::BatchScorer(const BatchScorer& other)
+    : isa_(other.isa_),
+      lanes_(other.lanes_),
+      parameter_count_(other.parameter_count_),
+      setup_(std::make_unique<Setup>(*other.setup_)),
+      lane_params_(other.lane_params_) {}
+BatchScorer& BatchScorer::operator=(const BatchScorer& other) {
+  if (this != &other) *this = BatchScorer(other);
+  return *this;
+}
 BatchScorer::BatchScorer(BatchScorer&&) noexcept = default;
 BatchScorer& BatchScorer::operator=(BatchScorer&&) noexcept = default;
 

@@ -39,6 +39,9 @@ namespace synergy {
 /// x86-64), so it runs everywhere; the others are chosen at run time when the CPU has them.
 enum class SimdIsa { Generic = 0, Avx2 = 1, Avx512 = 2 };
 
+/// The most lanes any instruction set's kernel has (AVX-512's 8).
+inline constexpr int kMaxBatchLanes = 8;
+
 std::string_view simd_isa_name(SimdIsa isa);
 /// Lanes per batch: one register of doubles, 2 (generic: SSE2), 4 (AVX2) or 8 (AVX-512).
 int simd_lanes(SimdIsa isa);
@@ -65,6 +68,9 @@ class BatchScorer {
               const IkOptimiser& optimiser, const SynergyModel& model, const ControllerOptions& options,
               SimdIsa isa = default_simd_isa());
   ~BatchScorer();
+  /// A copy scores the same motion with its own buffers (one per thread).
+  BatchScorer(const BatchScorer& other);
+  BatchScorer& operator=(const BatchScorer& other);
   BatchScorer(BatchScorer&&) noexcept;
   BatchScorer& operator=(BatchScorer&&) noexcept;
 

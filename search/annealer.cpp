@@ -11,7 +11,6 @@
 #include <vector>
 
 #include <synergy/core/validation.hpp>
-#include <synergy/search/parallel.hpp>
 #include <synergy/search/random.hpp>
 
 namespace synergy::search {
@@ -40,11 +39,14 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
   const Eigen::VectorXd& hi = objective.upper();
   const Eigen::VectorXd width = hi - lo;
 
-  // Everything a generation touches is allocated here, once.
-  std::vector<Params> x(static_cast<size_t>(P), Params(d)), trial(static_cast<size_t>(P), Params(d));
+  // Everything a generation touches is allocated here, once. Members are the columns of x; a
+  // generation draws every trial first (each member from its own stream), scores them all in one
+  // Evaluator::score_batch (batched or not, spread over the engine), then decides.
+  Eigen::MatrixXd x(d, P), trial(d, P);
   std::vector<double> score(static_cast<size_t>(P)), trial_score(static_cast<size_t>(P));
   std::vector<char> accepted(static_cast<size_t>(P), 0);
   std::vector<double> member_step(static_cast<size_t>(P), options.initial_step);
+  std::vector<Rng> rngs(static_cast<size_t>(P), Rng(0));
   const bool one_fifth = options.schedule == StepSchedule::OneFifth;
   const double grow = std::exp(1.0 / 3.0), shrink = std::exp(-1.0 / 12.0);
   std::vector<double> per_ref(static_cast<size_t>(P) * static_cast<size_t>(R));
@@ -70,23 +72,20 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
     rec.evaluations = summary.evaluations;
     summary.history.push_back(rec);
   };
-  auto update_best = [&](const Params& p, double s) {
+  auto update_best = [&](const auto& p, double s) {
     if (s < best_score) {
       best_score = s;
       best = p;
     }
   };
 
-  engine.execute([&] {
-    parallel_indices(P, [&](int m) {
-      Rng rng(stream_key(seed, cell, static_cast<std::uint64_t>(m), 0));
-      Params& xm = x[static_cast<size_t>(m)];
-      for (int j = 0; j < d; ++j) xm[j] = rng.uniform(lo[j], hi[j]);
-      score[static_cast<size_t>(m)] = evaluator.score(xm, &per_ref[static_cast<size_t>(m) * static_cast<size_t>(R)]);
-    });
-  });
+  for (int m = 0; m < P; ++m) {
+    Rng rng(stream_key(seed, cell, static_cast<std::uint64_t>(m), 0));
+    for (int j = 0; j < d; ++j) x(j, m) = rng.uniform(lo[j], hi[j]);
+  }
+  engine.execute([&] { evaluator.score_batch(x, score.data(), per_ref.data()); });
   summary.evaluations = per_generation;
-  for (int m = 0; m < P; ++m) update_best(x[static_cast<size_t>(m)], score[static_cast<size_t>(m)]);
+  for (int m = 0; m < P; ++m) update_best(x.col(m), score[static_cast<size_t>(m)]);
   record(0.0, 0.0);
 
   summary.stop = FitStop::MaxGenerations;
@@ -107,34 +106,36 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
                                         planned > 1.0 ? std::min(1.0, (g - 1) / (planned - 1.0)) : 1.0);
     const double step = std::max(options.min_step, options.initial_step * decay);  // unless one_fifth
     const double temperature = options.initial_temperature * std::pow(options.cooling, g - 1);
-    engine.execute([&] {
-      parallel_indices(P, [&](int m) {
-        const size_t i = static_cast<size_t>(m);
-        Rng rng(stream_key(seed, cell, i, static_cast<std::uint64_t>(g)));
-        Params& t = trial[i];
-        const double sigma = one_fifth ? member_step[i] : step;
-        if (options.perturb_probability >= 1.0) {
-          for (int j = 0; j < d; ++j) t[j] = std::clamp(x[i][j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
-        } else {
-          t = x[i];
-          bool any = false;
-          for (int j = 0; j < d; ++j)
-            if (rng.uniform() < options.perturb_probability) {
-              t[j] = std::clamp(x[i][j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
-              any = true;
-            }
-          if (!any) {
-            const int j = std::min(d - 1, static_cast<int>(rng.uniform() * d));
-            t[j] = std::clamp(x[i][j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
+    for (int m = 0; m < P; ++m) {
+      const size_t i = static_cast<size_t>(m);
+      Rng& rng = rngs[i] = Rng(stream_key(seed, cell, i, static_cast<std::uint64_t>(g)));
+      const double sigma = one_fifth ? member_step[i] : step;
+      auto t = trial.col(m);
+      const auto xm = x.col(m);
+      if (options.perturb_probability >= 1.0) {
+        for (int j = 0; j < d; ++j) t[j] = std::clamp(xm[j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
+      } else {
+        t = xm;
+        bool any = false;
+        for (int j = 0; j < d; ++j)
+          if (rng.uniform() < options.perturb_probability) {
+            t[j] = std::clamp(xm[j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
+            any = true;
           }
+        if (!any) {
+          const int j = std::min(d - 1, static_cast<int>(rng.uniform() * d));
+          t[j] = std::clamp(xm[j] + sigma * width[j] * rng.normal(), lo[j], hi[j]);
         }
-        const double s = evaluator.score(t, &per_ref[i * static_cast<size_t>(R)]);
-        trial_score[i] = s;
-        bool keep = s < score[i];
-        if (!keep && metropolis && std::isfinite(s)) keep = rng.uniform() < std::exp(-(s - score[i]) / temperature);
-        accepted[i] = keep ? 1 : 0;
-      });
-    });
+      }
+    }
+    engine.execute([&] { evaluator.score_batch(trial, trial_score.data(), per_ref.data()); });
+    for (int m = 0; m < P; ++m) {
+      const size_t i = static_cast<size_t>(m);
+      const double s = trial_score[i];
+      bool keep = s < score[i];
+      if (!keep && metropolis && std::isfinite(s)) keep = rngs[i].uniform() < std::exp(-(s - score[i]) / temperature);
+      accepted[i] = keep ? 1 : 0;
+    }
     summary.evaluations += per_generation;
     int kept = 0;
     double step_sum = 0.0;
@@ -143,9 +144,9 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
       step_sum += member_step[i];
       if (one_fifth)
         member_step[i] = std::clamp(member_step[i] * (accepted[i] ? grow : shrink), options.min_step, options.initial_step);
-      update_best(trial[i], trial_score[i]);
+      update_best(trial.col(m), trial_score[i]);
       if (accepted[i]) {
-        x[i] = trial[i];
+        x.col(m) = trial.col(m);
         score[i] = trial_score[i];
         ++kept;
       }

@@ -39,6 +39,34 @@ double Evaluator::score(const Params& p, double* per_reference) {
   return total;
 }
 
+void Evaluator::score_batch(const Eigen::Ref<const Eigen::MatrixXd>& p, double* scores, double* per_reference) {
+  if (stop_ && stop_->load(std::memory_order_relaxed)) throw Stopped();
+  const int refs = objective_->num_references();
+  const int count = static_cast<int>(p.cols());
+  if (count == 0) return;
+  if (objective_->evaluation() == Evaluation::Batched) {
+    const int lanes = objective_->batch_lanes();
+    const int chunks = (count + lanes - 1) / lanes;
+    parallel_indices(chunks * refs, [&](int task) {
+      const int chunk = task / refs, r = task % refs;
+      const int first = chunk * lanes, n = std::min(lanes, count - first);
+      double out[kMaxBatchLanes];
+      objective_->evaluate_batch(local(), p.middleCols(first, n), r, out);
+      for (int l = 0; l < n; ++l) per_reference[static_cast<size_t>(first + l) * static_cast<size_t>(refs) + r] = out[l];
+    });
+  } else {
+    parallel_indices(count * refs, [&](int task) {
+      const int i = task / refs, r = task % refs;
+      per_reference[static_cast<size_t>(task)] = objective_->evaluate(local(), p.col(i), r);
+    });
+  }
+  for (int i = 0; i < count; ++i) {
+    double total = 0.0;
+    for (int r = 0; r < refs; ++r) total += per_reference[static_cast<size_t>(i) * static_cast<size_t>(refs) + r];
+    scores[i] = total;
+  }
+}
+
 std::vector<CellResult> run_cells(Engine& engine, const std::vector<Cell>& cells) {
   std::vector<CellResult> results(cells.size());
   engine.execute([&] {

@@ -75,6 +75,13 @@ class Evaluator {
   /// num_references()) and the sum is taken in reference order, so it is bit-identical for any
   /// thread count. Call from inside Engine::execute. Throws Stopped once a stop was requested.
   double score(const Params& p, double* per_reference);
+  /// Scores every column of `p` (dimension() rows): scores[i] = Σ_r d_r of column i, with d_r in
+  /// per_reference[i·R + r] (R = num_references(), so count·R entries). The evaluations run as
+  /// parallel tasks: batches of batch_lanes() vectors on one training motion when the objective is
+  /// batched, single evaluations otherwise (then each score is bit-identical to score()'s). Sums
+  /// are taken in reference order, so the result never depends on the thread count. Call from
+  /// inside Engine::execute. Throws Stopped once a stop was requested.
+  void score_batch(const Eigen::Ref<const Eigen::MatrixXd>& p, double* scores, double* per_reference);
   /// The calling thread's workspace.
   Objective::Workspace& local() { return workspaces_.local(); }
 

@@ -49,17 +49,41 @@ Reference reference_from_motion(const Chain& chain, Motion captured, const Eigen
   return ref;
 }
 
+std::string_view evaluation_name(Evaluation evaluation) {
+  return evaluation == Evaluation::Batched ? "batched" : "scalar";
+}
+
 Objective::Objective(FitProblem problem) : problem_(std::move(problem)) {
   if (const std::string e = problem_.validate(); !e.empty()) throw InputError("fit problem: " + e);
   model_ = make_synergy_model(problem_.model);
   model_->bounds(problem_.chain->num_dofs(), lower_, upper_);
   for (const Reference& ref : problem_.references) scoring_.push_back(scoring_options(problem_.controller, ref.captured));
+  if (problem_.evaluation == Evaluation::Batched) {
+    isa_ = default_simd_isa();  // SYNERGY_SIMD, checked
+    const auto optimiser = make_ik_optimiser(problem_.ik, problem_.ik_options);
+    if (!BatchScorer::supports(*optimiser, *model_)) {
+      batch_refusal_ = "optimiser " + problem_.ik + " with model " + problem_.model + " has no batched kernel";
+    } else {
+      try {
+        for (size_t r = 0; r < problem_.references.size(); ++r) {
+          const Reference& ref = problem_.references[r];
+          batch_prototypes_.emplace_back(*problem_.chain, ref.captured, ref.theta0, ref.task, *optimiser, *model_,
+                                         scoring_[r], isa_);
+        }
+      } catch (const InputError& e) {  // e.g. a task longer than the kernel takes: the scalar path
+        batch_prototypes_.clear();
+        batch_refusal_ = e.what();
+      }
+    }
+  }
 }
 
 Objective::Workspace::Workspace(const Objective& objective)
     : controller(objective.chain()),
       optimiser(make_ik_optimiser(objective.problem().ik, objective.problem().ik_options)),
-      clamped(objective.lower()) {}
+      clamped(objective.lower()),
+      batch(objective.batch_prototypes_),
+      batch_clamped(objective.dimension(), objective.batch_lanes()) {}
 
 std::vector<std::string> Objective::parameter_names() const { return model_->parameter_names(chain().num_dofs()); }
 
@@ -69,7 +93,7 @@ Params Objective::clamp(const Params& p) const {
   return c;
 }
 
-double Objective::evaluate(Workspace& ws, const Params& p, int reference) const {
+double Objective::evaluate(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& p, int reference) const {
   if (p.size() != lower_.size())
     throw InputError("objective: model " + model_->name() + " takes " + std::to_string(lower_.size()) +
                                 " parameters, got " + std::to_string(p.size()));
@@ -79,6 +103,19 @@ double Objective::evaluate(Workspace& ws, const Params& p, int reference) const 
   const Reference& ref = problem_.references[static_cast<size_t>(reference)];
   return score_against(ws.controller, ref.captured, ref.theta0, ref.task, *ws.optimiser, *model_, ws.clamped,
                        scoring_[static_cast<size_t>(reference)]);
+}
+
+void Objective::evaluate_batch(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& p, int reference,
+                               double* out) const {
+  if (evaluation() != Evaluation::Batched) throw std::logic_error("objective: evaluate_batch on a scalar objective");
+  if (p.rows() != lower_.size() || p.cols() > ws.batch_clamped.cols())
+    throw InputError("objective: a batch of " + std::to_string(p.cols()) + " vectors of " + std::to_string(p.rows()) +
+                     " parameters (model " + model_->name() + " takes " + std::to_string(lower_.size()) + ", at most " +
+                     std::to_string(ws.batch_clamped.cols()) + " per batch)");
+  const Eigen::Index n = p.cols();
+  // The clamp of evaluate(), column by column; BatchScorer gives +inf to a non-finite column.
+  for (Eigen::Index c = 0; c < n; ++c) ws.batch_clamped.col(c) = p.col(c).cwiseMax(lower_).cwiseMin(upper_);
+  ws.batch[static_cast<size_t>(reference)].score(ws.batch_clamped.leftCols(n), out);
 }
 
 double Objective::score(Workspace& ws, const Params& p) const {

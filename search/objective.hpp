@@ -4,14 +4,23 @@
 // scoring-mode synthesis of one training motion plus its distance (core::score_against).
 // Budgets are counted in evaluations. Parameters outside the model's bounds are clamped into them
 // first (the rule of core::clamp_parameters), so searchers may propose any finite vector.
+//
+// Two ways to evaluate (FitProblem::evaluation). Scalar: core::score_against, one vector at a time.
+// Batched: core::BatchScorer, K vectors per training motion in lockstep (one SIMD lane each), for
+// every gain x time model with a built-in optimiser; other models and optimisers fall back to the
+// scalar path (Objective::batch_refusal says why). A batched value equals the scalar one up to
+// rounding (core/batch_scorer.hpp), and is bit-identical for any batch, thread count and
+// instruction set, so a batched search is as deterministic as a scalar one, but not the same search.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include <synergy/core/batch_scorer.hpp>
 #include <synergy/core/chain.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/ik_optimiser.hpp>
@@ -27,6 +36,10 @@ struct Reference {
   Task task;
 };
 
+/// How an objective evaluates parameter vectors.
+enum class Evaluation { Scalar, Batched };
+std::string_view evaluation_name(Evaluation evaluation);  ///< "scalar", "batched"
+
 /// Everything a fit needs apart from the searcher: the arm, the model and optimiser by name, the
 /// controller options and the training motions. Each training motion is synthesised at its own
 /// captured rate (core scoring_options); controller.rate_hz is not used for scoring.
@@ -37,6 +50,8 @@ struct FitProblem {
   IkOptions ik_options;
   ControllerOptions controller;
   std::vector<Reference> references;
+  /// Batched where the model and optimiser allow it (the scalar path otherwise), or always scalar.
+  Evaluation evaluation = Evaluation::Scalar;
 
   /// Empty when valid, otherwise the first problem, naming the field (and reference) and value.
   std::string validate() const;
@@ -54,12 +69,15 @@ class Objective {
   /// Throws std::invalid_argument (message from FitProblem::validate) on a bad problem.
   explicit Objective(FitProblem problem);
 
-  /// Per-thread mutable state: a controller, an optimiser and a parameter buffer.
+  /// Per-thread mutable state: a controller, an optimiser and a parameter buffer; for batched
+  /// evaluation one BatchScorer per training motion and a block of clamped vectors.
   struct Workspace {
     explicit Workspace(const Objective& objective);
     Controller controller;
     std::unique_ptr<IkOptimiser> optimiser;
     Params clamped;
+    std::vector<BatchScorer> batch;
+    Eigen::MatrixXd batch_clamped;  ///< dimension × lanes
   };
 
   const FitProblem& problem() const { return problem_; }
@@ -71,11 +89,25 @@ class Objective {
   const Eigen::VectorXd& upper() const { return upper_; }
   std::vector<std::string> parameter_names() const;
 
+  /// How this objective evaluates: Batched only when the problem asked for it and the kernel
+  /// covers its model, optimiser and tasks.
+  Evaluation evaluation() const { return batch_prototypes_.empty() ? Evaluation::Scalar : Evaluation::Batched; }
+  /// Why a problem that asked for batched evaluation is evaluated by the scalar path (empty when
+  /// it is batched, or asked for scalar).
+  const std::string& batch_refusal() const { return batch_refusal_; }
+  /// Batched: the instruction set and its lanes per batch (Generic and 1 when scalar).
+  SimdIsa batch_isa() const { return isa_; }
+  int batch_lanes() const { return evaluation() == Evaluation::Batched ? simd_lanes(isa_) : 1; }
+
   /// p clamped into the bounds (allocates; not for the hot path).
   Params clamp(const Params& p) const;
   /// One evaluation: d(captured_r, synthesised) in metres for p clamped into the bounds; +inf on
   /// a numerical failure. Allocation-free after the workspace's first call.
-  double evaluate(Workspace& ws, const Params& p, int reference) const;
+  double evaluate(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& p, int reference) const;
+  /// Batched evaluation (evaluation() == Batched): the columns of `p` (dimension() rows, at most
+  /// batch_lanes() columns) against training motion `reference`, into out[0 .. cols−1], clamped as
+  /// evaluate() clamps. Allocation-free after the workspace's first call.
+  void evaluate_batch(Workspace& ws, const Eigen::Ref<const Eigen::MatrixXd>& p, int reference, double* out) const;
   /// Serial score: Σ_r evaluate(ws, p, r) in reference order (num_references() evaluations).
   double score(Workspace& ws, const Params& p) const;
 
@@ -84,6 +116,9 @@ class Objective {
   std::vector<ControllerOptions> scoring_;  ///< per reference: the controller at its captured rate
   std::unique_ptr<SynergyModel> model_;
   Eigen::VectorXd lower_, upper_;
+  SimdIsa isa_ = SimdIsa::Generic;
+  std::vector<BatchScorer> batch_prototypes_;  ///< one per reference when batched, copied per thread
+  std::string batch_refusal_;
 };
 
 }  // namespace synergy::search
