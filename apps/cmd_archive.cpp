@@ -49,6 +49,7 @@ void list(const ListArgs& a) {
                       {"best_distance_m", s.best_distance},
                       {"wall_time_s", s.wall_time_s},
                       {"evaluations", s.evaluations},
+                      {"evaluation", s.evaluation},
                       {"source", s.source}});
     }
     Json out;

@@ -248,6 +248,11 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
   if (!run.cpu.empty()) g.set_attr("cpu", run.cpu);
   g.set_attr("rank", static_cast<std::int64_t>(run.rank));
   g.set_attr("evaluation", run.evaluation);
+  if (run.evaluation == "batched") {
+    g.set_attr("simd_isa", run.simd_isa);
+    g.set_attr("batch_lanes", static_cast<std::int64_t>(run.batch_lanes));
+    g.set_attr("search_distance_m", run.search_distance);
+  }
   g.set_attr("warm_start", run.warm_start);
 
   const h5::Group cell = g.create_group("cell");
@@ -397,6 +402,13 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
   if (g.has_attr("cpu")) run.cpu = g.attr_string("cpu");
   if (g.has_attr("rank")) run.rank = to_int(g.attr_int("rank"), g, "rank");
   if (g.has_attr("evaluation")) run.evaluation = g.attr_string("evaluation");
+  if (run.evaluation != "scalar" && run.evaluation != "batched")
+    throw IoError(g.where("evaluation: '" + run.evaluation + "': must be scalar or batched"));
+  if (run.evaluation == "batched") {
+    run.simd_isa = g.attr_string("simd_isa");
+    run.batch_lanes = to_int(g.attr_int("batch_lanes"), g, "batch_lanes");
+    run.search_distance = g.attr_double("search_distance_m");
+  }
   if (g.has_attr("warm_start")) run.warm_start = g.attr_string("warm_start");
 
   const h5::Group ss = g.open_group("syntheses");
@@ -457,6 +469,7 @@ RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
   if (g.has_attr("host")) s.host = g.attr_string("host");
   if (g.has_attr("cpu")) s.cpu = g.attr_string("cpu");
   if (g.has_attr("rank")) s.rank = to_int(g.attr_int("rank"), g, "rank");
+  if (g.has_attr("evaluation")) s.evaluation = g.attr_string("evaluation");
   s.source = g.file_name();
   return s;
 }

@@ -40,6 +40,7 @@ struct RunSummary {
   Eigen::VectorXd best_parameters;
   std::string host, cpu;  ///< where it was computed (empty in format 1)
   int rank = -1;          ///< MPI rank, −1 outside MPI
+  std::string evaluation = "scalar";  ///< how the search evaluated ("scalar", "batched")
   std::string source;  ///< file it was read from
 };
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id);

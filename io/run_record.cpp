@@ -113,6 +113,11 @@ std::string validate(const RunRecord& run) {
     return where + "cell: " + std::to_string(run.cell.transfer.sources.size()) + " transfer sources but " +
            std::to_string(run.cell.transfer.weights.size()) + " weights";
   if (const std::string e = run.ik_options.validate(); !e.empty()) return where + "ik_options: " + e;
+  if (run.evaluation != "scalar" && run.evaluation != "batched")
+    return where + "evaluation '" + run.evaluation + "': must be scalar or batched";
+  if (run.evaluation == "batched" && (run.simd_isa.empty() || run.batch_lanes < 1 || run.batch_lanes > 64))
+    return where + "a batched run needs its instruction set and 1..64 lanes (simd_isa '" + run.simd_isa +
+           "', batch_lanes " + std::to_string(run.batch_lanes) + ")";
   if (const std::string e = run.controller.validate(); !e.empty()) return where + "controller: " + e;
   for (size_t i = 0; i < run.syntheses.size(); ++i) {
     const SynthesisRecord& s = run.syntheses[i];

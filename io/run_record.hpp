@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string_view>
@@ -129,7 +130,14 @@ struct RunRecord {
   std::string host;                   ///< host that computed it
   std::string cpu;                    ///< that host's CPU model (cpu_model()), empty when unknown
   int rank = -1;                      ///< MPI rank, −1 outside MPI
-  std::string evaluation = "scalar";  ///< how the search evaluated (scalar, or a batched path)
+  std::string evaluation = "scalar";  ///< how the search evaluated: "scalar" or "batched"
+  // A batched search (evaluation "batched"; written only then): the instruction set and lanes per
+  // batch that evaluated it, and the best score as the batched path computed it (the mean over
+  // training motions). best_distance is then the stored syntheses' mean, re-synthesised by the
+  // scalar path, which replay reproduces exactly; the two differ by rounding.
+  std::string simd_isa;                                               ///< "avx512", "avx2", "generic"
+  int batch_lanes = 0;                                                ///< vectors per batch
+  double search_distance = std::numeric_limits<double>::quiet_NaN();  ///< metres
   std::string warm_start;             ///< run id whose parameters seeded the search, empty if none
 
   std::vector<SynthesisRecord> syntheses;

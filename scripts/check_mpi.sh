@@ -98,7 +98,11 @@ echo "check_mpi: killed (exit $rc) with $committed runs committed"
 same "$work/single.h5" "$work/killed.h5" "killed, resumed on 3 ranks"
 
 echo "== 5. SIGTERM (a batch time limit): the ranks stop, --resume finishes"
-"${mpi[@]}" -np 2 "$synergy" sweep "$quick" --mpi --threads 1 --out "$work/term.h5" --quiet --budget 40000 \
+# The quick study with its fits run to the budget (no stability stop), so the sweep is still
+# running when the signal comes.
+sed "s|^root = .*|root = \"$root/datasets/synthetic_reaching\"|" "$quick" >"$work/term.toml"
+printf '\n[searcher.anneal]\nstable_window = 1000000\n' >>"$work/term.toml"
+"${mpi[@]}" -np 2 "$synergy" sweep "$work/term.toml" --mpi --threads 1 --out "$work/term.h5" --quiet --budget 100000 \
   >/dev/null 2>"$work/term.log" &
 pid=$!
 sleep 1.5
@@ -107,8 +111,8 @@ rc=0
 wait $pid || rc=$?
 [[ $rc -ne 0 ]] || fail "the terminated study exited 0"
 grep -q "finish with --resume" "$work/term.log" || { cat "$work/term.log" >&2; fail "no resume hint after SIGTERM"; }
-"$synergy" sweep "$quick" --out "$work/term_ref.h5" --quiet --budget 40000 >/dev/null
-"${mpi[@]}" -np 2 "$synergy" sweep "$quick" --mpi --threads 1 --out "$work/term.h5" --quiet --budget 40000 \
+"$synergy" sweep "$work/term.toml" --out "$work/term_ref.h5" --quiet --budget 100000 >/dev/null
+"${mpi[@]}" -np 2 "$synergy" sweep "$work/term.toml" --mpi --threads 1 --out "$work/term.h5" --quiet --budget 100000 \
   --resume >/dev/null
 same "$work/term_ref.h5" "$work/term.h5" "stopped by SIGTERM, resumed"
 

@@ -417,6 +417,12 @@ StudyConfig read_study(const std::string& path, const std::string& data_root) {
   return parse_study(io::read_text_file(path, 1u << 20), path, data_root);
 }
 
+StudyConfig parse_recorded_study(const std::string& text, const std::string& file) {
+  StudyConfig c = parse_study(text, file);
+  if (!toml::parse(text, file)["fit"]["evaluation"]) c.evaluation = search::Evaluation::Scalar;
+  return c;
+}
+
 std::string StudyConfig::resolved_toml() const {
   std::ostringstream o;
   const auto list = [](const auto& v) {
@@ -446,7 +452,7 @@ std::string StudyConfig::resolved_toml() const {
       << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n\n";
   }
   o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
-    << "\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
+    << "\nevaluation = \"" << search::evaluation_name(evaluation) << "\"\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
     << "\nseeds = " << list(seeds) << "\n";
   if (!generalise.empty()) {
     o << "\n[generalise]\nschemes = [";

@@ -19,6 +19,7 @@
 #include <synergy/core/motion.hpp>
 #include <synergy/core/options.hpp>
 #include <synergy/prep/retarget.hpp>
+#include <synergy/search/objective.hpp>
 
 namespace synergy::study {
 
@@ -83,6 +84,8 @@ struct StudyConfig {
   std::vector<std::uint64_t> seeds{1};
   std::int64_t budget = 3000;  ///< evaluations per fit
   int population = 0;          ///< 0 = the searcher's default
+  /// How the fits evaluate: batched (SIMD lanes, where the model and optimiser allow) or scalar.
+  search::Evaluation evaluation = search::Evaluation::Batched;
   SearcherOptionMap searcher_options;
   /// [generalise] schemes; empty = a plain sweep. A generalisation study fits per motion.
   std::vector<TransferScheme> generalise;
@@ -135,6 +138,11 @@ void describe_options(V& v, O& c) {
                        Range::closed(1, 1e9)});
   v.integer(c.population, {"population", "", "population size of every searcher (0: each searcher's own option)",
                            Range::closed(0, 100000)});
+  static constexpr const char* evaluations[] = {"scalar", "batched"};
+  v.choice(c.evaluation, {"evaluation", "",
+                          "batched: several parameter vectors per SIMD batch where the model and optimiser allow "
+                          "(same values up to rounding, several times faster); scalar: one at a time"},
+           evaluations);
 }
 
 /// One point of a study's sweep axes ([sweep] models × ik × searchers × seeds): what a cell fits
@@ -159,5 +167,9 @@ void for_each_point(const StudyConfig& study, F&& f) {
 /// empty) replaces the file's [data] root. Throws IoError "file:line: key: problem".
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root = "");
 StudyConfig read_study(const std::string& path, const std::string& data_root = "");
+/// A configuration an archive recorded (its resolved_toml()): parse_study, except that a key the
+/// program that wrote it did not have yet takes the value that program used, not today's default
+/// ([fit] evaluation: archives written before it existed were evaluated by the scalar path).
+StudyConfig parse_recorded_study(const std::string& text, const std::string& file);
 
 }  // namespace synergy::study

@@ -214,8 +214,9 @@ io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, con
   io::RunRecord r;
   try {
     const TrainingGroup& g = *job.test;
-    const search::FitProblem problem = study_fit_problem(study, g, job.model, job.ik);
-    const search::Objective objective(problem);  // validates the problem
+    search::FitProblem problem = study_fit_problem(study, g, job.model, job.ik);
+    problem.evaluation = search::Evaluation::Scalar;  // nothing is searched: the syntheses score it
+    const search::Objective objective(problem);       // validates the problem
     if (parameters.size() != objective.dimension())
       throw InputError("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +
                                   " parameters, model " + job.model + " on this chain needs " +

@@ -81,7 +81,7 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
 
 io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
                               const search::FitProblem& problem, const search::FitSummary& s,
-                              const std::vector<std::string>& motion_ids) {
+                              const std::vector<std::string>& motion_ids, const search::Objective* searched) {
   if (motion_ids.size() != problem.references.size())
     throw std::logic_error("make_run_record: one motion id per training motion is needed");
   io::RunRecord r;
@@ -132,6 +132,17 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
     sr.final_error = ss.final_error;
     r.syntheses.push_back(std::move(sr));
   }
+  if (searched && searched->evaluation() == search::Evaluation::Batched) {
+    // The search saw batched values; what the archive calls the run's distance is what replay
+    // recomputes, the scalar syntheses' mean (equal up to rounding, core/batch_scorer.hpp).
+    r.evaluation = "batched";
+    r.simd_isa = std::string(simd_isa_name(searched->batch_isa()));
+    r.batch_lanes = searched->batch_lanes();
+    r.search_distance = s.best_distance;
+    double total = 0.0;
+    for (const io::SynthesisRecord& sr : r.syntheses) total += sr.distance;
+    r.best_distance = total / static_cast<double>(r.syntheses.size());
+  }
   return r;
 }
 
@@ -143,6 +154,7 @@ search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGro
   problem.ik = ik;
   problem.ik_options = study.ik;
   problem.controller = study.controller;
+  problem.evaluation = study.evaluation;
   for (const TrainingMotion& m : group.motions) problem.references.push_back({m.captured, m.theta0, m.task});
   return problem;
 }
@@ -174,7 +186,7 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
     search::Evaluator evaluator(objective, engine.stop_flag());
     auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
     const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
-    r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids);
+    r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids, &objective);
   } catch (const search::Stopped&) {
     throw;  // a stop is not a failed run: nothing is recorded, --resume redoes the cell
   } catch (const std::exception& e) {
@@ -190,7 +202,7 @@ void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
   if (recorded == current) return;
   StudyConfig previous;
   try {
-    previous = parse_study(recorded, study.output + " (its recorded configuration)");
+    previous = parse_recorded_study(recorded, study.output + " (its recorded configuration)");
   } catch (const std::exception& e) {
     throw io::IoError(study.output + ": cannot compare this study's settings with those the archive recorded (" +
                       e.what() + "); resume it with the program that started it, or write a new archive with --out");

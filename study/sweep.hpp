@@ -41,10 +41,12 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
 std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, const SearcherOptionMap& options);
 
 /// The archive record of a finished fit: its summary, and the best parameters replayed on every
-/// training motion (stored beside the captured motion, whose id is `motion_ids[r]`).
+/// training motion (stored beside the captured motion, whose id is `motion_ids[r]`). `searched`
+/// is the objective the search used: when it was batched, the record says so (instruction set,
+/// lanes, the search's own best value) and its best_distance is the scalar syntheses' mean.
 io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
                               const search::FitProblem& problem, const search::FitSummary& summary,
-                              const std::vector<std::string>& motion_ids);
+                              const std::vector<std::string>& motion_ids, const search::Objective* searched = nullptr);
 
 /// The fitting problem of `group` under the study's optimiser and controller options.
 search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,

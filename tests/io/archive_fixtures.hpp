@@ -195,6 +195,12 @@ inline void expect_same_run(const io::RunRecord& a, const io::RunRecord& b) {
   EXPECT_EQ(a.host, b.host);
   EXPECT_EQ(a.rank, b.rank);
   EXPECT_EQ(a.evaluation, b.evaluation);
+  EXPECT_EQ(a.simd_isa, b.simd_isa);
+  EXPECT_EQ(a.batch_lanes, b.batch_lanes);
+  EXPECT_EQ(std::isnan(a.search_distance), std::isnan(b.search_distance));
+  if (!std::isnan(a.search_distance)) {
+    EXPECT_EQ(a.search_distance, b.search_distance);
+  }
   EXPECT_EQ(a.warm_start, b.warm_start);
   EXPECT_EQ(a.controller.reach_tolerance, b.controller.reach_tolerance);
   EXPECT_EQ(a.controller.clamp_limits, b.controller.clamp_limits);
