@@ -43,6 +43,7 @@ struct FitArgs {
   int threads = 0;
   std::int64_t budget = 20000;
   int population = 0;
+  std::string evaluation = "batched";
   bool json = false;
   std::string archive;
   std::string command;  // the command line, for provenance
@@ -78,6 +79,7 @@ study::FitRequest fit_request(const FitArgs& a) {
   r.seed = a.seed;
   r.budget = a.budget;
   r.population = a.population;
+  r.evaluation = a.evaluation == "scalar" ? search::Evaluation::Scalar : search::Evaluation::Batched;
   if (!a.chain.chain_file.empty() || !a.chain.lengths.empty())
     r.chain = std::make_shared<const Chain>(a.chain.build());
   for (const std::string& t : a.targets) {
@@ -191,6 +193,11 @@ void add_fit_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--population", a->population, "Population size (0 = the searcher's default)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--evaluation", a->evaluation,
+                  "batched: several parameter vectors per SIMD batch where the model and optimiser allow; scalar: "
+                  "one at a time (same values up to rounding)")
+      ->check(CLI::IsMember({"batched", "scalar"}))
+      ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print a JSON summary (SI units)");
   cmd->add_option("--archive", a->archive,
                   "Also store the run in this HDF5 archive (created or extended; see docs/archive.md)");

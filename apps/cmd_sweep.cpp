@@ -30,6 +30,7 @@ struct SweepArgs {
   std::string data_root;
   int threads = 0;
   std::int64_t budget = 0;
+  std::string evaluation;
   int limit = 0;
   std::vector<std::uint64_t> seeds;
   bool resume = false;
@@ -171,12 +172,15 @@ void run(const SweepArgs& a) {
   study::StudyConfig study = study::read_study(a.study, a.data_root);
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
+  if (!a.evaluation.empty())
+    study.evaluation = a.evaluation == "scalar" ? search::Evaluation::Scalar : search::Evaluation::Batched;
   if (!a.seeds.empty()) study.seeds = a.seeds;
   if (a.limit > 0)
     for (study::MotionSource& s : study.sources) s.select.limit = a.limit;
   // Overrides are recorded with the configuration (study::StudyConfig::overrides).
   std::string overrides;
   if (a.budget > 0) overrides += " --budget " + std::to_string(a.budget);
+  if (!a.evaluation.empty()) overrides += " --evaluation " + a.evaluation;
   if (a.limit > 0) overrides += " --limit " + std::to_string(a.limit);
   if (!a.seeds.empty()) {
     overrides += " --seeds ";
@@ -261,6 +265,9 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to (overrides [data] root)");
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
   cmd->add_option("--budget", args->budget, "Evaluations per fit (overrides [fit] budget)")->check(CLI::Range(1, 1000000000));
+  cmd->add_option("--evaluation", args->evaluation,
+                  "batched or scalar (overrides [fit] evaluation; batched: several parameter vectors per SIMD batch)")
+      ->check(CLI::IsMember({"batched", "scalar"}));
   cmd->add_option("--limit", args->limit,
                   "Keep the first N motions of every source (overrides each source's limit; for quick looks)")
       ->check(CLI::Range(1, 1000000));

@@ -62,6 +62,7 @@ StudyConfig fit_study(const FitRequest& a) {
   c.searcher_options = a.searcher_options;
   c.budget = a.budget;
   c.population = a.population;
+  c.evaluation = a.evaluation;
   c.ik = a.ik_options;
   c.arm_defaults.right = !a.left_arm;
   c.fixed_chain = a.chain;

@@ -41,6 +41,7 @@ struct FitRequest {
   std::uint64_t seed = 1;
   std::int64_t budget = 20000;  ///< evaluations per training motion
   int population = 0;           ///< 0 = the searcher's default
+  search::Evaluation evaluation = search::Evaluation::Batched;  ///< as a study's [fit] evaluation
   std::string archive;          ///< also store the run here (created or extended); empty = none
   std::string command;          ///< how the fit was asked for, for provenance
 };

@@ -145,6 +145,10 @@ py::dict run_dict(const io::RunRecord& r) {
   d["evaluations"] = r.evaluations;
   d["seconds"] = r.wall_time_s;
   d["host"] = r.host;
+  d["evaluation"] = r.evaluation;
+  d["simd_isa"] = r.simd_isa;
+  d["batch_lanes"] = r.batch_lanes;
+  d["search_distance"] = r.search_distance;
   d["extra"] = r.cell.extra;
   d["history"] = history_dict(r.history);
   py::list syntheses;
@@ -340,8 +344,8 @@ void bind_study(py::module_& m) {
       "_fit",
       [](const std::vector<std::string>& files, const std::vector<std::shared_ptr<Motion>>& loaded,
          const std::string& model, const std::string& ik, const py::object& ik_options, const std::string& searcher,
-         const py::object& searcher_options, std::uint64_t seed, std::int64_t budget, int population, int threads,
-         const py::object& chain, const py::object& targets, const py::object& theta0, bool left,
+         const py::object& searcher_options, std::uint64_t seed, std::int64_t budget, int population,
+         const std::string& evaluation, int threads, const py::object& chain, const py::object& targets, const py::object& theta0, bool left,
          const std::vector<std::string>& subjects, const std::vector<int>& tasks, const std::vector<int>& repetitions,
          const std::vector<int>& motion_ids, const std::vector<std::string>& kinds,
          const std::vector<std::string>& to, int limit, const std::string& archive, const py::object& progress) {
@@ -364,6 +368,9 @@ void bind_study(py::module_& m) {
         r.seed = seed;
         r.budget = budget;
         r.population = population;
+        if (evaluation != "batched" && evaluation != "scalar")
+          throw InputError("evaluation: '" + evaluation + "': must be batched or scalar");
+        r.evaluation = evaluation == "scalar" ? search::Evaluation::Scalar : search::Evaluation::Batched;
         if (!chain.is_none()) r.chain = std::make_shared<const Chain>(chain.cast<const Chain&>());
         if (!targets.is_none()) r.targets = targets_from(targets);
         if (!theta0.is_none()) {
@@ -408,7 +415,7 @@ void bind_study(py::module_& m) {
       },
       py::arg("files"), py::arg("loaded"), py::arg("model"), py::arg("ik"), py::arg("ik_options"),
       py::arg("searcher"), py::arg("searcher_options"), py::arg("seed"), py::arg("budget"), py::arg("population"),
-      py::arg("threads"), py::arg("chain"), py::arg("targets"), py::arg("theta0"), py::arg("left"),
+      py::arg("evaluation"), py::arg("threads"), py::arg("chain"), py::arg("targets"), py::arg("theta0"), py::arg("left"),
       py::arg("subjects"), py::arg("tasks"), py::arg("repetitions"), py::arg("motion_ids"), py::arg("kinds"),
       py::arg("to"), py::arg("limit"), py::arg("archive"), py::arg("progress"),
       "The compiled fit behind synergy.fit (use that).");

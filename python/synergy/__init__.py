@@ -108,6 +108,12 @@ class FitResult:
     history_arrays: dict = field(repr=False)
     archive: str = ""
     pagmo_seed: int = -1
+    #: how the search evaluated: "batched" (then ``simd_isa``, ``batch_lanes`` and the search's own
+    #: best mean distance ``search_distance`` are set; ``distance`` is the scalar re-synthesis) or "scalar"
+    evaluation: str = "scalar"
+    simd_isa: str = ""
+    batch_lanes: int = 0
+    search_distance: float = float("nan")
 
     @property
     def score(self) -> float:
@@ -134,6 +140,7 @@ def fit(
     seed: int = 1,
     threads: int = 0,
     population: int = 0,
+    evaluation: str = "batched",
     searcher_options: Optional[Mapping[str, Any]] = None,
     ik_options: Optional[Mapping[str, Any]] = None,
     chain: Optional[Chain] = None,
@@ -157,6 +164,8 @@ def fit(
     reads, with the HuG-MP selection ``subject``, ``task``, ``repetition``, ``motion_id``, ``kind``,
     ``to``, ``limit``) and/or loaded :class:`Motion` objects. ``budget`` is in evaluations per
     training motion; ``threads=0`` uses every core; ``archive`` also stores the run there.
+    ``evaluation="batched"`` scores several parameter vectors per SIMD batch where the model and
+    optimiser allow (the same values up to rounding); ``"scalar"`` one at a time.
     ``progress`` is called about twice a second with a dict (done, total, seconds, …)."""
     items = [motions] if isinstance(motions, (str, os.PathLike, Motion)) else list(motions)
     files = [os.fspath(m) for m in items if not isinstance(m, Motion)]
@@ -168,7 +177,7 @@ def fit(
     d = _synergy._fit(
         files, loaded, model, ik, None if ik_options is None else dict(ik_options), searcher,
         None if searcher_options is None else dict(searcher_options), int(seed), int(budget), int(population),
-        int(threads), chain, None if targets is None else np.asarray(targets, dtype=float),
+        str(evaluation), int(threads), chain, None if targets is None else np.asarray(targets, dtype=float),
         None if theta0 is None else [float(x) for x in theta0], bool(left), _list(subject), _list(task),
         _list(repetition), _list(motion_id), _list(kind), [str(x) for x in _list(to)], int(limit),
         "" if archive is None else os.fspath(archive), progress)
@@ -179,7 +188,9 @@ def fit(
         generations=max(len(history["generation"]) - 1, 0), seconds=d["seconds"], stop=d["stop_reason"],
         message=d["message"], seed=int(seed), threads=d["threads"], chain=d["chain"],
         motion_ids=d["motion_ids"], captured=d["captured"], synthesized=[s["motion"] for s in d["syntheses"]],
-        history_arrays=history, archive=d["archive"], pagmo_seed=int(d["extra"].get("pagmo_seed", -1)))
+        history_arrays=history, archive=d["archive"], pagmo_seed=int(d["extra"].get("pagmo_seed", -1)),
+        evaluation=d["evaluation"], simd_isa=d["simd_isa"], batch_lanes=int(d["batch_lanes"]),
+        search_distance=float(d["search_distance"]))
 
 
 @dataclass

@@ -113,6 +113,7 @@ def _fit(
     seed: int,
     budget: int,
     population: int,
+    evaluation: str,
     threads: int,
     chain: Optional[Chain],
     targets: Optional[npt.ArrayLike],
