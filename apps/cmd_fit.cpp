@@ -136,6 +136,12 @@ void run(const FitArgs& a) {
     j["seed"] = a.seed;
     j["pagmo_seed"] = pagmo_seed;
     j["threads"] = threads;
+    j["evaluation"] = r.evaluation;
+    if (r.evaluation == "batched") {
+      j["simd_isa"] = r.simd_isa;
+      j["batch_lanes"] = r.batch_lanes;
+      j["search_distance_m"] = r.search_distance;
+    }
     j["stop"] = r.stop_reason;
     j["message"] = r.message;
     j["initial_best_m"] = r.history.empty() ? r.best_distance : r.history.front().best / static_cast<double>(n);
@@ -151,6 +157,9 @@ void run(const FitArgs& a) {
               r.best_distance * 100.0, n, static_cast<long long>(r.evaluations),
               static_cast<long long>(a.budget * static_cast<std::int64_t>(n)), generations, r.wall_time_s,
               r.stop_reason.c_str());
+  if (r.evaluation == "batched")
+    std::printf("evaluated in batches of %d (%s); the search's own best %.4f cm\n", r.batch_lanes, r.simd_isa.c_str(),
+                r.search_distance * 100.0);
   if (pagmo_seed >= 0) std::printf("pagmo seed %lld (%s)\n", pagmo_seed, r.message.c_str());
   if (!archive.empty()) std::printf("archived as run %s in %s\n", r.run_id.c_str(), archive.c_str());
   std::printf("parameters:");

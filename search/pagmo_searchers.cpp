@@ -14,8 +14,11 @@
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/de.hpp>
+#include <pagmo/algorithms/gaco.hpp>
+#include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/algorithms/simulated_annealing.hpp>
 #include <pagmo/algorithms/xnes.hpp>
+#include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
@@ -53,11 +56,38 @@ struct Bookkeeping {
       best_x = evaluator->objective().clamp(x);
       ++group_improved;
     }
+    return tally(s);
+  }
+  /// The bookkeeping of one scored candidate; what pagmo is given (a failure as the largest double).
+  double tally(double s) {
     group_sum += s;
     group_worst = std::max(group_worst, s);
     if (++in_group == generation_size) flush();
     return std::isfinite(s) ? s : std::numeric_limits<double>::max();
   }
+  /// pagmo's batch fitness: `dvs` holds the candidates one after the other; one score_batch call.
+  pagmo::vector_double evaluate_batch(const pagmo::vector_double& dvs) {
+    const Eigen::Index d = x.size();
+    const auto n = static_cast<Eigen::Index>(dvs.size()) / d;
+    if (calls + n > max_calls) throw std::logic_error("pagmo exceeded its evaluation budget");
+    const Eigen::Map<const Eigen::MatrixXd> candidates(dvs.data(), d, n);
+    batch_scores.resize(static_cast<size_t>(n));
+    batch_per_reference.resize(static_cast<size_t>(n) * static_cast<size_t>(references));
+    evaluator->score_batch(candidates, batch_scores.data(), batch_per_reference.data());
+    pagmo::vector_double out(static_cast<size_t>(n));
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const double s = batch_scores[static_cast<size_t>(c)];
+      ++calls;
+      if (s < best) {
+        best = s;
+        best_x = evaluator->objective().clamp(candidates.col(c));
+        ++group_improved;
+      }
+      out[static_cast<size_t>(c)] = tally(s);
+    }
+    return out;
+  }
+  std::vector<double> batch_scores, batch_per_reference;
   void flush() {
     if (in_group == 0) return;
     GenerationRecord r;
@@ -87,6 +117,14 @@ struct PagmoProblem {
   std::string get_name() const { return "synergy fit"; }
 };
 
+/// The batch fitness evaluator pso_gen and gaco are given: the problem's own bookkeeping, batched.
+struct BatchFitness {
+  pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
+    return p.extract<PagmoProblem>()->book->evaluate_batch(dvs);
+  }
+  std::string get_name() const { return "synergy batch fitness"; }
+};
+
 }  // namespace
 
 std::string_view pagmo_kind_name(PagmoKind kind) {
@@ -95,6 +133,8 @@ std::string_view pagmo_kind_name(PagmoKind kind) {
     case PagmoKind::De: return "de";
     case PagmoKind::Xnes: return "xnes";
     case PagmoKind::SimulatedAnnealing: return "pagmo_sa";
+    case PagmoKind::PsoGen: return "pso_gen";
+    case PagmoKind::Gaco: return "gaco";
   }
   return "unknown";
 }
@@ -111,6 +151,8 @@ std::vector<std::string> pagmo_option_names(PagmoKind kind) {
     case PagmoKind::Xnes: return {"population", "sigma0", "restarts"};
     case PagmoKind::De: return {"population", "de_f", "de_cr"};
     case PagmoKind::SimulatedAnnealing: return {"sa_t_start", "sa_t_final", "sa_temperature_steps", "sa_start_range"};
+    case PagmoKind::PsoGen:
+    case PagmoKind::Gaco: return {"population"};
   }
   return {};
 }
@@ -167,6 +209,20 @@ FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const Search
       case PagmoKind::De: return pagmo::algorithm(pagmo::de(gens, options_.de_f, options_.de_cr, 2u, tol, tol, seed));
       case PagmoKind::Xnes:
         return pagmo::algorithm(pagmo::xnes(gens, -1, -1, -1, options_.sigma0, tol, tol, false, true, seed));
+      case PagmoKind::PsoGen: {
+        pagmo::pso_gen pso(gens, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, false, seed);
+        pso.set_bfe(pagmo::bfe(BatchFitness{}));
+        return pagmo::algorithm(pso);
+      }
+      case PagmoKind::Gaco: {
+        // The kernel (solutions kept) cannot exceed the population; the stopping rules on
+        // generations without improvement are pushed past any budget, which decides instead.
+        const unsigned ker = static_cast<unsigned>(std::min(pop, 63));
+        pagmo::gaco aco(gens, ker, 1.0, 0.0, 0.01, 1u, 7u, std::numeric_limits<unsigned>::max(),
+                        std::numeric_limits<unsigned>::max(), 0.0, false, seed);
+        aco.set_bfe(pagmo::bfe(BatchFitness{}));
+        return pagmo::algorithm(aco);
+      }
       case PagmoKind::SimulatedAnnealing:
         break;
     }
@@ -180,6 +236,7 @@ FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const Search
   summary.seed = settings.seed;
   summary.pagmo_seed = pagmo_seed;
   const bool restarting = options_.restarts && (kind_ == PagmoKind::Cmaes || kind_ == PagmoKind::Xnes);
+  const bool batched = kind_ == PagmoKind::PsoGen || kind_ == PagmoKind::Gaco;  // a batch fitness
   int restarts = 0;
   bool converged = false;
   std::string algorithm_name;
@@ -192,8 +249,10 @@ FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const Search
       algorithm_name = algo.get_name();
       book->generation_size = sa ? book->generation_size : size;
       const std::int64_t before = book->calls;
-      pagmo::population population(pagmo::problem(PagmoProblem{book}), static_cast<pagmo::population::size_type>(size),
-                                   seed);
+      const auto members = static_cast<pagmo::population::size_type>(size);
+      pagmo::population population = batched ? pagmo::population(pagmo::problem(PagmoProblem{book}),
+                                                                  pagmo::bfe(BatchFitness{}), members, seed)
+                                             : pagmo::population(pagmo::problem(PagmoProblem{book}), members, seed);
       book->flush();  // the initial population is one generation of the history
       population = algo.evolve(population);
       book->flush();

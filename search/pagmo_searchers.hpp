@@ -1,7 +1,10 @@
 // pagmo2's single-objective algorithms behind the Searcher interface: CMA-ES ("cmaes"),
-// differential evolution ("de"), exponential natural evolution strategies ("xnes") and Corana's
-// simulated annealing ("pagmo_sa"). pagmo evaluates one candidate at a time, so each fitness call
-// spreads its training motions over the engine (Evaluator::score). pagmo draws its own random
+// differential evolution ("de"), exponential natural evolution strategies ("xnes"), Corana's
+// simulated annealing ("pagmo_sa"), generational particle swarm ("pso_gen") and extended ant
+// colony optimisation ("gaco"). The first four evaluate one candidate at a time, so each fitness
+// call spreads its training motions over the engine (Evaluator::score). pso_gen and gaco take a
+// batch fitness evaluator (pagmo::bfe): a whole generation goes to Evaluator::score_batch at once,
+// batched in SIMD lanes when the objective is. pagmo draws its own random
 // numbers from a seed derived from (seed, cell); the summary records it (pagmo_seed). The
 // generation count is chosen so that the evaluations never exceed the budget; the history is our
 // own bookkeeping of each generation's candidates. CMA-ES and xNES converge early on this
@@ -17,11 +20,11 @@
 
 namespace synergy::search {
 
-enum class PagmoKind { Cmaes, De, Xnes, SimulatedAnnealing };
+enum class PagmoKind { Cmaes, De, Xnes, SimulatedAnnealing, PsoGen, Gaco };
 std::string_view pagmo_kind_name(PagmoKind kind);
 
 struct PagmoOptions {
-  int population = 16;         ///< candidates per generation (CMA-ES λ, DE NP, xNES λ); SA uses 1
+  int population = 16;         ///< candidates per generation (CMA-ES λ, DE NP, xNES λ, particles, ants); SA uses 1
   double sigma0 = 0.3;         ///< CMA-ES / xNES initial step, as a fraction of the bound widths
   double de_f = 0.8;           ///< DE weight F
   double de_cr = 0.9;          ///< DE crossover probability CR
@@ -40,7 +43,7 @@ struct PagmoOptions {
 template <class V, class O>
   requires std::same_as<std::remove_const_t<O>, PagmoOptions>
 void describe_options(V& v, O& o) {
-  v.integer(o.population, {"population", "", "candidates per generation (CMA-ES λ, DE NP, xNES λ)",
+  v.integer(o.population, {"population", "", "candidates per generation (CMA-ES λ, DE NP, xNES λ, particles, ants)",
                            Range::closed(5, 100000)});
   v.real(o.sigma0, {"sigma0", "1", "initial step as a fraction of the bound widths", Range::open_closed(0, 1)});
   v.real(o.de_f, {"de_f", "1", "DE weight F", Range::open_closed(0, 1)});

@@ -24,7 +24,9 @@ FactoryRegistry<SearcherEntry>& registry() {
         {PagmoKind::Cmaes, "pagmo2's CMA-ES with IPOP restarts"},
         {PagmoKind::De, "pagmo2's differential evolution"},
         {PagmoKind::Xnes, "pagmo2's exponential natural evolution strategies with IPOP restarts"},
-        {PagmoKind::SimulatedAnnealing, "pagmo2's simulated annealing (Corana)"}};
+        {PagmoKind::SimulatedAnnealing, "pagmo2's simulated annealing (Corana)"},
+        {PagmoKind::PsoGen, "pagmo2's generational particle swarm, a generation per batch fitness call"},
+        {PagmoKind::Gaco, "pagmo2's extended ant colony optimisation, a generation per batch fitness call"}};
     for (const auto& [k, summary] : pagmo)
       r.add(std::string(pagmo_kind_name(k)),
             searcher_entry<PagmoOptions>(

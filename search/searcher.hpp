@@ -3,6 +3,7 @@
 //   "anneal"    the paper's population meta-heuristic (search/annealer.hpp)
 //   "cmaes"     pagmo2's CMA-ES            "de"        pagmo2's differential evolution
 //   "xnes"      pagmo2's exponential NES   "pagmo_sa"  pagmo2's simulated annealing (Corana)
+//   "pso_gen"   pagmo2's particle swarm    "gaco"      pagmo2's ant colony (both batch-evaluated)
 // Users subclass Searcher and register a factory; studies and archives then name it as a string.
 #pragma once
 

@@ -129,7 +129,8 @@ TEST(Searcher, EveryRegisteredSearcherRunsWithinItsBudget) {
       EXPECT_EQ(s.history.back().best, s.best_score);
       EXPECT_LT(s.best_score, s.history.front().mean) << "no progress over the initial candidates";
     }
-    const bool pagmo = name == "cmaes" || name == "de" || name == "xnes" || name == "pagmo_sa";
+    const bool pagmo = name == "cmaes" || name == "de" || name == "xnes" || name == "pagmo_sa" ||
+                       name == "pso_gen" || name == "gaco";
     EXPECT_EQ(s.pagmo_seed >= 0, pagmo);
   }
 }
