@@ -582,5 +582,33 @@ TEST(ArchiveCluster, RunBytesFromAnotherRankAreCheckedThenCommitted) {
   EXPECT_EQ(s.rank, 3);
 }
 
+TEST(ArchiveRun, ABatchedRunKeepsHowItWasEvaluatedAndABadValueIsRefused) {
+  synergy::testing::TempDir dir("batched");
+  RunRecord run = synergy::testing::real_run("SC.JT.anneal.m0.s1", 0, 60, 2);
+  run.evaluation = "batched";
+  run.simd_isa = "avx2";
+  run.batch_lanes = 4;
+  run.search_distance = run.best_distance + 1e-12;
+  const std::string archive = dir.file("a.h5");
+  {
+    ArchiveWriterOptions o;
+    o.commit = synergy::testing::no_sync();
+    ArchiveWriter w(archive, current_provenance(), o);
+    w.add_motion({"captured-0", synergy::testing::captured_motion(0, 60)});
+    w.submit(run);
+    w.finish();
+  }
+  const ArchiveReader reader(archive);
+  synergy::testing::expect_same_run(reader.run(run.run_id), run);
+  EXPECT_EQ(reader.summary(run.run_id).evaluation, "batched");
+  // A batched run without its instruction set, or an evaluation nobody knows, is not written.
+  RunRecord bad = run;
+  bad.simd_isa.clear();
+  EXPECT_NE(validate(bad).find("instruction set"), std::string::npos) << validate(bad);
+  bad = run;
+  bad.evaluation = "quantum";
+  EXPECT_NE(validate(bad).find("evaluation 'quantum'"), std::string::npos) << validate(bad);
+}
+
 }  // namespace
 }  // namespace synergy::io

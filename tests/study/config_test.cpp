@@ -65,6 +65,23 @@ TEST_F(StudyDir, MinimalStudyTakesDocumentedDefaults) {
   EXPECT_EQ(again.sources[0].path, c.sources[0].path);
   EXPECT_EQ(again.models, c.models);
   EXPECT_EQ(again.budget, c.budget);
+  EXPECT_EQ(again.evaluation, search::Evaluation::Batched);
+}
+
+TEST_F(StudyDir, ARecordedConfigurationWithoutTheEvaluationKeyWasEvaluatedByTheScalarPath) {
+  const StudyConfig c = read_study(write("s.toml", kMinimal));
+  const std::string recorded = c.resolved_toml();
+  EXPECT_EQ(parse_recorded_study(recorded, "now.toml").evaluation, search::Evaluation::Batched);
+  // What an archive written before [fit] evaluation existed recorded: the same text without it.
+  const std::string line = "evaluation = \"batched\"\n";
+  const size_t at = recorded.find(line);
+  ASSERT_NE(at, std::string::npos) << recorded;
+  const std::string before = recorded.substr(0, at) + recorded.substr(at + line.size());
+  EXPECT_EQ(parse_study(before, "old.toml").evaluation, search::Evaluation::Batched);  // today's default
+  EXPECT_EQ(parse_recorded_study(before, "old.toml").evaluation, search::Evaluation::Scalar);
+  // So resuming such an archive under today's default is refused (study/sweep.cpp check_resume).
+  EXPECT_EQ(run_settings_change(parse_recorded_study(before, "old.toml"), c),
+            "fit.evaluation: \"scalar\" in the archive, \"batched\" now");
 }
 
 TEST_F(StudyDir, DataRootOverrideReplacesTheFilesRoot) {

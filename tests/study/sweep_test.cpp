@@ -1,5 +1,6 @@
 #include <synergy/study/sweep.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -188,6 +189,37 @@ TEST_F(SweepFixture, AFailingRunIsStoredAsFailedAndTheSweepGoesOn) {
   EXPECT_EQ(failed, 2);
 }
 
+TEST_F(SweepFixture, ARunSaysHowItsSearchWasEvaluated) {
+  // The default batches (SC with JT and SVD); [fit] evaluation = "scalar" does not.
+  const study::StudyConfig batched = study("[sweep]\nmodels = [\"SC\"]\nik = [\"JT\", \"SVD\"]\n", "batched.h5");
+  ASSERT_EQ(batched.evaluation, search::Evaluation::Batched);  // the default
+  SweepOptions opt;
+  opt.threads = 2;
+  run_sweep(batched, study::resolve_training_groups(batched), opt);
+  const study::StudyConfig scalar =
+      study("evaluation = \"scalar\"\n[sweep]\nmodels = [\"SC\"]\nik = [\"JT\", \"SVD\"]\n", "scalar.h5");
+  run_sweep(scalar, study::resolve_training_groups(scalar), opt);
+  const io::ArchiveReader rb(batched.output), rs(scalar.output);
+  ASSERT_EQ(rb.run_ids().size(), 4u);
+  for (const std::string& id : rb.run_ids()) {
+    const io::RunRecord b = rb.run(id), s = rs.run(id);
+    EXPECT_EQ(b.evaluation, "batched") << id;
+    EXPECT_EQ(rb.summary(id).evaluation, "batched") << id;
+    EXPECT_EQ(b.simd_isa, simd_isa_name(default_simd_isa())) << id;
+    EXPECT_EQ(b.batch_lanes, simd_lanes(default_simd_isa())) << id;
+    // The run's distance is its scalar re-synthesis (what replay recomputes); the search's own
+    // value differs from it by rounding only.
+    ASSERT_EQ(b.syntheses.size(), 1u);
+    EXPECT_EQ(b.best_distance, b.syntheses[0].distance) << id;
+    EXPECT_NEAR(b.search_distance, b.best_distance, 1e-9) << id;
+    EXPECT_EQ(s.evaluation, "scalar") << id;
+    EXPECT_TRUE(s.simd_isa.empty()) << id;
+    EXPECT_EQ(s.batch_lanes, 0) << id;
+    EXPECT_TRUE(std::isnan(s.search_distance)) << id;
+    EXPECT_NEAR(s.best_distance, s.syntheses[0].distance, 1e-12) << id;
+  }
+}
+
 TEST_F(SweepFixture, ResumeRedoesOnlyMissingRunsAndRefusesToOverwrite) {
   const study::StudyConfig s = study("[sweep]\nmodels = [\"SA\", \"SB\"]\n");
   const auto groups = study::resolve_training_groups(s);
@@ -235,6 +267,9 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
   study::StudyConfig ik = s;
   ik.ik.jt_gain = 10;
   refused(ik, "ik.jt_gain: 18 in the archive, 10 now");
+  study::StudyConfig evaluation = s;
+  evaluation.evaluation = search::Evaluation::Scalar;  // sweep --evaluation scalar
+  refused(evaluation, "fit.evaluation: \"batched\" in the archive, \"scalar\" now");
   // Nothing was run or recorded by the refused attempts.
   EXPECT_EQ(io::ArchiveReader(s.output).run_ids().size(), 2u);
   // More cells (a model, a seed; a thread count) are allowed and recorded.
