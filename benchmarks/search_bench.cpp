@@ -1,6 +1,6 @@
 // Benchmarks of search/: one evaluation (a scoring-mode synthesis plus the distance) per core,
 // one generation of the paper's meta-heuristic (population 32 on 14 training motions of 150
-// frames), and its scaling over threads. The 14 reaches are synthesised by the controller with
+// frames), scalar and batched, and its scaling over threads. The 14 reaches are synthesised by the controller with
 // known SC parameters (tests/search/search_fixtures.hpp), so no captured data is needed.
 #include <map>
 #include <string>
@@ -52,33 +52,57 @@ search::FitSummary run_generations(search::Engine& engine, search::Evaluator& ev
   return search::anneal(engine, evaluator, o, 1, 0);
 }
 
-/// Seconds per generation (32 members × 14 motions = 448 evaluations) on every core.
-void BM_FitGeneration(benchmark::State& state, const std::string& model) {
-  const search::Objective objective(problem(model));
+/// `model`'s problem on 14 motions, evaluated by the scalar path or in SIMD batches.
+search::FitProblem fit_problem(const std::string& model, search::Evaluation evaluation) {
+  search::FitProblem p = problem(model);
+  p.evaluation = evaluation;
+  return p;
+}
+
+/// Seconds per generation (32 members × 14 motions = 448 evaluations) on every core, scalar or
+/// batched (the annealer scores a generation in one Evaluator::score_batch either way).
+void BM_FitGeneration(benchmark::State& state, const std::string& model, search::Evaluation evaluation) {
+  const search::Objective objective(fit_problem(model, evaluation));
   search::Evaluator evaluator(objective);
   search::Engine engine(0);
   constexpr int kGenerations = 4;
   for (auto _ : state) benchmark::DoNotOptimize(run_generations(engine, evaluator, kGenerations).best_score);
   state.counters["generations"] = benchmark::Counter(static_cast<double>(state.iterations()) * (1 + kGenerations),
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["evals_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * (1 + kGenerations) * 32 * 14, benchmark::Counter::kIsRate);
+  const double evals = static_cast<double>(state.iterations()) * (1 + kGenerations) * 32 * 14;
+  state.counters["evals_per_s"] = benchmark::Counter(evals, benchmark::Counter::kIsRate);
+  state.counters["evals_per_s_per_core"] = benchmark::Counter(evals / engine.threads(), benchmark::Counter::kIsRate);
   state.counters["threads"] = engine.threads();
+  state.counters["lanes"] = objective.batch_lanes();
 }
-BENCHMARK_CAPTURE(BM_FitGeneration, SA, std::string("SA"))->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FitGeneration, SB, std::string("SB"))->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FitGeneration, SC, std::string("SC"))->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_FitGeneration, SD, std::string("SD"))->UseRealTime()->Unit(benchmark::kMillisecond);
+constexpr auto kScalar = search::Evaluation::Scalar;
+constexpr auto kBatched = search::Evaluation::Batched;
+BENCHMARK_CAPTURE(BM_FitGeneration, SA/scalar, std::string("SA"), kScalar)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SA/batched, std::string("SA"), kBatched)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SB/scalar, std::string("SB"), kScalar)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SB/batched, std::string("SB"), kBatched)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SC/scalar, std::string("SC"), kScalar)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SC/batched, std::string("SC"), kBatched)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SD/scalar, std::string("SD"), kScalar)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FitGeneration, SD/batched, std::string("SD"), kBatched)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-/// The same SC fit at 1 and 2 threads; 2-thread efficiency = time(1) / (2 · time(2)).
+/// The same SC fit at 1 and 2 threads; 2-thread efficiency = time(1) / (2 · time(2)). The second
+/// argument: 0 scalar, 1 batched (then a task is a batch of lanes on one training motion).
 void BM_FitScaling(benchmark::State& state) {
-  const search::Objective objective(problem("SC"));
+  const search::Objective objective(fit_problem("SC", state.range(1) ? kBatched : kScalar));
   search::Evaluator evaluator(objective);
   search::Engine engine(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(run_generations(engine, evaluator, 4).best_score);
   state.counters["evals_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * 5 * 32 * 14, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_FitScaling)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FitScaling)
+    ->ArgNames({"threads", "batched"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -15,8 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Twelve fits (4 reaches × SA, SB, SC) on a synthetic subject; the budget per fit is the
-/// benchmark's argument (1200: short runs, the archive's worst case; 4000: the bundled example's).
+/// Twelve fits (4 reaches × SA, SB, SC) on a synthetic subject, evaluated in batches (a study's
+/// default); the budget per fit is the benchmark's argument (1200: short runs, the archive's worst
+/// case; 4000: the bundled example's).
 struct SweepData {
   fs::path dir;
   study::StudyConfig study;

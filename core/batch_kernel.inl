@@ -32,10 +32,20 @@ typedef std::int64_t Mask __attribute__((vector_size(8 * K)));  // all ones or z
 
 #define SYNERGY_LANES for (int i = 0; i < K; ++i)
 
+/// x in every lane. A lane-by-lane fill is compiled into one masked insert per lane, so the
+/// instruction set's broadcast is spelled out.
 inline V bc(double x) {
+#if defined(__AVX512F__) && SYNERGY_BATCH_LANES == 8
+  return _mm512_set1_pd(x);
+#elif defined(__AVX__) && SYNERGY_BATCH_LANES == 4
+  return _mm256_set1_pd(x);
+#elif defined(__SSE2__) && SYNERGY_BATCH_LANES == 2
+  return _mm_set1_pd(x);
+#else
   V r = {};
   SYNERGY_LANES r[i] = x;
   return r;
+#endif
 }
 inline V vsqrt(const V& a) {
 #if defined(__AVX512F__) && SYNERGY_BATCH_LANES == 8
@@ -48,10 +58,10 @@ inline V vsqrt(const V& a) {
   return r;
 #endif
 }
+/// |a|: the sign bit cleared.
 inline V vabs(const V& a) {
-  V r = {};
-  SYNERGY_LANES r[i] = std::fabs(a[i]);
-  return r;
+  constexpr std::int64_t kMagnitude = 0x7fffffffffffffff;
+  return reinterpret_cast<V>(reinterpret_cast<Mask>(a) & kMagnitude);
 }
 inline V sel(const Mask& m, const V& a, const V& b) { return m ? a : b; }
 /// Eigen's cwiseMax and cwiseMin: std::max(a, b) = a < b ? b : a, std::min(a, b) = b < a ? b : a.
@@ -100,24 +110,18 @@ inline void vsincos(const V& x, V& s, V& c) {
                    P3 = 2.02226624871116645580e-21;
   const V k = round_nearest(x * bc(kTwoOverPi));
   const V r = ((x - k * bc(P1)) - k * bc(P2)) - k * bc(P3);
-  const V r2 = r * r;
-  const V sp =
-      r + r * r2 *
-              (bc(-1.0 / 6.0) +
-               r2 * (bc(1.0 / 120.0) +
-                     r2 * (bc(-1.0 / 5040.0) +
-                           r2 * (bc(1.0 / 362880.0) +
-                                 r2 * (bc(-1.0 / 39916800.0) +
-                                       r2 * (bc(1.0 / 6227020800.0) + r2 * bc(-1.0 / 1307674368000.0)))))));
-  const V cp =
-      bc(1.0) +
-      r2 * (bc(-0.5) +
-            r2 * (bc(1.0 / 24.0) +
-                  r2 * (bc(-1.0 / 720.0) +
-                        r2 * (bc(1.0 / 40320.0) +
-                              r2 * (bc(-1.0 / 3628800.0) +
-                                    r2 * (bc(1.0 / 479001600.0) +
-                                          r2 * (bc(-1.0 / 87178291200.0) + r2 * bc(1.0 / 20922789888000.0))))))));
+  // The polynomials in z = r² by Estrin's scheme (pairs, then z², z⁴): a short dependency chain,
+  // so the seven angles of a frame overlap in the pipeline instead of waiting on Horner's steps.
+  const V z = r * r, z2 = z * z, z4 = z2 * z2;
+  const V s01 = bc(-1.0 / 6.0) + z * bc(1.0 / 120.0), s23 = bc(-1.0 / 5040.0) + z * bc(1.0 / 362880.0),
+          s45 = bc(-1.0 / 39916800.0) + z * bc(1.0 / 6227020800.0);
+  const V sin_poly = (s01 + z2 * s23) + z4 * (s45 + z2 * bc(-1.0 / 1307674368000.0));
+  const V sp = r + (r * z) * sin_poly;
+  const V c01 = bc(-0.5) + z * bc(1.0 / 24.0), c23 = bc(-1.0 / 720.0) + z * bc(1.0 / 40320.0),
+          c45 = bc(-1.0 / 3628800.0) + z * bc(1.0 / 479001600.0),
+          c67 = bc(-1.0 / 87178291200.0) + z * bc(1.0 / 20922789888000.0);
+  const V cos_poly = (c01 + z2 * c23) + z4 * (c45 + z2 * c67);
+  const V cp = bc(1.0) + z * cos_poly;
   // Quadrant q = k mod 4, as doubles: floor(k/4) = round(k/4 − 0.375) for an integer k.
   const V q = k - bc(4.0) * round_nearest(k * bc(0.25) - bc(0.375));
   const Mask odd = eq(q, bc(1.0)) | eq(q, bc(3.0));
@@ -140,12 +144,14 @@ inline V vexp_nonpositive(const V& a) {
   const V b = vmax(a, bc(-700.0));
   const V k = round_nearest(b * bc(kInvLn2));
   const V r = (b - k * bc(kLn2Hi)) - k * bc(kLn2Lo);
-  V p = bc(1.0 / 6227020800.0);
-  constexpr double coefficients[] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
-                                     1.0 / 40320.0,     1.0 / 5040.0,     1.0 / 720.0,     1.0 / 120.0,
-                                     1.0 / 24.0,        1.0 / 6.0,        0.5,             1.0,
-                                     1.0};
-  for (const double coefficient : coefficients) p = bc(coefficient) + r * p;
+  // Σ_{j≤13} r^j/j! by Estrin's scheme, as in vsincos.
+  const V r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const auto pair = [&r](double c0, double c1) { return bc(c0) + r * bc(c1); };
+  const V low = (pair(1.0, 1.0) + r2 * pair(0.5, 1.0 / 6.0)) +
+                r4 * (pair(1.0 / 24.0, 1.0 / 120.0) + r2 * pair(1.0 / 720.0, 1.0 / 5040.0));
+  const V high = (pair(1.0 / 40320.0, 1.0 / 362880.0) + r2 * pair(1.0 / 3628800.0, 1.0 / 39916800.0)) +
+                 r4 * pair(1.0 / 479001600.0, 1.0 / 6227020800.0);
+  const V p = low + r8 * high;
   // 2^k: k + 1023 + 2^52 holds k + 1023 in its low mantissa bits; shifted into the exponent.
   constexpr double kTwo52 = 4503599627370496.0;
   const std::uint64_t base = std::bit_cast<std::uint64_t>(kTwo52);
@@ -158,10 +164,11 @@ inline V vexp_nonpositive(const V& a) {
 }
 
 /// The paper's sig(x) = 1/(1 + eˣ) as core::paper_sigmoid computes it: e/(1 + e) with e = e^(−x)
-/// for x > 0, 1/(1 + eˣ) otherwise.
+/// for x > 0, 1/(1 + eˣ) otherwise. The numerator is chosen first, so one division serves both
+/// branches with the same result.
 inline V vsigmoid(const V& x) {
   const V e = vexp_nonpositive(-vabs(x));
-  return sel(gt(x, bc(0.0)), e / (bc(1.0) + e), bc(1.0) / (bc(1.0) + e));
+  return sel(gt(x, bc(0.0)), e, bc(1.0)) / (bc(1.0) + e);
 }
 
 /// Solves (G)y = d for a symmetric 3×3 G (g00, g01, g02, g11, g12, g22) by Cholesky, as Eigen's LLT
