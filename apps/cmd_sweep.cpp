@@ -250,6 +250,9 @@ void run(const SweepArgs& a) {
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   std::cerr << "sweep: " << r.progress.done << " runs in " << study::duration_text(r.progress.seconds) << " ("
             << r.progress.failed << " failed, " << r.progress.skipped << " already done)\n";
+  if (!a.no_archive && !a.quiet)
+    std::fprintf(stderr, "sweep: archive: %.3g s of commits on the writer thread, %.3g s to consolidate\n",
+                 r.archive_seconds, r.merge_seconds);
   if (!a.no_archive)
     std::cout << "archive: " << r.merge.path << " (" << r.merge.runs << " runs, " << r.merge.motions
               << " motions); see: synergy report " << r.merge.path << "\n";

@@ -446,7 +446,9 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
   }
   if (error) std::rethrow_exception(error);
   if (writer) {
+    const auto merge_start = std::chrono::steady_clock::now();
     result.merge = writer->finish();
+    result.merge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - merge_start).count();
     result.archive_seconds = writer->stats().commit_seconds;
   }
   result.progress = snapshot();

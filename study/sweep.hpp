@@ -90,7 +90,8 @@ struct SweepOptions {
 struct SweepResult {
   SweepProgress progress;
   io::MergeSummary merge;
-  double archive_seconds = 0.0;  ///< time the writer spent committing runs
+  double archive_seconds = 0.0;  ///< time the writer thread spent committing runs (beside the fits)
+  double merge_seconds = 0.0;    ///< time the consolidation took after the last run (on the wall)
 };
 
 /// What a later phase of a sweep needs from a finished run.

@@ -38,6 +38,22 @@ def test_fit_of_a_hugmp_reach_equals_the_cli(hugmp):
     assert got.pagmo_seed == want["pagmo_seed"]
 
 
+def test_evaluation_is_chosen_and_reported_like_the_cli():
+    args = ["--motion", str(SYNTHETIC), "--subject", "P01", "--to", "9", "--model", "SC", "--budget", "400"]
+    for evaluation in ("batched", "scalar"):
+        want = cli_json("fit", *args, "--evaluation", evaluation, "--json")
+        got = synergy.fit(SYNTHETIC, subject="P01", to="9", model="SC", budget=400, evaluation=evaluation)
+        assert got.evaluation == want["evaluation"] == evaluation
+        assert got.distance == want["distance_m"] and list(got.parameters) == want["parameters"]
+        if evaluation == "batched":
+            assert got.simd_isa == want["simd_isa"] and got.batch_lanes == want["batch_lanes"] >= 2
+            assert got.search_distance == pytest.approx(got.distance, abs=1e-9)
+        else:
+            assert got.simd_isa == "" and got.batch_lanes == 0 and np.isnan(got.search_distance)
+    with pytest.raises(synergy.InputError, match="evaluation: 'simd': must be batched or scalar"):
+        synergy.fit(SYNTHETIC, subject="P01", to="9", budget=100, evaluation="simd")
+
+
 def test_loaded_motions_fit_like_their_file():
     m = synergy.load(str(SYNTHETIC), subjects=["P01"], targets=["9"])[0]
     from_file = synergy.fit(SYNTHETIC, subject="P01", to="9", budget=300)
