@@ -9,8 +9,25 @@
 namespace synergy::io {
 namespace fs = std::filesystem;
 
+MergeStage::MergeStage(const std::string& archive_path) : file_(h5::File::create_image(archive_path)) {
+  (void)file_.create_group("runs");
+  (void)file_.create_group("motions");
+}
+
+void MergeStage::add_run(const RunRecord& run, const h5::DatasetOptions& options) {
+  if (runs_.count(run.run_id)) return;
+  write_run(file_.open_group("runs"), run, options);
+  runs_.insert(run.run_id);
+}
+
+void MergeStage::add_motion(const ReferenceMotion& motion, const h5::DatasetOptions& options) {
+  if (motions_.count(motion.id)) return;
+  write_motion(file_.open_group("motions"), motion, options);
+  motions_.insert(motion.id);
+}
+
 MergeSummary merge_archive(const std::string& archive_path, const std::vector<std::string>& extra_folders,
-                           const CommitOptions& options) {
+                           const CommitOptions& options, MergeStage* stage) {
   const auto t0 = std::chrono::steady_clock::now();
   MergeSummary summary;
   summary.path = archive_path;
@@ -56,15 +73,32 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
   auto copy_motion = [&](const h5::File& in, const h5::Group& out_motions, const std::string& id) {
     write_motion(out_motions, read_motion(in.open_group("motions"), id), options.datasets);
   };
+  // A stage holds runs and motions of the study's own folder, written from the records that were
+  // committed: usable while all of them are still committed there and nothing comes before that
+  // folder (an existing archive would win over it).
+  std::set<std::string> staged;
+  bool use_stage = stage != nullptr && !have_archive;
+  if (use_stage) {
+    const std::vector<std::string> run_ids = committed_run_ids(own), motion_ids = committed_motion_ids(own);
+    const std::set<std::string> on_disk_runs(run_ids.begin(), run_ids.end());
+    const std::set<std::string> on_disk_motions(motion_ids.begin(), motion_ids.end());
+    for (const std::string& id : stage->run_ids()) use_stage = use_stage && on_disk_runs.count(id);
+    for (const std::string& id : stage->motion_ids()) use_stage = use_stage && on_disk_motions.count(id);
+  }
   std::vector<char> image;
   {
-    h5::File out = h5::File::create_image(archive_path);
+    h5::File out = use_stage ? std::move(stage->file_) : h5::File::create_image(archive_path);
+    if (use_stage) {
+      runs = stage->run_ids();
+      motions = stage->motion_ids();
+      staged = runs;
+    }
     provenance.format_version = kArchiveFormatVersion;  // its runs may be of earlier formats
     write_provenance(out, provenance);
     out.set_attr("format", "synergy-archive");
     out.set_attr("merged_time", utc_now());
-    const h5::Group out_runs = out.create_group("runs");
-    const h5::Group out_motions = out.create_group("motions");
+    const h5::Group out_runs = use_stage ? out.open_group("runs") : out.create_group("runs");
+    const h5::Group out_motions = use_stage ? out.open_group("motions") : out.create_group("motions");
     std::vector<std::string> sources;
     if (have_archive) {
       sources.push_back(archive_path);
@@ -88,8 +122,9 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
       }
       for (const std::string& id : committed_run_ids(folder)) {
         if (!runs.insert(id).second) {
-          // The study's own folder is kept after merging, so its runs are expected in the archive.
-          if (!(folder == own && archived.count(id))) ++summary.duplicate_runs;
+          // The study's own folder is kept after merging, so its runs are expected in the archive
+          // (or in the stage, which holds them already).
+          if (!(folder == own && (archived.count(id) || staged.count(id)))) ++summary.duplicate_runs;
           continue;
         }
         const h5::File in = h5::File::open_read(run_file(folder, id));

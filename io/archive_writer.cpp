@@ -53,6 +53,7 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
   }
   provenance_.end_time.clear();
   if (!keep) commit_provenance(folder_, provenance_, options_.commit);
+  if (options_.merge_on_finish && !have_archive) stage_ = std::make_unique<MergeStage>(archive_);
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -111,6 +112,20 @@ void ArchiveWriter::loop() {
       error = std::current_exception();
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double staging = 0.0;
+    if (!error && stage_) {
+      // A cache of the consolidation: if it cannot take the record, finish() merges from the files.
+      const auto s0 = std::chrono::steady_clock::now();
+      try {
+        if (item.is_run)
+          stage_->add_run(item.run, options_.commit.datasets);
+        else
+          stage_->add_motion(item.motion, options_.commit.datasets);
+      } catch (const std::exception&) {
+        stage_.reset();
+      }
+      staging = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    }
     lock.lock();
     busy_ = false;
     if (error) {
@@ -121,7 +136,9 @@ void ArchiveWriter::loop() {
       ++stats_.runs;
       stats_.commit_seconds += seconds;
       stats_.max_commit_seconds = std::max(stats_.max_commit_seconds, seconds);
+      stats_.stage_seconds += staging;
     } else {
+      stats_.stage_seconds += staging;
       ++stats_.motions;
     }
     changed_.notify_all();
@@ -187,7 +204,8 @@ MergeSummary ArchiveWriter::finish() {
   provenance_.end_time = utc_now();
   commit_provenance(folder_, provenance_, options_.commit);
   if (!options_.merge_on_finish) return {};
-  MergeSummary merged = merge_archive(archive_, {}, options_.commit);
+  MergeSummary merged = merge_archive(archive_, {}, options_.commit, stage_.get());
+  stage_.reset();
   // Nothing is reported as done that is not stored.
   std::lock_guard lock(mutex_);
   const auto check = [&](const std::set<std::string>& known, const std::set<std::string>& stored, const char* what) {

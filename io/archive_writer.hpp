@@ -1,12 +1,15 @@
 // The one writer of an archive: worker threads hand it finished records through a bounded queue
 // and never touch HDF5; a single writer thread commits each to ARCHIVE.runs/ (io/archive_commit.hpp)
-// and finish() consolidates the archive (io/archive_merge.hpp).
+// and finish() consolidates the archive (io/archive_merge.hpp). Writing a fresh archive, the
+// writer thread also stages every committed record into the consolidated archive in memory
+// (io::MergeStage), so finish() has only the rest to read and write.
 #pragma once
 
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <string>
@@ -76,6 +79,7 @@ class ArchiveWriter {
     std::int64_t motions = 0;
     double commit_seconds = 0.0;      ///< total time spent committing runs
     double max_commit_seconds = 0.0;  ///< slowest single run commit
+    double stage_seconds = 0.0;       ///< total time spent staging records for the consolidation
   };
   Stats stats() const;
 
@@ -99,6 +103,7 @@ class ArchiveWriter {
   std::exception_ptr error_;
   std::set<std::string> committed_, motions_;
   Stats stats_;
+  std::unique_ptr<MergeStage> stage_;  ///< only the writer thread touches it, then finish()
   std::thread thread_;
 };
 
