@@ -374,6 +374,14 @@ TEST(ArchiveWriter, WorkerThreadsFeedOneWriter) {
     EXPECT_EQ(writer.stats().motions, 4);
     EXPECT_EQ(writer.committed_runs().size(), static_cast<size_t>(kThreads * kPerThread));
     EXPECT_THROW(writer.submit(expected[0]), std::logic_error);
+    EXPECT_GT(writer.stats().stage_seconds, 0.0);  // a fresh archive: consolidated from the stage
+  }
+  {
+    // What the stage consolidated is what the records were.
+    const ArchiveReader staged(archive);
+    ASSERT_EQ(staged.run_ids().size(), expected.size());
+    for (const RunRecord& r : expected) synergy::testing::expect_same_run(staged.run(r.run_id), r);
+    EXPECT_EQ(staged.motion_ids().size(), 4u);
   }
   // Merging again (the folder is kept) changes nothing and reports no duplicates.
   const MergeSummary remerged = merge_archive(archive, {}, synergy::testing::no_sync());
