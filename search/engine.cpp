@@ -48,6 +48,7 @@ void Evaluator::score_batch(const Eigen::Ref<const Eigen::MatrixXd>& p, double* 
     const int lanes = objective_->batch_lanes();
     const int chunks = (count + lanes - 1) / lanes;
     parallel_indices(chunks * refs, [&](int task) {
+      if (stop_ && stop_->load(std::memory_order_relaxed)) throw Stopped();  // within one batch per worker
       const int chunk = task / refs, r = task % refs;
       const int first = chunk * lanes, n = std::min(lanes, count - first);
       double out[kMaxBatchLanes];
@@ -56,6 +57,7 @@ void Evaluator::score_batch(const Eigen::Ref<const Eigen::MatrixXd>& p, double* 
     });
   } else {
     parallel_indices(count * refs, [&](int task) {
+      if (stop_ && stop_->load(std::memory_order_relaxed)) throw Stopped();  // within one evaluation per worker
       const int i = task / refs, r = task % refs;
       per_reference[static_cast<size_t>(task)] = objective_->evaluate(local(), p.col(i), r);
     });

@@ -282,6 +282,8 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
 }
 
 StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>& groups) {
+  // A bad SYNERGY_SIMD ends the study here, in one line, not as one failed run per cell.
+  if (study.evaluation == search::Evaluation::Batched) (void)default_simd_isa();
   StudyPlan plan;
   for (const TrainingGroup& g : groups) plan.stored.push_back(&g);
   if (study.generalise.empty()) {

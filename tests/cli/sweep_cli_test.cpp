@@ -228,6 +228,22 @@ TEST_F(SweepCli, PlotsLookForTheFigureScriptOnlyInSynergyScriptsDirWhenItIsSet) 
       << r.err;
 }
 
+TEST_F(SweepCli, AnUnknownInstructionSetEndsTheSweepInOneLineBeforeAnyRun) {
+  const std::string out = (dir_ / "simd.h5").string();
+  const auto r = run_synergy("sweep " + study() + " --out " + out, "SYNERGY_SIMD=neon9");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("SYNERGY_SIMD"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out) || fs::exists(out + ".runs"));
+  // The scalar path needs no instruction set, and the same sweep in batches on the generic one
+  // (every x86-64 has it) gives the uninterrupted sweep's runs: lanes are the same on every set.
+  EXPECT_EQ(run_synergy("sweep " + study() + " --evaluation scalar --dry-run --out " + out, "SYNERGY_SIMD=neon9")
+                .exit_code,
+            0);
+  const std::string generic = (dir_ / "generic.h5").string();
+  ASSERT_EQ(run_synergy("sweep " + study() + " --out " + generic, "SYNERGY_SIMD=generic").exit_code, 0);
+  expect_same_as_full(generic);
+}
+
 TEST_F(SweepCli, UnderAnMpiLauncherWithoutMpiTheSweepRefuses) {
   // What mpirun (OpenMPI) or srun (a Slurm step) sets in every rank's environment.
   for (const char* env : {"OMPI_COMM_WORLD_SIZE=4", "SLURM_STEP_NUM_TASKS=2", "PMIX_SIZE=3"}) {
