@@ -79,7 +79,7 @@ study::FitRequest fit_request(const FitArgs& a) {
   r.seed = a.seed;
   r.budget = a.budget;
   r.population = a.population;
-  r.evaluation = a.evaluation == "scalar" ? search::Evaluation::Scalar : search::Evaluation::Batched;
+  r.evaluation = search::parse_evaluation(a.evaluation).value();  // checked by CLI::IsMember
   if (!a.chain.chain_file.empty() || !a.chain.lengths.empty())
     r.chain = std::make_shared<const Chain>(a.chain.build());
   for (const std::string& t : a.targets) {

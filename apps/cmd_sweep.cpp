@@ -173,7 +173,7 @@ void run(const SweepArgs& a) {
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
   if (!a.evaluation.empty())
-    study.evaluation = a.evaluation == "scalar" ? search::Evaluation::Scalar : search::Evaluation::Batched;
+    study.evaluation = search::parse_evaluation(a.evaluation).value();  // checked by CLI::IsMember
   if (!a.seeds.empty()) study.seeds = a.seeds;
   if (a.limit > 0)
     for (study::MotionSource& s : study.sources) s.select.limit = a.limit;

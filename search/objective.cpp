@@ -53,6 +53,12 @@ std::string_view evaluation_name(Evaluation evaluation) {
   return evaluation == Evaluation::Batched ? "batched" : "scalar";
 }
 
+std::optional<Evaluation> parse_evaluation(std::string_view name) {
+  for (const Evaluation e : {Evaluation::Scalar, Evaluation::Batched})
+    if (name == evaluation_name(e)) return e;
+  return std::nullopt;
+}
+
 Objective::Objective(FitProblem problem) : problem_(std::move(problem)) {
   if (const std::string e = problem_.validate(); !e.empty()) throw InputError("fit problem: " + e);
   model_ = make_synergy_model(problem_.model);

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +40,8 @@ struct Reference {
 /// How an objective evaluates parameter vectors.
 enum class Evaluation { Scalar, Batched };
 std::string_view evaluation_name(Evaluation evaluation);  ///< "scalar", "batched"
+/// The evaluation named "scalar" or "batched"; nullopt for any other name.
+std::optional<Evaluation> parse_evaluation(std::string_view name);
 
 /// Everything a fit needs apart from the searcher: the arm, the model and optimiser by name, the
 /// controller options and the training motions. Each training motion is synthesised at its own

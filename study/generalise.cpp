@@ -226,9 +226,7 @@ io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, con
     s.best_params = parameters;
     s.evaluations = static_cast<std::int64_t>(problem.references.size());
     r = make_run_record(job.run_id, job.coordinates, problem, s, {g.motions.front().id});
-    double total = 0;
-    for (const io::SynthesisRecord& sr : r.syntheses) total += sr.distance;
-    r.best_distance = total / static_cast<double>(r.syntheses.size());
+    r.best_distance = syntheses_mean_distance(r);
     r.stop_reason = "transfer";
     r.message = job.sources.size() > 1
                     ? "weighted mean of the parameters of " + std::to_string(job.sources.size()) + " runs (nearest " +

@@ -135,15 +135,19 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
   if (searched && searched->evaluation() == search::Evaluation::Batched) {
     // The search saw batched values; what the archive calls the run's distance is what replay
     // recomputes, the scalar syntheses' mean (equal up to rounding, core/batch_scorer.hpp).
-    r.evaluation = "batched";
+    r.evaluation = std::string(search::evaluation_name(search::Evaluation::Batched));
     r.simd_isa = std::string(simd_isa_name(searched->batch_isa()));
     r.batch_lanes = searched->batch_lanes();
     r.search_distance = s.best_distance;
-    double total = 0.0;
-    for (const io::SynthesisRecord& sr : r.syntheses) total += sr.distance;
-    r.best_distance = total / static_cast<double>(r.syntheses.size());
+    r.best_distance = syntheses_mean_distance(r);
   }
   return r;
+}
+
+double syntheses_mean_distance(const io::RunRecord& record) {
+  double total = 0.0;
+  for (const io::SynthesisRecord& sr : record.syntheses) total += sr.distance;
+  return total / static_cast<double>(record.syntheses.size());
 }
 
 search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,

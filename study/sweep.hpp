@@ -48,6 +48,9 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
                               const search::FitProblem& problem, const search::FitSummary& summary,
                               const std::vector<std::string>& motion_ids, const search::Objective* searched = nullptr);
 
+/// The mean of a record's synthesis distances (metres): what replay recomputes for the run.
+double syntheses_mean_distance(const io::RunRecord& record);
+
 /// The fitting problem of `group` under the study's optimiser and controller options.
 search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
                                      const std::string& model, const std::string& ik);

@@ -368,9 +368,9 @@ void bind_study(py::module_& m) {
         r.seed = seed;
         r.budget = budget;
         r.population = population;
-        if (evaluation != "batched" && evaluation != "scalar")
-          throw InputError("evaluation: '" + evaluation + "': must be batched or scalar");
-        r.evaluation = evaluation == "scalar" ? search::Evaluation::Scalar : search::Evaluation::Batched;
+        const auto parsed = search::parse_evaluation(evaluation);
+        if (!parsed) throw InputError("evaluation: '" + evaluation + "': must be batched or scalar");
+        r.evaluation = *parsed;
         if (!chain.is_none()) r.chain = std::make_shared<const Chain>(chain.cast<const Chain&>());
         if (!targets.is_none()) r.targets = targets_from(targets);
         if (!theta0.is_none()) {

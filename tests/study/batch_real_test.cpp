@@ -13,6 +13,7 @@
 #include <synergy/core/batch_scorer.hpp>
 #include <synergy/search/objective.hpp>
 #include <synergy/search/searcher.hpp>
+#include <synergy/study/sweep.hpp>
 #include <synergy/study/config.hpp>
 #include <synergy/study/sources.hpp>
 
@@ -38,14 +39,10 @@ TEST(BatchReal, FittedVectorsOnHugmpAndHdm05MatchTheScalarObjective) {
   for (const TrainingGroup& g : groups)
     for (const char* model : {"SC", "SD"})
       for (const char* ik : {"JT", "NJT", "SVD", "DLS"}) {
-        search::FitProblem problem;
-        problem.chain = g.chain;
-        problem.model = model;
-        problem.ik = ik;
-        problem.ik_options = study.ik;
-        problem.controller = study.controller;
+        search::FitProblem problem = study_fit_problem(study, g, model, ik);
+        problem.evaluation = search::Evaluation::Scalar;  // the fit's best vector by the scalar path
+        ASSERT_EQ(problem.references.size(), 1u);
         const TrainingMotion& m = g.motions.at(0);
-        problem.references.push_back({m.captured, m.theta0, m.task});
         search::Engine engine(1);
         search::SearchSettings settings;
         settings.budget = 400;
