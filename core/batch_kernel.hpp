@@ -12,7 +12,7 @@ inline constexpr int kMaxDofs = 24, kMaxJoints = 8, kRoleCount = 5;
 
 enum class Ik { JT, NJT, SVD, DLS };
 enum class Gain { Shared, PerDof, Full };
-enum class Time { Constant, SharedSigmoid, PerDofSigmoid };
+enum class Time { Constant, SharedSigmoid, PerDofSigmoid, MinJerk };
 
 /// The scalar PseudoInverse on one lane: J (3×n, column-major), ΔX, into v; false on a failure.
 using SvdLane = bool (*)(const double* jacobian, const double* dx, double* v, int n, double gain,

@@ -430,6 +430,12 @@ void run(const Setup& s, const double* lane_params, double* out) {
       if (s.time_kind == Time::SharedSigmoid) {
         const V phi = vsigmoid(-param(g + 1) * t + param(g));
         for (int d = 0; d < n; ++d) upd[d] = upd[d] * phi;
+      } else if (s.time_kind == Time::MinJerk) {
+        // core min_jerk_bell, in its order of operations: 16·τ²·(1 − τ)² for τ < 1, else 0.
+        const V tau = t / param(g);
+        const V u = bc(1.0) - tau;
+        const V phi = sel(lt(tau, bc(1.0)), bc(16.0) * (tau * tau) * (u * u), bc(0.0));
+        for (int d = 0; d < n; ++d) upd[d] = upd[d] * phi;
       } else {
         for (int d = 0; d < n; ++d) upd[d] = upd[d] * vsigmoid(-param(g + n + d) * t + param(g + d));
       }

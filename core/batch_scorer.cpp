@@ -179,6 +179,7 @@ BatchScorer::BatchScorer(const Chain& chain, const Motion& captured, const Vecto
     case TimeKind::Constant: s.time_kind = batch_detail::Time::Constant; break;
     case TimeKind::SharedSigmoid: s.time_kind = batch_detail::Time::SharedSigmoid; break;
     case TimeKind::PerDofSigmoid: s.time_kind = batch_detail::Time::PerDofSigmoid; break;
+    case TimeKind::MinJerk: s.time_kind = batch_detail::Time::MinJerk; break;
   }
   parameter_count_ = model.parameter_count(n);
   lane_params_.assign(static_cast<size_t>(parameter_count_) * static_cast<size_t>(lanes_), 0.0);

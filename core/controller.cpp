@@ -48,12 +48,17 @@ class MotionSink final : public FrameSink {
 /// Streams the paper's distance against a captured motion, frame by frame, without allocating.
 class ScoreSink final : public FrameSink {
  public:
-  ScoreSink(const Chain& chain, const Motion& captured) : captured_(captured) {
+  /// With `captured_speed`, also the speed error of the hand (ScoreParts).
+  ScoreSink(const Chain& chain, const Motion& captured, const Eigen::VectorXd* captured_speed = nullptr,
+            double rate_hz = 0.0)
+      : captured_(captured), speed_(captured_speed), rate_(rate_hz) {
     for (int p = 0; p < chain.num_points(); ++p) {
       const int c = captured.role_index(chain.point_role(p));
       if (c >= 0) pairs_[static_cast<size_t>(count_++)] = {p, c};
+      if (chain.point_role(p) == Role::EndEffector) hand_ = p;
     }
     if (count_ == 0) throw InputError("captured motion '" + captured.name + "' shares no point role with the chain");
+    if (speed_ && hand_ < 0) throw InputError("speed error: the chain has no end effector");
   }
   void frame(int k, const VectorQ&, const KinematicsWorkspace& ws) override {
     double sum = 0.0;
@@ -63,15 +68,38 @@ class ScoreSink final : public FrameSink {
     }
     total_ += sum / count_;
     ++frames_;
+    if (!speed_) return;
+    // v(f) = ‖x(f+1) − x(f−1)‖·rate/2, one-sided at the ends (core end_effector_speed): frame k
+    // completes v(k − 1).
+    const Eigen::Vector3d x = ws.point(hand_);
+    if (k == 1) add_speed(0, (x - before_).norm() * rate_ / 1);
+    else if (k >= 2) add_speed(k - 1, (x - before_).norm() * rate_ / 2);
+    before_ = last_;
+    last_ = x;
+    if (k == 0) before_ = x;
   }
   double mean() const { return frames_ > 0 ? total_ / frames_ : std::numeric_limits<double>::infinity(); }
+  /// The speed error once every frame is in: the last frame's one-sided speed, then the mean.
+  double speed_mean() {
+    if (frames_ < 1) return std::numeric_limits<double>::infinity();
+    add_speed(frames_ - 1, frames_ == 1 ? 0.0 : (last_ - before_).norm() * rate_ / 1);
+    return speed_total_ / frames_;
+  }
 
  private:
+  void add_speed(int f, double v) {
+    if (f < speed_->size()) speed_total_ += std::abs(v - (*speed_)[f]);
+  }
   const Motion& captured_;
+  const Eigen::VectorXd* speed_;
+  double rate_;
   std::array<std::pair<int, int>, kRoleCount> pairs_{};
   int count_ = 0;
+  int hand_ = -1;
   double total_ = 0.0;
   int frames_ = 0;
+  Eigen::Vector3d before_ = Eigen::Vector3d::Zero(), last_ = Eigen::Vector3d::Zero();
+  double speed_total_ = 0.0;
 };
 
 }  // namespace
@@ -136,6 +164,10 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
   bool held = false;
   Eigen::Vector3d previous_ee = Eigen::Vector3d::Zero();
   summary.sub_movements_begun = 1;
+  // A model that shapes the target (MinJerkTarget) is steered from the hand's position when each
+  // sub-movement began.
+  const bool shaped = model.shapes_target();
+  Eigen::Vector3d start_ee = Eigen::Vector3d::Zero();
 
   int k = 0;
   for (; k < total; ++k) {
@@ -151,8 +183,10 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
         ++summary.sub_movements_begun;
         dx = task.targets[static_cast<size_t>(active)].target - ws_.end_effector;
         err = dx.norm();
+        start_ee = ws_.end_effector;
       }
     }
+    if (k == 0) start_ee = ws_.end_effector;
     sink.frame(k, theta, ws_);
     summary.final_error = err;
     if (k == total - 1) break;
@@ -177,6 +211,7 @@ SynthesisSummary Controller::run(const VectorQ& theta0, const Task& task, IkOpti
     previous_ee = ws_.end_effector;
     if (held) continue;
     const double t = (k - begin) * dt;
+    if (shaped) dx = model.shaped_target(t, start_ee, task.targets[static_cast<size_t>(active)].target, params) - ws_.end_effector;
     if (!optimiser.velocities(ws_.jacobian, dx, v)) {
       summary.stop = StopReason::NumericalFailure;
       summary.message = "optimiser " + optimiser.name() + " gave a non-finite velocity at frame " + std::to_string(k);
@@ -234,6 +269,30 @@ double score_against(Controller& controller, const Motion& captured, const Vecto
   if (summary) *summary = s;
   if (s.stop == StopReason::NumericalFailure) return std::numeric_limits<double>::infinity();
   return sink.mean();
+}
+
+ScoreParts score_parts_against(Controller& controller, const Motion& captured, const Eigen::VectorXd& captured_speed,
+                               const VectorQ& theta0, const Task& task, IkOptimiser& optimiser,
+                               const SynergyModel& model, const Params& params, const ControllerOptions& options,
+                               SynthesisSummary* summary) {
+  check_scoring_target(captured, options);
+  if (captured_speed.size() != captured.frames())
+    throw InputError("speed error: " + std::to_string(captured_speed.size()) + " captured speeds for the " +
+                     std::to_string(captured.frames()) + " frames of '" + captured.name + "'");
+  ScoreSink sink(controller.chain(), captured, &captured_speed, options.rate_hz);
+  const SynthesisSummary s =
+      controller.run(theta0, task, optimiser, model, params, options, captured.frames(), sink);
+  if (summary) *summary = s;
+  if (s.stop == StopReason::NumericalFailure) return {};
+  return {sink.mean(), sink.speed_mean()};
+}
+
+double speed_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const Eigen::Index n = std::min(a.size(), b.size());
+  if (n == 0) return std::numeric_limits<double>::infinity();
+  double total = 0.0;
+  for (Eigen::Index f = 0; f < n; ++f) total += std::abs(a[f] - b[f]);
+  return total / static_cast<double>(n);
 }
 
 }  // namespace synergy

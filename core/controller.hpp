@@ -8,12 +8,16 @@
 //     Θ_k+1 = clamp(Θ_k + ΔΘ_k)                        clamp into the joint limits (clamp rule)
 // Task switches: a sub-movement with a begin frame starts at that frame; one without starts on
 // the frame after the previous target is reached (‖ΔX‖ ≤ reach_tolerance).
+// A model that shapes the target (SynergyModel::shapes_target, the minimum-jerk baseline MJ) is
+// steered towards ΔX_k = x*(t_k) − x_ee(Θ_k), x* = shaped_target(t, x_ee at the sub-movement's
+// first frame, target); the reach test and the hold rule still use the target itself.
 //
 // Free mode stops on reaching the last target, a stall, or the frame limit. Scoring mode
 // synthesises exactly N frames (the captured motion's count and rate) and, under the hold rule,
 // keeps Θ fixed once the last target is reached, so no parameter vector can shorten a comparison.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -138,5 +142,25 @@ double score_against(Controller& controller, const Motion& captured, const Vecto
                      const Task& task, IkOptimiser& optimiser, const SynergyModel& model,
                      const Params& params, const ControllerOptions& options,
                      SynthesisSummary* summary = nullptr);
+
+/// The two measures of a scoring synthesis (score_parts_against): the paper's distance (m) and the
+/// speed error mean_f |v_syn(f) − v_cap(f)| (m/s) of the hand speed profiles (core/speed_profile.hpp).
+struct ScoreParts {
+  double distance = std::numeric_limits<double>::infinity();
+  double speed_error = std::numeric_limits<double>::infinity();
+};
+
+/// As score_against, also measuring the speed error against `captured_speed`, the captured
+/// motion's hand_speed_profile (captured.frames() values), streaming: the synthesised profile is
+/// computed frame by frame as hand_speed_profile computes it on the stored motion (central
+/// differences, one-sided at the first and last frame), so the value equals
+/// mean |hand_speed_profile(synthesis) − captured_speed| exactly. Both +inf on a numerical failure.
+ScoreParts score_parts_against(Controller& controller, const Motion& captured, const Eigen::VectorXd& captured_speed,
+                               const VectorQ& theta0, const Task& task, IkOptimiser& optimiser,
+                               const SynergyModel& model, const Params& params, const ControllerOptions& options,
+                               SynthesisSummary* summary = nullptr);
+
+/// mean_f |a(f) − b(f)| over the frames both profiles have (m/s); +inf when either is empty.
+double speed_error(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 }  // namespace synergy

@@ -27,6 +27,7 @@ std::optional<TimeKind> parse_time(std::string_view s) {
   if (s == "phiA") return TimeKind::Constant;
   if (s == "phiB") return TimeKind::SharedSigmoid;
   if (s == "phiC") return TimeKind::PerDofSigmoid;
+  if (s == "phiMJ") return TimeKind::MinJerk;
   return std::nullopt;
 }
 
@@ -62,6 +63,7 @@ int ComposedModel::time_count(int n) const {
     case TimeKind::Constant: return 0;
     case TimeKind::SharedSigmoid: return 2;
     case TimeKind::PerDofSigmoid: return 2 * n;
+    case TimeKind::MinJerk: return 1;
   }
   return 0;
 }
@@ -69,6 +71,16 @@ int ComposedModel::time_count(int n) const {
 int ComposedModel::parameter_count(int n) const { return gain_count(n) + time_count(n); }
 
 void ComposedModel::bounds(int n, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  if (time_ == TimeKind::MinJerk) {
+    const int g = gain_count(n);
+    lower.resize(g + 1);
+    upper.resize(g + 1);
+    lower.head(g).setConstant(bounds_.gain_min);
+    upper.head(g).setConstant(bounds_.gain_max);
+    lower[g] = bounds_.duration_min;
+    upper[g] = bounds_.duration_max;
+    return;
+  }
   const int g = gain_count(n), h = time_count(n) / 2;
   lower.resize(g + 2 * h);
   upper.resize(g + 2 * h);
@@ -92,7 +104,9 @@ std::vector<std::string> ComposedModel::parameter_names(int n) const {
         for (int j = 1; j <= n; ++j) names.push_back("m" + std::to_string(i) + "_" + std::to_string(j));
       break;
   }
-  if (time_ == TimeKind::SharedSigmoid) {
+  if (time_ == TimeKind::MinJerk) {
+    names.push_back("T");
+  } else if (time_ == TimeKind::SharedSigmoid) {
     names.push_back("o");
     names.push_back("s");
   } else if (time_ == TimeKind::PerDofSigmoid) {
@@ -110,6 +124,11 @@ Params ComposedModel::neutral(int n) const {
     for (int i = 0; i < n; ++i) p[i * n + i] = 1.0;
   } else {
     p.head(g).setOnes();
+  }
+  if (time_ == TimeKind::MinJerk) {
+    p.conservativeResize(g + 1);
+    p[g] = std::clamp(1.0, bounds_.duration_min, bounds_.duration_max);  // a one-second bell
+    return p;
   }
   // The sigmoid closest to φ = 1: smallest offset, steepest slope (φ(0) = ½, φ(0.5 s) ≈ 0.99).
   p.segment(g, h).setConstant(bounds_.offset_min);
@@ -138,7 +157,83 @@ void ComposedModel::apply(double t, const VectorQ& /*theta*/, const VectorQ& dth
     case TimeKind::PerDofSigmoid:
       for (Eigen::Index i = 0; i < n; ++i) out[i] *= paper_sigmoid(-p[g + n + i] * t + p[g + i]);
       break;
+    case TimeKind::MinJerk: out *= min_jerk_bell(t / p[g]); break;
   }
+}
+
+double min_jerk_bell(double tau) {
+  if (!(tau >= 0.0 && tau < 1.0)) return 0.0;
+  const double u = 1.0 - tau;
+  return 16.0 * (tau * tau) * (u * u);  // the batched kernel computes it in this order
+}
+
+double min_jerk_position(double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  const double t3 = tau * tau * tau;
+  return t3 * (10.0 + tau * (-15.0 + 6.0 * tau));
+}
+
+void MinJerkTarget::bounds(int, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  const ModelBounds b;
+  lower.resize(2);
+  upper.resize(2);
+  lower << b.gain_min, b.duration_min;
+  upper << b.gain_max, b.duration_max;
+}
+
+Params MinJerkTarget::neutral(int) const {
+  Params p(2);
+  p << 1.0, 1.0;
+  return p;
+}
+
+void MinJerkTarget::apply(double, const VectorQ&, const VectorQ& dtheta, const Params& p, VectorQ& out) const {
+  out = p[0] * dtheta;
+}
+
+Eigen::Vector3d MinJerkTarget::shaped_target(double t, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                             const Params& p) const {
+  return start + (goal - start) * min_jerk_position(t / p[1]);
+}
+
+std::optional<Params> ComposedModel::embed(const SynergyModel& smaller, const Params& p, int n) const {
+  const auto* other = dynamic_cast<const ComposedModel*>(&smaller);
+  if (!other || n < 1) return std::nullopt;
+  const auto& a = bounds_;
+  const auto& b = other->bounds_;
+  if (!(a == b)) return std::nullopt;
+  if (static_cast<int>(other->gain_) > static_cast<int>(gain_)) return std::nullopt;
+  const bool time_ok = other->time_ == time_ || (other->time_ == TimeKind::SharedSigmoid && time_ == TimeKind::PerDofSigmoid);
+  if (!time_ok) return std::nullopt;
+  if (p.size() != other->parameter_count(n)) return std::nullopt;
+  Params out = Params::Zero(parameter_count(n));
+  const int g_in = other->gain_count(n);
+  // Gains: one shared gain g becomes g on every DoF (MB) or on the diagonal (MF); per-DoF gains
+  // become the diagonal; a full matrix stays.
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      double v = 0.0;
+      switch (other->gain_) {
+        case GainKind::Shared: v = i == j ? p[0] : 0.0; break;
+        case GainKind::PerDof: v = i == j ? p[i] : 0.0; break;
+        case GainKind::Full: v = p[i * n + j]; break;
+      }
+      if (gain_ == GainKind::Full) out[i * n + j] = v;
+      else if (i == j) out[gain_ == GainKind::Shared ? 0 : i] = v;
+    }
+  // Time: the shared sigmoid (o, s) becomes (o, …, o, s, …, s); equal kinds copy.
+  const int g_out = gain_count(n), h_in = other->time_count(n) / 2, h_out = time_count(n) / 2;
+  if (time_ == TimeKind::MinJerk) out[g_out] = p[g_in];
+  for (int i = 0; i < h_out; ++i) {
+    out[g_out + i] = p[g_in + (h_in == 1 ? 0 : i)];
+    out[g_out + h_out + i] = p[g_in + h_in + (h_in == 1 ? 0 : i)];
+  }
+  return out;
+}
+
+bool model_contains(const SynergyModel& larger, const SynergyModel& smaller, int n) {
+  if (larger.name() == smaller.name()) return false;
+  return larger.embed(smaller, smaller.neutral(n), n).has_value();
 }
 
 void register_synergy_model(const std::string& name, ModelFactory factory) {
@@ -157,7 +252,7 @@ bool model_registered(std::string_view name) {
 }
 
 std::vector<std::string> synergy_model_names() {
-  std::vector<std::string> names{"SA", "SB", "SC", "SD"};
+  std::vector<std::string> names{"MJ", "SA", "SB", "SC", "SD"};
   for (const std::string& name : registry().names())
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   std::sort(names.begin(), names.end());
@@ -171,14 +266,15 @@ std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name) {
   if (s == "SB") return std::make_unique<ComposedModel>("SB", GainKind::PerDof, TimeKind::Constant);
   if (s == "SC") return std::make_unique<ComposedModel>("SC", GainKind::PerDof, TimeKind::SharedSigmoid);
   if (s == "SD") return std::make_unique<ComposedModel>("SD", GainKind::PerDof, TimeKind::PerDofSigmoid);
+  if (s == "MJ") return std::make_unique<MinJerkTarget>();
   if (const size_t dash = s.find('-'); dash != std::string::npos) {
     const auto gain = parse_gain(std::string_view(s).substr(0, dash));
     const auto time = parse_time(std::string_view(s).substr(dash + 1));
     if (gain && time) return std::make_unique<ComposedModel>(s, *gain, *time);
   }
   throw InputError("unknown synergy model '" + s +
-                              "' (SA, SB, SC, SD, a registered model, or GAIN-TIME with GAIN in "
-                              "MA|MB|MF and TIME in phiA|phiB|phiC, e.g. MA-phiB)");
+                              "' (SA, SB, SC, SD, MJ, a registered model, or GAIN-TIME with GAIN in "
+                              "MA|MB|MF and TIME in phiA|phiB|phiC|phiMJ, e.g. MA-phiB)");
 }
 
 void check_parameters(const SynergyModel& model, int n, const Params& p) {

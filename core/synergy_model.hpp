@@ -6,10 +6,20 @@
 //   time kinds  phiA  φ = 1
 //               phiB  one shared sigmoid φ_i = sig(−s·t + o)
 //               phiC  a sigmoid per DoF      φ_i = sig(−s_i·t + o_i)
+//               phiMJ the minimum-jerk speed bell, normalised to a peak of 1 (beyond the paper):
+//                     φ = 16·τ²·(1 − τ)² for τ = t/T < 1 and φ = 0 after the bell ends (t ≥ T: the
+//                     sub-movement is over and the posture stays until the next target begins),
+//                     one duration T ∈ [0.1, 5] s
 // with the paper's sig(x) = 1/(1 + eˣ), so φ = 1/(1 + e^(o − s·t)) rises from near 0 to 1 and
 // crosses ½ at t = o/s. The paper's models: SA = MA×phiA, SB = MB×phiA, SC = MB×phiB,
 // SD = MB×phiC; any "GAIN-TIME" pair (e.g. "MA-phiB") is also a model. Bounds: g ∈ [−5, 5],
-// o ∈ [0, 20], s ∈ [1, 10]. Parameters are ordered gains, then offsets o, then slopes s.
+// o ∈ [0, 20], s ∈ [1, 10]. Parameters are ordered gains, then offsets o, then slopes s (phiMJ:
+// gains, then T).
+//
+// The minimum-jerk baseline "MJ" (MinJerkTarget, beyond the paper; Flash & Hogan 1985) shapes the
+// target instead of the update: within each sub-movement the controller tracks
+//   x*(t) = x0 + (xT − x0)·(10τ³ − 15τ⁴ + 6τ⁵),  τ = min(t/T, 1),
+// from the hand's position x0 when the sub-movement began, with ΔΘ' = g·ΔΘ; parameters {g, T}.
 #pragma once
 
 #include <functional>
@@ -53,16 +63,58 @@ class SynergyModel {
     (void)p, (void)n, (void)dt, (void)frames;
     return nullptr;
   }
+  /// Nesting (nested warm starts, [fit] warm_start = "nested"): when every behaviour of `smaller`
+  /// on n DoFs is also one of this model's, the parameters of this model that reproduce `smaller`
+  /// with p exactly — the same update, bit for bit, in every frame — and std::nullopt otherwise
+  /// (the default: a model declares what it contains). p is within smaller's bounds; the result
+  /// must be within this model's. A study that fits both models starts this one from the
+  /// embedding of the smaller one's best, so on the same training motions it is never worse.
+  virtual std::optional<Params> embed(const SynergyModel& smaller, const Params& p, int n) const {
+    (void)smaller, (void)p, (void)n;
+    return std::nullopt;
+  }
+  /// A model that shapes the target (MinJerkTarget) returns true: the controller then steers
+  /// towards shaped_target() instead of the sub-movement's target (the reach test still uses the
+  /// target itself).
+  virtual bool shapes_target() const { return false; }
+  /// The point the controller steers to at t seconds into a sub-movement that began with the hand
+  /// at `start` and aims at `goal`. Called once per frame when shapes_target(); must not allocate.
+  virtual Eigen::Vector3d shaped_target(double t, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                        const Params& p) const {
+    (void)t, (void)start, (void)p;
+    return goal;
+  }
+};
+
+/// The normalised minimum-jerk speed bell: 16·τ²·(1 − τ)² for 0 ≤ τ < 1, 0 otherwise (peak 1 at ½).
+double min_jerk_bell(double tau);
+/// The minimum-jerk position profile 10τ³ − 15τ⁴ + 6τ⁵ of τ clamped into [0, 1].
+double min_jerk_position(double tau);
+
+/// The minimum-jerk target-shaping baseline "MJ": parameters {g, T}, g ∈ [−5, 5], T ∈ [0.1, 5] s.
+class MinJerkTarget final : public SynergyModel {
+ public:
+  std::string name() const override { return "MJ"; }
+  int parameter_count(int) const override { return 2; }
+  void bounds(int n, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const override;
+  std::vector<std::string> parameter_names(int) const override { return {"g", "T"}; }
+  Params neutral(int n) const override;
+  void apply(double t, const VectorQ& theta, const VectorQ& dtheta, const Params& p, VectorQ& out) const override;
+  bool shapes_target() const override { return true; }
+  Eigen::Vector3d shaped_target(double t, const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                const Params& p) const override;
 };
 
 enum class GainKind { Shared, PerDof, Full };  // MA, MB, MF
-enum class TimeKind { Constant, SharedSigmoid, PerDofSigmoid };  // phiA, phiB, phiC
+enum class TimeKind { Constant, SharedSigmoid, PerDofSigmoid, MinJerk };  // phiA, phiB, phiC, phiMJ
 
 /// Bounds of the paper.
 struct ModelBounds {
   double gain_min = -5.0, gain_max = 5.0;
   double offset_min = 0.0, offset_max = 20.0;
   double slope_min = 1.0, slope_max = 10.0;
+  double duration_min = 0.1, duration_max = 5.0;  ///< phiMJ's T, seconds
+  bool operator==(const ModelBounds&) const = default;
 };
 
 /// The composable "gain kind × time kind" model; covers SA–SD and every other combination.
@@ -76,6 +128,11 @@ class ComposedModel final : public SynergyModel {
   Params neutral(int n) const override;
   void apply(double t, const VectorQ& theta, const VectorQ& dtheta, const Params& p,
              VectorQ& out) const override;
+  /// Contains every composed model with the same bounds whose gain kind is no richer
+  /// (MA ⊂ MB ⊂ MF: equal gains, a diagonal matrix) and whose time kind is no richer
+  /// (phiB ⊂ phiC: the same sigmoid on every DoF; phiA only in phiA, since a sigmoid with o ≥ 0 is
+  /// never 1 at t = 0). So SB ⊇ SA, SD ⊇ SC, MF-phiX ⊇ MB-phiX ⊇ MA-phiX, MB-phiC ⊇ MA-phiB.
+  std::optional<Params> embed(const SynergyModel& smaller, const Params& p, int n) const override;
 
   GainKind gain_kind() const { return gain_; }
   TimeKind time_kind() const { return time_; }
@@ -102,6 +159,10 @@ std::vector<std::string> synergy_model_names();
 /// Creates "SA".."SD", any "GAIN-TIME" combination ("MB-phiC"), or a registered model.
 /// Throws std::invalid_argument for unknown names.
 std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name);
+
+/// True when `larger` declares that it contains `smaller` on n DoFs (SynergyModel::embed of
+/// smaller's neutral parameters succeeds) and they are not the same model.
+bool model_contains(const SynergyModel& larger, const SynergyModel& smaller, int n);
 
 /// Checks p against the model's parameter count for n DoFs; throws std::invalid_argument.
 void check_parameters(const SynergyModel& model, int n, const Params& p);

@@ -21,8 +21,8 @@
 namespace synergy {
 namespace {
 
-const std::vector<std::string> kModels = {"SA",      "SB",      "SC",      "SD",      "MA-phiB",
-                                          "MA-phiC", "MF-phiA", "MF-phiB", "MB-phiC"};
+const std::vector<std::string> kModels = {"SA",      "SB",      "SC",      "SD",       "MA-phiB",  "MA-phiC",
+                                          "MF-phiA", "MF-phiB", "MB-phiC", "MB-phiMJ", "MA-phiMJ"};
 const std::vector<std::string> kOptimisers = {"JT", "NJT", "SVD", "DLS"};
 
 VectorQ start_posture() {
@@ -286,6 +286,79 @@ TEST(BatchScorer, TheInstructionSetCanBeForcedAndIsChecked) {
   EXPECT_THROW((void)default_simd_isa(), InputError);
   ::unsetenv("SYNERGY_SIMD");
   EXPECT_TRUE(simd_isa_available(default_simd_isa()));
+}
+
+}  // namespace
+}  // namespace synergy
+
+namespace synergy {
+namespace {
+
+// Nested warm starts rest on this: a composed model's embedding of a smaller model's parameters
+// gives the same update, so the same synthesis, bit for bit, on the scalar path and on the batched
+// path of every instruction set.
+TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
+  const Chain chain = default_arm_chain();
+  const int n = chain.num_dofs();
+  Task task;
+  task.targets.push_back({Eigen::Vector3d(0.35, -0.2, -0.1), -1});
+  task.targets.push_back({Eigen::Vector3d(0.3, -0.3, 0.05), 70});
+  const Motion captured = captured_motion(chain, task);
+  const std::vector<std::string> names = {"MA-phiA", "MB-phiA", "MF-phiA", "MA-phiB", "MB-phiB",
+                                          "MF-phiB", "MA-phiC", "MB-phiC", "MF-phiC"};
+  int pairs = 0;
+  for (const std::string& big : names)
+    for (const std::string& small : names) {
+      const auto larger = make_synergy_model(big);
+      const auto smaller = make_synergy_model(small);
+      const bool contains = model_contains(*larger, *smaller, n);
+      const bool gain_ok = big.substr(0, 2) >= small.substr(0, 2);  // MA < MB < MF
+      const std::string bt = big.substr(3), st = small.substr(3);
+      const bool time_ok = bt == st || (st == "phiB" && bt == "phiC");
+      EXPECT_EQ(contains, big != small && gain_ok && time_ok) << big << " ⊇ " << small;
+      if (!contains) {
+        EXPECT_FALSE(larger->embed(*smaller, smaller->neutral(n), n).has_value() && big != small) << big << small;
+        continue;
+      }
+      ++pairs;
+      const Eigen::MatrixXd ps = uniform_vectors(*smaller, n, 3, 7u + static_cast<unsigned>(pairs));
+      Eigen::MatrixXd pl(larger->parameter_count(n), ps.cols());
+      for (Eigen::Index c = 0; c < ps.cols(); ++c) {
+        const std::optional<Params> e = larger->embed(*smaller, ps.col(c), n);
+        ASSERT_TRUE(e.has_value());
+        Eigen::VectorXd lo, hi;
+        larger->bounds(n, lo, hi);
+        EXPECT_TRUE((e->array() >= lo.array()).all() && (e->array() <= hi.array()).all()) << big << " ⊇ " << small;
+        pl.col(c) = *e;
+        for (const char* ik : {"JT", "SVD"}) {
+          auto optimiser = make_ik_optimiser(ik);
+          const Motion a = synthesize_frames(chain, start_posture(), task, *optimiser, *smaller, ps.col(c), {}, 150);
+          const Motion b = synthesize_frames(chain, start_posture(), task, *optimiser, *larger, *e, {}, 150);
+          ASSERT_EQ(a.frames(), b.frames());
+          EXPECT_TRUE(a.positions.cwiseEqual(b.positions).all()) << big << " ⊇ " << small << " with " << ik;
+        }
+      }
+      for (const SimdIsa isa : available_isas()) {
+        auto optimiser = make_ik_optimiser("JT");
+        BatchScorer bs(chain, captured, start_posture(), task, *optimiser, *smaller, {}, isa);
+        BatchScorer bl(chain, captured, start_posture(), task, *optimiser, *larger, {}, isa);
+        std::vector<double> ds(static_cast<size_t>(ps.cols())), dl(ds.size());
+        bs.score(ps, ds.data());
+        bl.score(pl, dl.data());
+        for (size_t c = 0; c < ds.size(); ++c)
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(ds[c]), std::bit_cast<std::uint64_t>(dl[c]))
+              << big << " ⊇ " << small << " on " << simd_isa_name(isa) << ": " << ds[c] << " vs " << dl[c];
+      }
+    }
+  EXPECT_EQ(pairs, 15);  // 3 gain orders × (phiA, phiB, phiC chains) less the 12 equal or unordered pairs
+  // The paper's pairs by name, and pairs that do not nest.
+  EXPECT_TRUE(model_contains(*make_synergy_model("SB"), *make_synergy_model("SA"), n));
+  EXPECT_TRUE(model_contains(*make_synergy_model("SD"), *make_synergy_model("SC"), n));
+  EXPECT_FALSE(model_contains(*make_synergy_model("SC"), *make_synergy_model("SB"), n));  // φB < 1 at t = 0
+  EXPECT_FALSE(model_contains(*make_synergy_model("SC"), *make_synergy_model("SC"), n));
+  // Other bounds do not nest: the embedding would leave the larger model's box.
+  const ComposedModel narrow("narrow-SB", GainKind::PerDof, TimeKind::Constant, ModelBounds{-1, 1, 0, 20, 1, 10});
+  EXPECT_FALSE(model_contains(narrow, *make_synergy_model("SA"), n));
 }
 
 }  // namespace

@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <synergy/core/distance.hpp>
+#include <synergy/core/speed_profile.hpp>
+
+#include <algorithm>
+#include <cmath>
 
 namespace synergy {
 namespace {
@@ -236,6 +240,66 @@ TEST(Controller, ScoreAgainstEqualsTheDistanceOfTheSynthesisedMotion) {
   const Motion synthesised = synthesize_frames(chain, q0, reach(target), *jt, *sc, other, {}, 150);
   EXPECT_GT(d, 0.001);
   EXPECT_NEAR(d, distance(captured, synthesised), 1e-15);
+}
+
+TEST(MinimumJerk, PositionAndBellEqualTheClosedForms) {
+  for (double tau = -0.5; tau <= 1.5; tau += 0.03125) {
+    const double c = std::clamp(tau, 0.0, 1.0);
+    EXPECT_NEAR(min_jerk_position(tau), 10 * std::pow(c, 3) - 15 * std::pow(c, 4) + 6 * std::pow(c, 5), 1e-15) << tau;
+    // The bell is the position's derivative, normalised to a peak of 1: (30τ²(1−τ)²)/1.875.
+    const double bell = tau >= 0 && tau < 1 ? 30 * tau * tau * (1 - tau) * (1 - tau) / 1.875 : 0.0;
+    EXPECT_NEAR(min_jerk_bell(tau), bell, 1e-15) << tau;
+  }
+  EXPECT_EQ(min_jerk_bell(0.5), 1.0);
+  EXPECT_EQ(min_jerk_position(1.0), 1.0);
+  // A finite difference of the position is the bell × 1.875.
+  const double h = 1e-6;
+  for (const double tau : {0.1, 0.3, 0.5, 0.77})
+    EXPECT_NEAR((min_jerk_position(tau + h) - min_jerk_position(tau - h)) / (2 * h), 1.875 * min_jerk_bell(tau), 1e-8);
+}
+
+TEST(MinimumJerk, TheTargetShapingModelSteersAlongTheMinimumJerkPath) {
+  const Chain chain = default_arm_chain();
+  const VectorQ q0 = start_posture();
+  const Eigen::Vector3d start = hand_at(chain, q0);
+  const Eigen::Vector3d target = start + Eigen::Vector3d(0.2, 0.05, 0.25);
+  const auto mj = make_synergy_model("MJ");
+  ASSERT_TRUE(mj->shapes_target());
+  EXPECT_EQ(mj->parameter_names(7), (std::vector<std::string>{"g", "T"}));
+  Params p(2);
+  p << 1.0, 0.8;
+  // The shaped target is the closed form from the hand's start.
+  for (const double t : {0.0, 0.2, 0.4, 0.8, 1.2}) {
+    const Eigen::Vector3d x = mj->shaped_target(t, start, target, p);
+    EXPECT_LT((x - (start + (target - start) * min_jerk_position(t / 0.8))).norm(), 1e-15) << t;
+  }
+  // At t = 0 the shaped target is the hand itself: the first update is zero.
+  IkOptions stiff;
+  stiff.svd_gain = 60.0;  // a stiff tracker, so the hand follows x*(t) closely
+  auto svd = make_ik_optimiser("SVD", stiff);
+  const Motion m = synthesize_frames(chain, q0, reach(target), *svd, *mj, p, {}, 150);
+  EXPECT_EQ(m.angles.col(1), m.angles.col(0));
+  double worst = 0;
+  for (int f = 10; f < 150; ++f) {
+    const Eigen::Vector3d x = start + (target - start) * min_jerk_position(f * 0.01 / 0.8);
+    worst = std::max(worst, (m.end_effector(f) - x).norm());
+  }
+  EXPECT_LT(worst, 0.02) << "the hand should track the minimum-jerk path (a step reach is ~15 cm off)";
+  // Its speed is a bell peaking near T/2.
+  const SpeedPeak peak = speed_peak(end_effector_speed(m), 100);
+  EXPECT_NEAR(peak.time_s, 0.4, 0.05);
+  // phiMJ: the bell as a time function; after t = T the update is zero, so the posture stays.
+  const auto mb_mj = make_synergy_model("MB-phiMJ");
+  EXPECT_EQ(mb_mj->parameter_count(7), 8);
+  EXPECT_EQ(mb_mj->parameter_names(7).back(), "T");
+  Params q = mb_mj->neutral(7);
+  q.head(7).setConstant(2.0);
+  q[7] = 0.6;
+  auto jt = make_ik_optimiser("JT");
+  const Motion b = synthesize_frames(chain, q0, reach(target), *jt, *mb_mj, q, {}, 120);
+  EXPECT_EQ(b.angles.col(1), b.angles.col(0));    // φ(0) = 0
+  EXPECT_EQ(b.angles.col(119), b.angles.col(61)); // φ = 0 from t = 0.6 s
+  EXPECT_NE(b.angles.col(30), b.angles.col(0));
 }
 
 }  // namespace
