@@ -4,6 +4,7 @@ synergy_library(search
     objective.cpp
     engine.cpp
     annealer.cpp
+    adaptive_annealer.cpp
     pagmo_searchers.cpp
     searcher.cpp
   PUBLIC_LIBS core TBB::tbb

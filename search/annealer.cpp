@@ -22,8 +22,20 @@ std::string AnnealerOptions::validate() const {
   return {};
 }
 
+void place_warm_starts(Eigen::MatrixXd& members, const std::vector<Eigen::VectorXd>& initial,
+                       const Objective& objective) {
+  const auto count = std::min<Eigen::Index>(members.cols(), static_cast<Eigen::Index>(initial.size()));
+  for (Eigen::Index m = 0; m < count; ++m) {
+    const Eigen::VectorXd& p = initial[static_cast<size_t>(m)];
+    if (p.size() != objective.dimension())
+      throw InputError("warm start " + std::to_string(m) + ": " + std::to_string(p.size()) + " parameters where the model has " +
+                       std::to_string(objective.dimension()));
+    members.col(m) = objective.clamp(p);
+  }
+}
+
 FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,
-                  std::uint64_t cell) {
+                  std::uint64_t cell, const std::vector<Eigen::VectorXd>& initial) {
   if (const std::string e = options.validate(); !e.empty()) throw InputError("anneal options: " + e);
   const auto start = std::chrono::steady_clock::now();
   const Objective& objective = evaluator.objective();
@@ -83,6 +95,7 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
     Rng rng(stream_key(seed, cell, static_cast<std::uint64_t>(m), 0));
     for (int j = 0; j < d; ++j) x(j, m) = rng.uniform(lo[j], hi[j]);
   }
+  place_warm_starts(x, initial, objective);
   engine.execute([&] { evaluator.score_batch(x, score.data(), per_ref.data()); });
   summary.evaluations = per_generation;
   for (int m = 0; m < P; ++m) update_best(x.col(m), score[static_cast<size_t>(m)]);
@@ -174,7 +187,7 @@ FitSummary AnnealSearcher::fit(Engine& engine, Evaluator& evaluator, const Searc
   AnnealerOptions o = options_;
   o.max_evaluations = settings.budget;
   if (settings.population > 0) o.population = settings.population;
-  return anneal(engine, evaluator, o, settings.seed, settings.cell);
+  return anneal(engine, evaluator, o, settings.seed, settings.cell, settings.initial);
 }
 
 }  // namespace synergy::search

@@ -75,9 +75,15 @@ void describe_options(V& v, O& o) {
 }
 
 /// Runs the meta-heuristic; throws std::invalid_argument for invalid options (the validate()
-/// message) or a budget smaller than generation 0 (population × training motions).
+/// message) or a budget smaller than generation 0 (population × training motions). `initial`
+/// (SearchSettings::initial) replaces the first members of generation 0, clamped into the bounds.
 FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,
-                  std::uint64_t cell);
+                  std::uint64_t cell, const std::vector<Eigen::VectorXd>& initial = {});
+
+/// Warm starts into a generation: column m of `members` becomes initial[m], clamped, for the
+/// first min(columns, initial.size()) columns. Throws InputError for a vector of the wrong size.
+void place_warm_starts(Eigen::MatrixXd& members, const std::vector<Eigen::VectorXd>& initial,
+                       const Objective& objective);
 
 /// The "anneal" searcher: AnnealerOptions with population and budget taken from SearchSettings.
 class AnnealSearcher final : public Searcher {

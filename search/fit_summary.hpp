@@ -18,6 +18,11 @@ struct SearchSettings {
   std::uint64_t seed = 1;       ///< study seed; streams derive from (seed, cell, member, generation)
   std::uint64_t cell = 0;       ///< index of the cell in its study (keys the random streams)
   int population = 0;           ///< population size; 0 = the searcher's own default
+  /// Warm starts (a nested fit's smaller models' best parameters, embedded in this model's space):
+  /// a searcher puts each, clamped into the bounds, into its first generation as an evaluated
+  /// member, and keeps the best evaluation it made, so its best is never worse than theirs. Every
+  /// built-in searcher does; a user searcher should (the study report counts fits that end worse).
+  std::vector<Eigen::VectorXd> initial;
 
   /// Empty when valid, otherwise "field: value: reason".
   std::string validate() const;

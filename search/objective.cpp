@@ -1,7 +1,10 @@
 #include <synergy/search/objective.hpp>
 
 #include <synergy/core/errors.hpp>
+#include <synergy/core/speed_profile.hpp>
+#include <synergy/core/validation.hpp>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -12,6 +15,8 @@ std::string FitProblem::validate() const {
   if (references.empty()) return "references: no training motions";
   if (const std::string e = ik_options.validate(); !e.empty()) return "ik_options: " + e;
   if (const std::string e = controller.validate(); !e.empty()) return "controller: " + e;
+  if (!std::isfinite(speed_weight) || speed_weight < 0)
+    return "speed_weight: " + exact_number(speed_weight) + ": must be finite and >= 0 (seconds)";
   try {
     (void)make_synergy_model(model);
     (void)make_ik_optimiser(ik, ik_options);
@@ -64,7 +69,11 @@ Objective::Objective(FitProblem problem) : problem_(std::move(problem)) {
   model_ = make_synergy_model(problem_.model);
   model_->bounds(problem_.chain->num_dofs(), lower_, upper_);
   for (const Reference& ref : problem_.references) scoring_.push_back(scoring_options(problem_.controller, ref.captured));
-  if (problem_.evaluation == Evaluation::Batched) {
+  if (problem_.speed_weight > 0)
+    for (const Reference& ref : problem_.references) captured_speed_.push_back(hand_speed_profile(ref.captured));
+  if (problem_.evaluation == Evaluation::Batched && problem_.speed_weight > 0) {
+    batch_refusal_ = "speed_weight " + exact_number(problem_.speed_weight) + ": the batched kernel scores the distance only";
+  } else if (problem_.evaluation == Evaluation::Batched) {
     isa_ = default_simd_isa();  // SYNERGY_SIMD, checked
     const auto optimiser = make_ik_optimiser(problem_.ik, problem_.ik_options);
     if (!BatchScorer::supports(*optimiser, *model_)) {
@@ -107,6 +116,12 @@ double Objective::evaluate(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd
   ws.clamped = p.cwiseMax(lower_).cwiseMin(upper_);
   if (!ws.clamped.allFinite()) return std::numeric_limits<double>::infinity();
   const Reference& ref = problem_.references[static_cast<size_t>(reference)];
+  if (problem_.speed_weight > 0) {
+    const ScoreParts parts = score_parts_against(ws.controller, ref.captured, captured_speed_[static_cast<size_t>(reference)],
+                                                 ref.theta0, ref.task, *ws.optimiser, *model_, ws.clamped,
+                                                 scoring_[static_cast<size_t>(reference)]);
+    return parts.distance + problem_.speed_weight * parts.speed_error;
+  }
   return score_against(ws.controller, ref.captured, ref.theta0, ref.task, *ws.optimiser, *model_, ws.clamped,
                        scoring_[static_cast<size_t>(reference)]);
 }

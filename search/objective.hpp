@@ -5,6 +5,10 @@
 // Budgets are counted in evaluations. Parameters outside the model's bounds are clamped into them
 // first (the rule of core::clamp_parameters), so searchers may propose any finite vector.
 //
+// With a speed weight w > 0 (FitProblem::speed_weight) a training motion's term is
+//   J_r(p) = d_r + w · mean_f |v_syn(f) − v_cap(f)|
+// (metres + seconds × m/s), the hand speed profiles of core/speed_profile.hpp.
+//
 // Two ways to evaluate (FitProblem::evaluation). Scalar: core::score_against, one vector at a time.
 // Batched: core::BatchScorer, K vectors per training motion in lockstep (one SIMD lane each), for
 // every gain x time model with a built-in optimiser; other models and optimisers fall back to the
@@ -55,6 +59,10 @@ struct FitProblem {
   std::vector<Reference> references;
   /// Batched where the model and optimiser allow it (the scalar path otherwise), or always scalar.
   Evaluation evaluation = Evaluation::Scalar;
+  /// w (seconds): the speed-aware objective J_r = d_r + w·mean_f |v_syn(f) − v_cap(f)| of the
+  /// hand speed profiles (core score_parts_against); 0 = the paper's distance alone. With w > 0
+  /// the scalar path evaluates (the batched kernel scores the distance only).
+  double speed_weight = 0.0;
 
   /// Empty when valid, otherwise the first problem, naming the field (and reference) and value.
   std::string validate() const;
@@ -104,8 +112,8 @@ class Objective {
 
   /// p clamped into the bounds (allocates; not for the hot path).
   Params clamp(const Params& p) const;
-  /// One evaluation: d(captured_r, synthesised) in metres for p clamped into the bounds; +inf on
-  /// a numerical failure. Allocation-free after the workspace's first call.
+  /// One evaluation: d(captured_r, synthesised) in metres for p clamped into the bounds (with a
+  /// speed weight, J_r); +inf on a numerical failure. Allocation-free after the workspace's first call.
   double evaluate(Workspace& ws, const Eigen::Ref<const Eigen::VectorXd>& p, int reference) const;
   /// Batched evaluation (evaluation() == Batched): the columns of `p` (dimension() rows, at most
   /// batch_lanes() columns) against training motion `reference`, into out[0 .. cols−1], clamped as
@@ -121,6 +129,7 @@ class Objective {
   Eigen::VectorXd lower_, upper_;
   SimdIsa isa_ = SimdIsa::Generic;
   std::vector<BatchScorer> batch_prototypes_;  ///< one per reference when batched, copied per thread
+  std::vector<Eigen::VectorXd> captured_speed_;  ///< per reference, with a speed weight
   std::string batch_refusal_;
 };
 

@@ -249,10 +249,22 @@ FitSummary PagmoSearcher::fit(Engine& engine, Evaluator& evaluator, const Search
       algorithm_name = algo.get_name();
       book->generation_size = sa ? book->generation_size : size;
       const std::int64_t before = book->calls;
-      const auto members = static_cast<pagmo::population::size_type>(size);
-      pagmo::population population = batched ? pagmo::population(pagmo::problem(PagmoProblem{book}),
-                                                                  pagmo::bfe(BatchFitness{}), members, seed)
-                                             : pagmo::population(pagmo::problem(PagmoProblem{book}), members, seed);
+      // The first round's population holds the warm starts (SearchSettings::initial) as evaluated
+      // members in place of as many random ones; the bookkeeping keeps the best evaluation ever made.
+      const int warm = r == 0 ? std::min(size, static_cast<int>(settings.initial.size())) : 0;
+      const auto members = static_cast<pagmo::population::size_type>(size - warm);
+      pagmo::population population = batched && members > 0
+                                         ? pagmo::population(pagmo::problem(PagmoProblem{book}), pagmo::bfe(BatchFitness{}),
+                                                             members, seed)
+                                         : pagmo::population(pagmo::problem(PagmoProblem{book}), members, seed);
+      for (int w = 0; w < warm; ++w) {
+        const Params& p = settings.initial[static_cast<size_t>(w)];
+        if (p.size() != d)
+          throw InputError("warm start " + std::to_string(w) + ": " + std::to_string(p.size()) +
+                           " parameters where the model has " + std::to_string(d));
+        const Params c = objective.clamp(p);
+        population.push_back(pagmo::vector_double(c.data(), c.data() + c.size()));
+      }
       book->flush();  // the initial population is one generation of the history
       population = algo.evolve(population);
       book->flush();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <synergy/core/registry.hpp>
+#include <synergy/search/adaptive_annealer.hpp>
 #include <synergy/search/annealer.hpp>
 #include <synergy/search/pagmo_searchers.hpp>
 
@@ -19,6 +20,12 @@ FactoryRegistry<SearcherEntry>& registry() {
     r.add("anneal",
           searcher_entry<AnnealerOptions>("the paper's population meta-heuristic (search/annealer.hpp)",
                                           [](const AnnealerOptions& o) { return std::make_unique<AnnealSearcher>(o); }),
+          "register_searcher");
+    r.add("anneal_adaptive",
+          searcher_entry<AdaptiveAnnealerOptions>(
+              "the paper's meta-heuristic with per-coordinate adaptive steps, line steps and restarts "
+              "(search/adaptive_annealer.hpp)",
+              [](const AdaptiveAnnealerOptions& o) { return std::make_unique<AdaptiveAnnealSearcher>(o); }),
           "register_searcher");
     const std::pair<PagmoKind, const char*> pagmo[] = {
         {PagmoKind::Cmaes, "pagmo2's CMA-ES with IPOP restarts"},

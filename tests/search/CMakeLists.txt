@@ -4,5 +4,5 @@
 synergy_add_test(synergy_search_tests
   LABELS search
   SOURCES random_test.cpp objective_test.cpp annealer_test.cpp searcher_test.cpp engine_test.cpp recovery_test.cpp
-          batched_search_test.cpp
+          batched_search_test.cpp adaptive_annealer_test.cpp
   LIBS search)

@@ -70,4 +70,29 @@ inline search::FitProblem synthetic_problem(int count, int frames, const std::st
   return problem;
 }
 
+/// Non-trivial SD parameters for the 7-DoF arm: SC's gains, one sigmoid per DoF with midpoints
+/// o_i/s_i between 0.22 and 0.34 s and unequal slopes.
+inline Params true_sd_parameters() {
+  Params p(21);
+  p << 1.5, 3.5, 2.5, 2.0, 4.5, 3.0, 1.25,  // g1..g7
+      1.2, 2.0, 1.5, 0.9, 2.4, 1.8, 1.0,     // o1..o7
+      4.0, 6.0, 5.0, 3.5, 7.0, 5.5, 4.5;     // s1..s7
+  return p;
+}
+
+/// A problem whose `count` training motions were synthesised with `true_model` and `true_params`
+/// on the arm `dims`, fitted with `fit_model` (the true model when empty), evaluated as asked.
+inline search::FitProblem synthetic_problem_from(const std::string& true_model, const Params& true_params, int count,
+                                                 int frames, const ArmDimensions& dims = {},
+                                                 const std::string& fit_model = "",
+                                                 search::Evaluation evaluation = search::Evaluation::Scalar) {
+  search::FitProblem problem;
+  problem.chain = std::make_shared<const Chain>(default_arm_chain(dims));
+  problem.model = fit_model.empty() ? true_model : fit_model;
+  problem.ik = "JT";
+  problem.evaluation = evaluation;
+  problem.references = synthetic_references(*problem.chain, count, frames, true_model, true_params);
+  return problem;
+}
+
 }  // namespace synergy::testing
