@@ -254,6 +254,11 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
     g.set_attr("search_distance_m", run.search_distance);
   }
   g.set_attr("warm_start", run.warm_start);
+  if (run.speed_weight != 0) {
+    g.set_attr("speed_weight_s", run.speed_weight);
+    g.set_attr("objective_m", run.objective);
+    g.set_attr("speed_error_m_s", run.speed_error);
+  }
 
   const h5::Group cell = g.create_group("cell");
   cell.set_attr("model", run.cell.model);
@@ -410,6 +415,11 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
     run.search_distance = g.attr_double("search_distance_m");
   }
   if (g.has_attr("warm_start")) run.warm_start = g.attr_string("warm_start");
+  if (g.has_attr("speed_weight_s")) {
+    run.speed_weight = g.attr_double("speed_weight_s");
+    run.objective = g.attr_double("objective_m");
+    run.speed_error = g.attr_double("speed_error_m_s");
+  }
 
   const h5::Group ss = g.open_group("syntheses");
   const std::int64_t count = ss.attr_int("count");
@@ -470,6 +480,8 @@ RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
   if (g.has_attr("cpu")) s.cpu = g.attr_string("cpu");
   if (g.has_attr("rank")) s.rank = to_int(g.attr_int("rank"), g, "rank");
   if (g.has_attr("evaluation")) s.evaluation = g.attr_string("evaluation");
+  if (g.has_attr("warm_start")) s.warm_start = g.attr_string("warm_start");
+  if (g.has_attr("speed_weight_s")) s.speed_weight = g.attr_double("speed_weight_s");
   s.source = g.file_name();
   return s;
 }

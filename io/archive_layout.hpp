@@ -41,6 +41,8 @@ struct RunSummary {
   std::string host, cpu;  ///< where it was computed (empty in format 1)
   int rank = -1;          ///< MPI rank, −1 outside MPI
   std::string evaluation = "scalar";  ///< how the search evaluated ("scalar", "batched")
+  std::string warm_start;  ///< run ids whose best parameters seeded the search, comma-separated
+  double speed_weight = 0.0;  ///< w (s) of the speed-aware objective, 0 for the distance alone
   std::string source;  ///< file it was read from
 };
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id);

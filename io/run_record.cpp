@@ -1,6 +1,7 @@
 #include <synergy/io/run_record.hpp>
 
 #include <synergy/core/errors.hpp>
+#include <synergy/core/validation.hpp>
 
 #include <cctype>
 #include <cmath>
@@ -74,6 +75,18 @@ Chain rebuild_chain(const ChainRecord& r) {
   return Chain(r.name, std::move(js), r.end_offset);
 }
 
+std::vector<std::string> split_ids(const std::string& list) {
+  std::vector<std::string> out;
+  if (list.empty()) return out;
+  std::string::size_type at = 0;
+  for (;;) {
+    const auto comma = list.find(',', at);
+    out.push_back(list.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (comma == std::string::npos) return out;
+    at = comma + 1;
+  }
+}
+
 std::string validate_id(const std::string& id) {
   if (id.empty()) return "id is empty";
   if (id.size() > 200) return "id '" + id.substr(0, 40) + "…' is longer than 200 characters";
@@ -118,6 +131,10 @@ std::string validate(const RunRecord& run) {
   if (run.evaluation == "batched" && (run.simd_isa.empty() || run.batch_lanes < 1 || run.batch_lanes > 64))
     return where + "a batched run needs its instruction set and 1..64 lanes (simd_isa '" + run.simd_isa +
            "', batch_lanes " + std::to_string(run.batch_lanes) + ")";
+  if (!std::isfinite(run.speed_weight) || run.speed_weight < 0)
+    return where + "speed_weight_s " + exact_number(run.speed_weight) + ": must be finite and >= 0";
+  for (const std::string& id : split_ids(run.warm_start))
+    if (std::string e = validate_id(id); !e.empty()) return where + "warm_start: " + e;
   if (const std::string e = run.controller.validate(); !e.empty()) return where + "controller: " + e;
   for (size_t i = 0; i < run.syntheses.size(); ++i) {
     const SynthesisRecord& s = run.syntheses[i];

@@ -138,11 +138,20 @@ struct RunRecord {
   std::string simd_isa;                                               ///< "avx512", "avx2", "generic"
   int batch_lanes = 0;                                                ///< vectors per batch
   double search_distance = std::numeric_limits<double>::quiet_NaN();  ///< metres
-  std::string warm_start;             ///< run id whose parameters seeded the search, empty if none
+  /// Run ids whose best parameters seeded the search (nested warm starts, comma-separated, the
+  /// richest first), empty when it started cold.
+  std::string warm_start;
+  // The speed-aware objective (written only when speed_weight > 0): J = d + w·e was searched;
+  // best_distance is then d, the stored syntheses' mean distance, and these keep the rest.
+  double speed_weight = 0.0;                                          ///< w, seconds
+  double objective = std::numeric_limits<double>::quiet_NaN();        ///< J at the best, mean over motions (m)
+  double speed_error = std::numeric_limits<double>::quiet_NaN();      ///< e, mean over syntheses (m/s)
 
   std::vector<SynthesisRecord> syntheses;
 };
 
+/// The run ids of a comma-separated list (RunRecord::warm_start); empty for "".
+std::vector<std::string> split_ids(const std::string& list);
 /// Empty when `id` is a valid run or motion id, otherwise the reason.
 std::string validate_id(const std::string& id);
 /// `text` with every character an id does not accept replaced by '_'.
