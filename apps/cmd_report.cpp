@@ -29,6 +29,7 @@ struct ReportArgs {
   std::string ik = "JT";
   std::string plots;
   std::string speed_csv;
+  bool speed_fidelity = false;
 };
 
 /// The figure script plot_results.py (find_shipped_file: $SYNERGY_SCRIPTS_DIR, the installed
@@ -43,6 +44,7 @@ std::string plot_script() {
 
 void run(const ReportArgs& a) {
   if (a.csv && a.json) throw UsageError("--csv and --json exclude each other");
+  if (a.speed_fidelity && a.json) throw UsageError("--speed-fidelity writes text or --csv, not --json");
   const io::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   std::vector<io::RunSummary> runs;
@@ -50,9 +52,20 @@ void run(const ReportArgs& a) {
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");
   const study::Report rep = study::build_report(runs, a.versus);
   if (const std::string w = study::mixed_nodes_warning(runs); !w.empty()) std::cerr << w << "\n";
+  if (a.csv || a.json)
+    for (const std::string& w : rep.warnings) std::cerr << w << "\n";  // the text report prints them itself
   if (a.csv) study::write_report_csv(std::cout, rep);
   else if (a.json) study::write_report_json(std::cout, rep);
   else study::write_report_text(std::cout, rep);
+  if (a.speed_fidelity) {
+    const std::vector<study::SpeedFidelity> rows = study::speed_fidelity(reader);
+    if (a.csv) {
+      std::cout << "\n";
+      study::write_speed_fidelity_csv(std::cout, rows);
+    } else if (!a.json) {
+      study::write_speed_fidelity_text(std::cout, rows);
+    }
+  }
   if (!a.speed_csv.empty() || !a.plots.empty()) {
     // The speed profiles of Fig. 5, by the one definition (core/speed_profile.hpp).
     const study::SpeedProfiles profiles = study::speed_profiles(reader, a.ik, a.versus);
@@ -111,6 +124,9 @@ void add_report_command(CLI::App& app) {
   cmd->add_option("--ik", args->ik, "Optimiser of the speed profiles and the model figures")->capture_default_str();
   cmd->add_option("--speed-csv", args->speed_csv,
                   "Write the hand speed profile table (correlation with the captured profile, reach peaks) as CSV");
+  cmd->add_flag("--speed-fidelity", args->speed_fidelity,
+                "Also the speed-profile figures of every model: peak time and speed errors, correlation with the "
+                "captured profile, mean speed error (reads every run's syntheses; text or --csv)");
   cmd->add_option("--plots", args->plots, "Also write PNG figures into this folder (needs python3-h5py, matplotlib)");
   cmd->callback([args] { run(*args); });
 }

@@ -251,6 +251,10 @@ MotionSource parse_source(Table t, const std::string& data_root) {
 
 }  // namespace
 
+std::string_view warm_start_name(WarmStart warm_start) {
+  return warm_start == WarmStart::Nested ? "nested" : "none";
+}
+
 std::string_view grouping_name(Grouping grouping) {
   switch (grouping) {
     case Grouping::Motion: return "motion";
@@ -325,6 +329,7 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
   }
   // [fit]
   if (const toml::table* t = top.table("fit")) parse_options(Table(*t, file, "fit"), c);
+  c.speed_weights = {c.speed_weight};
   // [sweep]
   if (const toml::table* t = top.table("sweep")) {
     Table s(*t, file, "sweep");
@@ -345,6 +350,25 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       c.searchers = *v;
     }
     if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
+    if (const toml::node* n = s.get("speed_weights")) {
+      c.speed_weights.clear();
+      const auto take = [&](const toml::node& e) {
+        if (!e.is_number()) s.fail(e, "speed_weights", "expected a number or an array of numbers (seconds)");
+        const double w = e.is_integer() ? static_cast<double>(*e.value<std::int64_t>()) : *e.value<double>();
+        if (!(w >= 0 && w <= 1000)) s.fail(e, "speed_weights", exact_number(w) + " is outside [0, 1000] (seconds)");
+        if (std::find(c.speed_weights.begin(), c.speed_weights.end(), w) != c.speed_weights.end())
+          s.fail(e, "speed_weights", exact_number(w) + " is listed twice");
+        c.speed_weights.push_back(w);
+      };
+      if (const toml::array* a = n->as_array()) {
+        for (const toml::node& e : *a) take(e);
+      } else {
+        take(*n);
+      }
+      if (c.speed_weights.empty()) s.fail(*n, "speed_weights", "empty");
+      if (c.speed_weight != 0)
+        s.fail(*n, "speed_weights", "[fit] speed_weight is set too: give the weights in one place");
+    }
     for (const auto* list : {&c.models, &c.iks, &c.searchers})
       if (list->empty()) s.fail_here("sweep: an axis is empty");
     if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
@@ -404,6 +428,10 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
     if (c.grouping != Grouping::Motion)
       throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
                           "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
+    if (c.speed_weights != std::vector<double>{0.0})
+      throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
+                          "generalise: speed weights are not supported in a generalisation study (transfers are "
+                          "scored by the distance); fit them in a plain sweep"));
   }
   if (const toml::table* t = top.table("ik")) parse_options(Table(*t, file, "ik"), c.ik);
   if (const toml::table* t = top.table("controller")) parse_options(Table(*t, file, "controller"), c.controller);
@@ -452,8 +480,14 @@ std::string StudyConfig::resolved_toml() const {
       << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n\n";
   }
   o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
-    << "\nevaluation = \"" << search::evaluation_name(evaluation) << "\"\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
+    << "\nevaluation = \"" << search::evaluation_name(evaluation) << "\"\nwarm_start = \"" << warm_start_name(warm_start)
+    << "\"\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
     << "\nseeds = " << list(seeds) << "\n";
+  if (speed_weights != std::vector<double>{0.0}) {
+    o << "speed_weights = [";
+    for (size_t i = 0; i < speed_weights.size(); ++i) o << (i ? ", " : "") << exact_number(speed_weights[i]);
+    o << "]\n";
+  }
   if (!generalise.empty()) {
     o << "\n[generalise]\nschemes = [";
     for (size_t i = 0; i < generalise.size(); ++i) o << (i ? ", \"" : "\"") << transfer_scheme_name(generalise[i]) << "\"";
@@ -520,14 +554,18 @@ std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& 
 
 std::string StudyConfig::validate() const { return check_option_ranges(*this); }
 
-std::string SweepPoint::id() const { return model + "." + ik + "." + searcher + ".s" + std::to_string(seed); }
+std::string SweepPoint::id() const {
+  return model + "." + ik + "." + searcher + (speed_weight != 0 ? ".w" + exact_number(speed_weight) : std::string()) +
+         ".s" + std::to_string(seed);
+}
 
 std::vector<SweepPoint> sweep_points(const StudyConfig& study) {
   std::vector<SweepPoint> points;
   for (const std::string& model : study.models)
     for (const std::string& ik : study.iks)
       for (const std::string& searcher : study.searchers)
-        for (const std::uint64_t seed : study.seeds) points.push_back({model, ik, searcher, seed});
+        for (const double w : study.speed_weights)
+          for (const std::uint64_t seed : study.seeds) points.push_back({model, ik, searcher, seed, w});
   return points;
 }
 

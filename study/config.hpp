@@ -52,6 +52,13 @@ struct MotionSource {
 enum class Grouping { Motion, Subject, Target, All };
 std::string_view grouping_name(Grouping grouping);
 
+/// [fit] warm_start: "none" (every fit starts cold) or "nested": a fit of a model that contains
+/// another model of the study (SynergyModel::embed: SB ⊇ SA, SD ⊇ SC, MF ⊇ MB, …) starts with the
+/// smaller fits' best parameters of the same training set, optimiser, searcher and seed in its first
+/// generation, so it is never worse than they are; the smaller fits run first.
+enum class WarmStart { None, Nested };
+std::string_view warm_start_name(WarmStart warm_start);
+
 /// Generalisation schemes of a [generalise] table (docs/study.md): how parameters fitted on some
 /// motions are transferred to held-out ones.
 enum class TransferScheme {
@@ -86,6 +93,12 @@ struct StudyConfig {
   int population = 0;          ///< 0 = the searcher's default
   /// How the fits evaluate: batched (SIMD lanes, where the model and optimiser allow) or scalar.
   search::Evaluation evaluation = search::Evaluation::Batched;
+  WarmStart warm_start = WarmStart::None;  ///< nested warm starts between models that contain each other
+  /// [fit] speed_weight: w (s) of the speed-aware objective J = d + w·mean_f |v_syn − v_cap|, a
+  /// shorthand for [sweep] speed_weights = [w]; 0 = the paper's distance alone.
+  double speed_weight = 0.0;
+  /// [sweep] speed_weights: an axis; a cell's run id gets ".wW" unless W = 0.
+  std::vector<double> speed_weights{0.0};
   SearcherOptionMap searcher_options;
   /// [generalise] schemes; empty = a plain sweep. A generalisation study fits per motion.
   std::vector<TransferScheme> generalise;
@@ -143,13 +156,24 @@ void describe_options(V& v, O& c) {
                           "batched: several parameter vectors per SIMD batch where the model and optimiser allow "
                           "(same values up to rounding, several times faster); scalar: one at a time"},
            evaluations);
+  v.real(c.speed_weight, {"speed_weight", "s",
+                           "w of the speed-aware objective J = d + w·mean|v_syn − v_cap| (hand speed profiles); "
+                           "0: the distance alone; [sweep] speed_weights for several",
+                           Range::closed(0, 1000)});
+  static constexpr const char* warm_starts[] = {"none", "nested"};
+  v.choice(c.warm_start, {"warm_start", "",
+                          "nested: a model that contains another of the study's models (SB ⊇ SA, SD ⊇ SC, MF ⊇ MB) "
+                          "starts from that fit's best, so it is never worse on its training motions; none: cold starts"},
+           warm_starts);
 }
 
-/// One point of a study's sweep axes ([sweep] models × ik × searchers × seeds): what a cell fits
-/// besides its training group. Its run id part is "MODEL.IK.SEARCHER.sSEED".
+/// One point of a study's sweep axes ([sweep] models × ik × searchers × speed_weights × seeds):
+/// what a cell fits besides its training group. Its run id part is "MODEL.IK.SEARCHER.sSEED", with
+/// ".wW" before the seed for a speed weight W ≠ 0.
 struct SweepPoint {
   std::string model, ik, searcher;
   std::uint64_t seed = 0;
+  double speed_weight = 0.0;
   std::string id() const;
 };
 

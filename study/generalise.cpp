@@ -117,7 +117,8 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
   const auto add_transfer = [&](TransferScheme scheme, const std::string& fold, const Sources& sources,
                                 const TrainingGroup& test) {
     for_each_point(study, [&](const SweepPoint& point) {
-            const auto& [model, ik, searcher, seed] = point;
+            const auto& [model, ik, searcher, seed, speed_weight] = point;
+            (void)speed_weight;  // 0: generalisation studies refuse speed weights (config.cpp)
             TransferJob j;
             j.scheme = scheme;
             j.fold = fold;
@@ -249,8 +250,10 @@ SweepResult run_generalisation(const StudyConfig& study, const std::vector<Train
 std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const GeneralisationPlan& plan) {
   std::vector<SweepJob> jobs = sweep_jobs(study, plan.motion_fits);
   for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
+  int transfer_phase = 1;  // after every fit (nested warm starts put fits in several phases)
+  for (const SweepJob& j : jobs) transfer_phase = std::max(transfer_phase, j.phase + 1);
   for (const TransferJob& t : plan.transfers)
-    jobs.push_back({t.run_id, 1, job_cost(1.0, t.test ? mean_frames(*t.test) : 1.0, t.ik), 1.0, t.sources,
+    jobs.push_back({t.run_id, transfer_phase, job_cost(1.0, t.test ? mean_frames(*t.test) : 1.0, t.ik), 1.0, t.sources,
                     [&study, &t](search::Engine&, const FinishedRuns& finished) {
                       std::string error;
                       const Eigen::VectorXd p = transfer_parameters(t, finished, error);

@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <synergy/core/controller.hpp>
+#include <synergy/core/synergy_model.hpp>
 #include <synergy/core/validation.hpp>
 
 namespace synergy::study {
@@ -57,6 +59,23 @@ std::optional<Reduction> reduce(const std::map<Key, std::map<std::string, double
   return r;
 }
 
+/// Whether model label `larger` contains `smaller` (SynergyModel::embed; labels of the same speed
+/// weight), for a chain whose DoF count gives `larger` `count` parameters; false for models this
+/// process does not know.
+bool contains(const std::string& larger, const std::string& smaller, Eigen::Index count) {
+  const auto plus_l = larger.find("+w"), plus_s = smaller.find("+w");
+  const std::string wl = plus_l == std::string::npos ? "" : larger.substr(plus_l);
+  const std::string ws = plus_s == std::string::npos ? "" : smaller.substr(plus_s);
+  if (wl != ws) return false;
+  try {
+    const auto a = make_synergy_model(larger.substr(0, plus_l)), b = make_synergy_model(smaller.substr(0, plus_s));
+    for (int n = 1; n <= 64; ++n)
+      if (a->parameter_count(n) == count) return model_contains(*a, *b, n);
+  } catch (const std::exception&) {
+  }
+  return false;
+}
+
 std::string cm(double metres) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f", metres * 100.0);
@@ -71,6 +90,120 @@ std::string pct(double p) {
 
 }  // namespace
 
+template <class Fits>
+void nesting_diagnostics(const Fits& fits, Report& rep) {
+  // Nesting pairs: every larger model against every model it contains, per optimiser and searcher.
+  for (const auto& [big, big_fits] : fits)
+    for (const auto& [small, small_fits] : fits) {
+      const auto& [bm, bik, bs] = big;
+      const auto& [sm, sik, ss] = small;
+      if (bik != sik || bs != ss || bm == sm || big_fits.empty()) continue;
+      if (!contains(bm, sm, big_fits.begin()->second.parameters)) continue;
+      NestingCheck c;
+      c.larger = bm;
+      c.smaller = sm;
+      c.ik = bik;
+      c.searcher = bs;
+      double violation_sum = 0;
+      for (const auto& [where, b] : big_fits) {
+        const auto it = small_fits.find(where);
+        if (it == small_fits.end()) continue;
+        const auto& sf = it->second;
+        ++c.paired;
+        const bool warm = !b.warm_start.empty();
+        warm ? ++c.warm : ++c.cold;
+        const double excess = b.distance - sf.distance;
+        if (excess > 1e-6 * sf.distance) {
+          (warm ? c.warm_violations : c.cold_violations)++;
+          violation_sum += excess;
+          if (excess > c.worst_violation) {
+            c.worst_violation = excess;
+            c.worst_violation_percent = sf.distance > 0 ? 100.0 * excess / sf.distance : std::nan("");
+          }
+        }
+        const std::vector<std::string> sources = io::split_ids(b.warm_start);
+        const bool from_this = std::find(sources.begin(), sources.end(), sf.run_id) != sources.end();
+        if (warm && from_this && sf.distance - b.distance < 0.01 * sf.distance) ++c.barely_improved;
+      }
+      const int violations = c.cold_violations + c.warm_violations;
+      c.mean_violation = violations > 0 ? violation_sum / violations : 0.0;
+      if (c.paired > 0) rep.nesting.push_back(c);
+    }
+  std::sort(rep.nesting.begin(), rep.nesting.end(), [](const NestingCheck& a, const NestingCheck& b) {
+    if (a.searcher != b.searcher) return a.searcher < b.searcher;
+    if (a.ik != b.ik) return a.ik < b.ik;
+    if (a.larger != b.larger) return model_less(a.larger, b.larger);
+    return model_less(a.smaller, b.smaller);
+  });
+  // The spread over seeds, and per-seed model steps.
+  std::map<std::uint64_t, std::map<Key, std::map<std::string, double>>> by_seed;
+  for (const auto& [key, entries] : fits) {
+    std::map<std::string, std::vector<double>> per_set;
+    std::set<std::uint64_t> seeds;
+    for (const auto& [where, f] : entries) {
+      per_set[where.first].push_back(f.distance);
+      seeds.insert(where.second);
+      by_seed[where.second][key][where.first] = f.distance;
+    }
+    if (seeds.size() < 2) continue;
+    SeedSpread sp;
+    std::tie(sp.model, sp.ik, sp.searcher) = key;
+    sp.seeds = static_cast<int>(seeds.size());
+    double range_sum = 0, pct_sum = 0;
+    for (const auto& [set, v] : per_set) {
+      if (v.size() < 2) continue;
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      double mean = 0;
+      for (const double x : v) mean += x;
+      mean /= static_cast<double>(v.size());
+      ++sp.sets;
+      range_sum += *hi - *lo;
+      pct_sum += mean > 0 ? 100.0 * (*hi - *lo) / mean : 0.0;
+      sp.max_range = std::max(sp.max_range, *hi - *lo);
+    }
+    if (sp.sets == 0) continue;
+    sp.mean_range = range_sum / sp.sets;
+    sp.mean_range_percent = pct_sum / sp.sets;
+    rep.spread.push_back(sp);
+  }
+  std::sort(rep.spread.begin(), rep.spread.end(), [](const SeedSpread& a, const SeedSpread& b) {
+    if (a.searcher != b.searcher) return a.searcher < b.searcher;
+    if (a.ik != b.ik) return a.ik < b.ik;
+    return model_less(a.model, b.model);
+  });
+  const auto sign = [](double percent) { return percent > 0 ? 1 : (percent < 0 ? -1 : 0); };
+  if (by_seed.size() > 1)
+    for (const Reduction& step : rep.model_sequence) {
+      const auto open = step.label.find('(') + 1;
+      const std::string searcher = step.label.substr(open, step.label.find(')') - open);
+      std::string signs;
+      std::set<int> seen;
+      for (const auto& [seed, sets] : by_seed)
+        if (const auto r = reduce(sets, step.ik, searcher, step.from, step.to)) {
+          seen.insert(sign(r->percent));
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "%sseed %llu %+.1f%%", signs.empty() ? "" : ", ",
+                        static_cast<unsigned long long>(seed), -r->percent);
+          signs += buf;
+        }
+      if (seen.size() > 1)
+        rep.warnings.push_back("report: the sign of " + step.label + " is not stable across seeds (" + signs + ")");
+    }
+  std::map<std::tuple<std::string, std::string, std::string>, std::vector<const Reduction*>> across;
+  for (const Reduction& step : rep.model_sequence) across[{step.ik, step.from, step.to}].push_back(&step);
+  for (const auto& [what, steps] : across) {
+    std::set<int> seen;
+    std::string signs;
+    for (const Reduction* r : steps) {
+      seen.insert(sign(r->percent));
+      signs += (signs.empty() ? "" : ", ") + r->label + " " + pct(r->percent);
+    }
+    if (seen.size() > 1)
+      rep.warnings.push_back("report: the sign of " + std::get<1>(what) + " -> " + std::get<2>(what) + " (" +
+                             std::get<0>(what) + ") differs between searchers (" + signs + ")");
+  }
+}
+
 Report build_report(const std::vector<io::RunSummary>& runs, const std::string& versus) {
   Report rep;
   std::map<Key, std::vector<double>> values;
@@ -80,8 +213,14 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
   using TKey = std::tuple<std::string, std::string, std::string, std::string>;  // scheme, model, ik, searcher
   std::map<TKey, std::map<std::string, std::pair<double, int>>> transfer_sets;
   std::map<TKey, int> transfer_failures;
+  struct Fit {
+    double distance;
+    std::string run_id, warm_start;
+    Eigen::Index parameters;
+  };
+  std::map<Key, std::map<std::pair<std::string, std::uint64_t>, Fit>> fits;  // per (training set, seed)
   for (const io::RunSummary& r : runs) {
-    const Key key{r.cell.model, r.cell.ik, r.cell.searcher};
+    const Key key{model_label(r), r.cell.ik, r.cell.searcher};
     ++rep.runs;
     if (r.cell.role == io::RunRole::Fold) {
       ++rep.fold_fits;
@@ -111,6 +250,8 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
     values[key].push_back(r.best_distance);
     by_set[key][r.cell.training_set] += r.best_distance;
     ++by_set_n[key][r.cell.training_set];
+    fits[key][{r.cell.training_set, r.cell.seed}] = {r.best_distance, r.run_id, r.warm_start,
+                                                      r.best_parameters.size()};
   }
   for (auto& [key, sets] : by_set)
     for (auto& [set, total] : sets) total /= by_set_n[key][set];
@@ -150,6 +291,7 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
         rep.model_sequence.push_back(*r);
       }
   }
+  nesting_diagnostics(fits, rep);
   for (const auto& [tk, sets] : transfer_sets) {
     TransferStats t;
     std::tie(t.scheme, t.model, t.ik, t.searcher) = tk;
@@ -226,6 +368,37 @@ void write_report_text(std::ostream& out, const Report& rep) {
       out << line;
     }
   }
+  if (!rep.nesting.empty()) {
+    out << "\nnesting: each model against a model it contains (never worse at its optimum; worse = by more than"
+           " 1e-6 of the smaller's distance)\n";
+    std::snprintf(line, sizeof line, "  %-10s %-10s %-5s %-10s %6s %5s %5s %10s %10s %14s %7s\n", "larger", "smaller",
+                  "ik", "searcher", "pairs", "cold", "warm", "cold worse", "warm worse", "worst", "barely");
+    out << line;
+    for (const NestingCheck& c : rep.nesting) {
+      char worst[48];
+      if (c.worst_violation > 0) std::snprintf(worst, sizeof worst, "%.3f cm %+.1f%%", c.worst_violation * 100, c.worst_violation_percent);
+      else std::snprintf(worst, sizeof worst, "-");
+      std::snprintf(line, sizeof line, "  %-10s %-10s %-5s %-10s %6d %5d %5d %10d %10d %14s %7d\n", c.larger.c_str(),
+                    c.smaller.c_str(), c.ik.c_str(), c.searcher.c_str(), c.paired, c.cold, c.warm, c.cold_violations,
+                    c.warm_violations, worst, c.barely_improved);
+      out << line;
+    }
+    out << "  barely = warm-started fits less than 1% below the smaller fit they started from\n";
+  }
+  if (!rep.spread.empty()) {
+    out << "\nspread over seeds (per training set: max - min of the seeds' distances)\n";
+    std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5s %5s %12s %12s %8s\n", "model", "ik", "searcher", "seeds",
+                  "sets", "mean (cm)", "max (cm)", "mean %");
+    out << line;
+    for (const SeedSpread& sp : rep.spread) {
+      std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5d %5d %12s %12s %7.1f%%\n", sp.model.c_str(), sp.ik.c_str(),
+                    sp.searcher.c_str(), sp.seeds, sp.sets, cm(sp.mean_range).c_str(), cm(sp.max_range).c_str(),
+                    sp.mean_range_percent);
+      out << line;
+    }
+  }
+  if (!rep.warnings.empty()) out << "\n";
+  for (const std::string& w : rep.warnings) out << w << "\n";
 }
 
 std::string mixed_nodes_warning(const std::vector<io::RunSummary>& runs) {
@@ -263,6 +436,22 @@ void write_report_csv(std::ostream& out, const Report& rep) {
       out << "transfer," << t.scheme << ',' << t.model << ',' << t.ik << ',' << t.searcher << ',' << t.paired << ','
           << t.failed << ',' << csv_number(t.transfer) << ',' << csv_number(t.ceiling) << ',' << csv_number(t.floor)
           << ',' << csv_number(-t.vs_floor_percent) << ',' << csv_number(t.gain_kept_percent) << '\n';
+  }
+  if (!rep.nesting.empty()) {
+    out << "\ntable,larger,smaller,ik,searcher,paired,cold,warm,cold_violations,warm_violations,worst_violation_m,"
+           "worst_violation_percent,mean_violation_m,barely_improved\n";
+    for (const NestingCheck& c : rep.nesting)
+      out << "nesting," << c.larger << ',' << c.smaller << ',' << c.ik << ',' << c.searcher << ',' << c.paired << ','
+          << c.cold << ',' << c.warm << ',' << c.cold_violations << ',' << c.warm_violations << ','
+          << csv_number(c.worst_violation) << ',' << csv_number(c.worst_violation_percent) << ','
+          << csv_number(c.mean_violation) << ',' << c.barely_improved << '\n';
+  }
+  if (!rep.spread.empty()) {
+    out << "\ntable,model,ik,searcher,seeds,sets,mean_range_m,max_range_m,mean_range_percent\n";
+    for (const SeedSpread& sp : rep.spread)
+      out << "spread," << sp.model << ',' << sp.ik << ',' << sp.searcher << ',' << sp.seeds << ',' << sp.sets << ','
+          << csv_number(sp.mean_range) << ',' << csv_number(sp.max_range) << ',' << csv_number(sp.mean_range_percent)
+          << '\n';
   }
 }
 
@@ -304,6 +493,31 @@ void write_report_json(std::ostream& out, const Report& rep) {
                          {"floor_m", t.floor},
                          {"change_vs_floor_percent", -t.vs_floor_percent},
                          {"gain_kept_percent", t.gain_kept_percent}});
+  Json nesting = Json::array();
+  for (const NestingCheck& c : rep.nesting)
+    nesting.push_back({{"larger", c.larger},
+                       {"smaller", c.smaller},
+                       {"ik", c.ik},
+                       {"searcher", c.searcher},
+                       {"paired", c.paired},
+                       {"cold", c.cold},
+                       {"warm", c.warm},
+                       {"cold_violations", c.cold_violations},
+                       {"warm_violations", c.warm_violations},
+                       {"worst_violation_m", c.worst_violation},
+                       {"worst_violation_percent", c.worst_violation_percent},
+                       {"mean_violation_m", c.mean_violation},
+                       {"barely_improved", c.barely_improved}});
+  Json spread = Json::array();
+  for (const SeedSpread& sp : rep.spread)
+    spread.push_back({{"model", sp.model},
+                      {"ik", sp.ik},
+                      {"searcher", sp.searcher},
+                      {"seeds", sp.seeds},
+                      {"sets", sp.sets},
+                      {"mean_range_m", sp.mean_range},
+                      {"max_range_m", sp.max_range},
+                      {"mean_range_percent", sp.mean_range_percent}});
   Json j;
   j["runs"] = rep.runs;
   j["failed"] = rep.failed;
@@ -312,8 +526,87 @@ void write_report_json(std::ostream& out, const Report& rep) {
   j["model_sequence"] = list(rep.model_sequence);
   j["fold_fits"] = rep.fold_fits;
   j["transfers"] = std::move(transfers);
+  j["nesting"] = std::move(nesting);
+  j["spread"] = std::move(spread);
+  j["warnings"] = rep.warnings;
   // Invalid UTF-8 in a name becomes U+FFFD rather than an exception.
   out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
+}
+
+std::string model_label(const io::RunSummary& run) {
+  return run.speed_weight != 0 ? run.cell.model + "+w" + exact_number(run.speed_weight) : run.cell.model;
+}
+
+std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive) {
+  std::map<Key, SpeedFidelity> rows;
+  std::map<Key, int> correlations;
+  for (const std::string& id : archive.run_ids()) {
+    const io::RunSummary s = archive.summary(id);
+    if (s.status != io::RunStatus::Ok || s.cell.role != io::RunRole::Fit) continue;
+    const io::RunRecord run = archive.run(id);
+    const Key key{model_label(s), s.cell.ik, s.cell.searcher};
+    for (const io::SynthesisRecord& syn : run.syntheses) {
+      if (!archive.has_motion(syn.motion_id) || !std::isfinite(syn.distance)) continue;
+      const Motion captured = archive.motion(syn.motion_id).motion;
+      const Eigen::VectorXd v = hand_speed_profile(syn.motion), c = hand_speed_profile(captured);
+      const int reach_end = syn.task.targets.size() > 1 && syn.task.targets[1].begin_frame > 0
+                                ? syn.task.targets[1].begin_frame - 1
+                                : -1;
+      const SpeedPeak p = speed_peak(v, syn.rate_hz, 0, reach_end), q = speed_peak(c, captured.rate_hz, 0, reach_end);
+      SpeedFidelity& f = rows[key];
+      ++f.motions;
+      f.peak_time_error += p.time_s - q.time_s;
+      f.peak_time_abs_error += std::abs(p.time_s - q.time_s);
+      f.peak_speed_abs_error += std::abs(p.speed - q.speed);
+      if (const double r = speed_correlation(v, c); std::isfinite(r)) {
+        f.correlation += r;
+        ++correlations[key];
+      }
+      f.speed_error += speed_error(v, c);
+      f.distance += syn.distance;
+    }
+  }
+  std::vector<SpeedFidelity> out;
+  for (auto& [key, f] : rows) {
+    std::tie(f.model, f.ik, f.searcher) = key;
+    const double n = f.motions;
+    f.peak_time_error /= n;
+    f.peak_time_abs_error /= n;
+    f.peak_speed_abs_error /= n;
+    f.correlation = correlations[key] > 0 ? f.correlation / correlations[key] : std::nan("");
+    f.speed_error /= n;
+    f.distance /= n;
+    out.push_back(f);
+  }
+  std::sort(out.begin(), out.end(), [](const SpeedFidelity& a, const SpeedFidelity& b) {
+    if (a.searcher != b.searcher) return a.searcher < b.searcher;
+    if (a.ik != b.ik) return a.ik < b.ik;
+    return model_less(a.model, b.model);
+  });
+  return out;
+}
+
+void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
+  out << "\nspeed profiles per model (the reach's peak against the captured one; e = mean |v_syn - v_cap|)\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-14s %-5s %-10s %5s %10s %10s %11s %6s %9s %9s\n", "model", "ik", "searcher", "n",
+                "peak dt", "|peak dt|", "|peak dv|", "corr", "e (m/s)", "d (cm)");
+  out << line;
+  for (const SpeedFidelity& f : rows) {
+    std::snprintf(line, sizeof line, "  %-14s %-5s %-10s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s\n", f.model.c_str(),
+                  f.ik.c_str(), f.searcher.c_str(), f.motions, f.peak_time_error, f.peak_time_abs_error,
+                  f.peak_speed_abs_error, f.correlation, f.speed_error, cm(f.distance).c_str());
+    out << line;
+  }
+}
+
+void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
+  out << "model,ik,searcher,motions,peak_time_error_s,peak_time_abs_error_s,peak_speed_abs_error_m_s,correlation,"
+         "speed_error_m_s,distance_m\n";
+  for (const SpeedFidelity& f : rows)
+    out << f.model << ',' << f.ik << ',' << f.searcher << ',' << f.motions << ',' << csv_number(f.peak_time_error) << ','
+        << csv_number(f.peak_time_abs_error) << ',' << csv_number(f.peak_speed_abs_error) << ','
+        << csv_number(f.correlation) << ',' << csv_number(f.speed_error) << ',' << csv_number(f.distance) << '\n';
 }
 
 SpeedProfiles speed_profiles(const io::ArchiveReader& archive, const std::string& ik, const std::string& versus) {

@@ -41,11 +41,45 @@ struct TransferStats {
   double gain_kept_percent = 0; ///< 100·(floor − transfer)/(floor − ceiling); NaN when floor = ceiling
 };
 
+/// Under-fitting diagnostics: a model that contains another (SynergyModel::embed: SB ⊇ SA,
+/// SD ⊇ SC, …) is never worse at its optimum, so a larger fit that ends worse than the smaller fit
+/// of the same training set, optimiser, searcher and seed did not find its optimum. Per (larger,
+/// smaller, ik, searcher) over the pairs of fits both have; "worse" means by more than 1e-6 of the
+/// smaller's distance (rounding between batched and scalar evaluation stays far below it).
+struct NestingCheck {
+  std::string larger, smaller, ik, searcher;
+  int paired = 0;           ///< (training set, seed) pairs with both fits
+  int cold = 0;             ///< of which the larger fit started cold
+  int warm = 0;             ///< of which it started from the smaller fit's best ([fit] warm_start = "nested")
+  int cold_violations = 0;  ///< cold pairs where the larger model ends worse
+  int warm_violations = 0;  ///< warm pairs where it ends worse (a searcher that lost its warm start)
+  double worst_violation = 0;          ///< metres, the largest (larger − smaller), 0 when none
+  double worst_violation_percent = 0;  ///< of the smaller's distance
+  double mean_violation = 0;           ///< metres, mean over the violating pairs
+  int barely_improved = 0;  ///< warm pairs where the larger fit is less than 1% below its start
+};
+
+/// The spread over seeds of one (model, ik, searcher) cell: for every training set fitted with two
+/// seeds or more, max − min of the seeds' distances.
+struct SeedSpread {
+  std::string model, ik, searcher;
+  int seeds = 0;           ///< distinct seeds
+  int sets = 0;            ///< training sets with two seeds or more
+  double mean_range = 0;   ///< metres, mean over those sets of max − min
+  double max_range = 0;    ///< metres
+  double mean_range_percent = 0;  ///< mean over sets of (max − min)/mean of the set
+};
+
 struct Report {
   std::vector<DistanceStats> cells;       ///< per (model, ik, searcher)
   std::vector<Reduction> raw_vs_model;    ///< per optimiser: SA against `versus`
   std::vector<Reduction> model_sequence;  ///< per optimiser and searcher: each model against the previous
   std::vector<TransferStats> transfers;   ///< per (scheme, model, ik, searcher)
+  std::vector<NestingCheck> nesting;      ///< per (larger, smaller, ik, searcher) of nesting models
+  std::vector<SeedSpread> spread;         ///< per cell, when a study has several seeds
+  /// Conclusions that are not stable: a model step ("JT (anneal): SC -> SD") whose sign differs
+  /// between seeds, or between searchers on the same optimiser.
+  std::vector<std::string> warnings;
   int runs = 0, failed = 0;
   int fold_fits = 0;  ///< generalisation fold fits (not in the tables above)
 };
@@ -86,6 +120,27 @@ void write_speed_table_csv(std::ostream& out, const SpeedProfiles& profiles);
 void write_speed_series_csv(std::ostream& out, const SpeedProfiles& profiles);
 /// The summary lines ("speed profiles: SC closer to the captured profile than SA in 13 of 14 motions").
 void write_speed_summary(std::ostream& out, const SpeedProfiles& profiles);
+
+/// Speed-profile fidelity per model (core/speed_profile.hpp), over every successful fit's
+/// syntheses: the reach's peak (the first sub-movement, as in SpeedProfiles) against the captured
+/// one's, the correlation of the whole profiles, and the speed error mean_f |v_syn − v_cap|.
+/// A fit with a speed weight w is its own row, model "MODEL+wW" (as in every report table).
+struct SpeedFidelity {
+  std::string model, ik, searcher;
+  int motions = 0;                  ///< syntheses measured
+  double peak_time_error = 0;       ///< mean of (synthesised − captured) peak time, s
+  double peak_time_abs_error = 0;   ///< mean |…|, s
+  double peak_speed_abs_error = 0;  ///< mean |synthesised − captured| peak speed, m/s
+  double correlation = 0;           ///< mean correlation with the captured profile (finite ones)
+  double speed_error = 0;           ///< mean of mean_f |v_syn − v_cap|, m/s
+  double distance = 0;              ///< mean distance of those syntheses, m
+};
+std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive);
+void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows);
+void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows);
+
+/// A run's model as the report tables name it: the model, with "+wW" for a speed weight W ≠ 0.
+std::string model_label(const io::RunSummary& run);
 
 void write_report_text(std::ostream& out, const Report& report);
 void write_report_csv(std::ostream& out, const Report& report);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +17,8 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
 #include <synergy/core/errors.hpp>
+#include <synergy/core/speed_profile.hpp>
+#include <synergy/core/synergy_model.hpp>
 #include <synergy/core/tabulated_model.hpp>
 #include <synergy/search/objective.hpp>
 #include <synergy/search/parallel.hpp>
@@ -47,13 +50,14 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
   std::set<std::string> ids;
   for (const TrainingGroup& g : groups)
     for_each_point(study, [&](const SweepPoint& point) {
-            const auto& [model, ik, searcher, seed] = point;
+            const auto& [model, ik, searcher, seed, weight] = point;
             SweepCell c;
             c.group = &g;
             c.model = model;
             c.ik = ik;
             c.searcher = searcher;
             c.seed_axis = seed;
+            c.speed_weight = weight;
             c.run_id = io::sanitize_id(g.id + "." + point.id());
             if (!ids.insert(c.run_id).second) throw InputError("two cells share the run id '" + c.run_id + "'");
             c.coordinates.model = model;
@@ -132,6 +136,17 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
     sr.final_error = ss.final_error;
     r.syntheses.push_back(std::move(sr));
   }
+  if (problem.speed_weight > 0) {
+    // The search minimised J = d + w·e; the archive keeps J, the speed error e and the distance d
+    // (best_distance, the syntheses' mean) apart.
+    r.speed_weight = problem.speed_weight;
+    r.objective = s.best_distance;
+    double e = 0.0;
+    for (size_t i = 0; i < r.syntheses.size(); ++i)
+      e += speed_error(hand_speed_profile(r.syntheses[i].motion), hand_speed_profile(problem.references[i].captured));
+    r.speed_error = e / static_cast<double>(r.syntheses.size());
+    r.best_distance = syntheses_mean_distance(r);
+  }
   if (searched && searched->evaluation() == search::Evaluation::Batched) {
     // The search saw batched values; what the archive calls the run's distance is what replay
     // recomputes, the scalar syntheses' mean (equal up to rounding, core/batch_scorer.hpp).
@@ -151,7 +166,7 @@ double syntheses_mean_distance(const io::RunRecord& record) {
 }
 
 search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
-                                     const std::string& model, const std::string& ik) {
+                                     const std::string& model, const std::string& ik, double speed_weight) {
   search::FitProblem problem;
   problem.chain = group.chain;
   problem.model = model;
@@ -159,6 +174,7 @@ search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGro
   problem.ik_options = study.ik;
   problem.controller = study.controller;
   problem.evaluation = study.evaluation;
+  problem.speed_weight = speed_weight;
   for (const TrainingMotion& m : group.motions) problem.references.push_back({m.captured, m.theta0, m.task});
   return problem;
 }
@@ -179,18 +195,26 @@ io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, co
   return r;
 }
 
-io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell) {
+io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
+                       const std::vector<WarmStartPoint>& warm) {
   const auto start = std::chrono::steady_clock::now();
   io::RunRecord r;
   try {
-    const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.model, cell.ik);
+    const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.model, cell.ik, cell.speed_weight);
     std::vector<std::string> ids;
     for (const TrainingMotion& m : cell.group->motions) ids.push_back(m.id);
     const search::Objective objective(problem);
     search::Evaluator evaluator(objective, engine.stop_flag());
     auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
-    const search::FitSummary s = searcher->fit(engine, evaluator, cell.settings);
+    search::SearchSettings settings = cell.settings;
+    std::string sources;
+    for (const WarmStartPoint& w : warm) {
+      settings.initial.push_back(w.parameters);
+      sources += (sources.empty() ? "" : ",") + w.run_id;
+    }
+    const search::FitSummary s = searcher->fit(engine, evaluator, settings);
     r = make_run_record(cell.run_id, cell.coordinates, problem, s, ids, &objective);
+    r.warm_start = sources;
   } catch (const search::Stopped&) {
     throw;  // a stop is not a failed run: nothing is recorded, --resume redoes the cell
   } catch (const std::exception& e) {
@@ -198,6 +222,46 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells) {
+  std::vector<std::vector<std::size_t>> sources(cells.size());
+  if (study.warm_start != WarmStart::Nested) return sources;
+  std::map<std::string, std::unique_ptr<SynergyModel>> models;
+  const auto model = [&](const std::string& name) -> const SynergyModel& {
+    auto& m = models[name];
+    if (!m) m = make_synergy_model(name);
+    return *m;
+  };
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      const SweepCell& a = cells[i];
+      const SweepCell& b = cells[j];
+      if (i == j || a.group != b.group || a.ik != b.ik || a.searcher != b.searcher || a.seed_axis != b.seed_axis ||
+          a.speed_weight != b.speed_weight)
+        continue;
+      if (model_contains(model(a.model), model(b.model), a.group->chain->num_dofs())) sources[i].push_back(j);
+    }
+  // Depth in the nesting: a cell runs after its sources. More rounds than cells means a cycle.
+  std::vector<int> depth(cells.size(), 0);
+  for (std::size_t round = 0;; ++round) {
+    bool changed = false;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      for (const std::size_t j : sources[i])
+        if (depth[i] < depth[j] + 1) {
+          depth[i] = depth[j] + 1;
+          changed = true;
+        }
+    if (!changed) break;
+    if (round > cells.size())
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        if (!sources[i].empty())
+          throw InputError("warm_start = \"nested\": models " + cells[i].model + " and " + cells[sources[i][0]].model +
+                           " declare that each contains the other (SynergyModel::embed)");
+  }
+  for (auto& list : sources)
+    std::stable_sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) { return depth[a] > depth[b]; });
+  return sources;
 }
 
 void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
@@ -276,12 +340,43 @@ double mean_frames(const TrainingGroup& g) {
 }
 
 std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells) {
+  const std::vector<std::vector<std::size_t>> sources = nested_sources(study, cells);
+  std::vector<int> phase(cells.size(), 0);
+  for (bool changed = true; changed;) {  // acyclic (nested_sources checked it)
+    changed = false;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      for (const std::size_t j : sources[i])
+        if (phase[i] < phase[j] + 1) {
+          phase[i] = phase[j] + 1;
+          changed = true;
+        }
+  }
   std::vector<SweepJob> jobs;
   jobs.reserve(cells.size());
-  for (const SweepCell& cell : cells)
-    jobs.push_back({cell.run_id, 0, job_cost(static_cast<double>(cell.settings.budget), mean_frames(*cell.group), cell.ik),
-                    static_cast<double>(cell.settings.budget), {},
-                    [&study, &cell](search::Engine& engine, const FinishedRuns&) { return run_cell(engine, study, cell); }});
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const SweepCell& cell = cells[i];
+    std::vector<std::string> needs, source_models;
+    for (const std::size_t j : sources[i]) {
+      needs.push_back(cells[j].run_id);
+      source_models.push_back(cells[j].model);
+    }
+    auto run = [&study, &cell, needs, source_models](search::Engine& engine, const FinishedRuns& finished) {
+      std::vector<WarmStartPoint> warm;
+      if (!needs.empty()) {
+        const auto larger = make_synergy_model(cell.model);
+        const int n = cell.group->chain->num_dofs();
+        for (std::size_t k = 0; k < needs.size(); ++k) {
+          const auto it = finished.find(needs[k]);
+          if (it == finished.end() || !it->second.ok) continue;  // a failed smaller fit: no warm start from it
+          std::optional<Params> p = larger->embed(*make_synergy_model(source_models[k]), it->second.parameters, n);
+          if (p) warm.push_back({needs[k], std::move(*p)});
+        }
+      }
+      return run_cell(engine, study, cell, warm);
+    };
+    jobs.push_back({cell.run_id, phase[i], job_cost(static_cast<double>(cell.settings.budget), mean_frames(*cell.group), cell.ik),
+                    static_cast<double>(cell.settings.budget), std::move(needs), std::move(run)});
+  }
   return jobs;
 }
 

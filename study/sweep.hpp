@@ -31,6 +31,7 @@ struct SweepCell {
   const TrainingGroup* group = nullptr;
   std::string model, ik, searcher;
   std::uint64_t seed_axis = 0;  ///< the value on the seeds axis
+  double speed_weight = 0.0;    ///< the value on the speed_weights axis (s)
   search::SearchSettings settings;
 };
 
@@ -53,14 +54,29 @@ double syntheses_mean_distance(const io::RunRecord& record);
 
 /// The fitting problem of `group` under the study's optimiser and controller options.
 search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
-                                     const std::string& model, const std::string& ik);
+                                     const std::string& model, const std::string& ik, double speed_weight = 0.0);
 
 /// The record of a run that failed with `message` (status Failed, distance NaN).
 io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
                          const std::string& model, const std::string& ik, const std::string& message);
 
-/// Runs one cell: the fit and the best syntheses. Never throws: a failure becomes a failed record.
-io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell);
+/// A warm start of a nested fit: the run it comes from and its best parameters, embedded in the
+/// larger model's space (SynergyModel::embed).
+struct WarmStartPoint {
+  std::string run_id;
+  Eigen::VectorXd parameters;
+};
+
+/// Runs one cell: the fit and the best syntheses, the search started from `warm` (recorded as the
+/// cell attribute warm_start, the source run ids). Never throws: a failure becomes a failed record.
+io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
+                       const std::vector<WarmStartPoint>& warm = {});
+
+/// Nested warm starts: for cell i, the indices of the cells whose models its model contains
+/// (model_contains) on the same training group, optimiser, searcher, speed weight and seed, the richest first
+/// (deepest in the nesting). Empty lists when the study's warm_start is none. Throws InputError
+/// when models declare a cycle.
+std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells);
 
 struct SweepProgress {
   int total = 0;        ///< cells in the study
@@ -134,7 +150,9 @@ double mean_frames(const TrainingGroup& group);
 /// Per-frame cost of an IK optimiser relative to JT (measured with synergy_bench, docs/cluster.md).
 double ik_cost_factor(const std::string& ik);
 
-/// The jobs of a plain sweep (one phase: every cell of plan_sweep).
+/// The jobs of a plain sweep: every cell of plan_sweep, in one phase, or with nested warm starts
+/// in as many phases as the nesting is deep (a cell's phase is one more than its sources'), each
+/// job needing its sources (SweepJob::needs), so resume and the distributed runner keep the order.
 std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells);
 
 /// Runs jobs on one engine, phase by phase, committing every record to the study's archive (the

@@ -149,6 +149,10 @@ py::dict run_dict(const io::RunRecord& r) {
   d["simd_isa"] = r.simd_isa;
   d["batch_lanes"] = r.batch_lanes;
   d["search_distance"] = r.search_distance;
+  d["warm_start"] = r.warm_start;
+  d["speed_weight"] = r.speed_weight;
+  d["objective"] = r.objective;
+  d["speed_error"] = r.speed_error;
   d["extra"] = r.cell.extra;
   d["history"] = history_dict(r.history);
   py::list syntheses;
@@ -211,6 +215,25 @@ py::dict report_dict(const study::Report& rep) {
     t["change_vs_floor_percent"] = change, t["gain_kept_percent"] = kept;
     out["transfer"] = t;
   }
+  {
+    py::dict t;
+    std::vector<std::string> larger, smaller, ik, searcher;
+    std::vector<int> paired, cold, warm, cold_violations, warm_violations, barely;
+    std::vector<double> worst, worst_pct, mean;
+    for (const study::NestingCheck& c : rep.nesting) {
+      larger.push_back(c.larger), smaller.push_back(c.smaller), ik.push_back(c.ik), searcher.push_back(c.searcher);
+      paired.push_back(c.paired), cold.push_back(c.cold), warm.push_back(c.warm);
+      cold_violations.push_back(c.cold_violations), warm_violations.push_back(c.warm_violations);
+      worst.push_back(c.worst_violation), worst_pct.push_back(c.worst_violation_percent);
+      mean.push_back(c.mean_violation), barely.push_back(c.barely_improved);
+    }
+    t["larger"] = larger, t["smaller"] = smaller, t["ik"] = ik, t["searcher"] = searcher, t["paired"] = paired;
+    t["cold"] = cold, t["warm"] = warm, t["cold_violations"] = cold_violations, t["warm_violations"] = warm_violations;
+    t["worst_violation_m"] = worst, t["worst_violation_percent"] = worst_pct, t["mean_violation_m"] = mean;
+    t["barely_improved"] = barely;
+    out["nesting"] = t;
+  }
+  out["warnings"] = rep.warnings;
   return out;
 }
 
@@ -222,9 +245,9 @@ class Archive {
   std::vector<std::string> run_ids() const { return reader_->run_ids(); }
   std::vector<std::string> motion_ids() const { return reader_->motion_ids(); }
   py::dict summaries() const {
-    std::vector<std::string> id, model, ik, searcher, training_set, role, status, stop, message;
+    std::vector<std::string> id, model, ik, searcher, training_set, role, status, stop, message, warm;
     std::vector<std::uint64_t> seed;
-    std::vector<double> dist, seconds;
+    std::vector<double> dist, seconds, weight;
     std::vector<std::int64_t> evaluations;
     for (const std::string& r : reader_->run_ids()) {
       const io::RunSummary s = reader_->summary(r);
@@ -233,11 +256,15 @@ class Archive {
       role.emplace_back(io::run_role_name(s.cell.role)), status.emplace_back(io::run_status_name(s.status));
       stop.push_back(s.stop_reason), message.push_back(s.message), seed.push_back(s.cell.seed);
       dist.push_back(s.best_distance), seconds.push_back(s.wall_time_s), evaluations.push_back(s.evaluations);
+      warm.push_back(s.warm_start);
+      weight.push_back(s.speed_weight);
     }
     py::dict d;
     d["run_id"] = id, d["model"] = model, d["ik"] = ik, d["searcher"] = searcher, d["seed"] = seed;
     d["training_set"] = training_set, d["role"] = role, d["status"] = status, d["distance"] = dist;
     d["evaluations"] = evaluations, d["seconds"] = seconds, d["stop_reason"] = stop, d["message"] = message;
+    d["warm_start"] = warm;
+    d["speed_weight"] = weight;
     return d;
   }
   py::dict run(const std::string& id) const { return run_dict(reader_->run(id)); }

@@ -338,6 +338,9 @@ class Archive:
 
     def report(self, versus: str = "SC") -> dict:
         """The tables of ``synergy report`` as DataFrames: distance, raw_vs_model, model_sequence,
-        transfer (change_percent negative for a reduction, as in the CSV)."""
+        transfer (change_percent negative for a reduction, as in the CSV), nesting (each model
+        against a model it contains: violations of the order, warm starts barely improved); and
+        warnings, a list of lines (model steps whose sign is not stable across seeds or searchers)."""
         pd = _pandas()
-        return {name: pd.DataFrame(t) for name, t in self._a.report(versus).items()}
+        return {name: (list(t) if name == "warnings" else pd.DataFrame(t))
+                for name, t in self._a.report(versus).items()}

@@ -17,7 +17,7 @@ def quick_dict():
         "study": {"name": "synthetic_quick", "seed": 20261213},
         "data": {"root": str(SOURCE_DIR / "datasets" / "synthetic_reaching")},
         "sources": [{"format": "synthetic", "path": "reaching.csv", "subjects": ["P01"], "targets": [1, 4, 9, 12]}],
-        "fit": {"grouping": "motion", "budget": 4000, "population": 16},
+        "fit": {"grouping": "motion", "budget": 4000, "population": 16, "warm_start": "nested"},
         "sweep": {"models": ["SA", "SB", "SC"], "ik": ["JT"], "searchers": ["anneal"], "seeds": [1]},
     }
 
@@ -70,6 +70,18 @@ def test_runs_and_report_match_the_cli_report(quick):
         assert means[r["model"]] == pytest.approx(float(r["mean_m"]), rel=1e-12)
     seq = [r for r in rows if r["table"] == "model_sequence"]
     assert list(report["model_sequence"]["change_percent"]) == [float(r["change_percent"]) for r in seq]
+    # Nested warm starts (the study file's warm_start = "nested"): SB started from each motion's SA fit.
+    section = next(s for s in cli("report", str(out), "--csv").stdout.split("\n\n") if s.startswith("table,larger"))
+    nesting = list(csv.DictReader(io.StringIO(section)))
+    assert [(r["larger"], r["smaller"]) for r in nesting] == [("SB", "SA")]
+    assert list(report["nesting"]["warm"]) == [int(nesting[0]["warm"])] == [4]
+    assert list(report["nesting"]["warm_violations"]) == [0]
+    assert report["warnings"] == []
+    sb = runs[runs["model"] == "SB"]
+    sa_ids = {(r.training_set): r.run_id for r in runs[runs["model"] == "SA"].itertuples()}
+    assert [w for w in sb["warm_start"]] == [sa_ids[t] for t in sb["training_set"]]
+    assert (sb["distance"].to_numpy() <= np.array([float(runs[runs["run_id"] == sa_ids[t]]["distance"].iloc[0])
+                                                   for t in sb["training_set"]])).all()
 
 
 def test_history_positions_replay(quick):

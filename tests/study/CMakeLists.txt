@@ -13,4 +13,5 @@ synergy_add_test(synergy_study_tests
     bvh_rig_test.cpp
     view_test.cpp
     batch_real_test.cpp
+    nesting_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
