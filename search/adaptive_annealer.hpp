@@ -20,7 +20,9 @@
 // generation's trials are scored in one Evaluator::score_batch; streams are keyed by (seed, cell,
 // member, generation) with a salt of their own, so results never depend on the thread count.
 // Defaults were tuned on 4 synthetic SC and SD reaches at 6,000 evaluations per motion
-// (tests/search/adaptive_annealer_test.cpp).
+// (tests/search/adaptive_annealer_test.cpp) and on the 14 model-selection motions at 12,000
+// (datasets/studies/hugmp_searchers.toml, docs/results.md): a population of 4 recovers synthetic SD
+// better (mean 7.6% of SA's distance against 10.5%), 16 fits the real SC and SD better.
 #pragma once
 
 #include <cstdint>
@@ -34,7 +36,7 @@
 namespace synergy::search {
 
 struct AdaptiveAnnealerOptions {
-  int population = 4;                    ///< members
+  int population = 16;                   ///< members
   std::int64_t max_evaluations = 20000;  ///< budget in evaluations (members × training motions per generation)
   int max_generations = 100000;          ///< generation limit (after generation 0)
   double initial_step = 0.05;            ///< σ_0: every member's initial step, a fraction of each bound's width
@@ -44,10 +46,10 @@ struct AdaptiveAnnealerOptions {
   double step_shrink = 0.9036;           ///< … after a rejected one: ×step_shrink (1.5^(−1/4): the 1/5 rule)
   double perturb_probability = 0.3;      ///< each coordinate is varied with this probability (at least one is)
   double line_step = 1.0;                ///< how far a trial continues its member's last kept displacement (0 = never)
-  double difference_step = 0.7;          ///< F of the recombination term F·(x_a − x_b)
-  double difference_probability = 0.5;   ///< a trial adds the recombination term with this probability
+  double difference_step = 0.6;          ///< F of the recombination term F·(x_a − x_b)
+  double difference_probability = 0.8;   ///< a trial adds the recombination term with this probability
   double jump_probability = 0.3;         ///< a trial redraws one random coordinate uniformly with this probability
-  int restart_interval = 10;             ///< generations between restarts of the worst members (0 = never)
+  int restart_interval = 20;             ///< generations between restarts of the worst members (0 = never)
   double restart_fraction = 0.25;        ///< share of the population restarted from the best member
   int stable_window = 50;                ///< W: generations over which the mean must be stable
   double stable_tolerance = 1e-9;        ///< |mean_{g−W} − mean_g| ≤ tol·mean_{g−W} stops the fit

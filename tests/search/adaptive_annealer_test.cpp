@@ -207,10 +207,10 @@ TEST(AdaptiveAnnealer, AWarmStartAtTheTruthIsKept) {
 }
 
 // Recovery at 6,000 evaluations per training motion against the SA floor. SC: within 5% (the
-// paper's anneal reaches 15-25%; over seeds 1-10 the adaptive variant gives 1-5%). SD (21
-// parameters, basins of wrong-signed gains): the 5% target is not reached on every seed (seeds
-// 1-10: 3-11%, mean 6-7%, and 6-16% on a longer arm; anneal 70-150%, cmaes 7-185%, de 23-29%),
-// so the bound here (seed 1, the paper's arm) is 12%.
+// paper's anneal reaches 15-25%; seeds 1-3 of the adaptive variant 0.05-0.8%). SD (21 parameters,
+// basins of wrong-signed gains): the 5% target is not reached (seeds 1-3: 9.5-10.4%, and 7.5-17%
+// on a longer arm; anneal 70-150%, cmaes 7-185%, de 23-29%), so the bound here (seed 1, the
+// paper's arm: 9.55%) is 12%. DISABLED_RecoveryTable prints the whole table.
 constexpr std::int64_t kEvaluationsPerMotion = 6000;
 constexpr int kMotions = 4;
 constexpr int kFrames = 151;
