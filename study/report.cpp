@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <set>
@@ -29,8 +30,15 @@ int model_rank(const std::string& m) {
   return it == paper.end() ? 100 : static_cast<int>(it - paper.begin());
 }
 
+/// Models in the paper's order, then the others by name; a speed-weighted label ("SC+w0.05")
+/// right after its model, by weight.
 bool model_less(const std::string& a, const std::string& b) {
-  return model_rank(a) != model_rank(b) ? model_rank(a) < model_rank(b) : a < b;
+  const auto pa = a.find("+w"), pb = b.find("+w");
+  const std::string ma = a.substr(0, pa), mb = b.substr(0, pb);
+  if (ma != mb) return model_rank(ma) != model_rank(mb) ? model_rank(ma) < model_rank(mb) : ma < mb;
+  const double wa = pa == std::string::npos ? 0.0 : std::strtod(a.c_str() + pa + 2, nullptr);
+  const double wb = pb == std::string::npos ? 0.0 : std::strtod(b.c_str() + pb + 2, nullptr);
+  return wa < wb;
 }
 
 using Key = std::tuple<std::string, std::string, std::string>;  // model, ik, searcher
@@ -283,8 +291,9 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
         rep.raw_vs_model.push_back(*r);
       }
     std::vector<std::string> models;
-    for (const auto& s : rep.cells)
-      if (s.ik == ik && s.searcher == searcher && s.runs > 0) models.push_back(s.model);
+    for (const auto& s : rep.cells)  // speed-weighted fits are compared in the speed table, not here
+      if (s.ik == ik && s.searcher == searcher && s.runs > 0 && s.model.find("+w") == std::string::npos)
+        models.push_back(s.model);
     for (size_t i = 1; i < models.size(); ++i)
       if (auto r = reduce(by_set, ik, searcher, models[i - 1], models[i])) {
         r->label = ik + " (" + searcher + "): " + models[i - 1] + " -> " + models[i];
@@ -330,11 +339,11 @@ void write_report_text(std::ostream& out, const Report& rep) {
   out << "runs: " << rep.runs << " (" << rep.failed << " failed)\n\n";
   out << "distance per model and optimiser (cm)\n";
   char line[256];
-  std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5s %10s %10s %10s\n", "model", "ik", "searcher", "runs", "mean",
+  std::snprintf(line, sizeof line, "  %-10s %-6s %-15s %5s %10s %10s %10s\n", "model", "ik", "searcher", "runs", "mean",
                 "min", "max");
   out << line;
   for (const DistanceStats& s : rep.cells) {
-    std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5d %10s %10s %10s%s\n", s.model.c_str(), s.ik.c_str(),
+    std::snprintf(line, sizeof line, "  %-10s %-6s %-15s %5d %10s %10s %10s%s\n", s.model.c_str(), s.ik.c_str(),
                   s.searcher.c_str(), s.runs, cm(s.mean).c_str(), cm(s.min).c_str(), cm(s.max).c_str(),
                   s.failed ? (" (" + std::to_string(s.failed) + " failed)").c_str() : "");
     out << line;
@@ -343,7 +352,7 @@ void write_report_text(std::ostream& out, const Report& rep) {
     if (rs.empty()) return;
     out << "\n" << title << " (paired training sets; change = mean(B)/mean(A) - 1)\n";
     for (const Reduction& r : rs) {
-      std::snprintf(line, sizeof line, "  %-32s n=%-4d %9s -> %9s cm  %s\n", r.label.c_str(), r.paired,
+      std::snprintf(line, sizeof line, "  %-40s n=%-4d %9s -> %9s cm  %s\n", r.label.c_str(), r.paired,
                     cm(r.mean_from).c_str(), cm(r.mean_to).c_str(), pct(r.percent).c_str());
       out << line;
     }
@@ -371,14 +380,14 @@ void write_report_text(std::ostream& out, const Report& rep) {
   if (!rep.nesting.empty()) {
     out << "\nnesting: each model against a model it contains (never worse at its optimum; worse = by more than"
            " 1e-6 of the smaller's distance)\n";
-    std::snprintf(line, sizeof line, "  %-10s %-10s %-5s %-10s %6s %5s %5s %10s %10s %14s %7s\n", "larger", "smaller",
+    std::snprintf(line, sizeof line, "  %-10s %-10s %-5s %-15s %6s %5s %5s %10s %10s %14s %7s\n", "larger", "smaller",
                   "ik", "searcher", "pairs", "cold", "warm", "cold worse", "warm worse", "worst", "barely");
     out << line;
     for (const NestingCheck& c : rep.nesting) {
       char worst[48];
       if (c.worst_violation > 0) std::snprintf(worst, sizeof worst, "%.3f cm %+.1f%%", c.worst_violation * 100, c.worst_violation_percent);
       else std::snprintf(worst, sizeof worst, "-");
-      std::snprintf(line, sizeof line, "  %-10s %-10s %-5s %-10s %6d %5d %5d %10d %10d %14s %7d\n", c.larger.c_str(),
+      std::snprintf(line, sizeof line, "  %-10s %-10s %-5s %-15s %6d %5d %5d %10d %10d %14s %7d\n", c.larger.c_str(),
                     c.smaller.c_str(), c.ik.c_str(), c.searcher.c_str(), c.paired, c.cold, c.warm, c.cold_violations,
                     c.warm_violations, worst, c.barely_improved);
       out << line;
@@ -387,11 +396,11 @@ void write_report_text(std::ostream& out, const Report& rep) {
   }
   if (!rep.spread.empty()) {
     out << "\nspread over seeds (per training set: max - min of the seeds' distances)\n";
-    std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5s %5s %12s %12s %8s\n", "model", "ik", "searcher", "seeds",
+    std::snprintf(line, sizeof line, "  %-10s %-6s %-15s %5s %5s %12s %12s %8s\n", "model", "ik", "searcher", "seeds",
                   "sets", "mean (cm)", "max (cm)", "mean %");
     out << line;
     for (const SeedSpread& sp : rep.spread) {
-      std::snprintf(line, sizeof line, "  %-10s %-6s %-10s %5d %5d %12s %12s %7.1f%%\n", sp.model.c_str(), sp.ik.c_str(),
+      std::snprintf(line, sizeof line, "  %-10s %-6s %-15s %5d %5d %12s %12s %7.1f%%\n", sp.model.c_str(), sp.ik.c_str(),
                     sp.searcher.c_str(), sp.seeds, sp.sets, cm(sp.mean_range).c_str(), cm(sp.max_range).c_str(),
                     sp.mean_range_percent);
       out << line;
@@ -589,11 +598,11 @@ std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive) {
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
   out << "\nspeed profiles per model (the reach's peak against the captured one; e = mean |v_syn - v_cap|)\n";
   char line[256];
-  std::snprintf(line, sizeof line, "  %-14s %-5s %-10s %5s %10s %10s %11s %6s %9s %9s\n", "model", "ik", "searcher", "n",
+  std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5s %10s %10s %11s %6s %9s %9s\n", "model", "ik", "searcher", "n",
                 "peak dt", "|peak dt|", "|peak dv|", "corr", "e (m/s)", "d (cm)");
   out << line;
   for (const SpeedFidelity& f : rows) {
-    std::snprintf(line, sizeof line, "  %-14s %-5s %-10s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s\n", f.model.c_str(),
+    std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s\n", f.model.c_str(),
                   f.ik.c_str(), f.searcher.c_str(), f.motions, f.peak_time_error, f.peak_time_abs_error,
                   f.peak_speed_abs_error, f.correlation, f.speed_error, cm(f.distance).c_str());
     out << line;

@@ -138,6 +138,37 @@ TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
                  std::string("bad.toml:2: study.name: '") + name + "' must be a file name without '/'");
 }
 
+TEST(StudyFile, SpeedWeightsAndWarmStartsAreCheckedAndNameTheirRuns) {
+  const std::string base = kMinimal;
+  expect_error(base + "[sweep]\nspeed_weights = [0, -0.1]\n", "bad.toml:9: sweep.speed_weights: -0.1 is outside [0, 1000]");
+  expect_error(base + "[sweep]\nspeed_weights = [0.1, 0.1]\n", "sweep.speed_weights: 0.1 is listed twice");
+  expect_error(base + "[sweep]\nspeed_weights = []\n", "sweep.speed_weights: empty");
+  expect_error(base + "[sweep]\nspeed_weights = [\"fast\"]\n", "sweep.speed_weights: expected a number");
+  expect_error(base + "[fit]\nspeed_weight = 0.1\n[sweep]\nspeed_weights = [0.2]\n",
+               "sweep.speed_weights: [fit] speed_weight is set too");
+  expect_error(base + "[fit]\nspeed_weight = -1\n", "bad.toml:9: fit.speed_weight: -1: must be in [0, 1000]");
+  expect_error(base + "[fit]\nwarm_start = \"always\"\n", "fit.warm_start: 'always' is not one of none, nested");
+  expect_error(base + "[fit]\nspeed_weight = 0.1\n[generalise]\nschemes = [\"nearest_target\"]\n",
+               "generalise: speed weights are not supported in a generalisation study");
+  // [fit] speed_weight is the one-weight axis; the weight joins the run id unless it is 0.
+  const StudyConfig one = parse_study(base + "[fit]\nspeed_weight = 0.05\n", "s.toml");
+  EXPECT_EQ(one.speed_weights, std::vector<double>{0.05});
+  const StudyConfig many = parse_study(base + "[sweep]\nmodels = [\"SC\"]\nspeed_weights = [0, 0.1, 1]\n", "s.toml");
+  const auto points = sweep_points(many);
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[0].id(), "SC.JT.anneal.s1");  // at its default the weight leaves the id as it was
+  EXPECT_EQ(points[1].id(), "SC.JT.anneal.w0.1.s1");
+  EXPECT_EQ(points[2].id(), "SC.JT.anneal.w1.s1");
+  // The resolved configuration keeps the axis and reads back to the same study; the weights are
+  // cells, not run settings, and warm_start is a run setting.
+  const StudyConfig again = parse_study(many.resolved_toml(), "again.toml");
+  EXPECT_EQ(again.speed_weights, many.speed_weights);
+  EXPECT_EQ(run_settings_change(many, again), "");
+  StudyConfig warm = many;
+  warm.warm_start = WarmStart::Nested;
+  EXPECT_EQ(run_settings_change(many, warm), "fit.warm_start: \"none\" in the archive, \"nested\" now");
+}
+
 TEST_F(StudyDir, ResolvesGroupsOnOneChainEachWithTheirTasks) {
   const StudyConfig c = read_study(write("s.toml", std::string(kMinimal) + "subjects = [\"P01\"]\n[fit]\ngrouping = \"subject\"\n"));
   const auto groups = resolve_training_groups(c);

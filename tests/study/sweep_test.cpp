@@ -3,10 +3,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include <synergy/core/controller.hpp>
+#include <synergy/core/speed_profile.hpp>
 #include <synergy/study/replay.hpp>
 #include <synergy/study/report.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
@@ -334,6 +337,59 @@ TEST(Report, ReductionsArePairedOverTrainingSets) {
   EXPECT_EQ(rep.cells[0].model, "SA");
   EXPECT_NEAR(rep.cells[0].mean, (0.1 + 0.3 + 9.0) / 3, 1e-15);
   EXPECT_EQ(rep.cells[0].max, 9.0);
+}
+
+TEST_F(SweepFixture, ASpeedWeightedRunKeepsItsObjectiveDistanceAndSpeedErrorApart) {
+  const study::StudyConfig s = study("[sweep]\nmodels = [\"SC\", \"MJ\"]\nspeed_weights = [0, 0.2]\n");
+  const SweepResult r = run_sweep(s, study::resolve_training_groups(s), {});
+  EXPECT_EQ(r.progress.done, 2 * 2 * 2);
+  EXPECT_EQ(r.progress.failed, 0);
+  const io::ArchiveReader archive(s.output);
+  int weighted = 0;
+  for (const std::string& id : archive.run_ids()) {
+    const io::RunRecord run = archive.run(id);
+    const bool w = id.find(".w0.2.") != std::string::npos;
+    EXPECT_EQ(run.speed_weight, w ? 0.2 : 0.0) << id;
+    EXPECT_EQ(archive.summary(id).speed_weight, run.speed_weight);
+    EXPECT_EQ(run.evaluation, w || run.model == "MJ" ? "scalar" : "batched") << id;  // MJ has no kernel
+    if (!w) {
+      EXPECT_TRUE(std::isnan(run.objective));
+      continue;
+    }
+    ++weighted;
+    // J = d + w·e, each from the stored syntheses: d their mean distance, e their mean speed error.
+    double d = 0, e = 0;
+    for (const io::SynthesisRecord& syn : run.syntheses) {
+      d += syn.distance;
+      e += speed_error(hand_speed_profile(syn.motion), hand_speed_profile(archive.motion(syn.motion_id).motion));
+    }
+    d /= static_cast<double>(run.syntheses.size());
+    e /= static_cast<double>(run.syntheses.size());
+    EXPECT_EQ(run.best_distance, d) << id;
+    EXPECT_NEAR(run.speed_error, e, 1e-15) << id;
+    EXPECT_NEAR(run.objective, d + 0.2 * e, 1e-12) << id;
+    EXPECT_GT(run.speed_error, 0.0);
+  }
+  EXPECT_EQ(weighted, 4);
+  // The report gives the weighted fits rows of their own, and the speed table measures every model.
+  std::vector<io::RunSummary> runs;
+  for (const std::string& id : archive.run_ids()) runs.push_back(archive.summary(id));
+  const Report rep = build_report(runs);
+  std::set<std::string> models;
+  for (const DistanceStats& c : rep.cells) models.insert(c.model);
+  EXPECT_EQ(models, (std::set<std::string>{"SC", "SC+w0.2", "MJ", "MJ+w0.2"}));
+  for (const Reduction& step : rep.model_sequence)  // weighted fits are not model steps
+    EXPECT_TRUE(step.from.find("+w") == std::string::npos && step.to.find("+w") == std::string::npos) << step.label;
+  const auto fidelity = speed_fidelity(archive);
+  ASSERT_EQ(fidelity.size(), 4u);
+  EXPECT_EQ(fidelity[0].model, "SC");  // the paper's models first, each weighted fit after its model
+  EXPECT_EQ(fidelity[1].model, "SC+w0.2");
+  EXPECT_EQ(fidelity[2].model, "MJ");
+  EXPECT_EQ(fidelity[3].model, "MJ+w0.2");
+  for (const SpeedFidelity& f : fidelity) {
+    EXPECT_EQ(f.motions, 2) << f.model;
+    EXPECT_TRUE(std::isfinite(f.peak_time_abs_error) && std::isfinite(f.correlation)) << f.model;
+  }
 }
 
 }  // namespace
