@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
@@ -227,37 +228,49 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
 std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells) {
   std::vector<std::vector<std::size_t>> sources(cells.size());
   if (study.warm_start != WarmStart::Nested) return sources;
+  // Only cells of the same training group, optimiser, searcher, speed weight and seed can nest:
+  // bucket them first, so planning stays linear in the cells for a fixed number of models.
+  using Bucket = std::tuple<const TrainingGroup*, std::string, std::string, double, std::uint64_t>;
+  std::map<Bucket, std::vector<std::size_t>> buckets;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const SweepCell& c = cells[i];
+    buckets[{c.group, c.ik, c.searcher, c.speed_weight, c.seed_axis}].push_back(i);
+  }
   std::map<std::string, std::unique_ptr<SynergyModel>> models;
   const auto model = [&](const std::string& name) -> const SynergyModel& {
     auto& m = models[name];
     if (!m) m = make_synergy_model(name);
     return *m;
   };
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    for (std::size_t j = 0; j < cells.size(); ++j) {
-      const SweepCell& a = cells[i];
-      const SweepCell& b = cells[j];
-      if (i == j || a.group != b.group || a.ik != b.ik || a.searcher != b.searcher || a.seed_axis != b.seed_axis ||
-          a.speed_weight != b.speed_weight)
-        continue;
-      if (model_contains(model(a.model), model(b.model), a.group->chain->num_dofs())) sources[i].push_back(j);
-    }
-  // Depth in the nesting: a cell runs after its sources. More rounds than cells means a cycle.
+  std::map<std::pair<std::string, std::string>, bool> contains;  // (larger, smaller) on this chain size
   std::vector<int> depth(cells.size(), 0);
-  for (std::size_t round = 0;; ++round) {
-    bool changed = false;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      for (const std::size_t j : sources[i])
-        if (depth[i] < depth[j] + 1) {
-          depth[i] = depth[j] + 1;
-          changed = true;
-        }
-    if (!changed) break;
-    if (round > cells.size())
-      for (std::size_t i = 0; i < cells.size(); ++i)
-        if (!sources[i].empty())
-          throw InputError("warm_start = \"nested\": models " + cells[i].model + " and " + cells[sources[i][0]].model +
-                           " declare that each contains the other (SynergyModel::embed)");
+  for (const auto& [key, members] : buckets) {
+    const int n = std::get<0>(key)->chain->num_dofs();
+    for (const std::size_t i : members)
+      for (const std::size_t j : members) {
+        if (i == j) continue;
+        const auto pair = std::make_pair(cells[i].model + "@" + std::to_string(n), cells[j].model);
+        auto it = contains.find(pair);
+        if (it == contains.end())
+          it = contains.emplace(pair, model_contains(model(cells[i].model), model(cells[j].model), n)).first;
+        if (it->second) sources[i].push_back(j);
+      }
+    // Depth in the nesting: a cell runs after its sources. More rounds than cells means a cycle.
+    for (std::size_t round = 0;; ++round) {
+      bool changed = false;
+      for (const std::size_t i : members)
+        for (const std::size_t j : sources[i])
+          if (depth[i] < depth[j] + 1) {
+            depth[i] = depth[j] + 1;
+            changed = true;
+          }
+      if (!changed) break;
+      if (round > members.size())
+        for (const std::size_t i : members)
+          if (!sources[i].empty())
+            throw InputError("warm_start = \"nested\": models " + cells[i].model + " and " + cells[sources[i][0]].model +
+                             " declare that each contains the other (SynergyModel::embed)");
+    }
   }
   for (auto& list : sources)
     std::stable_sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) { return depth[a] > depth[b]; });

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -350,6 +351,12 @@ TEST_F(SweepFixture, ASpeedWeightedRunKeepsItsObjectiveDistanceAndSpeedErrorApar
     const io::RunRecord run = archive.run(id);
     const bool w = id.find(".w0.2.") != std::string::npos;
     EXPECT_EQ(run.speed_weight, w ? 0.2 : 0.0) << id;
+    // Every run replays from the archive alone, MJ's shaped targets included.
+    std::map<std::string, io::ReferenceMotion> captured;
+    for (const io::SynthesisRecord& syn : run.syntheses) captured.emplace(syn.motion_id, archive.motion(syn.motion_id));
+    const ReplayResult replay =
+        replay_run(run, [&](const std::string& m) { return &captured.at(m).motion; });
+    EXPECT_TRUE(replay.bit_identical) << id << ": " << replay.max_position_diff << " m";
     EXPECT_EQ(archive.summary(id).speed_weight, run.speed_weight);
     EXPECT_EQ(run.evaluation, w || run.model == "MJ" ? "scalar" : "batched") << id;  // MJ has no kernel
     if (!w) {
