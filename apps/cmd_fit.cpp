@@ -38,7 +38,7 @@ struct FitArgs {
   std::vector<std::string> targets;
   std::string start;
   std::string model = "SC";
-  std::string searcher = "anneal";
+  std::string searcher = "anneal_adaptive";
   std::uint64_t seed = 1;
   int threads = 0;
   std::int64_t budget = 20000;
@@ -192,7 +192,8 @@ void add_fit_command(CLI::App& app) {
                   "(default: the task of each motion)");
   cmd->add_option("--start-deg", a->start, "Initial posture Θ0 in degrees for every motion (default: fitted)");
   cmd->add_option("--model", a->model, "Synergy model: SA, SB, SC, SD or GAIN-TIME")->capture_default_str();
-  cmd->add_option("--searcher", a->searcher, "Searcher: anneal (the paper's), cmaes, de, xnes, pagmo_sa or registered")
+  cmd->add_option("--searcher", a->searcher, "Searcher: anneal_adaptive (the default: the paper's rule with adaptive steps), anneal (the paper's "
+                  "Algorithm 1), cmaes, de, xnes, pagmo_sa, pso_gen, gaco or registered")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed (the value of the study's seeds axis; run id …sSEED)")->capture_default_str();
   cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();

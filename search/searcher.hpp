@@ -1,7 +1,8 @@
 // The searcher interface and its name registry: a searcher minimises an Objective's score within a
 // budget of evaluations, so a study compares searchers the way it compares models. Built in:
 //   "anneal"    the paper's population meta-heuristic (search/annealer.hpp)
-//   "anneal_adaptive"  its variant with per-coordinate adaptive steps (search/adaptive_annealer.hpp)
+//   "anneal_adaptive"  its variant with per-coordinate adaptive steps (search/adaptive_annealer.hpp):
+//                      the default of studies, `synergy fit` and `synergy.fit`
 //   "cmaes"     pagmo2's CMA-ES            "de"        pagmo2's differential evolution
 //   "xnes"      pagmo2's exponential NES   "pagmo_sa"  pagmo2's simulated annealing (Corana)
 //   "pso_gen"   pagmo2's particle swarm    "gaco"      pagmo2's ant colony (both batch-evaluated)

@@ -87,7 +87,7 @@ struct StudyConfig {
   Grouping grouping = Grouping::Motion;
   std::vector<std::string> models{"SA", "SC"};
   std::vector<std::string> iks{"JT"};
-  std::vector<std::string> searchers{"anneal"};
+  std::vector<std::string> searchers{"anneal_adaptive"};
   std::vector<std::uint64_t> seeds{1};
   std::int64_t budget = 3000;  ///< evaluations per fit
   int population = 0;          ///< 0 = the searcher's default

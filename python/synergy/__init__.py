@@ -6,7 +6,7 @@ to synthesize realistic movements*), from Python:
 - captures:  ``load(path, ...)`` returns :class:`Motion` objects whose ``positions`` and ``angles``
   are read-only numpy views of the C++ storage (no copy);
 - synthesis: ``arm_chain(...)``, ``synthesize(...)``, ``distance(a, b)``;
-- fitting:   ``fit(motions, model="SC", searcher="anneal", ...)`` runs the same one-cell study as
+- fitting:   ``fit(motions, model="SC", searcher="anneal_adaptive", ...)`` runs the same one-cell study as
   ``synergy fit`` (same seeds, same numbers) with the GIL released and every core working;
 - studies:   ``run_study(path or dict, progress=...)``, ``Archive(path)`` with pandas tables;
 - models:    ``register_model(name, parameters, gains, phi)`` adds a synergy model written in
@@ -135,7 +135,7 @@ def fit(
     *,
     model: str = "SC",
     ik: str = "JT",
-    searcher: str = "anneal",
+    searcher: str = "anneal_adaptive",
     budget: int = 20000,
     seed: int = 1,
     threads: int = 0,

@@ -75,14 +75,14 @@ TEST_F(FitCli, ArchiveStoresEachFitAsAReplayableRun) {
     const CommandResult r = run_synergy("fit --motion " + csv_ + " --target 0.35,-0.2,-0.1 --model SC --budget 640 --json"
                                         " --archive " + archive);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.out.find(i == 0 ? "\"run_id\":\"fit.SC.JT.anneal.s1\"" : "\"run_id\":\"fit.SC.JT.anneal.s1.2\""),
+    EXPECT_NE(r.out.find(i == 0 ? "\"run_id\":\"fit.SC.JT.anneal_adaptive.s1\"" : "\"run_id\":\"fit.SC.JT.anneal_adaptive.s1.2\""),
               std::string::npos)
         << r.out;
   }
   const CommandResult list = run_synergy("archive list " + archive);
   ASSERT_EQ(list.exit_code, 0) << list.err;
   EXPECT_NE(list.out.find("# 2 runs, 1 motions"), std::string::npos) << list.out;
-  const CommandResult replay = run_synergy("replay " + archive + " fit.SC.JT.anneal.s1.2");
+  const CommandResult replay = run_synergy("replay " + archive + " fit.SC.JT.anneal_adaptive.s1.2");
   EXPECT_EQ(replay.exit_code, 0) << replay.err << replay.out;
   EXPECT_NE(replay.out.find("bit-identical"), std::string::npos) << replay.out;
   std::filesystem::remove(archive);

@@ -147,7 +147,7 @@ TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
   auto r = run_synergy("report " + full);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("distance per model and optimiser (cm)"), std::string::npos);
-  EXPECT_NE(r.out.find("JT (anneal): SA -> SC"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("JT (anneal_adaptive): SA -> SC"), std::string::npos) << r.out;
   r = run_synergy("report " + full + " --csv");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.out.rfind("table,model,ik", 0), 0u);
@@ -158,7 +158,7 @@ TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
   const io::ArchiveReader archive(full);
   EXPECT_EQ(j.at("runs"), archive.run_ids().size());
   EXPECT_EQ(j.at("failed"), 0);
-  ASSERT_EQ(j.at("distances").size(), 3u) << r.out;  // SA, SB, SC with JT and the annealer
+  ASSERT_EQ(j.at("distances").size(), 3u) << r.out;  // SA, SB, SC with JT and the default searcher
   for (const json& d : j.at("distances")) {
     EXPECT_EQ(d.at("ik"), "JT");
     EXPECT_GT(d.at("runs").get<int>(), 0);
@@ -178,8 +178,8 @@ TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
   const auto sa_sc = std::find_if(raw.begin(), raw.end(), [](const json& c) {
     return c.at("ik") == "JT" && c.at("from") == "SA" && c.at("to") == "SC";
   });
-  ASSERT_NE(sa_sc, raw.end()) << r.out;  // the text report's "JT (anneal): SA -> SC"
-  EXPECT_EQ(sa_sc->at("label"), "JT (anneal): SA -> SC");
+  ASSERT_NE(sa_sc, raw.end()) << r.out;  // the text report's "JT (anneal_adaptive): SA -> SC"
+  EXPECT_EQ(sa_sc->at("label"), "JT (anneal_adaptive): SA -> SC");
   EXPECT_EQ(j.at("model_sequence").size(), 2u) << r.out;  // SA -> SB, SB -> SC
   // The sign of the text report: 100·(mean(to)/mean(from) − 1).
   EXPECT_NEAR(sa_sc->at("change_percent").get<double>(),
@@ -266,7 +266,7 @@ TEST_F(SweepCli, DryRunListsTheRunsAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out) || fs::exists(out + ".runs") || fs::exists(out + ".lock"));
   // 4 motions x 3 models, 160 evaluations each, none committed.
   EXPECT_NE(r.out.find("# 12 runs, 1920 evaluations budgeted; 0 already in"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("P01_trial1_target1.SA.JT.anneal.s1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("P01_trial1_target1.SA.JT.anneal_adaptive.s1"), std::string::npos) << r.out;
   // Against the finished archive every run is committed: what --resume would skip.
   r = run_synergy("sweep " + study() + " --out " + (dir_ / "full.h5").string() + " --dry-run");
   ASSERT_EQ(r.exit_code, 0) << r.err;

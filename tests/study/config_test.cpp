@@ -58,6 +58,9 @@ TEST_F(StudyDir, MinimalStudyTakesDocumentedDefaults) {
   EXPECT_EQ(c.grouping, Grouping::Motion);
   EXPECT_EQ(c.models, (std::vector<std::string>{"SA", "SC"}));
   EXPECT_EQ(c.iks, (std::vector<std::string>{"JT"}));
+  EXPECT_EQ(c.searchers, (std::vector<std::string>{"anneal_adaptive"}));  // the paper's rule, adaptive steps
+  EXPECT_EQ(c.warm_start, WarmStart::None);
+  EXPECT_EQ(c.speed_weights, (std::vector<double>{0.0}));
   EXPECT_EQ(c.budget, 3000);
   EXPECT_EQ(c.text, kMinimal);
   // The resolved configuration is itself a valid study.
@@ -156,9 +159,9 @@ TEST(StudyFile, SpeedWeightsAndWarmStartsAreCheckedAndNameTheirRuns) {
   const StudyConfig many = parse_study(base + "[sweep]\nmodels = [\"SC\"]\nspeed_weights = [0, 0.1, 1]\n", "s.toml");
   const auto points = sweep_points(many);
   ASSERT_EQ(points.size(), 3u);
-  EXPECT_EQ(points[0].id(), "SC.JT.anneal.s1");  // at its default the weight leaves the id as it was
-  EXPECT_EQ(points[1].id(), "SC.JT.anneal.w0.1.s1");
-  EXPECT_EQ(points[2].id(), "SC.JT.anneal.w1.s1");
+  EXPECT_EQ(points[0].id(), "SC.JT.anneal_adaptive.s1");  // at its default the weight leaves the id as it was
+  EXPECT_EQ(points[1].id(), "SC.JT.anneal_adaptive.w0.1.s1");
+  EXPECT_EQ(points[2].id(), "SC.JT.anneal_adaptive.w1.s1");
   // The resolved configuration keeps the axis and reads back to the same study; the weights are
   // cells, not run settings, and warm_start is a run setting.
   const StudyConfig again = parse_study(many.resolved_toml(), "again.toml");

@@ -68,7 +68,7 @@ TEST_F(SweepFixture, SearcherOptionsReachTheSearcher) {
   // to the searcher's factory. A stability window of one generation with a tolerance of 100% stops
   // every fit after generation 1: 2 generations of 8 members instead of the budget's 96.
   const study::StudyConfig s =
-      study("[sweep]\nmodels = [\"SA\"]\n[searcher.anneal]\nstable_window = 1\nstable_tolerance = 1.0\n");
+      study("[sweep]\nmodels = [\"SA\"]\nsearchers = [\"anneal\"]\n[searcher.anneal]\nstable_window = 1\nstable_tolerance = 1.0\n");
   ASSERT_EQ(s.searcher_options.at("anneal").at("stable_window"), OptionValue(std::int64_t{1}));
   SweepOptions opt;
   opt.threads = 1;
