@@ -39,7 +39,7 @@ else
   rm -rf "$archive" "$archive.runs"
   for model in SA SC; do
     "$synergy" fit --motion "$mocap/hug_mp/csv/S01_trajs.csv" --subject S01 --limit 2 --model "$model" \
-      --budget 400 --threads 1 --archive "$archive" >/dev/null
+      --searcher anneal --budget 400 --threads 1 --archive "$archive" >/dev/null
   done
   # A hostile run id too: the SA run renamed (group and run_id attribute) to markup, as an archive
   # edited elsewhere could be. Today's reader accepts it (validate_id is not applied on reading),
