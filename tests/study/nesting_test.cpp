@@ -48,9 +48,12 @@ class Nesting : public ::testing::Test {
 
 TEST_F(Nesting, NoLargerModelEndsWorseThanAModelItContainsOnRealMotionsWithAnySearcher) {
   SYNERGY_REQUIRE_MOCAP("hug_mp/csv/S01_trajs.csv");
-  // Pairs: SB ⊇ SA, SD ⊇ SC, SC ⊇ MA-phiB, SD ⊇ MA-phiB, MF-phiA ⊇ SB, MF-phiA ⊇ SA.
+  // Pairs: SB ⊇ SA, SD ⊇ SC, SC ⊇ MA-phiB, SD ⊇ MA-phiB, MF-phiA ⊇ SB, MF-phiA ⊇ SA. Every
+  // built-in searcher (not searcher_names(): other tests of this binary register their own, which
+  // need not honour warm starts).
+  const std::vector<std::string> builtin = {"anneal", "anneal_adaptive", "cmaes", "de", "xnes", "pagmo_sa", "pso_gen", "gaco"};
   std::string searchers;
-  for (const std::string& s : search::searcher_names()) searchers += (searchers.empty() ? "\"" : ", \"") + s + "\"";
+  for (const std::string& s : builtin) searchers += (searchers.empty() ? "\"" : ", \"") + s + "\"";
   const StudyConfig s = study("models = [\"SA\", \"SB\", \"SC\", \"SD\", \"MA-phiB\", \"MF-phiA\"]\nsearchers = [" +
                               searchers + "]\n");
   const auto groups = resolve_training_groups(s);
@@ -93,7 +96,7 @@ TEST_F(Nesting, NoLargerModelEndsWorseThanAModelItContainsOnRealMotionsWithAnySe
       ++checked;
     }
   }
-  const int searcher_count = static_cast<int>(search::searcher_names().size());
+  const int searcher_count = static_cast<int>(builtin.size());
   EXPECT_EQ(checked, 2 * 6 * searcher_count);  // six pairs on two motions, every searcher
   EXPECT_EQ(pairs.size(), 6u);
   const Report rep = build_report(all);
