@@ -178,14 +178,9 @@ FitSummary anneal_adaptive(Engine& engine, Evaluator& evaluator, const AdaptiveA
     }
     summary.generations = g;
     record(static_cast<double>(kept) / P);
-    const size_t h = summary.history.size() - 1;
-    if (g >= options.stable_window) {
-      const double before = summary.history[h - static_cast<size_t>(options.stable_window)].mean;
-      const double now = summary.history[h].mean;
-      if (std::isfinite(before) && std::abs(before - now) <= options.stable_tolerance * std::abs(before)) {
-        summary.stop = FitStop::Stable;
-        break;
-      }
+    if (mean_is_stable(summary.history, options.stable_window, options.stable_tolerance)) {
+      summary.stop = FitStop::Stable;
+      break;
     }
   }
   summary.best_params = best;

@@ -22,6 +22,13 @@ std::string AnnealerOptions::validate() const {
   return {};
 }
 
+bool mean_is_stable(const std::vector<GenerationRecord>& history, int window, double tolerance) {
+  if (window < 1 || history.size() < static_cast<size_t>(window) + 1) return false;
+  const double before = history[history.size() - 1 - static_cast<size_t>(window)].mean;
+  const double now = history.back().mean;
+  return std::isfinite(before) && std::abs(before - now) <= tolerance * std::abs(before);
+}
+
 void place_warm_starts(Eigen::MatrixXd& members, const std::vector<Eigen::VectorXd>& initial,
                        const Objective& objective) {
   const auto count = std::min<Eigen::Index>(members.cols(), static_cast<Eigen::Index>(initial.size()));
@@ -166,14 +173,9 @@ FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& o
     }
     summary.generations = g;
     record(one_fifth ? step_sum / P : step, static_cast<double>(kept) / P);
-    const size_t h = summary.history.size() - 1;
-    if (g >= options.stable_window) {
-      const double before = summary.history[h - static_cast<size_t>(options.stable_window)].mean;
-      const double now = summary.history[h].mean;
-      if (std::isfinite(before) && std::abs(before - now) <= options.stable_tolerance * std::abs(before)) {
-        summary.stop = FitStop::Stable;
-        break;
-      }
+    if (mean_is_stable(summary.history, options.stable_window, options.stable_tolerance)) {
+      summary.stop = FitStop::Stable;
+      break;
     }
   }
   summary.best_params = best;

@@ -80,6 +80,10 @@ void describe_options(V& v, O& o) {
 FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,
                   std::uint64_t cell, const std::vector<Eigen::VectorXd>& initial = {});
 
+/// The stability rule of both annealers: the population's mean over the last `window` generations
+/// moved by at most tolerance·|mean then| (history holds generation 0 first).
+bool mean_is_stable(const std::vector<GenerationRecord>& history, int window, double tolerance);
+
 /// Warm starts into a generation: column m of `members` becomes initial[m], clamped, for the
 /// first min(columns, initial.size()) columns. Throws InputError for a vector of the wrong size.
 void place_warm_starts(Eigen::MatrixXd& members, const std::vector<Eigen::VectorXd>& initial,

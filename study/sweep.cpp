@@ -225,9 +225,11 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
   return r;
 }
 
-std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells) {
-  std::vector<std::vector<std::size_t>> sources(cells.size());
-  if (study.warm_start != WarmStart::Nested) return sources;
+NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells) {
+  NestedSources out{std::vector<std::vector<std::size_t>>(cells.size()), std::vector<int>(cells.size(), 0)};
+  if (study.warm_start != WarmStart::Nested) return out;
+  auto& sources = out.sources;
+  auto& depth = out.depth;
   // Only cells of the same training group, optimiser, searcher, speed weight and seed can nest:
   // bucket them first, so planning stays linear in the cells for a fixed number of models.
   using Bucket = std::tuple<const TrainingGroup*, std::string, std::string, double, std::uint64_t>;
@@ -243,7 +245,6 @@ std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, c
     return *m;
   };
   std::map<std::pair<std::string, std::string>, bool> contains;  // (larger, smaller) on this chain size
-  std::vector<int> depth(cells.size(), 0);
   for (const auto& [key, members] : buckets) {
     const int n = std::get<0>(key)->chain->num_dofs();
     for (const std::size_t i : members)
@@ -274,7 +275,7 @@ std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, c
   }
   for (auto& list : sources)
     std::stable_sort(list.begin(), list.end(), [&](std::size_t a, std::size_t b) { return depth[a] > depth[b]; });
-  return sources;
+  return out;
 }
 
 void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
@@ -353,17 +354,7 @@ double mean_frames(const TrainingGroup& g) {
 }
 
 std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells) {
-  const std::vector<std::vector<std::size_t>> sources = nested_sources(study, cells);
-  std::vector<int> phase(cells.size(), 0);
-  for (bool changed = true; changed;) {  // acyclic (nested_sources checked it)
-    changed = false;
-    for (std::size_t i = 0; i < cells.size(); ++i)
-      for (const std::size_t j : sources[i])
-        if (phase[i] < phase[j] + 1) {
-          phase[i] = phase[j] + 1;
-          changed = true;
-        }
-  }
+  const auto [sources, phase] = nested_sources(study, cells);
   std::vector<SweepJob> jobs;
   jobs.reserve(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i) {

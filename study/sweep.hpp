@@ -72,11 +72,15 @@ struct WarmStartPoint {
 io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
                        const std::vector<WarmStartPoint>& warm = {});
 
-/// Nested warm starts: for cell i, the indices of the cells whose models its model contains
+/// Nested warm starts: for cell i, `sources[i]` the indices of the cells whose models its model contains
 /// (model_contains) on the same training group, optimiser, searcher, speed weight and seed, the richest first
-/// (deepest in the nesting). Empty lists when the study's warm_start is none. Throws InputError
-/// when models declare a cycle.
-std::vector<std::vector<std::size_t>> nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells);
+/// (deepest in the nesting), and `depth[i]` its depth in the nesting (0: no source; its job's
+/// phase). Empty lists when the study's warm_start is none. Throws InputError when models declare a cycle.
+struct NestedSources {
+  std::vector<std::vector<std::size_t>> sources;
+  std::vector<int> depth;
+};
+NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells);
 
 struct SweepProgress {
   int total = 0;        ///< cells in the study
