@@ -7,7 +7,8 @@ Recomputes every synthesis of the named runs (all runs by default) with a separa
 implementation of the chain, the IK optimisers, the synergy models and the controller's
 scoring mode, and prints the largest difference to the stored motion. Exit status 1 when any
 exceeds 1e-9 m. Needs h5py and numpy (Debian: python3-h5py). Models: the built-in GAIN-TIME
-kinds and SA-SD; optimisers: JT, NJT, SVD, DLS. Runs in free mode (frames <= 0) are skipped.
+kinds (phiMJ included), SA-SD and the minimum-jerk target MJ; optimisers: JT, NJT, SVD, DLS. Runs
+in free mode (frames <= 0) are skipped.
 """
 import sys
 
@@ -90,7 +91,15 @@ def sig(x):
     return 1.0 / (1.0 + np.exp(x)) if x <= 0 else np.exp(-x) / (1.0 + np.exp(-x))
 
 
+def min_jerk_target(t, start, goal, p):
+    """MJ: the minimum-jerk path from the hand's start, tau = min(t / T, 1)."""
+    tau = min(max(t / p[1], 0.0), 1.0)
+    return start + (goal - start) * (tau ** 3 * (10.0 - 15.0 * tau + 6.0 * tau * tau))
+
+
 def model(name, p, n):
+    if name == "MJ":
+        return lambda t, v: p[0] * v
     gain, time = ALIASES.get(name, name).split("-")
     g = {"MA": 1, "MB": n, "MF": n * n}[gain]
 
@@ -101,6 +110,9 @@ def model(name, p, n):
             out = out * sig(-p[g + 1] * t + p[g])
         elif time == "phiC":
             out = out * np.array([sig(-p[g + n + i] * t + p[g + i]) for i in range(n)])
+        elif time == "phiMJ":
+            tau = t / p[g]
+            out = out * (16.0 * tau * tau * (1.0 - tau) ** 2 if 0.0 <= tau < 1.0 else 0.0)
         return out
     return apply
 
@@ -115,21 +127,26 @@ def replay(run, s):
     opt = optimiser(text(run["ik"].attrs["name"]), run["ik"].attrs)
     p = run["best_parameters"][()]
     theta = s["theta0"][()].copy()
-    syn = model(text(run.attrs["model"]), p, len(theta))
+    name = text(run.attrs["model"])
+    syn = model(name, p, len(theta))
     targets, begins = s["targets"][()], s["begin_frames"][()]
     frames, last = int(s.attrs["frames"]), len(targets) - 1
     if clamp:
         theta = np.clip(theta, chain.lower, chain.upper)
     active, begin, held = 0, 0, False
     positions, angles = [], []
+    start = None  # MJ: the hand where the sub-movement began
     for k in range(frames):
         pts, jac = chain.kinematics(theta)
         dx = targets[active] - pts[-1]
+        if start is None:
+            start = pts[-1].copy()
         if active < last:
             nxt = begins[active + 1]
             if (nxt >= 0 and k >= nxt) or (nxt < 0 and np.linalg.norm(dx) <= tol):
                 active, begin = active + 1, k
                 dx = targets[active] - pts[-1]
+                start = pts[-1].copy()
         positions.append(pts)
         angles.append(theta.copy())
         if k == frames - 1:
@@ -138,6 +155,8 @@ def replay(run, s):
             held = True
         if held:
             continue
+        if name == "MJ":  # steer to the shaped target; the reach test above used the target itself
+            dx = min_jerk_target((k - begin) * dt, start, targets[active], p) - pts[-1]
         theta = theta + dt * syn((k - begin) * dt, opt(jac, dx))
         if clamp:
             theta = np.clip(theta, chain.lower, chain.upper)
