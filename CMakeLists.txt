@@ -26,6 +26,9 @@ if(SYNERGY_BUILD_PYTHON)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# ccache, when installed, for every configuration (Release, sanitizers, fuzzers): a machine that
+# built the tree before rebuilds only what changed, whatever folder the clone is in.
+include(SynergyCcache)
 include(SynergyWarnings)
 # Install layout (bin, lib, include, share, share/doc/synergy); the rules are in SynergyInstall.
 include(GNUInstallDirs)
