@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <set>
 #include <algorithm>
+#include <functional>
+#include <memory>
 
 #include <unistd.h>
 
@@ -86,20 +88,26 @@ void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
               budgeted, done, study.output.c_str(), todo);
 }
 
-std::string progress_line(const study::SweepProgress& p) {
-  const int todo = p.total - p.skipped;
-  const double rate = p.seconds > 0 ? p.done / p.seconds : 0.0;
-  // The ETA goes by work (evaluations budgeted), since runs differ in cost: a fold fit of a
-  // generalisation study costs as much as n per-motion fits, a transfer one evaluation.
-  const double eta = p.work_done > 0 ? (p.work_todo - p.work_done) * p.seconds / p.work_done
-                     : rate > 0      ? (todo - p.done) / rate
-                                     : NAN;
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "runs %d/%d%s, %.2f runs/s, ETA %s, best %s cm%s", p.done + p.skipped, p.total,
-                p.skipped ? (" (" + std::to_string(p.skipped) + " resumed)").c_str() : "", rate, study::duration_text(eta).c_str(),
-                std::isfinite(p.best_distance) ? std::to_string(p.best_distance * 100).substr(0, 6).c_str() : "-",
-                p.failed ? (", " + std::to_string(p.failed) + " failed").c_str() : "");
-  return buf;
+/// Progress on standard error, the same lines for a sweep in one process and over MPI: rewritten
+/// in place on a terminal, otherwise a line every 10 s and one at the end.
+std::function<void(const study::SweepProgress&)> progress_printer(bool tty) {
+  auto last_plain = std::make_shared<double>(-1e9);
+  return [tty, last_plain](const study::SweepProgress& p) {
+    if (tty) {
+      std::fprintf(stderr, "\r\033[Ksweep: %s", study::progress_line(p).c_str());
+      std::fflush(stderr);
+    } else if (p.seconds - *last_plain >= 10.0 || p.done + p.skipped == p.total) {
+      *last_plain = p.seconds;
+      std::fprintf(stderr, "sweep: %s\n", study::progress_line(p).c_str());
+    }
+  };
+}
+
+/// A stop (SIGTERM, SIGINT) as the one line the sweep ends with, exit 1.
+Failure stopped_by_signal(const search::Stopped& e) {
+  std::string what = e.what();
+  if (what.rfind("stopped: ", 0) == 0) what = what.substr(9);
+  return Failure("sweep stopped by a signal: " + what);
 }
 
 #ifdef SYNERGY_HAVE_MPI
@@ -108,49 +116,51 @@ void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
   {
     cluster::MpiSession session;
     cluster::MpiSweepOptions o;
-    o.threads = a.threads;
-    o.resume = a.resume;
+    o.sweep.threads = a.threads;
+    o.sweep.resume = a.resume;
+    o.sweep.stop = &stop_signal;
+    const bool tty = ::isatty(STDERR_FILENO);
+    if (session.rank() == 0 && !a.quiet) {
+      o.sweep.progress = progress_printer(tty);
+      o.sweep.progress_interval = tty ? 1.0 : 10.0;
+    }
     o.runs_dir = a.runs_dir;
     // "%r" in --runs-dir is the rank (several ranks on one node, each its own folder).
     for (std::size_t at; (at = o.runs_dir.find("%r")) != std::string::npos;)
       o.runs_dir.replace(at, 2, std::to_string(session.rank()));
-    o.quiet = a.quiet;
-    o.stop = &stop_signal;
-    o.progress_interval = ::isatty(STDERR_FILENO) ? 1.0 : 10.0;
     if (session.rank() == 0 && !a.quiet)
       std::cerr << "sweep: study '" << study.name << "' from " << a.study << " on " << session.size() << " MPI ranks"
                 << (a.threads ? " × " + std::to_string(a.threads) + " threads" : "") << "\n";
     // Errors are printed here, before MPI_Finalize: the launcher stops forwarding output after it.
     const auto fail = [&](int c, const std::string& line) {
-      if (session.rank() == 0) std::cerr << "synergy: " << line << "\n" << std::flush;
+      if (session.rank() == 0) std::cerr << (tty && !a.quiet ? "\n" : "") << "synergy: " << line << "\n" << std::flush;
       code = c;
     };
     try {
-      const cluster::MpiSweepResult r = cluster::run_study_mpi(session, study, o);
+      const cluster::MpiSweepResult m = cluster::run_study_mpi(session, study, o);
       if (session.rank() == 0) {
-        std::cerr << "sweep: " << r.done << " runs in " << study::duration_text(r.seconds) << " (" << r.failed << " failed, "
-                  << r.skipped << " already done); ranks' busy time: slowest/mean = "
-                  << std::to_string(r.balance).substr(0, 5) << "; "
-                  << static_cast<long long>(std::llround(r.jobs_per_second)) << " jobs handed out per second; coordinator "
-                  << static_cast<long long>(std::llround(r.coordinator_seconds_per_job * 1e6)) << " µs per job (at most "
-                  << (r.coordinator_seconds_per_job > 0
-                          ? std::to_string(static_cast<long long>(std::llround(1.0 / r.coordinator_seconds_per_job)))
+        const study::SweepResult& r = m.sweep;
+        if (tty && !a.quiet) std::fprintf(stderr, "\n");
+        std::cerr << "sweep: " << r.progress.done << " runs in " << study::duration_text(r.progress.seconds) << " ("
+                  << r.progress.failed << " failed, " << r.progress.skipped
+                  << " already done); ranks' busy time: slowest/mean = " << std::to_string(r.balance).substr(0, 5)
+                  << "; " << static_cast<long long>(std::llround(r.jobs_per_second))
+                  << " jobs handed out per second; coordinator "
+                  << static_cast<long long>(std::llround(m.coordinator_seconds_per_job * 1e6)) << " µs per job (at most "
+                  << (m.coordinator_seconds_per_job > 0
+                          ? std::to_string(static_cast<long long>(std::llround(1.0 / m.coordinator_seconds_per_job)))
                           : std::string("-"))
                   << " per second)\n";
-        std::cout << "archive: " << study.output << "; see: synergy report " << study.output << "\n" << std::flush;
+        std::cout << "archive: " << r.merge.path << " (" << r.merge.runs << " runs, " << r.merge.motions
+                  << " motions); see: synergy report " << r.merge.path << "\n"
+                  << std::flush;
       }
     } catch (const cluster::QuietExit& e) {
       code = e.code;
-    } catch (const Failure& e) {
-      fail(1, e.what());
-    } catch (const InputError& e) {
-      fail(2, e.what());
-    } catch (const io::IoError& e) {
-      fail(2, e.what());
-    } catch (const ChainError& e) {
-      fail(2, e.what());
+    } catch (const search::Stopped& e) {
+      fail(1, stopped_by_signal(e).what());
     } catch (const std::exception& e) {
-      fail(3, std::string("internal error: ") + e.what());
+      fail(exit_code(error_kind(e)), error_line(e));
     }
   }
   if (code != 0) throw ExitCode(code);
@@ -226,26 +236,17 @@ void run(const SweepArgs& a) {
   opt.resume = a.resume;
   opt.write_archive = !a.no_archive;
   const bool tty = ::isatty(STDERR_FILENO);
-  double last_plain = -1e9;
   if (!a.quiet) {
     opt.progress_interval = tty ? 0.5 : 1.0;
-    opt.progress = [tty, &last_plain](const study::SweepProgress& p) {
-      if (tty) {
-        std::fprintf(stderr, "\r\033[Ksweep: %s", progress_line(p).c_str());
-        std::fflush(stderr);
-      } else if (p.seconds - last_plain >= 10.0 || p.done + p.skipped == p.total) {
-        last_plain = p.seconds;
-        std::fprintf(stderr, "sweep: %s\n", progress_line(p).c_str());
-      }
-    };
+    opt.progress = progress_printer(tty);
   }
   opt.stop = &stop_signal;
   study::SweepResult r;
   try {
     r = study::run_study(study, plan, opt);
-  } catch (const search::Stopped&) {
+  } catch (const search::Stopped& e) {
     if (tty && !a.quiet) std::fprintf(stderr, "\n");
-    throw Failure("sweep stopped by a signal; the runs committed so far stay, finish with --resume");
+    throw stopped_by_signal(e);
   }
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   std::cerr << "sweep: " << r.progress.done << " runs in " << study::duration_text(r.progress.seconds) << " ("

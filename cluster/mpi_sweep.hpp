@@ -1,14 +1,14 @@
-// A study over MPI ranks (docs/cluster.md): `mpirun -np N synergy sweep STUDY --mpi`. Every rank
-// reads the sources itself and plans the same jobs (a plan is deterministic); rank 0's main
-// thread coordinates, handing out jobs one at a time, largest estimated work first among those
-// whose dependencies are done (study/schedule.hpp), while a thread of its own works like any
-// other rank. A job's result depends only on its run id and inputs, so the archive is the one a
-// single process writes, for any N and --threads.
+// A study over MPI ranks (docs/cluster.md): `mpirun -np N synergy sweep STUDY --mpi`. This layer
+// is transport only. Every rank reads the sources itself and plans the same jobs (a plan is
+// deterministic); rank 0 runs the study through the one runner (study/runner.hpp: the writer,
+// resume, the queue, progress), whose executor here ships jobs to the ranks and their results
+// back, and runs jobs in slots of its own too. A job's result depends only on its run id and
+// inputs, so the archive is the one a single process writes, for any N and --threads.
 //
-// Storage: each rank commits its runs into the shared ARCHIVE.runs/ and tells rank 0 (shared
-// filesystem), or, with --runs-dir, commits them on its local disk and sends the file to rank 0,
-// which commits it and acknowledges (then the rank deletes its copy). Rank 0 alone holds the
-// archive's lock and consolidates at the end.
+// Storage: each rank commits its runs with the archive layer's RankCommitter, into the shared
+// ARCHIVE.runs/ (rank 0's writer adopts them), or, with --runs-dir, on its local disk, sending the
+// file to rank 0, whose writer commits it and acknowledges (then the rank deletes its copy).
+// Rank 0 alone holds the archive's lock and consolidates at the end.
 //
 // Hybrid parallelism: each rank runs its jobs on a oneTBB engine of `threads` threads; only the
 // main thread calls MPI (MPI_THREAD_FUNNELED).
@@ -19,6 +19,7 @@
 
 #include <synergy/search/engine.hpp>
 #include <synergy/study/config.hpp>
+#include <synergy/study/runner.hpp>
 
 namespace synergy::cluster {
 
@@ -42,24 +43,18 @@ class MpiSession {
 };
 
 struct MpiSweepOptions {
-  int threads = 0;             ///< oneTBB threads per rank (0 = all cores of the node)
-  bool resume = false;
-  std::string runs_dir;        ///< local-disk mode: commit here first, stream to rank 0
-  bool quiet = false;          ///< no progress lines (rank 0 prints them on standard error)
-  double progress_interval = 1.0;
-  const search::StopFlag* stop = nullptr;  ///< set by SIGTERM/SIGINT: finish the current commit, stop
+  /// threads (oneTBB threads per rank, 0 = all cores of the node), resume, progress (called on
+  /// rank 0 only), stop (set by SIGTERM/SIGINT: finish the current commit, stop): what a sweep in
+  /// one process takes. Its ranks and hosts are set here.
+  study::SweepOptions sweep;
+  std::string runs_dir;  ///< local-disk mode: each rank commits here first and streams to rank 0
 };
 
 struct MpiSweepResult {
-  int total = 0, skipped = 0, done = 0, failed = 0;
-  double seconds = 0;
-  double balance = 1.0;            ///< slowest rank's busy time / mean busy time
-  double jobs_per_second = 0;      ///< jobs handed out per second of the study's wall time
+  study::SweepResult sweep;  ///< rank 0 only: progress with runs per rank, busy time per rank, balance
   /// Coordinator time (receiving results, choosing and sending jobs) per job handed out: its
   /// inverse is the most jobs per second rank 0 could hand out.
   double coordinator_seconds_per_job = 0;
-  std::vector<int> runs_per_rank;  ///< rank 0 only
-  std::vector<double> busy_per_rank;
 };
 
 /// Thrown on ranks other than 0 when the study fails: rank 0 has printed the one line, the
@@ -68,9 +63,10 @@ struct QuietExit {
   int code;
 };
 
-/// Runs the study over every rank of the session. Collective: every rank calls it. Throws
-/// (rank 0) InputError/IoError for bad input — a source a rank cannot read is reported once, as
-/// "rank R on HOST: …" — and Failure for a failed or stopped study; QuietExit on other ranks.
+/// Runs the study over every rank of the session through the one runner (study/runner.hpp), with
+/// rank 0's runner handing jobs to this layer's executor. Collective: every rank calls it. Throws
+/// on rank 0 what the runner throws (search::Stopped, a failed commit "rank R on HOST: …") and,
+/// for a source a rank cannot read, its error as "rank R on HOST: …"; QuietExit on other ranks.
 MpiSweepResult run_study_mpi(MpiSession& session, study::StudyConfig study, const MpiSweepOptions& options);
 
 /// True when this process was started by an MPI launcher with more than one rank

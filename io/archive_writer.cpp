@@ -73,6 +73,11 @@ void ArchiveWriter::adopt(const std::string& run_id) {
   ++stats_.runs;
 }
 
+void ArchiveWriter::adopt(const std::string& run_id, const std::vector<char>& file_bytes) {
+  commit_run_bytes(folder_, run_id, file_bytes, options_.commit);
+  adopt(run_id);
+}
+
 void ArchiveWriter::set_cluster(int ranks, const std::vector<std::string>& hosts) {
   std::lock_guard lock(mutex_);
   provenance_.ranks = std::max(provenance_.ranks, ranks);
@@ -227,6 +232,35 @@ MergeSummary ArchiveWriter::finish() {
 ArchiveWriter::Stats ArchiveWriter::stats() const {
   std::lock_guard lock(mutex_);
   return stats_;
+}
+
+RankCommitter::RankCommitter(std::string archive_path, std::string own_folder, CommitOptions options)
+    : shared_(runs_folder(archive_path)), own_(std::move(own_folder)), options_(std::move(options)) {
+  if (own_.empty()) return;
+  const auto resolved = [](const std::string& p) {  // symlinks, "..", a trailing "/" all resolved
+    std::error_code ec;
+    fs::path r = fs::weakly_canonical(fs::absolute(p), ec);
+    if (!r.has_filename()) r = r.parent_path();
+    return r;
+  };
+  if (resolved(own_) == resolved(shared_))
+    throw IoError("--runs-dir " + own_ + ": is the archive's own runs folder " + shared_ +
+                  " (a rank removes its copies once committed): give each rank a folder of its own");
+}
+
+std::vector<char> RankCommitter::commit(const RunRecord& run) const {
+  if (own_.empty()) {
+    commit_run(shared_, run, options_);
+    return {};
+  }
+  commit_run(own_, run, options_);
+  return read_file_bytes(run_file(own_, run.run_id));
+}
+
+void RankCommitter::release(const std::string& run_id) const {
+  if (own_.empty()) return;
+  std::error_code ec;
+  fs::remove(run_file(own_, run_id), ec);
 }
 
 }  // namespace synergy::io

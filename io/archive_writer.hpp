@@ -64,6 +64,9 @@ class ArchiveWriter {
   /// Records a run that another process committed into folder() itself (a distributed sweep's
   /// rank); throws IoError when its file is not there.
   void adopt(const std::string& run_id);
+  /// Commits the bytes of a run file another process committed on its own disk (a distributed
+  /// sweep's rank with --runs-dir; checked as commit_run_bytes checks them) and records the run.
+  void adopt(const std::string& run_id, const std::vector<char>& file_bytes);
   /// A distributed sweep: records its rank count and hosts in the provenance (kept and extended
   /// across resumes) and commits the provenance.
   void set_cluster(int ranks, const std::vector<std::string>& hosts);
@@ -105,6 +108,26 @@ class ArchiveWriter {
   Stats stats_;
   std::unique_ptr<MergeStage> stage_;  ///< only the writer thread touches it, then finish()
   std::thread thread_;
+};
+
+/// The writer's counterpart on a distributed sweep's other ranks: commits each of the rank's runs
+/// where the writer then adopts it (ArchiveWriter::adopt). Into the archive's ARCHIVE.runs/ on a
+/// filesystem the ranks share, or into a folder of the rank's own (--runs-dir), whose committed
+/// files travel to the writer as bytes and are removed here once the writer holds them.
+class RankCommitter {
+ public:
+  /// Throws IoError when `own_folder` is the archive's runs folder, by any name: removing the
+  /// rank's copies there would delete committed runs.
+  explicit RankCommitter(std::string archive_path, std::string own_folder = {}, CommitOptions options = {});
+  /// Commits `run`; returns the committed file's bytes to send to the writer (own folder), or
+  /// nothing (shared folder: the writer adopts the file where it is).
+  std::vector<char> commit(const RunRecord& run) const;
+  /// The writer holds `run_id` now: removes this rank's copy (own folder only).
+  void release(const std::string& run_id) const;
+
+ private:
+  std::string shared_, own_;
+  CommitOptions options_;
 };
 
 }  // namespace synergy::io

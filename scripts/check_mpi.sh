@@ -4,6 +4,7 @@
 #   1. the synthetic study on 2 ranks × 1 thread equals the single-process run;
 #   2. the synthetic generalisation study (two phases) on 2 ranks;
 #   3. local-disk mode (--runs-dir): the same report, and the ranks' folders end empty;
+#      a --runs-dir that is the archive's own runs folder is refused, nothing deleted (in 4);
 #   4. a rank SIGKILLed mid-study (OpenMPI ends the job), resumed on 3 ranks: the same report;
 #   5. SIGTERM to mpirun: the ranks stop, exit non-zero, and --resume finishes to the same report;
 #   6. under mpirun without --mpi, the sweep refuses;
@@ -93,6 +94,14 @@ SYNERGY_ARCHIVE_KILL_AT=run:committed:2 "${mpi[@]}" -np 2 "$synergy" sweep "$qui
 [[ $rc -ne 0 ]] || fail "the killed study exited 0"
 committed=$(find "$work/killed.h5.runs" -name 'run-*.h5' | wc -l)
 echo "check_mpi: killed (exit $rc) with $committed runs committed"
+# --runs-dir naming the archive's own runs folder (by another spelling) is refused before any
+# work: a rank deletes its copies once rank 0 holds them, which would delete committed runs.
+rc=0
+"${mpi[@]}" -np 2 "$synergy" sweep "$quick" --mpi --threads 1 --out "$work/killed.h5" --quiet --budget 600 \
+  --resume --runs-dir "$work/./killed.h5.runs/" >/dev/null 2>"$work/runsdir.log" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "archive's own runs folder" "$work/runsdir.log" ||
+  { cat "$work/runsdir.log" >&2; fail "--runs-dir ARCHIVE.runs: exit $rc, not refused"; }
+[[ $(find "$work/killed.h5.runs" -name 'run-*.h5' | wc -l) -eq $committed ]] || fail "--runs-dir ARCHIVE.runs deleted runs"
 "${mpi[@]}" -np 3 "$synergy" sweep "$quick" --mpi --threads 1 --out "$work/killed.h5" --quiet --budget 600 \
   --resume >/dev/null
 same "$work/single.h5" "$work/killed.h5" "killed, resumed on 3 ranks"

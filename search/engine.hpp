@@ -31,6 +31,8 @@ using StopFlag = std::atomic<bool>;
 class Stopped : public Failure {
  public:
   Stopped() : Failure("stopped: interrupted before the work was done") {}
+  /// With what was done before the stop, e.g. "stopped: 12 of 40 runs committed; finish with --resume".
+  explicit Stopped(const std::string& what) : Failure(what) {}
 };
 
 /// A thread-limited arena. Everything that runs in parallel must be called through execute().

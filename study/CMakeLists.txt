@@ -5,6 +5,7 @@ synergy_library(study
     config.cpp
     sources.cpp
     sweep.cpp
+    runner.cpp
     fit.cpp
     schedule.cpp
     generalise.cpp

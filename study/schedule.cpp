@@ -20,8 +20,11 @@ JobQueue::JobQueue(const std::vector<SweepJob>& jobs, const std::set<std::string
     waiting_.push_back(i);
     work_ += jobs[i].cost;
   }
-  std::stable_sort(waiting_.begin(), waiting_.end(),
-                   [&jobs](std::size_t a, std::size_t b) { return jobs[a].cost > jobs[b].cost; });
+  // Largest first; equal costs by run id, so the order does not depend on how the plan lists them.
+  std::sort(waiting_.begin(), waiting_.end(), [&jobs](std::size_t a, std::size_t b) {
+    if (jobs[a].cost != jobs[b].cost) return jobs[a].cost > jobs[b].cost;
+    return jobs[a].run_id < jobs[b].run_id;
+  });
 }
 
 bool JobQueue::ready(std::size_t job) const {

@@ -1,8 +1,8 @@
-// The order a distributed sweep hands out its jobs in (cluster/, docs/cluster.md): largest
-// estimated work first (SweepJob::cost) among the jobs whose dependencies are done, so the ranks
-// finish together; a job's dependencies are the runs it needs (SweepJob::needs) or, when it names
-// none, every job of the earlier phases. Jobs committed before (--resume) are done from the start.
-// Independent of MPI, so the order is tested without it.
+// The order every sweep hands out its jobs in (study/runner.hpp, threads and MPI ranks alike):
+// largest estimated work first (SweepJob::cost), ties by run id, among the jobs whose dependencies
+// are done, so the workers finish together; a job's dependencies are the runs it needs
+// (SweepJob::needs) or, when it names none, every job of the earlier phases. Jobs committed before
+// (--resume) are done from the start.
 #pragma once
 
 #include <cstddef>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <synergy/study/sweep.hpp>
+#include <synergy/study/runner.hpp>
 
 namespace synergy::study {
 
@@ -20,7 +20,7 @@ class JobQueue {
   /// `committed`: run ids already in the archive (never handed out; their results count as done).
   JobQueue(const std::vector<SweepJob>& jobs, const std::set<std::string>& committed);
 
-  /// The ready job with the largest cost (ties: the earlier job), now handed out; nullopt when
+  /// The ready job with the largest cost (ties: the smaller run id), now handed out; nullopt when
   /// none is ready (all handed out, or the rest wait for running jobs).
   std::optional<std::size_t> next();
   /// Marks a handed-out job finished (its run is then available to the jobs that need it).

@@ -1,18 +1,13 @@
 #include <synergy/study/sweep.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <limits>
-#include <mutex>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 
 #include <synergy/core/controller.hpp>
@@ -22,7 +17,6 @@
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/core/tabulated_model.hpp>
 #include <synergy/search/objective.hpp>
-#include <synergy/search/parallel.hpp>
 #include <synergy/study/generalise.hpp>
 
 namespace synergy::study {
@@ -278,62 +272,6 @@ NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCe
   return out;
 }
 
-void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
-  const std::string& recorded = writer.provenance().resolved_config;
-  const std::string current = study.resolved_toml();
-  if (recorded == current) return;
-  StudyConfig previous;
-  try {
-    previous = parse_recorded_study(recorded, study.output + " (its recorded configuration)");
-  } catch (const std::exception& e) {
-    throw io::IoError(study.output + ": cannot compare this study's settings with those the archive recorded (" +
-                      e.what() + "); resume it with the program that started it, or write a new archive with --out");
-  }
-  if (const std::string change = run_settings_change(previous, study); !change.empty())
-    throw io::IoError(study.output + ": --resume would mix runs made under different settings: " + change +
-                      "; resume with the settings the archive recorded, or write a new archive with --out");
-  // The same runs, maybe more of them: record the extension (and keep the earlier records).
-  std::string history;
-  std::istringstream in(recorded);
-  for (std::string line; std::getline(in, line) && line.rfind("# ", 0) == 0;) history += line + "\n";
-  std::string added;
-  const auto axis = [&](const char* key, const auto& before, const auto& now) {
-    for (const auto& v : now)
-      if (std::find(before.begin(), before.end(), v) == before.end()) {
-        std::ostringstream o;
-        o << v;
-        added += std::string(added.empty() ? "" : ", ") + key + " " + o.str();
-      }
-  };
-  axis("model", previous.models, study.models);
-  axis("ik", previous.iks, study.iks);
-  axis("searcher", previous.searchers, study.searchers);
-  axis("seed", previous.seeds, study.seeds);
-  std::string note = "resumed " + io::utc_now();
-  for (const std::string& o : study.overrides) note += "; " + o;
-  if (!added.empty()) note += "; cells added: " + added;
-  StudyConfig extended = study;
-  extended.overrides.clear();
-  writer.set_resolved_config(history + "# " + note + "\n" + extended.resolved_toml());
-}
-
-io::Provenance study_provenance(const StudyConfig& study) {
-  io::Provenance p = io::current_provenance();
-  p.study_file = study.text;
-  p.resolved_config = study.resolved_toml();
-  p.master_seed = study.seed;
-  return p;
-}
-
-std::string duration_text(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
-  return buf;
-}
-
 double ik_cost_factor(const std::string& ik) {
   // BM_Synthesize/SC/<IK> of synergy_bench against JT's, medians of 5 in one run on the 2-core
   // development VM: JT 25.0 µs, NJT 23.3, SVD 44.5, DLS 33.7 per 150 frames (SA/JT 23.3, SD/JT 26.3:
@@ -417,148 +355,14 @@ double StudyPlan::work() const {
   return total;
 }
 
-SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options) {
-  return run_jobs(study, plan.stored, plan.jobs, options);
+SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options,
+                      JobExecutor* executor) {
+  return run_jobs(study, plan.stored, plan.jobs, options, executor);
 }
 
 SweepResult run_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
                       const SweepOptions& options) {
   return run_study(study, plan_study(study, groups), options);
-}
-
-SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingGroup*>& groups,
-                     const std::vector<SweepJob>& jobs, const SweepOptions& options) {
-  {
-    std::set<std::string> ids;
-    for (const SweepJob& j : jobs)
-      if (!ids.insert(j.run_id).second) throw InputError("two jobs share the run id '" + j.run_id + "'");
-  }
-  search::Engine engine(options.threads, options.stop);
-  std::unique_ptr<io::ArchiveWriter> writer;
-  if (options.write_archive) {
-    io::ArchiveWriterOptions wo;
-    wo.resume = options.resume || options.append;
-    writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
-    if (options.resume && !options.append) check_resume(study, *writer);
-  }
-  int phases = 0;
-  for (const SweepJob& j : jobs) phases = std::max(phases, j.phase + 1);
-  std::vector<std::vector<size_t>> todo(static_cast<size_t>(phases));
-  std::vector<std::vector<std::string>> skipped(static_cast<size_t>(phases));  // committed before, per phase
-  int skipped_total = 0;
-  for (size_t i = 0; i < jobs.size(); ++i) {
-    const auto phase = static_cast<size_t>(jobs[i].phase);
-    if (writer && writer->is_committed(jobs[i].run_id)) {
-      skipped[phase].push_back(jobs[i].run_id);
-      ++skipped_total;
-    } else {
-      todo[phase].push_back(i);
-    }
-  }
-  double work_todo = 0;
-  for (const auto& list : todo)
-    for (const size_t i : list) work_todo += jobs[i].cost;
-
-  SweepResult result;
-  result.progress.total = static_cast<int>(jobs.size());
-  result.progress.skipped = skipped_total;
-  std::atomic<int> done{0}, failed{0};
-  std::atomic<double> work_done{0.0};
-  std::mutex best_mutex;  // guards `best` and `finished_runs`
-  std::mutex record_mutex;  // on_record is called by one worker at a time
-  double best = std::numeric_limits<double>::infinity();
-  FinishedRuns finished_runs;
-  const auto start = std::chrono::steady_clock::now();
-  const auto snapshot = [&] {
-    SweepProgress p = result.progress;
-    p.done = done.load();
-    p.failed = failed.load();
-    p.work_todo = work_todo;
-    p.work_done = work_done.load();
-    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::lock_guard lock(best_mutex);
-    p.best_distance = best;
-    return p;
-  };
-
-  // The monitor reports progress while the workers run.
-  std::mutex monitor_mutex;
-  std::condition_variable monitor_cv;
-  bool finished = false;
-  std::thread monitor;
-  if (options.progress)
-    monitor = std::thread([&] {
-      std::unique_lock lock(monitor_mutex);
-      while (!monitor_cv.wait_for(lock, std::chrono::duration<double>(options.progress_interval), [&] { return finished; }))
-        options.progress(snapshot());
-    });
-
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  try {
-    if (writer)
-      for (const TrainingGroup* g : groups)
-        for (const TrainingMotion& m : g->motions) writer->add_motion({m.id, m.captured});
-    for (size_t phase = 0; phase < todo.size(); ++phase) {
-      if (phase > 0 && writer && !skipped[phase - 1].empty()) {
-        // The previous phase's runs committed before this process (--resume) are read back.
-        writer->flush();
-        const io::ArchiveReader reader(study.output);
-        for (const std::string& id : skipped[phase - 1]) {
-          const io::RunSummary r = reader.summary(id);
-          finished_runs[id] = {r.status == io::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters};
-        }
-      }
-      const std::vector<size_t>& list = todo[phase];
-      engine.execute([&] {
-        search::parallel_indices(list.size(), [&](size_t k) {
-          if (engine.stop_requested()) throw search::Stopped();
-          io::RunRecord record = jobs[list[k]].run(engine, finished_runs);
-          if (options.on_record) {
-            std::lock_guard lock(record_mutex);
-            options.on_record(record);
-          }
-          const bool ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
-          if (!ok) failed.fetch_add(1);
-          {
-            std::lock_guard lock(best_mutex);
-            if (ok && record.cell.role == io::RunRole::Fit) best = std::min(best, record.best_distance);
-            if (phase + 1 < todo.size()) finished_runs[record.run_id] = {ok, record.best_parameters};
-          }
-          try {
-            if (writer) writer->submit(std::move(record));
-          } catch (...) {
-            std::lock_guard lock(error_mutex);
-            if (!error) error = std::current_exception();
-          }
-          work_done.fetch_add(jobs[list[k]].cost);
-          done.fetch_add(1);
-        });
-      });
-      if (error) break;
-    }
-  } catch (...) {
-    std::lock_guard lock(error_mutex);
-    if (!error) error = std::current_exception();
-  }
-  if (monitor.joinable()) {
-    {
-      std::lock_guard lock(monitor_mutex);
-      finished = true;
-    }
-    monitor_cv.notify_all();
-    monitor.join();
-  }
-  if (error) std::rethrow_exception(error);
-  if (writer) {
-    const auto merge_start = std::chrono::steady_clock::now();
-    result.merge = writer->finish();
-    result.merge_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - merge_start).count();
-    result.archive_seconds = writer->stats().commit_seconds;
-  }
-  result.progress = snapshot();
-  if (options.progress) options.progress(result.progress);
-  return result;
 }
 
 }  // namespace synergy::study

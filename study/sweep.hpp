@@ -1,7 +1,7 @@
-// The study runner: plans a sweep (training groups × models × optimisers × searchers × seeds, one
-// independent cell each), runs the cells as tasks on the search engine, turns each finished cell
-// into an archive RunRecord (with the best synthesised motion of every training motion beside its
-// captured one) and hands it to the single archive writer, which commits it as its own file.
+// A study's sweep: plans it (training groups × models × optimisers × searchers × speed weights ×
+// seeds, one independent cell each) into jobs for the runner (study/runner.hpp), and turns each
+// finished cell into an archive RunRecord (with the best synthesised motion of every training
+// motion beside its captured one), which the runner hands to the archive's single writer.
 // Cells are independent and keyed by their run id (seeds derive from it), so a resumed or split
 // sweep gives the same results as one uninterrupted run.
 #pragma once
@@ -17,6 +17,7 @@
 
 #include <synergy/io/archive.hpp>
 #include <synergy/io/run_record.hpp>
+#include <synergy/study/runner.hpp>
 #include <synergy/study/sources.hpp>
 #include <synergy/search/engine.hpp>
 #include <synergy/search/objective.hpp>
@@ -82,64 +83,6 @@ struct NestedSources {
 };
 NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCell>& cells);
 
-struct SweepProgress {
-  int total = 0;        ///< cells in the study
-  int skipped = 0;      ///< already committed (resume)
-  int done = 0;         ///< finished in this process
-  int failed = 0;
-  double seconds = 0;   ///< since the sweep began
-  double best_distance = 0;  ///< best distance among finished runs (m), +inf when none
-  double work_todo = 0;  ///< estimated cost of the runs this process does (evaluations budgeted)
-  double work_done = 0;  ///< of which finished; (work_todo − work_done)·seconds/work_done is the ETA
-};
-
-struct SweepOptions {
-  int threads = 0;            ///< 0 = all cores
-  bool resume = false;        ///< keep committed runs, redo only the missing ones
-  bool write_archive = true;  ///< false: run without an archive (for overhead measurements)
-  /// Add the runs to an existing archive of independent runs without comparing settings
-  /// (synergy fit --archive); the archive is created when missing.
-  bool append = false;
-  /// Called with every finished record (one call at a time, from a worker thread).
-  std::function<void(const io::RunRecord&)> on_record;
-  /// Called from a monitor thread about every `progress_interval` seconds and once at the end.
-  std::function<void(const SweepProgress&)> progress;
-  double progress_interval = 0.5;
-  /// When given and set (from another thread), the sweep stops within one evaluation per worker
-  /// and run_jobs throws search::Stopped; runs committed so far stay, --resume does the rest.
-  const search::StopFlag* stop = nullptr;
-};
-
-struct SweepResult {
-  SweepProgress progress;
-  io::MergeSummary merge;
-  double archive_seconds = 0.0;  ///< time the writer thread spent committing runs (beside the fits)
-  double merge_seconds = 0.0;    ///< time the consolidation took after the last run (on the wall)
-};
-
-/// What a later phase of a sweep needs from a finished run.
-struct FinishedRun {
-  bool ok = false;
-  Eigen::VectorXd parameters;  ///< best parameters (empty when the run failed)
-};
-using FinishedRuns = std::map<std::string, FinishedRun>;
-
-/// A unit of work of a sweep: its run id and how to compute its record (never throwing). Jobs of
-/// phase k start once every job of phase k−1 has finished, and see the runs of earlier phases
-/// (those done in this process and, on --resume, those already committed).
-struct SweepJob {
-  std::string run_id;
-  int phase = 0;
-  /// Estimated work in frame-evaluations (job_cost): what progress, ETA and the distributed
-  /// runner's largest-first order go by.
-  double cost = 1.0;
-  double evaluations = 1.0;  ///< evaluations budgeted (what --dry-run lists)
-  /// Runs whose results this job reads (a transfer: its source fits). Empty in a later phase:
-  /// every run of the earlier phases. The distributed runner starts a job once these are done.
-  std::vector<std::string> needs;
-  std::function<io::RunRecord(search::Engine&, const FinishedRuns&)> run;
-};
-
 /// The cost model (docs/cluster.md): a job's work is the frames it synthesises,
 ///   cost = evaluations × mean frames of its training motions × ik_cost_factor(ik),
 /// where one evaluation synthesises one training motion. A fit of n motions at budget b per
@@ -147,8 +90,6 @@ struct SweepJob {
 /// by a few percent per frame (the update is cheap next to FK and the Jacobian), so they share a
 /// factor; optimisers differ more (SVD and DLS decompose J every frame).
 double job_cost(double evaluations, double mean_frames, const std::string& ik);
-/// A duration for progress lines: "42s", "3m07s", "2h05m"; "?" when unknown (NaN, negative).
-std::string duration_text(double seconds);
 /// Mean frame count of a group's training motions (1 for an empty group).
 double mean_frames(const TrainingGroup& group);
 /// Per-frame cost of an IK optimiser relative to JT (measured with synergy_bench, docs/cluster.md).
@@ -158,11 +99,6 @@ double ik_cost_factor(const std::string& ik);
 /// in as many phases as the nesting is deep (a cell's phase is one more than its sources'), each
 /// job needing its sources (SweepJob::needs), so resume and the distributed runner keep the order.
 std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<SweepCell>& cells);
-
-/// Runs jobs on one engine, phase by phase, committing every record to the study's archive (the
-/// captured motions of `groups` are stored first). Throws IoError for archive problems.
-SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingGroup*>& groups,
-                     const std::vector<SweepJob>& jobs, const SweepOptions& options);
 
 struct GeneralisationPlan;  // study/generalise.hpp
 
@@ -194,21 +130,14 @@ StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>&
 /// synergy fit uses it to add a fit to an archive that already holds one with the same cell.
 void rename_cell(StudyPlan& plan, std::size_t index, std::string run_id);
 
-/// Runs a planned study (run_jobs on its jobs and stored groups).
-SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options);
+/// Runs a planned study (run_jobs on its jobs and stored groups), on `executor` when given.
+SweepResult run_study(const StudyConfig& study, const StudyPlan& plan, const SweepOptions& options,
+                      JobExecutor* executor = nullptr);
 
 /// Runs the study: a plain sweep, or a generalisation study when it has a [generalise] table
 /// (study/generalise.hpp). Throws IoError for archive problems (an existing archive without
 /// --resume, …).
 SweepResult run_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups,
                       const SweepOptions& options);
-
-/// On --resume: throws IoError naming the first setting that differs from what the archive
-/// recorded (run_settings_change), so runs made under different settings never mix; when only
-/// cells were added, records the extension in the archive's resolved configuration.
-void check_resume(const StudyConfig& study, io::ArchiveWriter& writer);
-
-/// Provenance of a sweep of this study (program, commit, host, start time, study text, config).
-io::Provenance study_provenance(const StudyConfig& study);
 
 }  // namespace synergy::study

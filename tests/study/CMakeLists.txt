@@ -10,6 +10,7 @@ synergy_add_test(synergy_study_tests
     extension_test.cpp
     fit_stop_test.cpp
     schedule_test.cpp
+    runner_test.cpp
     bvh_rig_test.cpp
     view_test.cpp
     batch_real_test.cpp

@@ -17,11 +17,11 @@ SweepJob job(std::string id, int phase, double cost, std::vector<std::string> ne
 }
 
 TEST(JobQueue, HandsOutTheLargestReadyJobFirst) {
-  const std::vector<SweepJob> jobs{job("a", 0, 10), job("b", 0, 30), job("c", 0, 20), job("d", 0, 30)};
+  const std::vector<SweepJob> jobs{job("a", 0, 10), job("d", 0, 30), job("c", 0, 20), job("b", 0, 30)};
   JobQueue q(jobs, {});
   EXPECT_EQ(q.work(), 90);
-  EXPECT_EQ(q.next(), 1u);  // 30, the earlier of the two
-  EXPECT_EQ(q.next(), 3u);
+  EXPECT_EQ(q.next(), 3u);  // 30: "b" before "d", by run id whatever the plan's order
+  EXPECT_EQ(q.next(), 1u);
   EXPECT_EQ(q.next(), 2u);
   EXPECT_EQ(q.next(), 0u);
   EXPECT_EQ(q.next(), std::nullopt);
