@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git ccache
   libeigen3-dev libtbb-dev libhdf5-dev hdf5-tools libcli11-dev libtomlplusplus-dev libpagmo-dev
   nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
