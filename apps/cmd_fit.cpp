@@ -57,7 +57,7 @@ study::FitRequest fit_request(const FitArgs& a) {
     (void)make_synergy_model(a.model);
     (void)make_ik_optimiser(a.ik.name, a.ik.options);
     (void)search::searcher_registration(a.searcher);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     throw UsageError(e.what());
   }
   study::FitRequest r;

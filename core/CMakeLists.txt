@@ -1,6 +1,7 @@
 # core: kinematics, IK optimisers, synergy models, tasks, the controller and the distance. Eigen only.
 synergy_library(core
   SOURCES
+    errors.cpp
     chain.cpp
     kinematics.cpp
     ik_optimiser.cpp

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <synergy/core/errors.hpp>
 #include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
 
@@ -42,10 +43,11 @@ struct Joint {
   std::vector<Dof> dofs;
 };
 
-/// Thrown for an invalid chain description; the message names the place and the problem.
-class ChainError : public std::runtime_error {
+/// Thrown for an invalid chain description; the message names the place and the problem. Bad
+/// input (ErrorKind::Input, exit code 2).
+class ChainError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 /// Immutable chain. Construction validates (axes normalised, limits ordered, sizes bounded) and

@@ -135,7 +135,7 @@ ControllerOptions scoring_options(const ControllerOptions& options, const Motion
 
 /// Scoring mode against a captured motion, streaming: synthesises captured.frames() frames and
 /// returns the paper's distance (m) without storing the synthesised motion. options.rate_hz must
-/// be captured.rate_hz (scoring_options); throws std::invalid_argument otherwise, so no rate is
+/// be captured.rate_hz (scoring_options); throws InputError otherwise, so no rate is
 /// overridden behind the caller's back. Allocation-free after the first call on this controller.
 /// Returns +inf on a numerical failure.
 double score_against(Controller& controller, const Motion& captured, const VectorQ& theta0,

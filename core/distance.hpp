@@ -19,7 +19,7 @@ struct RoleMatch {
   std::vector<Role> roles;
 };
 
-/// Throws std::invalid_argument when the two have no role in common.
+/// Throws InputError when the two have no role in common.
 RoleMatch match_roles(const std::vector<Role>& a, const std::vector<Role>& b);
 
 /// Motion resampled to `rate_hz` by linear interpolation of positions and angles over the same
@@ -29,7 +29,7 @@ Motion resample(const Motion& motion, double rate_hz);
 /// Per-frame distance (1/P) Σ_p ‖a_p(f) − b_p(f)‖ over the common frames, after resampling.
 Eigen::VectorXd frame_distances(const Motion& a, const Motion& b);
 
-/// The paper's d(A, B) in metres. Throws std::invalid_argument on empty motions or no common role.
+/// The paper's d(A, B) in metres. Throws InputError on empty motions or no common role.
 double distance(const Motion& a, const Motion& b);
 
 }  // namespace synergy

@@ -125,7 +125,7 @@ using IkFactory = std::function<std::unique_ptr<IkOptimiser>(const IkOptions&)>;
 void register_ik_optimiser(const std::string& name, IkFactory factory);
 /// Names of every registered optimiser, sorted.
 std::vector<std::string> ik_optimiser_names();
-/// Creates a registered optimiser; throws std::invalid_argument naming unknown names or bad options.
+/// Creates a registered optimiser; throws InputError naming unknown names or bad options.
 std::unique_ptr<IkOptimiser> make_ik_optimiser(std::string_view name, const IkOptions& options = {});
 
 }  // namespace synergy

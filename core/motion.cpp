@@ -53,8 +53,8 @@ std::string Motion::validate() const {
 
 Motion Motion::slice(int first, int last) const {
   if (first < 0 || last >= frames() || first > last)
-    throw std::out_of_range("motion '" + name + "': slice [" + std::to_string(first) + ", " +
-                            std::to_string(last) + "] outside 0.." + std::to_string(frames() - 1));
+    throw InputError("motion '" + name + "': slice [" + std::to_string(first) + ", " +
+                     std::to_string(last) + "] outside 0.." + std::to_string(frames() - 1));
   Motion out;
   out.name = name;
   out.rate_hz = rate_hz;

@@ -40,7 +40,8 @@ struct Motion {
   Eigen::Vector3d end_effector(int frame) const;
   /// Empty when consistent, otherwise the problem (sizes, duplicate roles, non-finite values).
   std::string validate() const;
-  /// Frames [first, last] (inclusive) as a new motion; angles and tags kept.
+  /// Frames [first, last] (inclusive) as a new motion; angles and tags kept. Throws InputError for
+  /// a range outside the motion.
   Motion slice(int first, int last) const;
 };
 

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include <synergy/core/errors.hpp>
+
 namespace synergy {
 
 template <typename Factory>
@@ -18,9 +20,9 @@ class FactoryRegistry {
  public:
   /// Adds `name`, or replaces it. `what` names the registering function in errors.
   void add(const std::string& name, Factory factory, const char* what) {
-    if (name.empty()) throw std::invalid_argument(std::string(what) + ": empty name");
+    if (name.empty()) throw InputError(std::string(what) + ": empty name");
     if constexpr (std::is_constructible_v<bool, const Factory&>)
-      if (!factory) throw std::invalid_argument(std::string(what) + ": '" + name + "': empty factory");
+      if (!factory) throw InputError(std::string(what) + ": '" + name + "': empty factory");
     std::lock_guard lock(mutex_);
     factories_[name] = std::move(factory);
   }

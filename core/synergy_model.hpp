@@ -157,14 +157,14 @@ bool model_registered(std::string_view name);
 /// Registered names plus the paper's SA–SD, sorted ("GAIN-TIME" combinations are always accepted).
 std::vector<std::string> synergy_model_names();
 /// Creates "SA".."SD", any "GAIN-TIME" combination ("MB-phiC"), or a registered model.
-/// Throws std::invalid_argument for unknown names.
+/// Throws InputError for unknown names.
 std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name);
 
 /// True when `larger` declares that it contains `smaller` on n DoFs (SynergyModel::embed of
 /// smaller's neutral parameters succeeds) and they are not the same model.
 bool model_contains(const SynergyModel& larger, const SynergyModel& smaller, int n);
 
-/// Checks p against the model's parameter count for n DoFs; throws std::invalid_argument.
+/// Checks p against the model's parameter count for n DoFs; throws InputError.
 void check_parameters(const SynergyModel& model, int n, const Params& p);
 /// Clamps p into the model's bounds (the fitting objective's rule for out-of-bounds parameters).
 void clamp_parameters(const SynergyModel& model, int n, Params& p);

@@ -42,13 +42,13 @@ Task task_of_single_segment(const Motion& motion);
 /// "true" (one movement, e.g. a HuG-MP motion) it is one target; tagged "switch_frames"
 /// (comma-separated frames, written by concatenate_segments) it switches there, each target being
 /// the hand's position on the frame before a switch (and at the end). nullopt without such tags.
-/// Throws std::invalid_argument for a malformed switch_frames tag.
+/// Throws InputError for a malformed switch_frames tag.
 std::optional<Task> task_from_tags(const Motion& motion);
 
 /// Frames of a then b (same roles and rate; b usually starts where a ended) with the task
 /// [a's last hand position, b's last hand position], switching at frame a.frames(). Angles are kept
 /// when both have them. Tags: a's, with name "<a>+<b>", "segmented" removed and "switch_frames" set.
-/// Throws std::invalid_argument when the motions do not fit together.
+/// Throws InputError when the motions do not fit together.
 SegmentedMotion concatenate_segments(const Motion& a, const Motion& b);
 
 }  // namespace synergy

@@ -18,7 +18,9 @@
 
 namespace synergy::io::h5 {
 
-/// Thrown for every HDF5 failure; what() reads "file:/path: problem (HDF5: reason)".
+/// Thrown for every HDF5 failure; what() reads "file:/path: problem (HDF5: reason)". An IoError
+/// (bad input, exit code 2): a file libhdf5 cannot read; the archive's writes to disk are checked
+/// separately and throw WriteError.
 class Hdf5Error : public IoError {
  public:
   using IoError::IoError;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include <synergy/core/errors.hpp>
 #include <synergy/core/kinematics.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/io/text_scanner.hpp>
@@ -331,9 +332,9 @@ std::vector<Motion> read_hugmp_dir(const std::string& dir, const HugmpOptions& o
 
 void hugmp_recompute_positions(const Chain& chain, Motion& motion) {
   if (chain.num_dofs() != 4 || chain.num_joints() != 2)
-    throw std::invalid_argument("hugmp_recompute_positions: chain '" + chain.name() + "' is not a HuG-MP chain");
+    throw InputError("hugmp_recompute_positions: chain '" + chain.name() + "' is not a HuG-MP chain");
   if (motion.angles.rows() != 4 || motion.angles.cols() != motion.frames() || motion.points() != 3)
-    throw std::invalid_argument("hugmp_recompute_positions: motion '" + motion.name + "' is not a HuG-MP motion");
+    throw InputError("hugmp_recompute_positions: motion '" + motion.name + "' is not a HuG-MP motion");
   KinematicsWorkspace ws(chain);
   fill_positions(chain, ws, motion);
 }
@@ -361,12 +362,12 @@ std::vector<Motion> select_motions(const std::vector<Motion>& motions, const Hug
 
 int hugmp_int_tag(const Motion& motion, const std::string& key) {
   const auto it = motion.tags.find(key);
-  if (it == motion.tags.end()) throw std::invalid_argument("motion '" + motion.name + "' has no tag '" + key + "'");
+  if (it == motion.tags.end()) throw InputError("motion '" + motion.name + "' has no tag '" + key + "'");
   int v = 0;
   const std::string& s = it->second;
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size())
-    throw std::invalid_argument("motion '" + motion.name + "': tag " + key + " = '" + s + "' is not an integer");
+    throw InputError("motion '" + motion.name + "': tag " + key + " = '" + s + "' is not an integer");
   return v;
 }
 
@@ -384,11 +385,11 @@ SegmentedMotion hugmp_reach_and_return(const std::vector<Motion>& motions, std::
   }
   const std::string what = std::string(subject) + " task " + std::to_string(task) + " repetition " +
                            std::to_string(repetition);
-  if (!a) throw std::invalid_argument(what + ": no motion " + std::to_string(reach_id));
-  if (!b) throw std::invalid_argument(what + ": no motion " + std::to_string(reach_id + 1) + " after it");
+  if (!a) throw InputError(what + ": no motion " + std::to_string(reach_id));
+  if (!b) throw InputError(what + ": no motion " + std::to_string(reach_id + 1) + " after it");
   if (a->tags.at("to") != b->tags.at("from"))
-    throw std::invalid_argument(what + ": motion " + std::to_string(reach_id) + " ends at " + a->tags.at("to") +
-                                " but motion " + std::to_string(reach_id + 1) + " starts at " + b->tags.at("from"));
+    throw InputError(what + ": motion " + std::to_string(reach_id) + " ends at " + a->tags.at("to") +
+                     " but motion " + std::to_string(reach_id + 1) + " starts at " + b->tags.at("from"));
   SegmentedMotion out = concatenate_segments(*a, *b);
   out.motion.tags["motion_id"] = std::to_string(reach_id) + "+" + std::to_string(reach_id + 1);
   out.motion.tags["to"] = b->tags.at("to");

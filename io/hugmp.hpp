@@ -125,14 +125,14 @@ struct HugmpSelection {
 /// Motions matching `selection`, in input order (copies).
 std::vector<Motion> select_motions(const std::vector<Motion>& motions, const HugmpSelection& selection);
 
-/// Integer tag of a HuG-MP motion ("task", "repetition", "motion_id"); throws std::invalid_argument
+/// Integer tag of a HuG-MP motion ("task", "repetition", "motion_id"); throws InputError
 /// when missing or not an integer.
 int hugmp_int_tag(const Motion& motion, const std::string& key);
 
 /// The reach `reach_id` of (subject, task, repetition) and the motion that follows it in that task
 /// (motion id + 1, which must start where the reach ended), as one motion with the task
 /// [reach target, rest] and the switch at the reach's length (core concatenate_segments). Throws
-/// std::invalid_argument naming what is missing.
+/// InputError naming what is missing.
 SegmentedMotion hugmp_reach_and_return(const std::vector<Motion>& motions, std::string_view subject,
                                        int task, int repetition, int reach_id);
 

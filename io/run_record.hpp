@@ -81,7 +81,7 @@ struct ChainRecord {
 };
 
 ChainRecord chain_record(const Chain& chain);
-/// Rebuilds the chain from the arrays (not the text); throws ChainError / std::invalid_argument.
+/// Rebuilds the chain from the arrays (not the text); throws ChainError / InputError.
 Chain rebuild_chain(const ChainRecord& record);
 
 /// One synthesis of a run: the run's best parameters applied to one captured motion's task.

@@ -5,6 +5,8 @@
 #include <set>
 #include <stdexcept>
 
+#include <synergy/core/errors.hpp>
+
 namespace synergy::io {
 
 std::string_view channel_type_name(ChannelType type) {
@@ -21,21 +23,21 @@ std::string_view channel_type_name(ChannelType type) {
 
 Skeleton::Skeleton(std::string name, std::vector<SkeletonJoint> joints, int channel_count, int up_axis)
     : name_(std::move(name)), joints_(std::move(joints)), channel_count_(channel_count), up_axis_(up_axis) {
-  if (channel_count_ < 0) throw std::invalid_argument("skeleton '" + name_ + "': negative channel count");
-  if (up_axis_ < 0 || up_axis_ > 2) throw std::invalid_argument("skeleton '" + name_ + "': up axis must be 0, 1 or 2");
-  if (joints_.empty()) throw std::invalid_argument("skeleton '" + name_ + "' has no joints");
+  if (channel_count_ < 0) throw InputError("skeleton '" + name_ + "': negative channel count");
+  if (up_axis_ < 0 || up_axis_ > 2) throw InputError("skeleton '" + name_ + "': up axis must be 0, 1 or 2");
+  if (joints_.empty()) throw InputError("skeleton '" + name_ + "' has no joints");
   std::vector<bool> used(static_cast<std::size_t>(channel_count_), false);
   children_.assign(joints_.size(), {});
   for (std::size_t i = 0; i < joints_.size(); ++i) {
     const SkeletonJoint& j = joints_[i];
     const std::string who = "skeleton '" + name_ + "', joint '" + j.name + "': ";
-    if (j.parent >= static_cast<int>(i)) throw std::invalid_argument(who + "parent must precede the joint");
-    if (j.parent < -1) throw std::invalid_argument(who + "bad parent index");
-    if (!j.offset.allFinite() || !j.pre_rotation.allFinite()) throw std::invalid_argument(who + "non-finite offset or axis");
-    if (j.end_site && !j.channels.empty()) throw std::invalid_argument(who + "an end site has no channels");
+    if (j.parent >= static_cast<int>(i)) throw InputError(who + "parent must precede the joint");
+    if (j.parent < -1) throw InputError(who + "bad parent index");
+    if (!j.offset.allFinite() || !j.pre_rotation.allFinite()) throw InputError(who + "non-finite offset or axis");
+    if (j.end_site && !j.channels.empty()) throw InputError(who + "an end site has no channels");
     for (const Channel& c : j.channels) {
-      if (c.index < 0 || c.index >= channel_count_) throw std::invalid_argument(who + "channel column out of range");
-      if (used[static_cast<std::size_t>(c.index)]) throw std::invalid_argument(who + "channel column used twice");
+      if (c.index < 0 || c.index >= channel_count_) throw InputError(who + "channel column out of range");
+      if (used[static_cast<std::size_t>(c.index)]) throw InputError(who + "channel column used twice");
       used[static_cast<std::size_t>(c.index)] = true;
     }
     if (j.parent >= 0) children_[static_cast<std::size_t>(j.parent)].push_back(static_cast<int>(i));
@@ -75,8 +77,8 @@ void evaluate_pose(const Skeleton& skeleton, std::span<const double> values, Ske
   const int n = skeleton.num_joints();
   if (static_cast<int>(pose.position.size()) != n) pose.resize(n);
   if (static_cast<int>(values.size()) < skeleton.channel_count())
-    throw std::invalid_argument("evaluate_pose: " + std::to_string(values.size()) + " values for " +
-                                std::to_string(skeleton.channel_count()) + " channels");
+    throw InputError("evaluate_pose: " + std::to_string(values.size()) + " values for " +
+                     std::to_string(skeleton.channel_count()) + " channels");
   for (int i = 0; i < n; ++i) {
     const SkeletonJoint& j = skeleton.joint(i);
     Eigen::Vector3d t = j.offset;

@@ -47,7 +47,7 @@ class Skeleton {
  public:
   Skeleton() = default;
   /// Validates (parents precede children, channel columns in range and distinct, finite values).
-  /// Throws std::invalid_argument naming the joint.
+  /// Throws InputError naming the joint.
   Skeleton(std::string name, std::vector<SkeletonJoint> joints, int channel_count, int up_axis = 1);
 
   const std::string& name() const { return name_; }

@@ -3,22 +3,29 @@
 #pragma once
 
 #include <cstddef>
-#include <stdexcept>
 #include <string>
+
+#include <synergy/core/errors.hpp>
 
 namespace synergy::io {
 
 /// Thrown by every reader and writer; what() names the file, the line where known, and the problem.
-class IoError : public std::runtime_error {
+/// A file that cannot be read or parsed is bad input (ErrorKind::Input, exit code 2).
+class IoError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit IoError(const std::string& what) : Error(ErrorKind::Input, what) {}
+
+ protected:
+  /// For subclasses of another kind (WriteError).
+  IoError(ErrorKind kind, const std::string& what) : Error(kind, what) {}
 };
 
 /// A write that failed on a good input (disk full, an I/O error, a failed fsync or rename): the
-/// command ran and failed (exit code 1, docs/cli.md) rather than being given bad input.
+/// command ran and failed (ErrorKind::Failure, exit code 1, docs/cli.md) rather than being given
+/// bad input.
 class WriteError : public IoError {
  public:
-  using IoError::IoError;
+  explicit WriteError(const std::string& what) : IoError(ErrorKind::Failure, what) {}
 };
 
 /// Formats "path:line: message" (or "path: message" when line ≤ 0).

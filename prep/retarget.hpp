@@ -29,7 +29,7 @@ struct SegmentLengths {
   int frames = 0;  ///< frames measured
 };
 
-/// Medians over every frame. Throws std::invalid_argument for an empty motion.
+/// Medians over every frame. Throws InputError for an empty motion.
 SegmentLengths measure_segment_lengths(const Motion& motion);
 
 /// ArmDimensions for default_arm_chain from measured lengths: measured segments replace the
@@ -70,7 +70,7 @@ struct RetargetResult {
 /// Fits `chain` (the synthesis arm, root = trunk frame) to frame options.frame of `motion`, with
 /// the root placed as described in RetargetResult. `dimensions` records the arm the chain was
 /// built from (it is copied into the result). The motion must have a Shoulder and at least one
-/// point distal to it. Throws std::invalid_argument naming the problem.
+/// point distal to it. Throws InputError naming the problem.
 RetargetResult fit_initial_posture(const Chain& chain, const Motion& motion, const ArmDimensions& dimensions,
                                    const RetargetOptions& options = {});
 

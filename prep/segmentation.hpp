@@ -47,7 +47,7 @@ struct HandSegment {
 /// frames (shrunk at the ends).
 Eigen::VectorXd smoothed_hand_speed(const Motion& motion, int window);
 
-/// Movement segments of the hand, in time order. Throws std::invalid_argument for bad options or a
+/// Movement segments of the hand, in time order. Throws InputError for bad options or a
 /// motion without an end effector.
 std::vector<HandSegment> segment_by_speed(const Motion& motion, const SpeedSegmentationOptions& options = {});
 

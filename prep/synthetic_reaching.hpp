@@ -49,7 +49,7 @@ ArmDimensions synthetic_subject_arm(const SyntheticReachingOptions& options, int
 /// Every trial (subject × target × repetition) as a motion with roles Clavicle, Shoulder, Elbow,
 /// Wrist, EndEffector and the task [target, rest] switching at the return's first frame. Tags:
 /// dataset = "synthetic", subject ("P01" …), trial, target, switch_frames. Throws
-/// std::invalid_argument for bad options.
+/// InputError for bad options.
 std::vector<SegmentedMotion> generate_synthetic_reaching(const SyntheticReachingOptions& options = {});
 
 /// Writes the trials in the set's CSV format (io/synthetic_csv.hpp), the options on its second

@@ -96,7 +96,7 @@ void describe_options(V& v, O& o) {
   v.integer(o.max_generations, {"max_generations", "generations", "generation limit", Range::at_least(0)});
 }
 
-/// Runs the adaptive annealer; throws std::invalid_argument for invalid options (the validate()
+/// Runs the adaptive annealer; throws InputError for invalid options (the validate()
 /// message) or a budget smaller than generation 0 (population × training motions). `initial`
 /// (SearchSettings::initial) replaces the first members of generation 0, clamped into the bounds.
 FitSummary anneal_adaptive(Engine& engine, Evaluator& evaluator, const AdaptiveAnnealerOptions& options,

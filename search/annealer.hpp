@@ -74,7 +74,7 @@ void describe_options(V& v, O& o) {
   v.real(o.cooling, {"cooling", "1", "Metropolis c: T_g = T_0·c^(g−1)", Range::open_closed(0, 1)});
 }
 
-/// Runs the meta-heuristic; throws std::invalid_argument for invalid options (the validate()
+/// Runs the meta-heuristic; throws InputError for invalid options (the validate()
 /// message) or a budget smaller than generation 0 (population × training motions). `initial`
 /// (SearchSettings::initial) replaces the first members of generation 0, clamped into the bounds.
 FitSummary anneal(Engine& engine, Evaluator& evaluator, const AnnealerOptions& options, std::uint64_t seed,

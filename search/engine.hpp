@@ -38,7 +38,7 @@ class Engine {
  public:
   /// threads ≤ 0: all hardware threads. More threads than the hardware has are allowed (a
   /// tbb::global_control raises oneTBB's worker limit while this engine lives). Throws
-  /// std::invalid_argument for more than 1024.
+  /// InputError for more than 1024.
   /// `stop`, when given, is the flag every evaluation in this engine watches (owned by the caller,
   /// who may set it from any thread); otherwise the engine's own flag (request_stop()).
   /// `callers`: how many threads of the caller's own may run work in the engine at once (its

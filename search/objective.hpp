@@ -70,14 +70,14 @@ struct FitProblem {
 
 /// A reference for a captured motion that stores joint angles: Θ0 is its first frame (the chain
 /// must have as many DoFs) and the task is one reach to `target` starting at frame 0.
-/// Throws std::invalid_argument naming the motion when it has no usable angles.
+/// Throws InputError naming the motion when it has no usable angles.
 Reference reference_from_motion(const Chain& chain, Motion captured, const Eigen::Vector3d& target);
 
 /// The immutable objective: a validated FitProblem plus the model instance and its bounds.
 /// Shared read-only by every thread; each thread evaluates through its own Workspace.
 class Objective {
  public:
-  /// Throws std::invalid_argument (message from FitProblem::validate) on a bad problem.
+  /// Throws InputError (message from FitProblem::validate) on a bad problem.
   explicit Objective(FitProblem problem);
 
   /// Per-thread mutable state: a controller, an optimiser and a parameter buffer; for batched

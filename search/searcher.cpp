@@ -94,7 +94,7 @@ std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValue
   const SearcherEntry entry = searcher_registration(name);
   try {
     return entry.make(options);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     throw InputError(std::string(name) + ": " + e.what());
   }
 }

@@ -29,7 +29,7 @@ class Searcher {
   virtual ~Searcher() = default;
   virtual std::string name() const = 0;
   /// Minimises evaluator.objective()'s score within settings.budget evaluations. Deterministic in
-  /// (objective, settings): never depends on engine.threads(). Throws std::invalid_argument for
+  /// (objective, settings): never depends on engine.threads(). Throws InputError for
   /// settings it cannot honour (e.g. a budget below one generation), naming the field and value.
   virtual FitSummary fit(Engine& engine, Evaluator& evaluator, const SearchSettings& settings) = 0;
 };
@@ -38,7 +38,7 @@ using SearcherFactory = std::function<std::unique_ptr<Searcher>()>;
 
 /// A searcher's registration: a one-line summary, the options a study sets in its
 /// [searcher.NAME] table, and a factory that receives them (names and ranges already checked
-/// against `options`; the factory validates the rest and throws std::invalid_argument naming the
+/// against `options`; the factory validates the rest and throws InputError naming the
 /// option).
 struct SearcherEntry {
   std::string summary;
@@ -75,9 +75,9 @@ void register_searcher(const std::string& name, SearcherEntry entry);
 void register_searcher(const std::string& name, SearcherFactory factory);
 /// Every registered name, built-ins included, sorted.
 std::vector<std::string> searcher_names();
-/// The registration of `name`; throws std::invalid_argument listing the known names when unknown.
+/// The registration of `name`; throws InputError listing the known names when unknown.
 SearcherEntry searcher_registration(std::string_view name);
-/// A searcher with `options` (its [searcher.NAME] values). Throws std::invalid_argument for an
+/// A searcher with `options` (its [searcher.NAME] values). Throws InputError for an
 /// unknown name ("searcher: 'x': unknown (known: …)") or option ("anneal: initial_stepp: …").
 std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValues& options = {});
 

@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include <synergy/core/errors.hpp>
 #include <synergy/core/validation.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/io/text_file.hpp>
@@ -336,7 +337,7 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
     if (auto v = s.strings("models")) {
       for (const auto& m : *v) try {
           make_synergy_model(m);
-        } catch (const std::invalid_argument& e) {
+        } catch (const InputError& e) {
           s.fail(*s.get("models"), "models", e.what());
         }
       c.models = *v;
@@ -386,7 +387,7 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       search::SearcherEntry entry;
       try {
         entry = search::searcher_registration(searcher);
-      } catch (const std::invalid_argument& e) {
+      } catch (const InputError& e) {
         o.fail_here("searcher." + searcher + ": " + e.what());
       }
       for (auto&& [k, v] : *options) {
@@ -401,7 +402,7 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
       o.finish();
       try {
         entry.make(values);  // the searcher's own checks (e.g. final_step <= initial_step)
-      } catch (const std::invalid_argument& e) {
+      } catch (const InputError& e) {
         o.fail_here("searcher." + searcher + "." + e.what());
       }
       c.searcher_options[searcher] = std::move(values);

@@ -53,7 +53,7 @@ struct GeneralisationPlan {
 };
 
 /// Plans a generalisation study over per-motion `groups` (from resolve_training_groups with
-/// grouping = "motion"); the plan points into `groups`. Throws std::invalid_argument when the
+/// grouping = "motion"); the plan points into `groups`. Throws InputError when the
 /// study has no [generalise] table, a group holds more than one motion, or no fold can be formed.
 GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vector<TrainingGroup>& groups);
 

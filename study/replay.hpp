@@ -35,7 +35,7 @@ struct ReplayResult {
   bool within(double tolerance_m) const { return max_position_diff <= tolerance_m; }
 };
 
-/// Synthesis `index` of `run` recomputed from the record alone. Throws std::invalid_argument for
+/// Synthesis `index` of `run` recomputed from the record alone. Throws InputError for
 /// unknown model or optimiser names, bad options or inconsistent sizes.
 Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummary* summary = nullptr);
 

@@ -53,7 +53,7 @@ std::vector<Loaded> load_hugmp(const StudyConfig& study, const MotionSource& s) 
       task = io::hugmp_int_tag(m, "task");
       rep = io::hugmp_int_tag(m, "repetition");
       id = io::hugmp_int_tag(m, "motion_id");
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       source_fail(study, s, e.what());
     }
     const std::string kind = tag(m, "kind"), to = tag(m, "to");
@@ -65,7 +65,7 @@ std::vector<Loaded> load_hugmp(const StudyConfig& study, const MotionSource& s) 
       try {
         Loaded l{io::hugmp_reach_and_return(all, subject, task, rep, id), subject, to};
         out.push_back(std::move(l));
-      } catch (const std::invalid_argument& e) {
+      } catch (const InputError& e) {
         continue;  // a reach whose return was not kept (e.g. a partial repetition)
       }
     } else {

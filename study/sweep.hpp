@@ -186,7 +186,7 @@ struct StudyPlan {
 };
 
 /// Plans the study: the cells of a plain sweep, or the folds, fits and transfers of a
-/// generalisation study (study/generalise.hpp). Throws std::invalid_argument for a study that
+/// generalisation study (study/generalise.hpp). Throws InputError for a study that
 /// cannot be planned.
 StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>& groups);
 

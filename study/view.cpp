@@ -199,7 +199,7 @@ ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<
         if (motion_ids.insert(s.motion_id).second) motions[s.motion_id] = motion_json(captured);
         try {
           sj["frame_distance"] = vector_b64(frame_distances(s.motion, captured));
-        } catch (const std::invalid_argument&) {
+        } catch (const InputError&) {
           // no common role: the page shows no distance curve for this synthesis
         }
       }

@@ -6,6 +6,7 @@
 
 #include <synergy/core/distance.hpp>
 #include <synergy/core/speed_profile.hpp>
+#include <synergy/core/errors.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -213,12 +214,12 @@ TEST(Controller, BadInputsAreRejected) {
   auto jt = make_ik_optimiser("JT");
   const auto sa = make_synergy_model("SA");
   const Task task = reach(Eigen::Vector3d(0.3, -0.2, 0));
-  EXPECT_THROW(synthesize(chain, VectorQ::Zero(6), task, *jt, *sa, Params::Ones(1)), std::invalid_argument);
-  EXPECT_THROW(synthesize(chain, start_posture(), Task{}, *jt, *sa, Params::Ones(1)), std::invalid_argument);
-  EXPECT_THROW(synthesize(chain, start_posture(), task, *jt, *sa, Params::Ones(2)), std::invalid_argument);
+  EXPECT_THROW(synthesize(chain, VectorQ::Zero(6), task, *jt, *sa, Params::Ones(1)), InputError);
+  EXPECT_THROW(synthesize(chain, start_posture(), Task{}, *jt, *sa, Params::Ones(1)), InputError);
+  EXPECT_THROW(synthesize(chain, start_posture(), task, *jt, *sa, Params::Ones(2)), InputError);
   ControllerOptions bad;
   bad.rate_hz = 0;
-  EXPECT_THROW(synthesize(chain, start_posture(), task, *jt, *sa, Params::Ones(1), bad), std::invalid_argument);
+  EXPECT_THROW(synthesize(chain, start_posture(), task, *jt, *sa, Params::Ones(1), bad), InputError);
   EXPECT_EQ(bad.validate(), "rate_hz: 0: must be in (0, 10000]");
   const Task backwards{{SubMovement{}, SubMovement{{0, 0, 0}, 20}, SubMovement{{0, 0, 0}, 10}}};
   EXPECT_NE(backwards.validate().find("must be after"), std::string::npos);

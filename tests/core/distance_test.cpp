@@ -1,5 +1,7 @@
 #include <synergy/core/distance.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <gtest/gtest.h>
 
 namespace synergy {
@@ -71,7 +73,7 @@ TEST(Distance, ComparesOnlyTheRolesBothMotionsHave) {
   EXPECT_EQ(m.roles, (std::vector<Role>{Role::Shoulder, Role::Elbow, Role::EndEffector}));
   Motion c;
   c.resize(5, {Role::Clavicle});
-  EXPECT_THROW(distance(b, c), std::invalid_argument);
+  EXPECT_THROW(distance(b, c), InputError);
 }
 
 TEST(Distance, ResamplesToTheHigherFrameRate) {
@@ -93,7 +95,7 @@ TEST(Distance, RejectsEmptyMotions) {
   Motion empty;
   empty.roles = kArm;
   const Motion a = line_motion(5, 100, kArm, {0, 0, 0});
-  EXPECT_THROW(distance(a, empty), std::invalid_argument);
+  EXPECT_THROW(distance(a, empty), InputError);
 }
 
 TEST(Motion, ValidateSliceAndSpeed) {
@@ -105,7 +107,7 @@ TEST(Motion, ValidateSliceAndSpeed) {
   const Motion s = m.slice(2, 5);
   EXPECT_EQ(s.frames(), 4);
   EXPECT_EQ(s.point(0, 4), m.point(2, 4));
-  EXPECT_THROW(m.slice(5, 20), std::out_of_range);
+  EXPECT_THROW(m.slice(5, 20), InputError);
   m.point(3, 1).x() = std::nan("");
   EXPECT_EQ(m.validate(), "non-finite position");
   m.roles[1] = Role::Clavicle;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <synergy/core/kinematics.hpp>
+#include <synergy/core/errors.hpp>
 #include "random_chains.hpp"
 
 namespace synergy {
@@ -120,7 +121,7 @@ TEST(IkOptimiser, RegistryCreatesBuiltInsAndUserOptimisers) {
   try {
     make_ik_optimiser("XYZ");
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("unknown IK optimiser 'XYZ' (known: DLS, JT, NJT, SVD"), std::string::npos)
         << e.what();
   }
@@ -148,7 +149,7 @@ TEST(IkOptimiser, InvalidOptionsAreRejectedWithFieldAndValue) {
   EXPECT_NE(o.validate().find("dls_damping: nan"), std::string::npos);
   o = {};
   o.svd_min_singular = -0.5;
-  EXPECT_THROW(make_ik_optimiser("SVD", o), std::invalid_argument);
+  EXPECT_THROW(make_ik_optimiser("SVD", o), InputError);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include <synergy/core/synergy_model.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -108,14 +110,14 @@ TEST(SynergyModel, ApplyMatchesHandComputedUpdates) {
 }
 
 TEST(SynergyModel, UnknownNamesAndBadParametersAreRejected) {
-  EXPECT_THROW(make_synergy_model("SE"), std::invalid_argument);
-  EXPECT_THROW(make_synergy_model("MX-phiA"), std::invalid_argument);
-  EXPECT_THROW(make_synergy_model("MA-phiZ"), std::invalid_argument);
+  EXPECT_THROW(make_synergy_model("SE"), InputError);
+  EXPECT_THROW(make_synergy_model("MX-phiA"), InputError);
+  EXPECT_THROW(make_synergy_model("MA-phiZ"), InputError);
   auto sc = make_synergy_model("SC");
-  EXPECT_THROW(check_parameters(*sc, 7, Params::Ones(8)), std::invalid_argument);
+  EXPECT_THROW(check_parameters(*sc, 7, Params::Ones(8)), InputError);
   Params nan = Params::Ones(9);
   nan[3] = std::nan("");
-  EXPECT_THROW(check_parameters(*sc, 7, nan), std::invalid_argument);
+  EXPECT_THROW(check_parameters(*sc, 7, nan), InputError);
   Params wild = Params::Constant(9, 50.0);
   clamp_parameters(*sc, 7, wild);
   EXPECT_EQ(wild[0], 5.0);

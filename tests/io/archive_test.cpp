@@ -132,10 +132,10 @@ TEST(RunRecord, ChainArraysRebuildTheSameChain) {
   for (int k = 0; k < chain.num_dofs(); ++k) EXPECT_TRUE(synergy::testing::same_array(back.axis(k), chain.axis(k)));
   ChainRecord bad = r;
   bad.dof_joint[0] = 3;  // DoFs out of joint order
-  EXPECT_THROW(rebuild_chain(bad), std::invalid_argument);
+  EXPECT_THROW(rebuild_chain(bad), InputError);
   bad = r;
   bad.joint_roles[1] = "knee";
-  EXPECT_THROW(rebuild_chain(bad), std::invalid_argument);
+  EXPECT_THROW(rebuild_chain(bad), InputError);
 }
 
 TEST(RunRecord, ValidationNamesTheProblem) {

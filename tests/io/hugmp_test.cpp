@@ -12,6 +12,7 @@
 #include <synergy/core/kinematics.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/io/text_file.hpp>
+#include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::io {
@@ -219,8 +220,8 @@ TEST(HugmpConcatenation, ReachAndReturnSwitchAtTheReachLength) {
   EXPECT_TRUE(sm.task.targets[1].target.isApprox(ms[1].end_effector(2)));
   EXPECT_EQ(sm.motion.tags.at("target"), "1");
   EXPECT_EQ(sm.motion.angles.cols(), 6);
-  EXPECT_THROW(hugmp_reach_and_return(ms, "S02", 4, 2, 20), std::invalid_argument);
-  EXPECT_THROW(hugmp_reach_and_return(ms, "S01", 4, 2, 19), std::invalid_argument);
+  EXPECT_THROW(hugmp_reach_and_return(ms, "S02", 4, 2, 20), InputError);
+  EXPECT_THROW(hugmp_reach_and_return(ms, "S01", 4, 2, 19), InputError);
 }
 
 TEST(HugmpShared, SubjectOneMatchesTheManifest) {

@@ -14,6 +14,7 @@
 #include <synergy/io/hugmp.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::prep {
@@ -106,20 +107,20 @@ TEST(Retarget, AnUnreachablePointLeavesAResidual) {
 TEST(Retarget, RejectsMotionsItCannotAnchorOrFit) {
   const Chain c = default_arm_chain();
   Motion m = motion_of(c, {posture({0, 0, 0, 0, 0, 0, 0})}, Eigen::Vector3d::Zero(), {Role::Elbow, Role::EndEffector});
-  EXPECT_THROW(fit_initial_posture(c, m, ArmDimensions{}), std::invalid_argument);
+  EXPECT_THROW(fit_initial_posture(c, m, ArmDimensions{}), InputError);
   Motion only_shoulder = motion_of(c, {posture({0, 0, 0, 0, 0, 0, 0})}, Eigen::Vector3d::Zero(), {Role::Shoulder});
-  EXPECT_THROW(fit_initial_posture(c, only_shoulder, ArmDimensions{}), std::invalid_argument);
+  EXPECT_THROW(fit_initial_posture(c, only_shoulder, ArmDimensions{}), InputError);
   RetargetOptions o;
   o.frame = 5;
   Motion ok = motion_of(c, {posture({0, 0, 0, 0, 0, 0, 0})}, Eigen::Vector3d::Zero(), kAll);
-  EXPECT_THROW(fit_initial_posture(c, ok, ArmDimensions{}, o), std::invalid_argument);
+  EXPECT_THROW(fit_initial_posture(c, ok, ArmDimensions{}, o), InputError);
   o = {};
   o.starts = 0;
   EXPECT_FALSE(o.validate().empty());
   o = {};
   o.initial = VectorQ::Zero(3);  // the chain has 7 DoFs
-  EXPECT_THROW(fit_initial_posture(c, ok, ArmDimensions{}, o), std::invalid_argument);
-  EXPECT_THROW(track_motion(c, ok, VectorQ::Zero(3)), std::invalid_argument);
+  EXPECT_THROW(fit_initial_posture(c, ok, ArmDimensions{}, o), InputError);
+  EXPECT_THROW(track_motion(c, ok, VectorQ::Zero(3)), InputError);
 }
 
 TEST(Retarget, TrackingAMotionOfTheChainReproducesItFrameByFrame) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <synergy/io/load_motion.hpp>
+#include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::prep {
@@ -105,13 +106,13 @@ TEST(SpeedSegmentation, OptionsAreValidated) {
   EXPECT_TRUE(o.validate().empty());
   o.smoothing_frames = 4;
   EXPECT_FALSE(o.validate().empty());
-  EXPECT_THROW(segment_by_speed(up_and_down(5, 20, 5, 5, 0.5), o), std::invalid_argument);
+  EXPECT_THROW(segment_by_speed(up_and_down(5, 20, 5, 5, 0.5), o), InputError);
   o = {};
   o.threshold_fraction = 1.5;
   EXPECT_FALSE(o.validate().empty());
   Motion no_hand;
   no_hand.resize(10, {Role::Shoulder});
-  EXPECT_THROW(segment_by_speed(no_hand), std::invalid_argument);
+  EXPECT_THROW(segment_by_speed(no_hand), InputError);
   // A still hand has no segments.
   Motion still;
   still.resize(10, {Role::EndEffector});
@@ -144,10 +145,10 @@ TEST(TaskExtraction, SegmentedAndConcatenatedMotions) {
   EXPECT_TRUE(again.targets[0].target.isApprox(ab.task.targets[0].target));
   Motion bad = ab.motion;
   bad.tags["switch_frames"] = "500";
-  EXPECT_THROW(extract_task(bad), std::invalid_argument);
+  EXPECT_THROW(extract_task(bad), InputError);
   Motion other_rate = b;
   other_rate.rate_hz = 50;
-  EXPECT_THROW(concatenate_segments(a, other_rate), std::invalid_argument);
+  EXPECT_THROW(concatenate_segments(a, other_rate), InputError);
 }
 
 struct Hdm05Row {

@@ -13,6 +13,7 @@
 
 #include <synergy/io/load_motion.hpp>
 #include <synergy/io/text_file.hpp>
+#include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::prep {
@@ -123,7 +124,7 @@ TEST(SyntheticReaching, RejectsMalformedFiles) {
   EXPECT_THROW(io::read_synthetic_reaching_csv("/nonexistent.csv"), io::IoError);
   SyntheticReachingOptions bad;
   bad.subjects = 0;
-  EXPECT_THROW(generate_synthetic_reaching(bad), std::invalid_argument);
+  EXPECT_THROW(generate_synthetic_reaching(bad), InputError);
 }
 
 TEST(SyntheticReaching, BundledFileIsWhatTheGeneratorWrites) {

@@ -13,6 +13,7 @@
 
 #include <synergy/search/annealer.hpp>
 #include <synergy/search/searcher.hpp>
+#include <synergy/core/errors.hpp>
 #include "search_fixtures.hpp"
 
 namespace synergy::search {
@@ -58,7 +59,7 @@ TEST(AdaptiveAnnealer, InvalidOptionsAreRejectedWithNameAndValue) {
     try {
       anneal_adaptive(engine, evaluator, o, 1, 0);
       ADD_FAILURE() << "anneal_adaptive accepted " << c.field;
-    } catch (const std::invalid_argument& ex) {
+    } catch (const InputError& ex) {
       EXPECT_NE(std::string(ex.what()).find(c.field), std::string::npos) << ex.what();
     }
   }
@@ -79,7 +80,7 @@ TEST(AdaptiveAnnealer, StudyTablesSetItsOptionsByName) {
     try {
       make_searcher("anneal_adaptive", values);
       ADD_FAILURE() << "accepted " << field;
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("anneal_adaptive: " + field), std::string::npos) << e.what();
     }
   }
@@ -95,7 +96,7 @@ TEST(AdaptiveAnnealer, BudgetBelowGenerationZeroIsRejected) {
   try {
     anneal_adaptive(engine, evaluator, o, 1, 0);
     FAIL() << "accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("max_evaluations: 15"), std::string::npos) << e.what();
   }
 }
@@ -203,7 +204,7 @@ TEST(AdaptiveAnnealer, AWarmStartAtTheTruthIsKept) {
   EXPECT_LE(s.best_distance, 1e-9);
   EXPECT_EQ(s.history.front().best, s.best_score) << "generation 0 holds the warm start";
   settings.initial = {Params::Zero(3)};
-  EXPECT_THROW(fit(engine, problem, "anneal_adaptive", settings), std::invalid_argument);
+  EXPECT_THROW(fit(engine, problem, "anneal_adaptive", settings), InputError);
 }
 
 // Recovery at 6,000 evaluations per training motion against the SA floor. SC: within 5% (the

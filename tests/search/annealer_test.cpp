@@ -1,5 +1,7 @@
 #include <synergy/search/annealer.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -57,7 +59,7 @@ TEST(Annealer, InvalidOptionsAreRejectedWithNameAndValue) {
     try {
       anneal(engine, evaluator, o, 1, 0);
       ADD_FAILURE() << "anneal accepted " << c.field;
-    } catch (const std::invalid_argument& ex) {
+    } catch (const InputError& ex) {
       EXPECT_NE(std::string(ex.what()).find(c.field), std::string::npos) << ex.what();
     }
   }
@@ -73,7 +75,7 @@ TEST(Annealer, BudgetBelowGenerationZeroIsRejected) {
   try {
     anneal(engine, evaluator, o, 1, 0);
     FAIL() << "accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("max_evaluations: 15"), std::string::npos) << e.what();
   }
 }

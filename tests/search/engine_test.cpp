@@ -7,6 +7,7 @@
 
 #include <synergy/search/annealer.hpp>
 #include <synergy/search/searcher.hpp>
+#include <synergy/core/errors.hpp>
 #include "search_fixtures.hpp"
 
 namespace synergy::search {
@@ -29,7 +30,7 @@ TEST(Engine, ThreadLimitIsHonouredAndChecked) {
   EXPECT_EQ(Engine(1).threads(), 1);
   EXPECT_EQ(Engine(3).threads(), 3);
   EXPECT_GE(Engine(0).threads(), 1);
-  EXPECT_THROW(Engine(5000), std::invalid_argument);
+  EXPECT_THROW(Engine(5000), InputError);
 }
 
 TEST(Engine, ParallelScoreEqualsTheSerialSum) {

@@ -1,5 +1,7 @@
 #include <synergy/search/objective.hpp>
 
+#include <synergy/core/errors.hpp>
+
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -56,7 +58,7 @@ TEST(Objective, OutOfBoundsParametersAreClamped) {
   Params nan = p;
   nan[2] = std::nan("");
   EXPECT_TRUE(std::isinf(objective.evaluate(ws, nan, 0)));
-  EXPECT_THROW(objective.evaluate(ws, Params::Zero(3), 0), std::invalid_argument);
+  EXPECT_THROW(objective.evaluate(ws, Params::Zero(3), 0), InputError);
 }
 
 TEST(Objective, InvalidProblemsNameTheField) {
@@ -64,7 +66,7 @@ TEST(Objective, InvalidProblemsNameTheField) {
   auto message = [](const FitProblem& q) {
     try {
       Objective o(q);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -94,7 +96,7 @@ TEST(Objective, ReferenceFromMotionTakesTheFirstPosture) {
   EXPECT_EQ(r.theta0, VectorQ(m.angles.col(0)));
   ASSERT_EQ(r.task.targets.size(), 1u);
   m.angles.resize(0, 0);
-  EXPECT_THROW(reference_from_motion(chain, m, Eigen::Vector3d::Zero()), std::invalid_argument);
+  EXPECT_THROW(reference_from_motion(chain, m, Eigen::Vector3d::Zero()), InputError);
 }
 
 #ifdef SYNERGY_COUNT_MALLOC

@@ -7,6 +7,7 @@
 
 #include <synergy/search/pagmo_searchers.hpp>
 #include <synergy/search/random.hpp>
+#include <synergy/core/errors.hpp>
 #include "search_fixtures.hpp"
 
 namespace synergy::search {
@@ -51,11 +52,11 @@ TEST(Searcher, BuiltInsAreRegistered) {
   try {
     make_searcher("simplex");
     FAIL() << "unknown name accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'simplex'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("cmaes"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(register_searcher("", [] { return std::make_unique<RandomSampling>(); }), std::invalid_argument);
+  EXPECT_THROW(register_searcher("", [] { return std::make_unique<RandomSampling>(); }), InputError);
 }
 
 TEST(Searcher, UsersRegisterTheirOwn) {
@@ -92,7 +93,7 @@ TEST(Searcher, SettingsAndPagmoOptionsAreValidated) {
   try {
     PagmoSearcher s(PagmoKind::Cmaes, o);
     FAIL() << "population 3 accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("population: 3"), std::string::npos) << e.what();
   }
   Engine engine(1);
@@ -101,7 +102,7 @@ TEST(Searcher, SettingsAndPagmoOptionsAreValidated) {
   try {
     fit(engine, synthetic_problem(1, 21), "cmaes", tiny);
     FAIL() << "budget below two generations accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("budget: 10"), std::string::npos) << e.what();
   }
 }

@@ -10,6 +10,7 @@
 #include <synergy/study/report.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/search/objective.hpp>
+#include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
 namespace synergy::study {
@@ -184,7 +185,7 @@ TEST_F(GeneraliseFixture, BadSchemesAndGroupingsAreRejectedWithTheirPlace) {
   const study::StudyConfig s = study::read_study(one.string());
   const auto groups = study::resolve_training_groups(s);
   ASSERT_EQ(groups.size(), 2u);
-  EXPECT_THROW(plan_generalisation(s, groups), std::invalid_argument);
+  EXPECT_THROW(plan_generalisation(s, groups), InputError);
 }
 
 TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {

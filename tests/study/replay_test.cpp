@@ -11,6 +11,7 @@
 
 #include <synergy/io/archive.hpp>
 #include <synergy/study/sweep.hpp>
+#include <synergy/core/errors.hpp>
 #include "io/archive_fixtures.hpp"
 #include "tests/test_support.hpp"
 
@@ -77,7 +78,7 @@ TEST(Replay, DetectsAStoredMotionThatDoesNotMatchItsInputs) {
   EXPECT_EQ(replay_run(wrong).max_position_diff, std::numeric_limits<double>::infinity());
   wrong = run;
   wrong.ik = "NoSuchOptimiser";
-  EXPECT_THROW(replay_run(wrong), std::invalid_argument);
+  EXPECT_THROW(replay_run(wrong), InputError);
 }
 
 // docs/archive_replay.py re-implements chain, optimisers, models and controller in numpy from the
