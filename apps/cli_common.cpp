@@ -9,6 +9,11 @@
 
 namespace synergy::cli {
 
+std::string error_line(const std::exception& e) {
+  if (error_kind(e) != ErrorKind::Internal) return e.what();
+  return std::string("internal error: ") + e.what() + " (a bug: please report it with the command line)";
+}
+
 std::vector<double> parse_list(const std::string& text, const std::string& what) {
   std::vector<double> values;
   size_t pos = 0;

@@ -11,17 +11,22 @@
 #include <span>
 
 #include <synergy/core/chain.hpp>
+#include <synergy/core/errors.hpp>
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
 
 namespace synergy::cli {
 
-/// A usage or input error: printed as one line on stderr, exit code 2.
-class UsageError : public std::runtime_error {
+/// A usage or input error: printed as one line on stderr, exit code 2 (an InputError).
+class UsageError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
+
+/// The one line an error prints after "synergy: ": what() for bad input and failures; for an
+/// internal error (core/errors.hpp) it says so and asks for a report.
+std::string error_line(const std::exception& e);
 
 /// Ends the command with this exit code and no message (the message was printed elsewhere, e.g.
 /// by MPI rank 0 for every rank).

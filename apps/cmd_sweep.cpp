@@ -141,16 +141,8 @@ void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
       }
     } catch (const cluster::QuietExit& e) {
       code = e.code;
-    } catch (const Failure& e) {
-      fail(1, e.what());
-    } catch (const InputError& e) {
-      fail(2, e.what());
-    } catch (const io::IoError& e) {
-      fail(2, e.what());
-    } catch (const ChainError& e) {
-      fail(2, e.what());
     } catch (const std::exception& e) {
-      fail(3, std::string("internal error: ") + e.what());
+      fail(exit_code(error_kind(e)), error_line(e));
     }
   }
   if (code != 0) throw ExitCode(code);

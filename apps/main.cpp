@@ -10,7 +10,6 @@
 
 #include "apps/cli_common.hpp"
 #include <synergy/core/errors.hpp>
-#include <synergy/io/text_file.hpp>
 
 /// Parses and runs the command; returns its exit code (docs/cli.md).
 static int run_command(CLI::App& app, int argc, char** argv);
@@ -75,27 +74,10 @@ static int run_command(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "synergy: " << e.what() << " (run 'synergy --help')\n";
     return 2;
-  } catch (const synergy::cli::UsageError& e) {
-    std::cerr << "synergy: " << e.what() << "\n";
-    return 2;
-  } catch (const synergy::ChainError& e) {
-    std::cerr << "synergy: " << e.what() << "\n";
-    return 2;
-  } catch (const synergy::io::WriteError& e) {
-    std::cerr << "synergy: " << e.what() << "\n";
-    return 1;
-  } catch (const synergy::io::IoError& e) {
-    std::cerr << "synergy: " << e.what() << "\n";
-    return 2;
-  } catch (const synergy::InputError& e) {
-    std::cerr << "synergy: " << e.what() << "\n";
-    return 2;
-  } catch (const synergy::Failure& e) {
-    std::cerr << "synergy: " << e.what() << "\n";
-    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "synergy: internal error: " << e.what() << " (a bug: please report it with the command line)\n";
-    return 3;
+    // Every other error, the CLI's UsageError included: its kind says the exit code (core/errors.hpp).
+    std::cerr << "synergy: " << synergy::cli::error_line(e) << "\n";
+    return synergy::exit_code(synergy::error_kind(e));
   } catch (...) {
     std::cerr << "synergy: internal error: an unknown exception (a bug: please report it with the command line)\n";
     return 3;

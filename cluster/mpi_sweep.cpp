@@ -276,22 +276,18 @@ Result run_here(const study::StudyConfig& study, const study::SweepJob& job, std
 /// as "rank R on HOST: message" (the lowest failing rank's), every rank throwing.
 std::vector<study::TrainingGroup> resolve_collectively(const MpiSession& s, const study::StudyConfig& study) {
   std::vector<study::TrainingGroup> groups;
+  bool failed = false;
   std::string error;
-  int kind = 0;  // 1 input, 2 failure, 3 internal
+  int kind = 0;  // on the wire: static_cast<int>(ErrorKind)
   try {
     groups = study::resolve_training_groups(study);
-  } catch (const InputError& e) {
-    error = e.what(), kind = 1;
-  } catch (const io::IoError& e) {
-    error = e.what(), kind = 1;
-  } catch (const ChainError& e) {
-    error = e.what(), kind = 1;
-  } catch (const Failure& e) {
-    error = e.what(), kind = 2;
   } catch (const std::exception& e) {
-    error = e.what(), kind = 3;
+    failed = true, error = e.what(), kind = static_cast<int>(error_kind(e));
+  } catch (...) {
+    // Every rank must reach the collective below, whatever this one threw.
+    failed = true, error = "an unknown exception", kind = static_cast<int>(ErrorKind::Internal);
   }
-  int mine = error.empty() ? s.size() : s.rank(), first = s.size();
+  int mine = failed ? s.rank() : s.size(), first = s.size();
   check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD), "MPI_Allreduce");
   if (first == s.size()) return groups;
   // The first failing rank's message and kind go to everyone.
@@ -300,12 +296,19 @@ std::vector<study::TrainingGroup> resolve_collectively(const MpiSession& s, cons
   check(MPI_Bcast(&kind, 1, MPI_INT, first, MPI_COMM_WORLD), "MPI_Bcast");
   std::string message = s.rank() == first ? error : std::string(static_cast<std::size_t>(len), '\0');
   check(MPI_Bcast(message.data(), len, MPI_CHAR, first, MPI_COMM_WORLD), "MPI_Bcast");
-  if (s.rank() != 0) throw QuietExit{kind == 1 ? 2 : kind == 2 ? 1 : 3};
+  const auto error_kind_sent = static_cast<ErrorKind>(kind);
+  if (s.rank() != 0) throw QuietExit{exit_code(error_kind_sent)};
   const std::string line = "rank " + std::to_string(first) + " on " + s.hosts()[static_cast<std::size_t>(first)] +
                            ": " + message;
-  if (kind == 1) throw InputError(line);
-  if (kind == 2) throw Failure(line);
-  throw std::runtime_error(line);
+  switch (error_kind_sent) {
+    case ErrorKind::Input:
+      throw InputError(line);
+    case ErrorKind::Failure:
+      throw Failure(line);
+    case ErrorKind::Internal:
+      break;
+  }
+  throw InternalError(line);
 }
 
 /// A rank's job slots: as many jobs at once as its engine has threads, each on a thread of its

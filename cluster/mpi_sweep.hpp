@@ -70,7 +70,8 @@ struct QuietExit {
 
 /// Runs the study over every rank of the session. Collective: every rank calls it. Throws
 /// (rank 0) InputError/IoError for bad input — a source a rank cannot read is reported once, as
-/// "rank R on HOST: …" — and Failure for a failed or stopped study; QuietExit on other ranks.
+/// "rank R on HOST: …", of the kind that rank's error was (core/errors.hpp) — and Failure for a
+/// failed or stopped study; QuietExit with that kind's exit code on other ranks.
 MpiSweepResult run_study_mpi(MpiSession& session, study::StudyConfig study, const MpiSweepOptions& options);
 
 /// True when this process was started by an MPI launcher with more than one rank

@@ -3,9 +3,7 @@
 #include "common.hpp"
 
 #include <synergy/build_info.hpp>
-#include <synergy/core/chain.hpp>
 #include <synergy/core/errors.hpp>
-#include <synergy/io/text_file.hpp>
 
 namespace synergy::python {
 
@@ -43,15 +41,18 @@ void register_exceptions(py::module_& m) {
       throw;
     } catch (const py::builtin_exception&) {
       throw;
-    } catch (const InputError& e) {
-      PyErr_SetString(input_error_type, e.what());
-    } catch (const io::IoError& e) {
-      PyErr_SetString(input_error_type, e.what());
-    } catch (const ChainError& e) {
-      PyErr_SetString(input_error_type, e.what());
-    } catch (const Failure& e) {
-      PyErr_SetString(failure_type, e.what());
     } catch (const std::exception& e) {
+      // The one mapping (core/errors.hpp): each kind has its Python class.
+      switch (error_kind(e)) {
+        case ErrorKind::Input:
+          PyErr_SetString(input_error_type, e.what());
+          return;
+        case ErrorKind::Failure:
+          PyErr_SetString(failure_type, e.what());
+          return;
+        case ErrorKind::Internal:
+          break;
+      }
       PyErr_SetString(internal_error_type, (std::string("internal error: ") + e.what()).c_str());
     }
   });
