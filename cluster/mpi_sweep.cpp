@@ -216,6 +216,10 @@ void collectively(const MpiSession& s, F&& body) {
   } catch (const std::exception& e) {
     error = e.what();
     kind = static_cast<int>(error_kind(e)) + 1;
+  } catch (...) {
+    // Every rank must reach the collective below, whatever this one threw.
+    error = "an unknown exception";
+    kind = static_cast<int>(ErrorKind::Internal) + 1;
   }
   int mine = kind == 0 ? s.size() : s.rank(), first = s.size();
   check(MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD), "MPI_Allreduce");
