@@ -280,19 +280,22 @@ std::vector<TransferScheme> transfer_schemes() {
           TransferScheme::InterpolatedTarget};
 }
 
-StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
-  StudyConfig c;
-  c.file = file;
-  c.text = text;
-  c.base_dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
-  toml::table root;
+// The steps of parse_study, in the order it takes them: each reads its tables into the StudyConfig
+// being built, through `top` so that top.finish() counts them as read. The order is the order of the
+// checks, so it decides which error a bad file reports first.
+namespace {
+
+toml::table parse_toml(const std::string& text, const std::string& file) {
   try {
-    root = toml::parse(text, file);
+    return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     throw io::IoError(io::where(file, static_cast<long>(e.source().begin.line), std::string(e.description())));
   }
-  Table top(root, file, "");
-  // [study]
+}
+
+/// [study]: name, seed and output; the archive defaults to NAME.h5 beside the study file.
+void read_study_table(Table& top, StudyConfig& c) {
+  const std::string& file = c.file;
   if (const toml::table* t = top.table("study")) {
     Table s(*t, file, "study");
     if (auto v = s.string("name")) {
@@ -309,16 +312,22 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
     throw io::IoError(io::where(file, 0, "missing [study] table"));
   }
   if (c.name.empty()) c.name = fs::path(file).stem().string();
-  // [data]
+  c.output = resolve_path(c.base_dir, c.output.empty() ? c.name + ".h5" : c.output);
+}
+
+/// [data] root, which source paths are relative to, unless the caller gives one (--data-root).
+void read_data_root(Table& top, StudyConfig& c, const std::string& data_root) {
   std::string root_dir = c.base_dir;
   if (const toml::table* t = top.table("data")) {
-    Table d(*t, file, "data");
+    Table d(*t, c.file, "data");
     if (auto v = d.string("root")) root_dir = resolve_path(c.base_dir, *v);
     d.finish();
   }
   c.data_root = data_root.empty() ? root_dir : fs::absolute(data_root).lexically_normal().string();
-  c.output = resolve_path(c.base_dir, c.output.empty() ? c.name + ".h5" : c.output);
-  // [[sources]]
+}
+
+void read_sources(Table& top, StudyConfig& c) {
+  const std::string& file = c.file;
   const toml::node* sources = top.get("sources");
   if (!sources) throw io::IoError(io::where(file, 0, "missing [[sources]]: a study needs at least one motion source"));
   const toml::array* arr = sources->as_array();
@@ -327,117 +336,166 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
     if (!n.is_table()) top.fail(n, "sources", "expected [[sources]] tables");
     c.sources.push_back(parse_source(Table(*n.as_table(), file, "sources"), c.data_root));
   }
-  // [fit]
-  if (const toml::table* t = top.table("fit")) parse_options(Table(*t, file, "fit"), c);
+}
+
+/// [fit]; its speed_weight is the one-value default of the [sweep] axis.
+void read_fit(Table& top, StudyConfig& c) {
+  if (const toml::table* t = top.table("fit")) parse_options(Table(*t, c.file, "fit"), c);
   c.speed_weights = {c.speed_weight};
-  // [sweep]
-  if (const toml::table* t = top.table("sweep")) {
-    Table s(*t, file, "sweep");
-    if (auto v = s.strings("models")) {
-      for (const auto& m : *v) try {
-          make_synergy_model(m);
-        } catch (const std::invalid_argument& e) {
-          s.fail(*s.get("models"), "models", e.what());
-        }
-      c.models = *v;
-    }
-    if (auto v = s.strings("ik")) {
-      check_names(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
-      c.iks = *v;
-    }
-    if (auto v = s.strings("searchers")) {
-      check_names(s, s.get("searchers"), "searchers", *v, search::searcher_names(), "searcher");
-      c.searchers = *v;
-    }
-    if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
-    if (const toml::node* n = s.get("speed_weights")) {
-      c.speed_weights.clear();
-      const auto take = [&](const toml::node& e) {
-        if (!e.is_number()) s.fail(e, "speed_weights", "expected a number or an array of numbers (seconds)");
-        const double w = e.is_integer() ? static_cast<double>(*e.value<std::int64_t>()) : *e.value<double>();
-        if (!(w >= 0 && w <= 1000)) s.fail(e, "speed_weights", exact_number(w) + " is outside [0, 1000] (seconds)");
-        if (std::find(c.speed_weights.begin(), c.speed_weights.end(), w) != c.speed_weights.end())
-          s.fail(e, "speed_weights", exact_number(w) + " is listed twice");
-        c.speed_weights.push_back(w);
-      };
-      if (const toml::array* a = n->as_array()) {
-        for (const toml::node& e : *a) take(e);
-      } else {
-        take(*n);
-      }
-      if (c.speed_weights.empty()) s.fail(*n, "speed_weights", "empty");
-      if (c.speed_weight != 0)
-        s.fail(*n, "speed_weights", "[fit] speed_weight is set too: give the weights in one place");
-    }
-    for (const auto* list : {&c.models, &c.iks, &c.searchers})
-      if (list->empty()) s.fail_here("sweep: an axis is empty");
-    if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
-    s.finish();
+}
+
+/// [sweep] speed_weights: a number or an array of distinct numbers, never beside [fit] speed_weight.
+void read_speed_weights(Table& s, const toml::node& n, StudyConfig& c) {
+  c.speed_weights.clear();
+  const auto take = [&](const toml::node& e) {
+    if (!e.is_number()) s.fail(e, "speed_weights", "expected a number or an array of numbers (seconds)");
+    const double w = e.is_integer() ? static_cast<double>(*e.value<std::int64_t>()) : *e.value<double>();
+    if (!(w >= 0 && w <= 1000)) s.fail(e, "speed_weights", exact_number(w) + " is outside [0, 1000] (seconds)");
+    if (std::find(c.speed_weights.begin(), c.speed_weights.end(), w) != c.speed_weights.end())
+      s.fail(e, "speed_weights", exact_number(w) + " is listed twice");
+    c.speed_weights.push_back(w);
+  };
+  if (const toml::array* a = n.as_array()) {
+    for (const toml::node& e : *a) take(e);
+  } else {
+    take(n);
   }
-  // [searcher.NAME]: the options of each searcher, as its registration describes them.
+  if (c.speed_weights.empty()) s.fail(n, "speed_weights", "empty");
+  if (c.speed_weight != 0)
+    s.fail(n, "speed_weights", "[fit] speed_weight is set too: give the weights in one place");
+}
+
+/// [sweep]: the axes, each name checked against its registry.
+void read_sweep(Table& top, StudyConfig& c) {
+  const toml::table* t = top.table("sweep");
+  if (!t) return;
+  Table s(*t, c.file, "sweep");
+  if (auto v = s.strings("models")) {
+    for (const auto& m : *v) try {
+        make_synergy_model(m);
+      } catch (const std::invalid_argument& e) {
+        s.fail(*s.get("models"), "models", e.what());
+      }
+    c.models = *v;
+  }
+  if (auto v = s.strings("ik")) {
+    check_names(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
+    c.iks = *v;
+  }
+  if (auto v = s.strings("searchers")) {
+    check_names(s, s.get("searchers"), "searchers", *v, search::searcher_names(), "searcher");
+    c.searchers = *v;
+  }
+  if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
+  if (const toml::node* n = s.get("speed_weights")) read_speed_weights(s, *n, c);
+  for (const auto* list : {&c.models, &c.iks, &c.searchers})
+    if (list->empty()) s.fail_here("sweep: an axis is empty");
+  if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
+  s.finish();
+}
+
+/// One [searcher.NAME] table: the options its registration describes, checked by the searcher too.
+OptionValues read_searcher_options(const std::string& file, const std::string& searcher, const toml::node& sub) {
+  const toml::table* options = sub.as_table();
+  if (!options)
+    throw io::IoError(io::where(file, static_cast<long>(sub.source().begin.line),
+                                "searcher." + searcher + ": expected a table [searcher." + searcher + "] of options"));
+  Table o(*options, file, "searcher." + searcher);
+  search::SearcherEntry entry;
+  try {
+    entry = search::searcher_registration(searcher);
+  } catch (const std::invalid_argument& e) {
+    o.fail_here("searcher." + searcher + ": " + e.what());
+  }
+  for (auto&& [k, v] : *options) {
+    const std::string key(k.str());
+    if (std::none_of(entry.options.begin(), entry.options.end(), [&](const OptionSpec& s) { return s.name == key; })) {
+      std::string known;
+      for (const OptionSpec& s : entry.options) known += (known.empty() ? "" : ", ") + s.name;
+      o.fail(v, key, "unknown option of searcher '" + searcher + "' (known: " + (known.empty() ? "none" : known) + ")");
+    }
+  }
+  OptionValues values = read_option_values(o, entry.options);
+  o.finish();
+  try {
+    entry.make(values);  // the searcher's own checks (e.g. final_step <= initial_step)
+  } catch (const std::invalid_argument& e) {
+    o.fail_here("searcher." + searcher + "." + e.what());
+  }
+  return values;
+}
+
+/// [searcher.NAME] for each searcher that has one.
+void read_searchers(Table& top, StudyConfig& c) {
   if (const toml::table* t = top.table("searcher")) {
     for (auto&& [name, sub] : *t) {
       const std::string searcher(name.str());
-      const toml::table* options = sub.as_table();
-      if (!options)
-        throw io::IoError(io::where(file, static_cast<long>(sub.source().begin.line),
-                                    "searcher." + searcher + ": expected a table [searcher." + searcher + "] of options"));
-      Table o(*options, file, "searcher." + searcher);
-      search::SearcherEntry entry;
-      try {
-        entry = search::searcher_registration(searcher);
-      } catch (const std::invalid_argument& e) {
-        o.fail_here("searcher." + searcher + ": " + e.what());
-      }
-      for (auto&& [k, v] : *options) {
-        const std::string key(k.str());
-        if (std::none_of(entry.options.begin(), entry.options.end(), [&](const OptionSpec& s) { return s.name == key; })) {
-          std::string known;
-          for (const OptionSpec& s : entry.options) known += (known.empty() ? "" : ", ") + s.name;
-          o.fail(v, key, "unknown option of searcher '" + searcher + "' (known: " + (known.empty() ? "none" : known) + ")");
-        }
-      }
-      OptionValues values = read_option_values(o, entry.options);
-      o.finish();
-      try {
-        entry.make(values);  // the searcher's own checks (e.g. final_step <= initial_step)
-      } catch (const std::invalid_argument& e) {
-        o.fail_here("searcher." + searcher + "." + e.what());
-      }
-      c.searcher_options[searcher] = std::move(values);
+      c.searcher_options[searcher] = read_searcher_options(c.file, searcher, sub);
     }
   }
-  // [generalise]
-  if (const toml::table* t = top.table("generalise")) {
-    Table g(*t, file, "generalise");
-    if (auto v = g.strings("schemes")) {
-      std::vector<std::string> known;
-      for (const TransferScheme k : transfer_schemes()) known.emplace_back(transfer_scheme_name(k));
-      check_names(g, g.get("schemes"), "schemes", *v, known, "scheme");
-      for (const std::string& name : *v)
-        for (const TransferScheme k : transfer_schemes())
-          if (name == transfer_scheme_name(k) && std::find(c.generalise.begin(), c.generalise.end(), k) == c.generalise.end())
-            c.generalise.push_back(k);
-      if (c.generalise.empty()) g.fail(*g.get("schemes"), "schemes", "empty (name at least one scheme)");
-    } else {
-      g.fail_here("generalise.schemes: missing (leave_one_target_out, leave_one_subject_out, nearest_target, "
-                  "interpolated_target)");
-    }
-    if (auto v = g.integer("fold_budget_per_motion", 1, 1'000'000'000)) c.fold_budget_per_motion = *v;
-    g.finish();
-    if (c.grouping != Grouping::Motion)
-      throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
-                          "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
-    if (c.speed_weights != std::vector<double>{0.0})
-      throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
-                          "generalise: speed weights are not supported in a generalisation study (transfers are "
-                          "scored by the distance); fit them in a plain sweep"));
+}
+
+/// [generalise]: the transfer schemes; needs the per-motion fits and the distance alone.
+void read_generalise(Table& top, StudyConfig& c) {
+  const std::string& file = c.file;
+  const toml::table* t = top.table("generalise");
+  if (!t) return;
+  Table g(*t, file, "generalise");
+  if (auto v = g.strings("schemes")) {
+    std::vector<std::string> known;
+    for (const TransferScheme k : transfer_schemes()) known.emplace_back(transfer_scheme_name(k));
+    check_names(g, g.get("schemes"), "schemes", *v, known, "scheme");
+    for (const std::string& name : *v)
+      for (const TransferScheme k : transfer_schemes())
+        if (name == transfer_scheme_name(k) && std::find(c.generalise.begin(), c.generalise.end(), k) == c.generalise.end())
+          c.generalise.push_back(k);
+    if (c.generalise.empty()) g.fail(*g.get("schemes"), "schemes", "empty (name at least one scheme)");
+  } else {
+    g.fail_here("generalise.schemes: missing (leave_one_target_out, leave_one_subject_out, nearest_target, "
+                "interpolated_target)");
   }
-  if (const toml::table* t = top.table("ik")) parse_options(Table(*t, file, "ik"), c.ik);
-  if (const toml::table* t = top.table("controller")) parse_options(Table(*t, file, "controller"), c.controller);
-  if (const toml::table* t = top.table("arm")) parse_options(Table(*t, file, "arm"), c.arm_defaults);
+  if (auto v = g.integer("fold_budget_per_motion", 1, 1'000'000'000)) c.fold_budget_per_motion = *v;
+  g.finish();
+  if (c.grouping != Grouping::Motion)
+    throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
+                        "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
+  if (c.speed_weights != std::vector<double>{0.0})
+    throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
+                        "generalise: speed weights are not supported in a generalisation study (transfers are "
+                        "scored by the distance); fit them in a plain sweep"));
+}
+
+/// [ik], [controller] and [arm]: option tables as core/options.hpp describes them.
+void read_synthesis_options(Table& top, StudyConfig& c) {
+  if (const toml::table* t = top.table("ik")) parse_options(Table(*t, c.file, "ik"), c.ik);
+  if (const toml::table* t = top.table("controller")) parse_options(Table(*t, c.file, "controller"), c.controller);
+  if (const toml::table* t = top.table("arm")) parse_options(Table(*t, c.file, "arm"), c.arm_defaults);
+}
+
+/// Unknown top-level keys are errors; then the IK options are checked once more as a whole.
+void finish_study(Table& top, const StudyConfig& c) {
   top.finish();
-  if (const std::string e = c.ik.validate(); !e.empty()) throw io::IoError(io::where(file, 0, "ik." + e));
+  if (const std::string e = c.ik.validate(); !e.empty()) throw io::IoError(io::where(c.file, 0, "ik." + e));
+}
+
+}  // namespace
+
+StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
+  StudyConfig c;
+  c.file = file;
+  c.text = text;
+  c.base_dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
+  const toml::table root = parse_toml(text, file);
+  Table top(root, file, "");
+  read_study_table(top, c);
+  read_data_root(top, c, data_root);
+  read_sources(top, c);
+  read_fit(top, c);
+  read_sweep(top, c);
+  read_searchers(top, c);
+  read_generalise(top, c);
+  read_synthesis_options(top, c);
+  finish_study(top, c);
   return c;
 }
 
