@@ -163,7 +163,9 @@ ModelCallbacks python_callbacks(const std::string& name, std::shared_ptr<PythonM
 
 py::object motion_object(Motion motion) { return py::cast(std::make_shared<Motion>(std::move(motion))); }
 
-void bind_core(py::module_& m) {
+namespace {
+
+void bind_motion(py::module_& m) {
   py::class_<Motion, MotionPtr>(m, "Motion",
                                 "Positions of an arm's points per frame (metres, trunk or chain frame) at a fixed rate, "
                                 "with the joint angles that produced them where known.")
@@ -204,7 +206,10 @@ void bind_core(py::module_& m) {
         return "<synergy.Motion '" + x.name + "': " + std::to_string(x.frames()) + " frames at " +
                exact_number(x.rate_hz) + " Hz, " + std::to_string(x.points()) + " points>";
       });
+}
 
+/// The Chain class and the two ways to make one.
+void bind_chain(py::module_& m) {
   py::class_<Chain, std::shared_ptr<Chain>>(m, "Chain", "A kinematic arm chain: joints, revolute DoFs and limits.")
       .def_property_readonly("name", &Chain::name)
       .def_property_readonly("dofs", &Chain::num_dofs)
@@ -261,7 +266,10 @@ void bind_core(py::module_& m) {
   m.def(
       "parse_chain", [](const std::string& text) { return std::make_shared<Chain>(parse_chain(text, "<python>")); },
       py::arg("text"), "A chain from synergy's chain text format (docs/cli.md).");
+}
 
+/// Motions from capture files, selected as a study source selects them.
+void bind_loading(py::module_& m) {
   m.def(
       "load",
       [](const std::string& path, const py::object& format, const std::string& skeleton, bool left,
@@ -298,7 +306,10 @@ void bind_core(py::module_& m) {
       py::arg("targets") = std::vector<std::string>{}, py::arg("limit") = 0,
       "Arm motions of a capture file (BVH, ASF/AMC, HuG-MP S0i_trajs.csv, the synthetic set, synergy CSV), "
       "selected as a study source selects them (docs/study.md). Positions in the trunk frame (m).");
+}
 
+/// Synthesis from a posture toward targets, without the GIL while it runs.
+void bind_synthesis(py::module_& m) {
   m.def(
       "synthesize",
       [](const Chain& chain, const py::object& theta0, const py::object& targets, const std::string& model,
@@ -338,7 +349,10 @@ void bind_core(py::module_& m) {
       "Synthesise a motion from posture theta0 (rad) toward the target(s) (m). frames > 0: exactly that many "
       "frames (scoring mode); 0: until the last target is reached, a stall or the frame limit. params None: "
       "the model's neutral parameters.");
+}
 
+/// The paper's distance and its per-frame terms.
+void bind_distance(py::module_& m) {
   m.def(
       "distance",
       [](const Motion& a, const Motion& b) {
@@ -351,7 +365,10 @@ void bind_core(py::module_& m) {
   m.def(
       "frame_distances", [](const Motion& a, const Motion& b) { return to_numpy(frame_distances(a, b)); },
       py::arg("a"), py::arg("b"), "The per-frame distances behind distance() (m).");
+}
 
+/// What the model and IK registries hold, and a model's parameters.
+void bind_model_queries(py::module_& m) {
   m.def("model_names", &synergy_model_names, "Built-in and registered synergy models (any GAIN-TIME pair also works)");
   m.def("ik_names", &ik_optimiser_names, "IK optimisers");
   m.def(
@@ -368,7 +385,10 @@ void bind_core(py::module_& m) {
         return d;
       },
       py::arg("model"), py::arg("dofs") = 7, "Names, bounds and neutral values of a model's parameters");
+}
 
+/// Synergy models written in Python, dropped at exit while the interpreter still runs.
+void bind_python_models(py::module_& m) {
   m.def(
       "register_model",
       [](const std::string& name, py::object parameters, py::object gains, py::object phi) {
@@ -404,6 +424,19 @@ void bind_core(py::module_& m) {
     for (const std::string& n : python_models) unregister_synergy_model(n);
     python_models.clear();
   }));
+}
+
+}  // namespace
+
+// In this order: a docstring's signature names a Python class only if it was bound before (Motion, Chain).
+void bind_core(py::module_& m) {
+  bind_motion(m);
+  bind_chain(m);
+  bind_loading(m);
+  bind_synthesis(m);
+  bind_distance(m);
+  bind_model_queries(m);
+  bind_python_models(m);
 }
 
 }  // namespace synergy::python
