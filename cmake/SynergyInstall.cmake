@@ -1,9 +1,17 @@
 # Install rules and the CMake package: `cmake --install BUILD --prefix P` gives
-#   P/lib/libsynergy_{core,io,prep,search,study}.a, P/include/synergy/<layer>/*.hpp and
-#   P/include/synergy/build_info.hpp, P/lib/cmake/synergy/ (find_package(synergy): the imported
+#   P/lib/libsynergy_{core,io,prep,search,study}.a, the public headers P/include/synergy/<layer>/*.hpp
+#   and P/include/synergy/build_info.hpp, P/lib/cmake/synergy/ (find_package(synergy): the imported
 #   targets synergy::core … synergy::study), P/bin/synergy, P/share/synergy/scripts/plot_results.py
 #   and P/share/doc/synergy/ (README, LICENSE, docs/).
-# scripts/check_install.sh installs a build and builds examples/downstream against it.
+# Public headers: every <layer>/*.hpp except the internal ones listed in cmake/internal_headers.txt,
+# which are not installed (docs/extending.md, "Public and internal headers"). An explicit list of
+# internals rather than of public headers, so a new public header (study/runner.hpp, included by
+# study/sweep.hpp) is installed without touching this file; the price is that a new internal
+# header must be listed. What is public is the include closure of what a user needs to write and
+# register a model, an IK optimiser and a searcher, run a study or a fit, load motions, read an
+# archive and replay a run.
+# scripts/check_install.sh installs a build, checks that the installed headers include only
+# installed headers and that no internal one is there, and builds examples/downstream against it.
 include(CMakePackageConfigHelpers)
 
 set(SYNERGY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/synergy)
@@ -13,10 +21,32 @@ install(TARGETS ${_layers} EXPORT synergyTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # The sources are flat (core/chain.hpp) and included as <synergy/core/chain.hpp> through the build
-# tree's links (cmake/SynergyIncludeTree.cmake); installed, the headers are that tree for real.
+# tree's links (cmake/SynergyIncludeTree.cmake), internal headers included; installed, the public
+# headers are that tree for real. The layer folders are globbed at install time, so a header added
+# since configuring is installed too.
+set(_internal_list ${CMAKE_CURRENT_LIST_DIR}/internal_headers.txt)
+set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_internal_list})
+file(STRINGS ${_internal_list} _internal_lines REGEX "^[^# \t]")
+set(_internal_headers)
+foreach(line ${_internal_lines})
+  string(REGEX REPLACE "[ \t].*" "" header "${line}")
+  if(NOT header MATCHES "^([a-z]+)/[A-Za-z0-9_]+\\.hpp$" OR NOT CMAKE_MATCH_1 IN_LIST _layers)
+    message(FATAL_ERROR "${_internal_list}: '${header}' is not LAYER/NAME.hpp of a layer (${_layers})")
+  endif()
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/${header})
+    message(FATAL_ERROR "${_internal_list}: ${header} does not exist (renamed or removed? update the list)")
+  endif()
+  list(APPEND _internal_headers ${header})
+endforeach()
 foreach(layer ${_layers})
+  set(_exclude)
+  foreach(header ${_internal_headers})
+    if(header MATCHES "^${layer}/(.*)$")
+      list(APPEND _exclude PATTERN ${CMAKE_MATCH_1} EXCLUDE)
+    endif()
+  endforeach()
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/synergy/${layer}
-          FILES_MATCHING PATTERN "*.hpp")
+          FILES_MATCHING PATTERN "*.hpp" ${_exclude})
 endforeach()
 install(FILES ${SYNERGY_GENERATED_DIR}/synergy/build_info.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/synergy)
 
