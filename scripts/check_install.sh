@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs an already-built build folder into a temporary prefix and uses it as another project
-# would: the expected files are there, the CMake package carries no build-tree paths,
+# would: the expected files are there, the installed headers include only installed headers and
+# none of the internal ones (cmake/internal_headers.txt) is there, the CMake package carries no
+# build-tree paths,
 # examples/downstream builds against it with find_package(synergy) and runs a sweep of its own
 # model and searcher on the bundled synthetic set, and the installed `synergy` finds the
 # installed figure script for `report --plots` and the installed viewer bundle for `view` from
@@ -42,6 +44,31 @@ done
 for layer in core io prep search study; do
   ls "$package_dir"/../../libsynergy_$layer.a >/dev/null 2>&1 || fail "missing libsynergy_$layer.a"
 done
+# Public headers only (docs/extending.md, "Public and internal headers"): no internal header is
+# installed, and every <synergy/...> an installed header includes is installed, so none is broken
+# (a public header that includes an internal one fails here: make the include private or the
+# header public). Quoted includes would resolve against the source tree only: none are allowed.
+include_dir=$prefix/include
+internal=$(sed -n 's/^\([^#[:space:]][^[:space:]]*\).*/\1/p' cmake/internal_headers.txt)
+[[ -n "$internal" ]] || fail "cmake/internal_headers.txt lists no header"
+for h in $internal; do
+  [[ -f "$h" ]] || fail "cmake/internal_headers.txt: $h does not exist"
+  [[ ! -e "$include_dir/synergy/$h" ]] || fail "internal header installed: $include_dir/synergy/$h"
+done
+installed_headers=$(cd "$include_dir" && find synergy -type f | sort)
+[[ -n "$installed_headers" ]] || fail "no headers under $include_dir/synergy"
+while IFS= read -r f; do
+  [[ "$f" == *.hpp ]] || fail "not a header: $include_dir/$f"
+done <<<"$installed_headers"
+if grep -rnE '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$include_dir/synergy"; then
+  fail "installed headers with quoted includes (above): include <synergy/LAYER/NAME.hpp>"
+fi
+broken=$(cd "$include_dir" && { grep -rnoE '^[[:space:]]*#[[:space:]]*include[[:space:]]*<synergy/[^>]*>' synergy || true; } |
+  sed -E 's/^([^:]*:[0-9]+):.*<(synergy\/[^>]*)>$/\1 \2/' | while read -r where target; do
+    [[ -f "$target" ]] || echo "  $where: <$target> is not installed"
+  done)
+[[ -z "$broken" ]] || { echo "$broken" >&2; fail "installed headers include headers that are not installed (above)"; }
+echo "check_install: $(wc -l <<<"$installed_headers") headers installed, their includes all installed; $(wc -w <<<"$internal") internal ones not installed"
 # The exported targets must point into the prefix only, never at this checkout or its build.
 if grep -rn -e "$root" -e "$build_dir" "$package_dir"; then
   fail "the installed CMake package names build-tree paths (above)"
