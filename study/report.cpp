@@ -67,6 +67,16 @@ std::optional<Reduction> reduce(const std::map<Key, std::map<std::string, double
   return r;
 }
 
+/// Whether both models have runs under (ik, searcher) but on no common training set.
+bool unpaired(const std::map<Key, std::map<std::string, double>>& by_set, const std::string& ik,
+              const std::string& searcher, const std::string& from, const std::string& to) {
+  const auto a = by_set.find({from, ik, searcher}), b = by_set.find({to, ik, searcher});
+  if (a == by_set.end() || b == by_set.end() || a->second.empty() || b->second.empty()) return false;
+  for (const auto& entry : a->second)
+    if (b->second.count(entry.first)) return false;
+  return true;
+}
+
 /// Whether model label `larger` contains `smaller` (SynergyModel::embed; labels of the same speed
 /// weight), for a chain whose DoF count gives `larger` `count` parameters; false for models this
 /// process does not know.
@@ -285,20 +295,28 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
   std::set<std::pair<std::string, std::string>> ik_searchers;
   for (const auto& s : rep.cells) ik_searchers.insert({s.ik, s.searcher});
   for (const auto& [ik, searcher] : ik_searchers) {
-    if (versus != "SA")
+    if (versus != "SA") {
+      const std::string label = ik + " (" + searcher + "): SA -> " + versus;
       if (auto r = reduce(by_set, ik, searcher, "SA", versus)) {
-        r->label = ik + " (" + searcher + "): SA -> " + versus;
+        r->label = label;
         rep.raw_vs_model.push_back(*r);
+      } else if (unpaired(by_set, ik, searcher, "SA", versus)) {
+        rep.raw_vs_model_unpaired.push_back(label);
       }
+    }
     std::vector<std::string> models;
     for (const auto& s : rep.cells)  // speed-weighted fits are compared in the speed table, not here
       if (s.ik == ik && s.searcher == searcher && s.runs > 0 && s.model.find("+w") == std::string::npos)
         models.push_back(s.model);
-    for (size_t i = 1; i < models.size(); ++i)
+    for (size_t i = 1; i < models.size(); ++i) {
+      const std::string label = ik + " (" + searcher + "): " + models[i - 1] + " -> " + models[i];
       if (auto r = reduce(by_set, ik, searcher, models[i - 1], models[i])) {
-        r->label = ik + " (" + searcher + "): " + models[i - 1] + " -> " + models[i];
+        r->label = label;
         rep.model_sequence.push_back(*r);
+      } else if (unpaired(by_set, ik, searcher, models[i - 1], models[i])) {
+        rep.model_sequence_unpaired.push_back(label);
       }
+    }
   }
   nesting_diagnostics(fits, rep);
   for (const auto& [tk, sets] : transfer_sets) {
@@ -348,17 +366,22 @@ void write_report_text(std::ostream& out, const Report& rep) {
                   s.failed ? (" (" + std::to_string(s.failed) + " failed)").c_str() : "");
     out << line;
   }
-  const auto table = [&](const char* title, const std::vector<Reduction>& rs) {
-    if (rs.empty()) return;
+  const auto table = [&](const char* title, const std::vector<Reduction>& rs, const std::vector<std::string>& none) {
+    if (rs.empty() && none.empty()) return;
     out << "\n" << title << " (paired training sets; change = mean(B)/mean(A) - 1)\n";
     for (const Reduction& r : rs) {
       std::snprintf(line, sizeof line, "  %-40s n=%-4d %9s -> %9s cm  %s\n", r.label.c_str(), r.paired,
                     cm(r.mean_from).c_str(), cm(r.mean_to).c_str(), pct(r.percent).c_str());
       out << line;
     }
+    // Said, not left out: a missing line would read as "not fitted" rather than "not comparable".
+    for (const std::string& label : none) {
+      std::snprintf(line, sizeof line, "  %-40s no paired training sets\n", label.c_str());
+      out << line;
+    }
   };
-  table("raw IK (SA) against the synergy model", rep.raw_vs_model);
-  table("each model against the previous one", rep.model_sequence);
+  table("raw IK (SA) against the synergy model", rep.raw_vs_model, rep.raw_vs_model_unpaired);
+  table("each model against the previous one", rep.model_sequence, rep.model_sequence_unpaired);
   if (!rep.transfers.empty()) {
     out << "\ngeneralisation: parameters applied to held-out motions (cm; " << rep.fold_fits
         << " fold fits)\n  ceiling = each motion's own fit of the model, floor = its own fit of SA;"

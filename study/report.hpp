@@ -74,6 +74,9 @@ struct Report {
   std::vector<DistanceStats> cells;       ///< per (model, ik, searcher)
   std::vector<Reduction> raw_vs_model;    ///< per optimiser: SA against `versus`
   std::vector<Reduction> model_sequence;  ///< per optimiser and searcher: each model against the previous
+  /// Comparisons of the two tables above whose models both have runs but on no common training
+  /// set ("JT (anneal_adaptive): SB -> SC"): nothing to pair, so no figure (text report only).
+  std::vector<std::string> raw_vs_model_unpaired, model_sequence_unpaired;
   std::vector<TransferStats> transfers;   ///< per (scheme, model, ik, searcher)
   std::vector<NestingCheck> nesting;      ///< per (larger, smaller, ik, searcher) of nesting models
   std::vector<SeedSpread> spread;         ///< per cell, when a study has several seeds

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <synergy/core/controller.hpp>
 #include <synergy/core/speed_profile.hpp>
@@ -338,6 +339,50 @@ TEST(Report, ReductionsArePairedOverTrainingSets) {
   EXPECT_EQ(rep.cells[0].model, "SA");
   EXPECT_NEAR(rep.cells[0].mean, (0.1 + 0.3 + 9.0) / 3, 1e-15);
   EXPECT_EQ(rep.cells[0].max, 9.0);
+}
+
+// Fits of two models on different motions (synergy fit into one archive): nothing to pair, and the
+// text report says so rather than printing a figure or nothing; CSV and JSON keep paired rows only.
+TEST(Report, AStepWithNoCommonTrainingSetSaysSo) {
+  std::vector<io::RunSummary> runs;
+  const auto add = [&](const std::string& model, const std::string& set, double d) {
+    io::RunSummary r;
+    r.run_id = set + "." + model + ".JT.anneal_adaptive.s1";
+    r.cell.model = model;
+    r.cell.ik = "JT";
+    r.cell.searcher = "anneal_adaptive";
+    r.cell.training_set = set;
+    r.best_distance = d;
+    runs.push_back(r);
+  };
+  add("SA", "reach_a", 0.09);
+  add("SB", "reach_a", 0.05);
+  add("SC", "reach_b", 0.03);
+  const Report rep = build_report(runs, "SC");
+  EXPECT_TRUE(rep.raw_vs_model.empty());
+  EXPECT_EQ(rep.raw_vs_model_unpaired, std::vector<std::string>{"JT (anneal_adaptive): SA -> SC"});
+  ASSERT_EQ(rep.model_sequence.size(), 1u);
+  EXPECT_EQ(rep.model_sequence[0].to, "SB");
+  EXPECT_EQ(rep.model_sequence[0].paired, 1);
+  EXPECT_EQ(rep.model_sequence_unpaired, std::vector<std::string>{"JT (anneal_adaptive): SB -> SC"});
+  std::ostringstream text, csv, json;
+  write_report_text(text, rep);
+  write_report_csv(csv, rep);
+  write_report_json(json, rep);
+  const auto line = [](const std::string& label, const std::string& rest) {
+    return "  " + label + std::string(40 - label.size(), ' ') + " " + rest;
+  };
+  for (const char* step : {"SA -> SC", "SB -> SC"})
+    EXPECT_NE(text.str().find(line("JT (anneal_adaptive): " + std::string(step), "no paired training sets\n")),
+              std::string::npos)
+        << text.str();
+  EXPECT_NE(text.str().find(line("JT (anneal_adaptive): SA -> SB", "n=1")), std::string::npos) << text.str();
+  EXPECT_EQ(csv.str().find("raw_vs_model"), std::string::npos) << csv.str();
+  EXPECT_NE(csv.str().find("model_sequence,,JT,,,,,,,SA,SB,1,"), std::string::npos) << csv.str();
+  EXPECT_EQ(csv.str().find(",SB,SC,"), std::string::npos) << csv.str();
+  const nlohmann::json j = nlohmann::json::parse(json.str());
+  EXPECT_TRUE(j.at("raw_vs_model").empty());
+  EXPECT_EQ(j.at("model_sequence").size(), 1u);
 }
 
 TEST_F(SweepFixture, ASpeedWeightedRunKeepsItsObjectiveDistanceAndSpeedErrorApart) {
