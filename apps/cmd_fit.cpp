@@ -3,7 +3,7 @@
 // fit retargets, names, seeds, budgets and archives exactly as a study does: the arm from the
 // motions' median segment lengths (or --chain, --arm-lengths), Θ0 fitted to each motion's first
 // frame (or its stored angles, or --start-deg), the budget per training motion, run id
-// fit.MODEL.IK.SEARCHER.sSEED.
+// GROUP.MODEL.IK.SEARCHER.sSEED with GROUP naming the motions (study::fit_group_id, docs/cli.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -210,7 +210,7 @@ void add_fit_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", a->json, "Print a JSON summary (SI units)");
   cmd->add_option("--archive", a->archive,
-                  "Also store the run in this HDF5 archive (created or extended; see docs/archive.md)");
+                  "Also store the run in this HDF5 archive (created or extended; run ids name the motions: docs/cli.md)");
   cmd->callback([a] {
     a->command = "synergy fit";
     for (const std::string& m : a->motions) a->command += " --motion " + m;

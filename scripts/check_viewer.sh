@@ -51,7 +51,9 @@ import sys
 import h5py
 with h5py.File(sys.argv[1], "r+") as f:
     hostile = "<img src=x onerror=window.__pwned=1> sa"
-    f["runs"].move("fit.SA.JT.anneal.s1", hostile)
+    # GROUP.SA.JT.anneal.s1, GROUP naming the two motions (fit-2motions-DIGEST, study/fit.hpp)
+    (sa,) = [r for r in f["runs"] if r.endswith(".SA.JT.anneal.s1")]
+    f["runs"].move(sa, hostile)
     f["runs"][hostile].attrs["run_id"] = hostile
 EOF
 fi
@@ -64,7 +66,7 @@ import h5py
 path, expect = sys.argv[1], sys.argv[2]
 with h5py.File(path, "r") as f:
     runs = sorted(f["runs"].keys())
-    run = runs[-1]  # SC: fit.SC.… sorts after fit.SA.…
+    run = runs[-1]  # SC: GROUP.SC.… sorts after the hostile id ("<…") or GROUP.SA.…
     s = f["runs"][run]["syntheses"]["0"]
     motion = s.attrs["motion_id"]
     motion = motion.decode() if isinstance(motion, bytes) else motion

@@ -111,12 +111,11 @@ struct StudyConfig {
   prep::RetargetOptions retarget;
 
   /// `synergy fit` only (not in study files): a fixed synthesis chain instead of one per group from
-  /// its motions' median lengths, fixed targets instead of each motion's task, a fixed initial
-  /// posture instead of the fitted Θ0, and the id of grouping "all"'s one group.
+  /// its motions' median lengths, fixed targets instead of each motion's task, and a fixed initial
+  /// posture instead of the fitted Θ0.
   std::shared_ptr<const Chain> fixed_chain;
   std::vector<Eigen::Vector3d> fixed_targets;
   std::optional<VectorQ> fixed_theta0;
-  std::string all_group_id = "all";
 
   /// Command-line overrides and resume extensions, recorded as comments in resolved_toml()
   /// ("--budget 3000", "resumed 2026-12-15T04:50:00Z: added cells …").

@@ -3,9 +3,12 @@
 // cell) run through the sweep runner (study/sweep.hpp), so a fit retargets, names, seeds, budgets
 // and archives exactly as a study does: the arm from the motions' median segment lengths (or a
 // given chain), Θ0 fitted to each motion's first frame (or its stored angles, or a given one), the
-// budget per training motion, run id fit.MODEL.IK.SEARCHER.sSEED.
+// budget per training motion, run id GROUP.MODEL.IK.SEARCHER.sSEED, where the group (the run's
+// training set) names the motions it was fitted on (fit_group_id), so that `synergy report` pairs
+// fits of different models only on the same motions.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -46,8 +49,27 @@ struct FitRequest {
   std::string command;          ///< how the fit was asked for, for provenance
 };
 
-/// The in-memory study of a fit. Throws InputError naming the field for a bad request.
+/// The in-memory study of a fit. Throws InputError naming the field for a bad request. Its one
+/// group is named by name_fit_group once the sources are resolved.
 StudyConfig fit_study(const FitRequest& request);
+
+/// Longest run id a fit plans (bytes): an id is at most 200 (io::validate_id, so run-ID.h5 is a
+/// legal file name), and a repeated fit of the same cell appends ".2", ".3", … (up to 7 bytes).
+inline constexpr std::size_t kMaxFitRunId = 192;
+
+/// The training group id of a fit on the motions `motion_ids` (TrainingMotion::id), whose cell's
+/// sweep point id is `point` ("SC.JT.anneal_adaptive.s1"):
+///  - one motion: its id, as a study with grouping "motion" names its group;
+///  - several: "fit-<n>motions-<digest>", digest = the first 12 hex digits of FNV-1a 64 over the
+///    sorted ids joined by '\n' (so the same motions give the same id in any order).
+/// Never "fit", the one group id of the old scheme (a motion called "fit" gets
+/// "fit-1motion-<digest>"), so such runs mark an archive of old-scheme fits (run_fit refuses to
+/// extend one). When GROUP.POINT would exceed kMaxFitRunId bytes, the group is cut and
+/// "-<digest of the whole group id>" appended, so that it fits and stays distinct.
+std::string fit_group_id(const std::vector<std::string>& motion_ids, const std::string& point);
+
+/// Gives the resolved group of fit_study(request) its id (fit_group_id of its motions).
+void name_fit_group(const StudyConfig& fit, TrainingGroup& group);
 
 struct FitOutcome {
   io::RunRecord record;           ///< the run, as the archive stores it (syntheses included)

@@ -280,10 +280,7 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
   for (size_t g = 0; g < keys.size(); ++g) {
     TrainingGroup group;
     group.label = keys[g];
-    group.id = study.grouping == Grouping::All ? study.all_group_id
-                                               : io::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos
-                                                                                    ? 0
-                                                                                    : keys[g].find(' ') + 1));
+    group.id = io::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
     if (group.id.empty()) group.id = "group" + std::to_string(g);
     std::vector<const Motion*> captured;
     for (const size_t i : members[g]) captured.push_back(&loaded[i].sm.motion);

@@ -85,7 +85,8 @@ class FitResult:
 
     ``distance`` is the mean over the training motions (m), ``score`` their sum (what the searcher
     minimised); ``synthesized[i]`` is the best parameters' synthesis of ``captured[i]`` (the
-    training motion retargeted onto ``chain``)."""
+    training motion retargeted onto ``chain``). ``run_id`` names the motions it was fitted on
+    (``MOTION.SC.JT.anneal_adaptive.s1``, or ``fit-<n>motions-<digest>.…`` for several; docs/cli.md)."""
 
     run_id: str
     model: str

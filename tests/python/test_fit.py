@@ -20,7 +20,7 @@ def test_fit_equals_the_cli_on_the_same_seed():
     assert list(got.parameters) == want["parameters"]
     assert got.parameter_names == want["parameter_names"]
     assert got.evaluations == want["evaluations"] and got.generations == want["generations"]
-    assert got.run_id == "fit.SC.JT.anneal_adaptive.s3"
+    assert got.run_id == "P01_trial4_target4.SC.JT.anneal_adaptive.s3"  # named by the motion it was fitted on
     assert len(got.history) == got.generations + 1
     assert got.history["best"].iloc[-1] == pytest.approx(got.score)
     # The stored synthesis is the best parameters' motion, at the captured motion's length.

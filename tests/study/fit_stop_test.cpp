@@ -1,5 +1,6 @@
-// study/fit.hpp (one fit as a one-cell study, from files or loaded motions), the cooperative stop
-// of a sweep (SweepOptions::stop), and runs of a callback model archived with their tables.
+// study/fit.hpp (one fit as a one-cell study, from files or loaded motions; its group named by its
+// motions; old-scheme archives not extended), the cooperative stop of a sweep (SweepOptions::stop),
+// and runs of a callback model archived with their tables.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -10,6 +11,7 @@
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/study/fit.hpp>
 #include <synergy/study/replay.hpp>
+#include <synergy/study/report.hpp>
 #include <synergy/study/sweep.hpp>
 #include "tests/test_support.hpp"
 
@@ -53,6 +55,92 @@ TEST(Fit, LoadedMotionsFitLikeTheirFile) {
   EXPECT_TRUE(a.record.best_parameters == b.record.best_parameters);
   FitRequest none;
   EXPECT_THROW(run_fit(none), InputError);
+  fs::remove_all(dir);
+}
+
+TEST(Fit, TheGroupIdNamesTheMotions) {
+  const std::string point = "SC.JT.anneal_adaptive.s1";
+  EXPECT_EQ(fit_group_id({"P01_trial4_target4"}, point), "P01_trial4_target4");
+  // Several: the count and a digest of the sorted ids (pinned: FNV-1a 64 of "a\nb"), in any order.
+  EXPECT_EQ(fit_group_id({"b", "a"}, point), "fit-2motions-e03cf0510cba");
+  EXPECT_EQ(fit_group_id({"a", "b"}, point), fit_group_id({"b", "a"}, point));
+  EXPECT_NE(fit_group_id({"a", "c"}, point), fit_group_id({"a", "b"}, point));
+  // Never the old scheme's "fit", which marks an old archive.
+  EXPECT_EQ(fit_group_id({"fit"}, point), "fit-1motion-fb4d79511c5d");
+}
+
+TEST(Fit, ARunIdOver200BytesIsShortenedAndStaysDistinct) {
+  const std::string point = "SC.JT.anneal_adaptive.s1";
+  const std::string a = std::string(190, 'm') + "_a", b = std::string(190, 'm') + "_b";
+  ASSERT_TRUE(io::validate_id(a).empty());  // a legal motion id, but a.POINT would be 217 bytes
+  const std::string ga = fit_group_id({a}, point), gb = fit_group_id({b}, point);
+  EXPECT_EQ(ga.size() + 1 + point.size(), kMaxFitRunId);
+  EXPECT_EQ(ga.substr(0, 40), a.substr(0, 40));
+  EXPECT_EQ(ga[ga.size() - 13], '-');
+  EXPECT_NE(ga, gb);
+  // Room is left for a repeated fit's suffix.
+  EXPECT_EQ(io::validate_id(ga + "." + point + ".99999"), "");
+  EXPECT_EQ(fit_group_id({std::string(150, 'm')}, point), std::string(150, 'm'));  // short enough: kept
+}
+
+TEST(Fit, AnOldSchemeArchiveReadsButIsNotExtended) {
+  const fs::path dir = fresh_dir("fit_old_scheme");
+  FitRequest req;
+  req.motions = {(dir / "reaching.csv").string()};
+  req.select.targets = {"4"};
+  req.budget = 100;
+  req.archive = (dir / "new.h5").string();
+  SweepOptions so;
+  so.threads = 1;
+  const FitOutcome fit = run_fit(req, so);
+  EXPECT_EQ(fit.record.cell.training_set, fit.group.motions.at(0).id);
+  EXPECT_EQ(fit.record.run_id, fit.group.motions.at(0).id + ".SC.JT.anneal_adaptive.s1");
+  // The same fit as an archive of the old scheme wrote it: training set "fit", run id fit.MODEL.….
+  const std::string old = (dir / "old.h5").string();
+  {
+    const io::ArchiveReader source(fit.archive);
+    io::RunRecord r = source.run(fit.record.run_id);
+    io::ArchiveWriter writer(old, io::current_provenance());
+    writer.add_motion(source.motion(r.syntheses.at(0).motion_id));
+    r.run_id = "fit.SC.JT.anneal.s1";
+    r.cell.training_set = "fit";
+    r.cell.searcher = "anneal";
+    writer.submit(r);
+    writer.finish();
+  }
+  std::vector<io::RunSummary> runs;
+  const io::ArchiveReader before(old);
+  for (const std::string& id : before.run_ids()) runs.push_back(before.summary(id));
+  const Report rep = build_report(runs);
+  ASSERT_EQ(rep.cells.size(), 1u);
+  EXPECT_EQ(rep.cells[0].runs, 1);
+  req.archive = old;
+  try {
+    run_fit(req, so);
+    ADD_FAILURE() << "an old-scheme archive was extended";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(old + ": run 'fit.SC.JT.anneal.s1' is a fit of the old naming scheme"), std::string::npos) << m;
+    EXPECT_NE(m.find("write this fit to a new archive"), std::string::npos) << m;
+  }
+  EXPECT_EQ(io::ArchiveReader(old).run_ids(), std::vector<std::string>{"fit.SC.JT.anneal.s1"});
+  // A motion called "fit" is not mistaken for the old scheme: its archive takes a second fit.
+  StudyConfig c;
+  MotionSource s;
+  s.format = "synthetic";
+  s.path = (dir / "reaching.csv").string();
+  s.select.targets = {"4"};
+  std::vector<Motion> motions;
+  for (SegmentedMotion& m : load_source(c, s)) motions.push_back(std::move(m.motion));
+  ASSERT_EQ(motions.size(), 1u);
+  motions[0].name = "fit";
+  FitRequest named;
+  named.loaded = std::make_shared<const std::vector<Motion>>(motions);
+  named.budget = 100;
+  named.archive = (dir / "named.h5").string();
+  const FitOutcome first = run_fit(named, so), second = run_fit(named, so);
+  EXPECT_EQ(first.record.cell.training_set, "fit-1motion-fb4d79511c5d");
+  EXPECT_EQ(second.record.run_id, first.record.run_id + ".2");
   fs::remove_all(dir);
 }
 
