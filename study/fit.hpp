@@ -78,7 +78,8 @@ struct FitOutcome {
 };
 
 /// Runs the fit. `options` supplies threads, progress and stop (its archive fields are set
-/// here). Throws InputError for bad input, Failure when the fit itself failed.
+/// here). Throws InputError for bad input (an archive that holds fits of the old scheme, whose
+/// training set is "fit", included), Failure when the fit itself failed.
 FitOutcome run_fit(const FitRequest& request, SweepOptions options = {});
 
 }  // namespace synergy::study
