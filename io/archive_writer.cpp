@@ -243,9 +243,20 @@ RankCommitter::RankCommitter(std::string archive_path, std::string own_folder, C
     if (!r.has_filename()) r = r.parent_path();
     return r;
   };
-  if (resolved(own_) == resolved(shared_))
+  // Equal, inside or holding it (the header says "by any name"): either way a rank's removal of
+  // its copies would reach committed runs.
+  const fs::path own = resolved(own_), shared = resolved(shared_);
+  const auto within = [](const fs::path& inner, const fs::path& outer) {
+    const auto [o, i] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
+    return o == outer.end();
+  };
+  if (own == shared)
     throw IoError("--runs-dir " + own_ + ": is the archive's own runs folder " + shared_ +
                   " (a rank removes its copies once committed): give each rank a folder of its own");
+  if (within(own, shared) || within(shared, own))
+    throw IoError("--runs-dir " + own_ + ": " + (within(own, shared) ? "is inside" : "contains") +
+                  " the archive's runs folder " + shared_ +
+                  " (a rank removes its copies once committed): give each rank a folder of its own, apart from it");
 }
 
 std::vector<char> RankCommitter::commit(const RunRecord& run) const {

@@ -347,6 +347,40 @@ TEST(Archive, FailedRunIsStoredWithItsMessage) {
 
 // ---- replay ------------------------------------------------------------------------------------
 
+TEST(RankCommitter, StreamsARunToTheWriterAndRefusesTheArchivesOwnFolder) {
+  TempDir dir("rank");
+  const std::string archive = dir.file("a.h5");
+  const std::string runs = runs_folder(archive);
+  // A rank's own folder that is, is inside or holds the archive's runs folder: refused, whatever
+  // the spelling (a rank deletes its copies there once the writer holds them).
+  std::filesystem::create_directories(runs);
+  for (const std::string& bad : {runs, runs + "/", dir.file("./a.h5.runs"), runs + "/rank0", dir.path().string()})
+    EXPECT_THROW(RankCommitter(archive, bad), IoError) << bad;
+  // A folder of its own: the committed file's bytes go to the writer, which commits them, and the
+  // rank's copy goes once released.
+  const std::string own = dir.file("rank1");
+  const RankCommitter rank(archive, own, synergy::testing::no_sync());
+  const RunRecord run = synergy::testing::real_run("streamed", 0, 60, 10);
+  const std::vector<char> bytes = rank.commit(run);
+  ASSERT_FALSE(bytes.empty());
+  EXPECT_TRUE(std::filesystem::exists(run_file(own, "streamed")));
+  {
+    ArchiveWriterOptions options;
+    options.commit = synergy::testing::no_sync();
+    ArchiveWriter writer(archive, current_provenance(), options);
+    writer.adopt("streamed", bytes);
+    EXPECT_THROW(writer.adopt("other", bytes), IoError) << "bytes of another run";
+    rank.release("streamed");
+    EXPECT_FALSE(std::filesystem::exists(run_file(own, "streamed")));
+    writer.add_motion({"captured-0", synergy::testing::captured_motion(0, 60)});
+    EXPECT_EQ(writer.finish().runs, 1);
+  }
+  EXPECT_EQ(ArchiveReader(archive).summary("streamed").best_distance, run.best_distance);
+  // A rank on the shared folder commits in place and sends nothing.
+  EXPECT_TRUE(RankCommitter(dir.file("b.h5")).commit(run).empty());
+  EXPECT_TRUE(std::filesystem::exists(run_file(runs_folder(dir.file("b.h5")), "streamed")));
+}
+
 TEST(ArchiveWriter, WorkerThreadsFeedOneWriter) {
   TempDir dir("writer");
   const std::string archive = dir.file("w.h5");
