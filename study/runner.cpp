@@ -16,6 +16,7 @@
 #include <oneapi/tbb/task_group.h>
 
 #include <synergy/core/errors.hpp>
+#include <synergy/search/parallel.hpp>
 #include <synergy/study/schedule.hpp>
 
 namespace synergy::study {
@@ -276,7 +277,12 @@ void LocalExecutor::execute(JobBoard& board) {
           a = std::make_shared<Assignment>(std::move(*next));
           ++in_flight;
         }
+        // oneTBB's own synchronisation is invisible to ThreadSanitizer: the edges spawn → task and
+        // task → wait are told to it as parallel_indices tells them (search/parallel.hpp).
+        search::detail::happens_before(&search::detail::tsan_token);
         group.run([&, a] {
+          search::detail::happens_after(&search::detail::tsan_token);
+          const search::detail::PublishOnExit publish;
           try {
             board.complete(run_job(board.jobs(), *a, *engine_, rank_));
           } catch (...) {
@@ -291,6 +297,7 @@ void LocalExecutor::execute(JobBoard& board) {
       }
     };
     dispatch();
+    const search::detail::AcquireOnExit join;  // the tasks' writes are visible here, also on a throw
     group.wait();
   });
 }
