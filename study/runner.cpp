@@ -278,9 +278,9 @@ void LocalExecutor::execute(JobBoard& board) {
           ++in_flight;
         }
         // oneTBB's own synchronisation is invisible to ThreadSanitizer: the edges spawn → task and
-        // task → wait are told to it as parallel_indices tells them (search/parallel.hpp).
-        search::detail::happens_before(&search::detail::tsan_token);
-        group.run([&, a] {
+        // task → wait are told to it as parallel_indices tells them (search/parallel.hpp). The task
+        // is made first (defer writes its captures), then published, then spawned.
+        auto task = group.defer([&, a] {
           search::detail::happens_after(&search::detail::tsan_token);
           const search::detail::PublishOnExit publish;
           try {
@@ -294,6 +294,8 @@ void LocalExecutor::execute(JobBoard& board) {
           }
           dispatch();  // the jobs this one made ready
         });
+        search::detail::happens_before(&search::detail::tsan_token);
+        group.run(std::move(task));
       }
     };
     dispatch();
