@@ -345,8 +345,9 @@ class MpiExecutor final : public study::JobExecutor {
       }
       progressed |= receive_all(board);
       if (!board.stopping()) progressed |= hand_out(board);
-      if (board.finished() && local_.busy() == 0 && running_remote_ == 0) break;
-      if (board.running() == 0 && !board.stopping()) break;  // jobs wait but none can start: the runner says so
+      // The board counts every job handed out, here and remote: none running after handing out
+      // means done, stopped, or jobs that wait but none can start (run_jobs then says so).
+      if (board.running() == 0) break;
       if (progressed) handling_ += std::chrono::duration<double>(Clock::now() - iteration).count();
       if (!progressed)
         // Wait a little for rank 0's own results instead of spinning: 1 ms at most, what a rank
