@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -160,11 +161,18 @@ TEST(ArchiveKill, KillAtEveryCommitStepLosesOnlyTheRunInFlight) {
 }
 
 TEST(ArchiveKill, RandomKillsUntilTheStudyCompletes) {
-  // How long an uninterrupted study takes here sets the range of kill times.
+  // How long an uninterrupted study takes here sets the range of kill times: the fastest of three,
+  // since one fsync stall on a busy disk can make a single reference many times too long.
   TempDir reference("kill-ref");
-  const auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(succeeded(run_child(reference.file("study.h5"), "", 0)));
-  const auto span = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+  auto span = std::chrono::microseconds::max();
+  for (int i = 0; i < 3; ++i) {
+    fs::remove_all(reference.path());
+    fs::create_directories(reference.path());
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(succeeded(run_child(reference.file("study.h5"), "", 0)));
+    span = std::min(span,
+                    std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0));
+  }
   check_complete(reference, reference.file("study.h5"));
 
   std::uint64_t state = 0x5eed;
@@ -175,7 +183,10 @@ TEST(ArchiveKill, RandomKillsUntilTheStudyCompletes) {
     return z ^ (z >> 31);
   };
   int kills = 0;
-  for (int study = 0; study < 2; ++study) {
+  // Two studies, and more while no kill has landed (each with a quarter of the range), so that a
+  // machine much faster than its reference still has the kills this test is about.
+  for (int study = 0; study < 2 || (kills == 0 && study < 8); ++study) {
+    if (study >= 2) span = std::max(span / 4, std::chrono::microseconds(1));
     TempDir dir("kill-random");
     const std::string archive = dir.file("study.h5");
     int previous = 0;
