@@ -2,6 +2,7 @@
 # studies, reports, replay and the browser viewer's page. Between search/io/prep and the command-line tool.
 synergy_library(study
   SOURCES
+    axes.cpp
     config.cpp
     sources.cpp
     sweep.cpp

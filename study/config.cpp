@@ -345,53 +345,61 @@ void read_fit(Table& top, StudyConfig& c) {
   c.speed_weights = {c.speed_weight};
 }
 
-/// [sweep] speed_weights: a number or an array of distinct numbers, never beside [fit] speed_weight.
-void read_speed_weights(Table& s, const toml::node& n, StudyConfig& c) {
-  c.speed_weights.clear();
-  const auto take = [&](const toml::node& e) {
-    if (!e.is_number()) s.fail(e, "speed_weights", "expected a number or an array of numbers (seconds)");
-    const double w = e.is_integer() ? static_cast<double>(*e.value<std::int64_t>()) : *e.value<double>();
-    if (!(w >= 0 && w <= 1000)) s.fail(e, "speed_weights", exact_number(w) + " is outside [0, 1000] (seconds)");
-    if (std::find(c.speed_weights.begin(), c.speed_weights.end(), w) != c.speed_weights.end())
-      s.fail(e, "speed_weights", exact_number(w) + " is listed twice");
-    c.speed_weights.push_back(w);
+/// One [sweep] axis: a value or an array of distinct values, each of the axis's kind, in its range
+/// and accepted by its check (study/axes.hpp).
+std::vector<AxisValue> read_axis(Table& s, const SweepAxis& axis, const toml::node& n) {
+  const std::string& key = axis.key;
+  const std::string unit = axis.unit.empty() ? "" : " (" + axis.unit + ")";
+  std::vector<AxisValue> out;
+  const auto take = [&](const toml::node& e, bool in_array) {
+    std::string text;
+    switch (axis.kind) {
+      case AxisKind::Names:
+        if (!e.is_string())
+          s.fail(e, key, in_array ? "expected an array of strings" : "expected a string or an array of strings");
+        text = std::string(*e.value<std::string>());
+        break;
+      case AxisKind::Integers:
+        if (!e.is_integer()) s.fail(e, key, "expected an integer or an array of integers");
+        text = std::to_string(*e.value<std::int64_t>());
+        break;
+      case AxisKind::Reals:
+        if (!e.is_number()) s.fail(e, key, "expected a number or an array of numbers" + unit);
+        text = exact_number(e.is_integer() ? static_cast<double>(*e.value<std::int64_t>()) : *e.value<double>());
+        break;
+    }
+    AxisValue v;
+    try {
+      v = axis_value(axis, text);
+    } catch (const InputError& err) {
+      const std::string what = err.what(), prefix = "sweep." + key + ": ";
+      s.fail(e, key, what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what);
+    }
+    if (std::find(out.begin(), out.end(), v) != out.end()) s.fail(e, key, v.text + " is listed twice");
+    out.push_back(std::move(v));
   };
   if (const toml::array* a = n.as_array()) {
-    for (const toml::node& e : *a) take(e);
+    for (const toml::node& e : *a) take(e, true);
   } else {
-    take(n);
+    take(n, false);
   }
-  if (c.speed_weights.empty()) s.fail(n, "speed_weights", "empty");
-  if (c.speed_weight != 0)
-    s.fail(n, "speed_weights", "[fit] speed_weight is set too: give the weights in one place");
+  if (out.empty()) s.fail(n, key, "empty");
+  return out;
 }
 
-/// [sweep]: the axes, each name checked against its registry.
+/// [sweep]: every axis of sweep_axes(), by its key; [fit] speed_weight is the one-weight shorthand.
 void read_sweep(Table& top, StudyConfig& c) {
   const toml::table* t = top.table("sweep");
   if (!t) return;
   Table s(*t, c.file, "sweep");
-  if (auto v = s.strings("models")) {
-    for (const auto& m : *v) try {
-        make_synergy_model(m);
-      } catch (const InputError& e) {
-        s.fail(*s.get("models"), "models", e.what());
-      }
-    c.models = *v;
-  }
-  if (auto v = s.strings("ik")) {
-    check_names(s, s.get("ik"), "ik", *v, ik_optimiser_names(), "IK optimiser");
-    c.iks = *v;
-  }
-  if (auto v = s.strings("searchers")) {
-    check_names(s, s.get("searchers"), "searchers", *v, search::searcher_names(), "searcher");
-    c.searchers = *v;
-  }
-  if (auto v = s.integers("seeds", 0, std::numeric_limits<std::int64_t>::max())) c.seeds.assign(v->begin(), v->end());
-  if (const toml::node* n = s.get("speed_weights")) read_speed_weights(s, *n, c);
-  for (const auto* list : {&c.models, &c.iks, &c.searchers})
-    if (list->empty()) s.fail_here("sweep: an axis is empty");
-  if (c.seeds.empty()) s.fail_here("sweep.seeds: empty");
+  for (const SweepAxis& axis : sweep_axes())
+    if (const toml::node* n = s.get(axis.key)) {
+      std::vector<AxisValue> values = read_axis(s, axis, *n);
+      if (axis.set) axis.set(c, values);
+      else c.axis_values[axis.key] = std::move(values);
+    }
+  if (const toml::node* n = s.get("speed_weights"); n && c.speed_weight != 0)
+    s.fail(*n, "speed_weights", "[fit] speed_weight is set too: give the weights in one place");
   s.finish();
 }
 
@@ -540,11 +548,18 @@ std::string StudyConfig::resolved_toml() const {
   }
   o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
     << "\nevaluation = \"" << search::evaluation_name(evaluation) << "\"\nwarm_start = \"" << warm_start_name(warm_start)
-    << "\"\n\n[sweep]\nmodels = " << list(models) << "\nik = " << list(iks) << "\nsearchers = " << list(searchers)
-    << "\nseeds = " << list(seeds) << "\n";
-  if (speed_weights != std::vector<double>{0.0}) {
-    o << "speed_weights = [";
-    for (size_t i = 0; i < speed_weights.size(); ++i) o << (i ? ", " : "") << exact_number(speed_weights[i]);
+    << "\"\n\n[sweep]\n";
+  // Every axis in sweep order; one at its only, id_default value (an axis the study does not use)
+  // is left out, so a study reads the same as before that axis existed.
+  for (const SweepAxis& axis : sweep_axes()) {
+    const std::vector<AxisValue> values = study::axis_values(*this, axis);
+    if (values.size() == 1 && !axis.id_default.empty() && values.front().text == axis.id_default) continue;
+    o << axis.key << " = [";
+    for (size_t i = 0; i < values.size(); ++i) {
+      o << (i ? ", " : "");
+      if (axis.kind == AxisKind::Names) o << toml::value<std::string>(values[i].text);
+      else o << values[i].text;
+    }
     o << "]\n";
   }
   if (!generalise.empty()) {
@@ -612,20 +627,5 @@ std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& 
 }
 
 std::string StudyConfig::validate() const { return check_option_ranges(*this); }
-
-std::string SweepPoint::id() const {
-  return model + "." + ik + "." + searcher + (speed_weight != 0 ? ".w" + exact_number(speed_weight) : std::string()) +
-         ".s" + std::to_string(seed);
-}
-
-std::vector<SweepPoint> sweep_points(const StudyConfig& study) {
-  std::vector<SweepPoint> points;
-  for (const std::string& model : study.models)
-    for (const std::string& ik : study.iks)
-      for (const std::string& searcher : study.searchers)
-        for (const double w : study.speed_weights)
-          for (const std::uint64_t seed : study.seeds) points.push_back({model, ik, searcher, seed, w});
-  return points;
-}
 
 }  // namespace synergy::study

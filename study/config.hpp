@@ -20,6 +20,7 @@
 #include <synergy/core/options.hpp>
 #include <synergy/prep/retarget.hpp>
 #include <synergy/search/objective.hpp>
+#include <synergy/study/axes.hpp>
 
 namespace synergy::study {
 
@@ -99,6 +100,9 @@ struct StudyConfig {
   double speed_weight = 0.0;
   /// [sweep] speed_weights: an axis; a cell's run id gets ".wW" unless W = 0.
   std::vector<double> speed_weights{0.0};
+  /// [sweep] values of the axes registered with register_sweep_axis (study/axes.hpp), by key; an
+  /// axis the study does not set is absent (its defaults). The built-in axes are the fields above.
+  std::map<std::string, std::vector<AxisValue>> axis_values;
   SearcherOptionMap searcher_options;
   /// [generalise] schemes; empty = a plain sweep. A generalisation study fits per motion.
   std::vector<TransferScheme> generalise;
@@ -164,26 +168,6 @@ void describe_options(V& v, O& c) {
                           "nested: a model that contains another of the study's models (SB ⊇ SA, SD ⊇ SC, MF ⊇ MB) "
                           "starts from that fit's best, so it is never worse on its training motions; none: cold starts"},
            warm_starts);
-}
-
-/// One point of a study's sweep axes ([sweep] models × ik × searchers × speed_weights × seeds):
-/// what a cell fits besides its training group. Its run id part is "MODEL.IK.SEARCHER.sSEED", with
-/// ".wW" before the seed for a speed weight W ≠ 0.
-struct SweepPoint {
-  std::string model, ik, searcher;
-  std::uint64_t seed = 0;
-  double speed_weight = 0.0;
-  std::string id() const;
-};
-
-/// The axes' points in the study's order (models outermost, seeds innermost): the one enumeration
-/// that planning, generalisation and resume use. A new axis is a field here, its loop in
-/// for_each_point, its [sweep] key in the reader, and its part of id() (left out at its default,
-/// so existing run ids and seeds do not change).
-std::vector<SweepPoint> sweep_points(const StudyConfig& study);
-template <class F>
-void for_each_point(const StudyConfig& study, F&& f) {
-  for (const SweepPoint& p : sweep_points(study)) f(p);
 }
 
 /// Parses a study. `file` names it in errors and anchors relative paths; `data_root` (if not

@@ -36,10 +36,8 @@ std::vector<std::string> distinct(const std::vector<TrainingGroup>& groups, F va
 
 const TrainingMotion& only(const TrainingGroup& g) { return g.motions.front(); }
 
-std::string cell_key(const std::string& group, const std::string& model, const std::string& ik,
-                     const std::string& searcher, std::uint64_t seed) {
-  return group + "|" + model + "|" + ik + "|" + searcher + "|" + std::to_string(seed);
-}
+/// A fit's key for pairing: its training group and its point on every axis.
+std::string cell_key(const std::string& group, const SweepPoint& point) { return group + "|" + point.id(); }
 
 }  // namespace
 
@@ -53,7 +51,7 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
   plan.motion_fits = plan_sweep(study, groups);
   std::map<std::string, std::string> run_of;  // cell_key -> run id
   for (const SweepCell& c : plan.motion_fits)
-    run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
+    run_of[cell_key(c.group->id, c.point)] = c.run_id;
 
   const auto subjects = distinct(groups, [](const TrainingGroup& g) { return only(g).subject; });
   const auto targets = distinct(groups, [](const TrainingGroup& g) { return only(g).target; });
@@ -109,7 +107,7 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
     c.coordinates.extra["grouping"] = "fold";
     c.coordinates.extra["target"] = only(*f.test.front()).target;
     c.coordinates.extra["subject"] = only(*f.test.front()).subject;
-    run_of[cell_key(c.group->id, c.model, c.ik, c.searcher, c.seed_axis)] = c.run_id;
+    run_of[cell_key(c.group->id, c.point)] = c.run_id;
   }
 
   // `sources`: (group id, weight) of the fits whose parameters are used.
@@ -117,28 +115,20 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
   const auto add_transfer = [&](TransferScheme scheme, const std::string& fold, const Sources& sources,
                                 const TrainingGroup& test) {
     for_each_point(study, [&](const SweepPoint& point) {
-            const auto& [model, ik, searcher, seed, speed_weight] = point;
-            (void)speed_weight;  // 0: generalisation studies refuse speed weights (config.cpp)
             TransferJob j;
             j.scheme = scheme;
             j.fold = fold;
             for (const auto& [group, weight] : sources) {
-              j.sources.push_back(run_of.at(cell_key(group, model, ik, searcher, seed)));
+              j.sources.push_back(run_of.at(cell_key(group, point)));
               j.weights.push_back(weight);
             }
             j.source_run = j.sources.front();
             j.test = &test;
-            j.model = model;
-            j.ik = ik;
-            j.searcher = searcher;
-            j.seed_axis = seed;
+            j.point = point;
             j.run_id = io::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + point.id());
             io::CellCoordinates& c = j.coordinates;
-            c.model = model;
-            c.ik = ik;
-            c.searcher = searcher;
             c.training_set = test.id;  // pairs with the held-out motion's own per-motion fit
-            c.seed = seed;
+            record_point(point, c);
             c.role = io::RunRole::Transfer;
             c.transfer.scheme = std::string(transfer_scheme_name(scheme));
             c.transfer.fold = fold;
@@ -215,15 +205,15 @@ io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, con
   io::RunRecord r;
   try {
     const TrainingGroup& g = *job.test;
-    search::FitProblem problem = study_fit_problem(study, g, job.model, job.ik);
+    search::FitProblem problem = study_fit_problem(study, g, job.point);
     problem.evaluation = search::Evaluation::Scalar;  // nothing is searched: the syntheses score it
     const search::Objective objective(problem);       // validates the problem
     if (parameters.size() != objective.dimension())
       throw InputError("run '" + job.source_run + "' has " + std::to_string(parameters.size()) +
-                                  " parameters, model " + job.model + " on this chain needs " +
+                                  " parameters, model " + job.point.model + " on this chain needs " +
                                   std::to_string(objective.dimension()));
     search::FitSummary s;
-    s.searcher = job.searcher;
+    s.searcher = job.point.searcher;
     s.best_params = parameters;
     s.evaluations = static_cast<std::int64_t>(problem.references.size());
     r = make_run_record(job.run_id, job.coordinates, problem, s, {g.motions.front().id});
@@ -236,7 +226,7 @@ io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, con
   } catch (const search::Stopped&) {
     throw;
   } catch (const std::exception& e) {
-    r = failed_run(study, job.run_id, job.coordinates, job.model, job.ik, e.what());
+    r = failed_run(study, job.run_id, job.coordinates, job.point.model, job.point.ik, e.what());
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -253,12 +243,12 @@ std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const Genera
   int transfer_phase = 1;  // after every fit (nested warm starts put fits in several phases)
   for (const SweepJob& j : jobs) transfer_phase = std::max(transfer_phase, j.phase + 1);
   for (const TransferJob& t : plan.transfers)
-    jobs.push_back({t.run_id, transfer_phase, job_cost(1.0, t.test ? mean_frames(*t.test) : 1.0, t.ik), 1.0, t.sources,
+    jobs.push_back({t.run_id, transfer_phase, job_cost(1.0, t.test ? mean_frames(*t.test) : 1.0, t.point.ik), 1.0, t.sources,
                     [&study, &t](search::Engine&, const FinishedRuns& finished) {
                       std::string error;
                       const Eigen::VectorXd p = transfer_parameters(t, finished, error);
                       return error.empty() ? run_transfer(study, t, p)
-                                           : failed_run(study, t.run_id, t.coordinates, t.model, t.ik, error);
+                                           : failed_run(study, t.run_id, t.coordinates, t.point.model, t.point.ik, error);
                     }});
   return jobs;
 }

@@ -39,16 +39,15 @@ struct TransferJob {
   std::vector<std::string> sources;  ///< every source run (just source_run except for interpolation)
   std::vector<double> weights;       ///< one per source, summing to 1
   const TrainingGroup* test = nullptr;
-  std::string model, ik, searcher;
-  std::uint64_t seed_axis = 0;
+  SweepPoint point;  ///< the axes' values, those of the source fits
   io::CellCoordinates coordinates;
 };
 
 struct GeneralisationPlan {
-  std::vector<SweepCell> motion_fits;  ///< one per motion × model × optimiser × searcher × seed
+  std::vector<SweepCell> motion_fits;  ///< one per motion × point of the axes
   std::vector<TransferFold> folds;
   std::vector<TrainingGroup> fold_groups;  ///< the folds' training groups (fold_fits point here)
-  std::vector<SweepCell> fold_fits;    ///< one per fold × model × optimiser × searcher × seed
+  std::vector<SweepCell> fold_fits;    ///< one per fold × point of the axes
   std::vector<TransferJob> transfers;
 };
 

@@ -565,9 +565,6 @@ void write_report_json(std::ostream& out, const Report& rep) {
   out << j.dump(-1, ' ', false, Json::error_handler_t::replace) << "\n";
 }
 
-std::string model_label(const io::RunSummary& run) {
-  return run.speed_weight != 0 ? run.cell.model + "+w" + exact_number(run.speed_weight) : run.cell.model;
-}
 
 std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive) {
   std::map<Key, SpeedFidelity> rows;

@@ -10,6 +10,7 @@
 
 #include <synergy/core/speed_profile.hpp>
 #include <synergy/io/archive.hpp>
+#include <synergy/study/axes.hpp>
 
 namespace synergy::study {
 
@@ -142,8 +143,7 @@ std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive);
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows);
 void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows);
 
-/// A run's model as the report tables name it: the model, with "+wW" for a speed weight W ≠ 0.
-std::string model_label(const io::RunSummary& run);
+// A run's model as the report tables name it: model_label (study/axes.hpp), "SC+w0.1".
 
 void write_report_text(std::ostream& out, const Report& report);
 void write_report_csv(std::ostream& out, const Report& report);

@@ -429,18 +429,12 @@ void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
   std::istringstream in(recorded);
   for (std::string line; std::getline(in, line) && line.rfind("# ", 0) == 0;) history += line + "\n";
   std::string added;
-  const auto axis = [&](const char* key, const auto& before, const auto& now) {
-    for (const auto& v : now)
-      if (std::find(before.begin(), before.end(), v) == before.end()) {
-        std::ostringstream o;
-        o << v;
-        added += std::string(added.empty() ? "" : ", ") + key + " " + o.str();
-      }
-  };
-  axis("model", previous.models, study.models);
-  axis("ik", previous.iks, study.iks);
-  axis("searcher", previous.searchers, study.searchers);
-  axis("seed", previous.seeds, study.seeds);
+  for (const SweepAxis& axis : sweep_axes()) {
+    const std::vector<AxisValue> before = axis_values(previous, axis);
+    for (const AxisValue& v : axis_values(study, axis))
+      if (std::find(before.begin(), before.end(), v) == before.end())
+        added += std::string(added.empty() ? "" : ", ") + axis.attribute + " " + v.text;
+  }
   std::string note = "resumed " + io::utc_now();
   for (const std::string& o : study.overrides) note += "; " + o;
   if (!added.empty()) note += "; cells added: " + added;

@@ -45,21 +45,13 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
   std::set<std::string> ids;
   for (const TrainingGroup& g : groups)
     for_each_point(study, [&](const SweepPoint& point) {
-            const auto& [model, ik, searcher, seed, weight] = point;
             SweepCell c;
             c.group = &g;
-            c.model = model;
-            c.ik = ik;
-            c.searcher = searcher;
-            c.seed_axis = seed;
-            c.speed_weight = weight;
+            c.point = point;
             c.run_id = io::sanitize_id(g.id + "." + point.id());
             if (!ids.insert(c.run_id).second) throw InputError("two cells share the run id '" + c.run_id + "'");
-            c.coordinates.model = model;
-            c.coordinates.ik = ik;
-            c.coordinates.searcher = searcher;
             c.coordinates.training_set = g.id;
-            c.coordinates.seed = seed;
+            record_point(point, c.coordinates);
             c.coordinates.extra["grouping"] = std::string(grouping_name(study.grouping));
             c.coordinates.extra["group"] = g.label;
             c.coordinates.extra["motions"] = std::to_string(g.motions.size());
@@ -70,7 +62,7 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
             // [fit] budget is per training motion: a fit on n motions gets n times it, so every
             // candidate is scored as often whatever the group's size (fold fits likewise).
             c.settings.budget = study.budget * static_cast<std::int64_t>(std::max<size_t>(1, g.motions.size()));
-            c.settings.seed = study.seed ^ (seed * 0x9E3779B97F4A7C15ull);
+            c.settings.seed = study.seed ^ (point.seed * 0x9E3779B97F4A7C15ull);
             c.settings.cell = hash_id(c.run_id);
             c.settings.population = study.population;
             cells.push_back(std::move(c));
@@ -160,18 +152,28 @@ double syntheses_mean_distance(const io::RunRecord& record) {
   return total / static_cast<double>(record.syntheses.size());
 }
 
-search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
-                                     const std::string& model, const std::string& ik, double speed_weight) {
+search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group, const SweepPoint& point) {
   search::FitProblem problem;
   problem.chain = group.chain;
-  problem.model = model;
-  problem.ik = ik;
-  problem.ik_options = study.ik;
-  problem.controller = study.controller;
+  problem.model = point.model;
+  problem.ik = point.ik;
+  problem.ik_options = point.ik_options;
+  problem.controller = point.controller;
   problem.evaluation = study.evaluation;
-  problem.speed_weight = speed_weight;
+  problem.speed_weight = point.speed_weight;
   for (const TrainingMotion& m : group.motions) problem.references.push_back({m.captured, m.theta0, m.task});
   return problem;
+}
+
+search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
+                                     const std::string& model, const std::string& ik, double speed_weight) {
+  SweepPoint point;
+  point.model = model;
+  point.ik = ik;
+  point.speed_weight = speed_weight;
+  point.ik_options = study.ik;
+  point.controller = study.controller;
+  return study_fit_problem(study, group, point);
 }
 
 io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
@@ -195,12 +197,12 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
   const auto start = std::chrono::steady_clock::now();
   io::RunRecord r;
   try {
-    const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.model, cell.ik, cell.speed_weight);
+    const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.point);
     std::vector<std::string> ids;
     for (const TrainingMotion& m : cell.group->motions) ids.push_back(m.id);
     const search::Objective objective(problem);
     search::Evaluator evaluator(objective, engine.stop_flag());
-    auto searcher = make_study_searcher(cell.searcher, study.searcher_options);
+    auto searcher = make_study_searcher(cell.point.searcher, study.searcher_options);
     search::SearchSettings settings = cell.settings;
     std::string sources;
     for (const WarmStartPoint& w : warm) {
@@ -213,7 +215,7 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
   } catch (const search::Stopped&) {
     throw;  // a stop is not a failed run: nothing is recorded, --resume redoes the cell
   } catch (const std::exception& e) {
-    r = failed_run(study, cell.run_id, cell.coordinates, cell.model, cell.ik, e.what());
+    r = failed_run(study, cell.run_id, cell.coordinates, cell.point.model, cell.point.ik, e.what());
   }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -224,14 +226,12 @@ NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCe
   if (study.warm_start != WarmStart::Nested) return out;
   auto& sources = out.sources;
   auto& depth = out.depth;
-  // Only cells of the same training group, optimiser, searcher, speed weight and seed can nest:
-  // bucket them first, so planning stays linear in the cells for a fixed number of models.
-  using Bucket = std::tuple<const TrainingGroup*, std::string, std::string, double, std::uint64_t>;
+  // Only cells of the same training group and the same values on the axes that split warm-start
+  // groups can nest: bucket them first, so planning stays linear in the cells for a fixed number
+  // of models.
+  using Bucket = std::pair<const TrainingGroup*, std::string>;
   std::map<Bucket, std::vector<std::size_t>> buckets;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const SweepCell& c = cells[i];
-    buckets[{c.group, c.ik, c.searcher, c.speed_weight, c.seed_axis}].push_back(i);
-  }
+  for (std::size_t i = 0; i < cells.size(); ++i) buckets[{cells[i].group, cells[i].point.nesting_key()}].push_back(i);
   std::map<std::string, std::unique_ptr<SynergyModel>> models;
   const auto model = [&](const std::string& name) -> const SynergyModel& {
     auto& m = models[name];
@@ -240,14 +240,16 @@ NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCe
   };
   std::map<std::pair<std::string, std::string>, bool> contains;  // (larger, smaller) on this chain size
   for (const auto& [key, members] : buckets) {
-    const int n = std::get<0>(key)->chain->num_dofs();
+    const int n = key.first->chain->num_dofs();
     for (const std::size_t i : members)
       for (const std::size_t j : members) {
         if (i == j) continue;
-        const auto pair = std::make_pair(cells[i].model + "@" + std::to_string(n), cells[j].model);
+        const std::string& larger = cells[i].point.model;
+        const std::string& smaller = cells[j].point.model;
+        const auto pair = std::make_pair(larger + "@" + std::to_string(n), smaller);
         auto it = contains.find(pair);
         if (it == contains.end())
-          it = contains.emplace(pair, model_contains(model(cells[i].model), model(cells[j].model), n)).first;
+          it = contains.emplace(pair, model_contains(model(larger), model(smaller), n)).first;
         if (it->second) sources[i].push_back(j);
       }
     // Depth in the nesting: a cell runs after its sources. More rounds than cells means a cycle.
@@ -263,7 +265,7 @@ NestedSources nested_sources(const StudyConfig& study, const std::vector<SweepCe
       if (round > members.size())
         for (const std::size_t i : members)
           if (!sources[i].empty())
-            throw InputError("warm_start = \"nested\": models " + cells[i].model + " and " + cells[sources[i][0]].model +
+            throw InputError("warm_start = \"nested\": models " + cells[i].point.model + " and " + cells[sources[i][0]].point.model +
                              " declare that each contains the other (SynergyModel::embed)");
     }
   }
@@ -300,12 +302,12 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
     std::vector<std::string> needs, source_models;
     for (const std::size_t j : sources[i]) {
       needs.push_back(cells[j].run_id);
-      source_models.push_back(cells[j].model);
+      source_models.push_back(cells[j].point.model);
     }
     auto run = [&study, &cell, needs, source_models](search::Engine& engine, const FinishedRuns& finished) {
       std::vector<WarmStartPoint> warm;
       if (!needs.empty()) {
-        const auto larger = make_synergy_model(cell.model);
+        const auto larger = make_synergy_model(cell.point.model);
         const int n = cell.group->chain->num_dofs();
         for (std::size_t k = 0; k < needs.size(); ++k) {
           const auto it = finished.find(needs[k]);
@@ -316,7 +318,7 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
       }
       return run_cell(engine, study, cell, warm);
     };
-    jobs.push_back({cell.run_id, phase[i], job_cost(static_cast<double>(cell.settings.budget), mean_frames(*cell.group), cell.ik),
+    jobs.push_back({cell.run_id, phase[i], job_cost(static_cast<double>(cell.settings.budget), mean_frames(*cell.group), cell.point.ik),
                     static_cast<double>(cell.settings.budget), std::move(needs), std::move(run)});
   }
   return jobs;

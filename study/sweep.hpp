@@ -25,18 +25,16 @@
 
 namespace synergy::study {
 
-/// One cell of the sweep.
+/// One cell of the sweep: a training group and a point of the axes (study/axes.hpp).
 struct SweepCell {
-  std::string run_id;
+  std::string run_id;  ///< "GROUP." + point.id()
   io::CellCoordinates coordinates;
   const TrainingGroup* group = nullptr;
-  std::string model, ik, searcher;
-  std::uint64_t seed_axis = 0;  ///< the value on the seeds axis
-  double speed_weight = 0.0;    ///< the value on the speed_weights axis (s)
+  SweepPoint point;
   search::SearchSettings settings;
 };
 
-/// Every cell of the study, in a fixed order (groups, then models, optimisers, searchers, seeds).
+/// Every cell of the study, in a fixed order (groups, then the axes' points, sweep_points).
 std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<TrainingGroup>& groups);
 
 /// A searcher configured from the study's [searcher] options (unknown option names are errors).
@@ -53,7 +51,10 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
 /// The mean of a record's synthesis distances (metres): what replay recomputes for the run.
 double syntheses_mean_distance(const io::RunRecord& record);
 
-/// The fitting problem of `group` under the study's optimiser and controller options.
+/// The fitting problem of `group` at `point`: its model, optimiser, speed weight and the [ik] and
+/// [controller] options as the point's axes leave them.
+search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group, const SweepPoint& point);
+/// The same at the study's own [ik] and [controller] options.
 search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGroup& group,
                                      const std::string& model, const std::string& ik, double speed_weight = 0.0);
 
@@ -74,7 +75,8 @@ io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const S
                        const std::vector<WarmStartPoint>& warm = {});
 
 /// Nested warm starts: for cell i, `sources[i]` the indices of the cells whose models its model contains
-/// (model_contains) on the same training group, optimiser, searcher, speed weight and seed, the richest first
+/// (model_contains) on the same training group and the same values on every axis that splits
+/// warm-start groups (SweepPoint::nesting_key: optimiser, searcher, speed weight, seed, …), the richest first
 /// (deepest in the nesting), and `depth[i]` its depth in the nesting (0: no source; its job's
 /// phase). Empty lists when the study's warm_start is none. Throws InputError when models declare a cycle.
 struct NestedSources {

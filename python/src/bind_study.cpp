@@ -245,26 +245,33 @@ class Archive {
   std::vector<std::string> run_ids() const { return reader_->run_ids(); }
   std::vector<std::string> motion_ids() const { return reader_->motion_ids(); }
   py::dict summaries() const {
-    std::vector<std::string> id, model, ik, searcher, training_set, role, status, stop, message, warm;
-    std::vector<std::uint64_t> seed;
-    std::vector<double> dist, seconds, weight;
+    std::vector<std::string> id, training_set, role, status, stop, message, warm;
+    std::vector<double> dist, seconds;
     std::vector<std::int64_t> evaluations;
+    const auto& axes = study::sweep_axes();
+    std::vector<py::list> axis_columns(axes.size());  // one column per sweep axis, typed by its kind
     for (const std::string& r : reader_->run_ids()) {
       const io::RunSummary s = reader_->summary(r);
-      id.push_back(s.run_id), model.push_back(s.cell.model), ik.push_back(s.cell.ik);
-      searcher.push_back(s.cell.searcher), training_set.push_back(s.cell.training_set);
+      id.push_back(s.run_id), training_set.push_back(s.cell.training_set);
       role.emplace_back(io::run_role_name(s.cell.role)), status.emplace_back(io::run_status_name(s.status));
-      stop.push_back(s.stop_reason), message.push_back(s.message), seed.push_back(s.cell.seed);
+      stop.push_back(s.stop_reason), message.push_back(s.message);
       dist.push_back(s.best_distance), seconds.push_back(s.wall_time_s), evaluations.push_back(s.evaluations);
       warm.push_back(s.warm_start);
-      weight.push_back(s.speed_weight);
+      for (size_t a = 0; a < axes.size(); ++a) {
+        const std::string v = study::archived_value(axes[a], s);
+        switch (axes[a].kind) {
+          case study::AxisKind::Names: axis_columns[a].append(v); break;
+          case study::AxisKind::Integers: axis_columns[a].append(py::int_(py::str(v))); break;
+          case study::AxisKind::Reals: axis_columns[a].append(std::stod(v)); break;
+        }
+      }
     }
     py::dict d;
-    d["run_id"] = id, d["model"] = model, d["ik"] = ik, d["searcher"] = searcher, d["seed"] = seed;
+    d["run_id"] = id;
+    for (size_t a = 0; a < axes.size(); ++a) d[py::str(axes[a].attribute)] = axis_columns[a];
     d["training_set"] = training_set, d["role"] = role, d["status"] = status, d["distance"] = dist;
     d["evaluations"] = evaluations, d["seconds"] = seconds, d["stop_reason"] = stop, d["message"] = message;
     d["warm_start"] = warm;
-    d["speed_weight"] = weight;
     return d;
   }
   py::dict run(const std::string& id) const { return run_dict(reader_->run(id)); }

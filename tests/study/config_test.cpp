@@ -109,7 +109,11 @@ TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
   expect_error(base + "[fit]\ngrouping = \"day\"\n", "bad.toml:9: fit.grouping: 'day' is not one of motion, subject, target, all");
   expect_error(base + "[sweep]\nmodels = [\"SA\", \"SZ\"]\n", "bad.toml:9: sweep.models: unknown synergy model 'SZ'");
   expect_error(base + "[sweep]\nik = [\"JT\", \"XX\"]\n", "bad.toml:9: sweep.ik: unknown IK optimiser 'XX'");
-  expect_error(base + "[sweep]\nmodels = []\n", "an axis is empty");
+  expect_error(base + "[sweep]\nmodels = []\n", "bad.toml:9: sweep.models: empty");
+  expect_error(base + "[sweep]\nmodels = [\"SA\", \"SA\"]\n", "bad.toml:9: sweep.models: SA is listed twice");
+  expect_error(base + "[sweep]\nseeds = [1, -2]\n", "bad.toml:9: sweep.seeds: -2 is outside [0, 9223372036854775807]");
+  expect_error(base + "[sweep]\nseeds = [\"a\"]\n", "bad.toml:9: sweep.seeds: expected an integer or an array of integers");
+  expect_error(base + "[sweep]\nmodels = \"SA\"\nmodel = \"SB\"\n", "bad.toml:10: sweep.model: unknown key");
   expect_error(base + "[ik]\njt_gain = -1\n", "bad.toml:9: ik.jt_gain: -1: must be > 0");
   expect_error(base + "[controller]\nrate_hz = 120\n", "bad.toml:9: controller.rate_hz: cannot be set in a study file");
   expect_error(base + "[searcher.anneal]\ninitial_stepp = 0.2\n",

@@ -1,16 +1,18 @@
 // Extending synergy from the user's own code (docs/extending.md): a synergy model and a searcher
-// with options, registered here and nowhere in the library, named by a study file, run through
-// the sweep, stored in the archive and replayed.
+// with options, and a sweep axis, registered here and nowhere in the library, named by a study
+// file, run through the sweep, stored in the archive and replayed or reported.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/replay.hpp>
+#include <synergy/study/report.hpp>
 #include <synergy/study/sweep.hpp>
 #include "tests/test_support.hpp"
 
@@ -122,6 +124,109 @@ TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
         << e.what();
   }
   fs::remove_all(dir);
+}
+
+
+/// A sweep axis the library does not have: a factor on the study's JT gain λ ([ik] jt_gain).
+SweepAxis jt_gain_scale_axis() {
+  SweepAxis a;
+  a.key = "jt_gain_scales";
+  a.attribute = "jt_gain_scale";
+  a.help = "factors on the [ik] JT gain";
+  a.kind = AxisKind::Reals;
+  a.lo = 0.1;
+  a.hi = 10;
+  a.defaults = {"1"};
+  a.id_prefix = "g";
+  a.apply = [](const AxisValue& v, SweepPoint& p) { p.ik_options.jt_gain *= v.real; };
+  return a;
+}
+
+/// Removes the axis again, so the binary's other tests see the built-in axes only.
+struct AxisGuard {
+  explicit AxisGuard(SweepAxis a) : key(a.key) { register_sweep_axis(std::move(a)); }
+  ~AxisGuard() { unregister_sweep_axis(key); }
+  std::string key;
+};
+
+TEST(Extension, AUserSweepAxisNamesItsRunsSplitsWarmStartsAndReachesTheArchiveAndReport) {
+  const size_t builtin = sweep_axes().size();
+  {
+    AxisGuard guard(jt_gain_scale_axis());
+    ASSERT_EQ(sweep_axes().size(), builtin + 1);
+    EXPECT_EQ(sweep_axes().back().key, "seeds");  // a registered axis goes before the seeds
+    EXPECT_THROW(register_sweep_axis(jt_gain_scale_axis()), InputError);  // the key is taken
+    SweepAxis reserved = jt_gain_scale_axis();
+    reserved.key = "other";
+    reserved.attribute = "target";  // a cell attribute the archive already uses
+    EXPECT_THROW(register_sweep_axis(reserved), InputError);
+    EXPECT_THROW(unregister_sweep_axis("models"), InputError);
+
+    const fs::path dir = fs::path(::testing::TempDir()) / ("extension_axis_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    prep::SyntheticReachingOptions o;
+    o.subjects = 1;
+    {
+      std::ofstream out(dir / "reaching.csv");
+      prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
+    }
+    const std::string head = "[study]\nname = \"axis\"\noutput = \"axis.h5\"\n[[sources]]\n"
+                             "format = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1]\n"
+                             "[fit]\nbudget = 60\nwarm_start = \"nested\"\n";
+    std::ofstream(dir / "axis.toml") << head << "[sweep]\nmodels = [\"SA\", \"SB\"]\njt_gain_scales = [1, 2.5]\n";
+    std::ofstream(dir / "bad.toml") << head << "[sweep]\njt_gain_scales = [1, 0]\n";
+    try {
+      read_study((dir / "bad.toml").string());
+      ADD_FAILURE() << "a scale outside the axis's range was accepted";
+    } catch (const io::IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.toml:12: sweep.jt_gain_scales: 0 is outside [0.1, 10]"),
+                std::string::npos)
+          << e.what();
+    }
+    const StudyConfig study = read_study((dir / "axis.toml").string());
+    ASSERT_EQ(study.axis_values.at("jt_gain_scales").size(), 2u);
+    // The resolved configuration keeps the axis and reads back to the same points.
+    EXPECT_NE(study.resolved_toml().find("jt_gain_scales = [1, 2.5]"), std::string::npos) << study.resolved_toml();
+    std::vector<std::string> ids, again;
+    for (const SweepPoint& p : sweep_points(study)) ids.push_back(p.id());
+    for (const SweepPoint& p : sweep_points(parse_study(study.resolved_toml(), "again.toml"))) again.push_back(p.id());
+    EXPECT_EQ(ids, again);
+    // At its default the axis leaves run ids as they were; other values name themselves.
+    EXPECT_EQ(ids, (std::vector<std::string>{"SA.JT.anneal_adaptive.s1", "SA.JT.anneal_adaptive.g2.5.s1",
+                                             "SB.JT.anneal_adaptive.s1", "SB.JT.anneal_adaptive.g2.5.s1"}));
+
+    const auto groups = resolve_training_groups(study);
+    const StudyPlan plan = plan_study(study, groups);
+    ASSERT_EQ(plan.cells.size(), 4u);
+    for (size_t i = 0; i < plan.cells.size(); ++i) {
+      const SweepCell& c = plan.cells[i];
+      EXPECT_DOUBLE_EQ(c.point.ik_options.jt_gain, study.ik.jt_gain * (i % 2 ? 2.5 : 1.0)) << c.run_id;
+      // SB starts from the SA fit of its own scale only: the axis splits warm-start groups.
+      if (c.point.model == "SB") {
+        ASSERT_EQ(plan.jobs[i].needs.size(), 1u) << c.run_id;
+        EXPECT_EQ(plan.jobs[i].needs[0], plan.cells[i - 2].run_id);
+      }
+    }
+    run_study(study, plan, {});
+    const io::ArchiveReader reader(study.output);
+    ASSERT_EQ(reader.run_ids().size(), 4u);
+    std::vector<io::RunSummary> summaries;
+    for (const SweepCell& c : plan.cells) {
+      const io::RunRecord run = reader.run(c.run_id);
+      EXPECT_EQ(run.status, io::RunStatus::Ok) << run.message;
+      EXPECT_EQ(run.cell.extra.at("jt_gain_scale"), c.point.values[sweep_axes().size() - 2].text) << c.run_id;
+      EXPECT_DOUBLE_EQ(run.ik_options.jt_gain, c.point.ik_options.jt_gain);  // what the fit used
+      EXPECT_TRUE(replay_run(run).bit_identical) << c.run_id;
+      summaries.push_back(reader.summary(c.run_id));
+    }
+    // The report keeps the scales apart: each (model, scale) is its own row.
+    std::set<std::string> labels;
+    for (const DistanceStats& d : build_report(summaries).cells) labels.insert(d.model);
+    EXPECT_EQ(labels, (std::set<std::string>{"SA", "SA+g2.5", "SB", "SB+g2.5"}));
+    fs::remove_all(dir);
+  }
+  EXPECT_EQ(sweep_axes().size(), builtin);
 }
 
 }  // namespace

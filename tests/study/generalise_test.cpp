@@ -241,9 +241,7 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
   TransferJob self;
   self.run_id = "self";
   self.test = own.group;
-  self.model = own.model;
-  self.ik = own.ik;
-  self.searcher = own.searcher;
+  self.point = own.point;
   self.source_run = own.run_id;
   const io::RunRecord back = run_transfer(s, self, fit.best_parameters);
   ASSERT_EQ(back.status, io::RunStatus::Ok) << back.message;

@@ -60,7 +60,7 @@ TEST_F(Nesting, NoLargerModelEndsWorseThanAModelItContainsOnRealMotionsWithAnySe
   ASSERT_EQ(groups.size(), 2u);
   const StudyPlan plan = plan_study(s, groups);
   std::map<std::string, int> phase_of_model;
-  for (size_t i = 0; i < plan.jobs.size(); ++i) phase_of_model[plan.cells[i].model] = plan.jobs[i].phase;
+  for (size_t i = 0; i < plan.jobs.size(); ++i) phase_of_model[plan.cells[i].point.model] = plan.jobs[i].phase;
   EXPECT_EQ(phase_of_model["SA"], 0);
   EXPECT_EQ(phase_of_model["MA-phiB"], 0);
   EXPECT_EQ(phase_of_model["SB"], 1);
