@@ -11,6 +11,7 @@ synergy_library(io
     bvh_writer.cpp
     bvh_rig.cpp
     load_motion.cpp
+    capture_format.cpp
     motion_csv.cpp
     hugmp.cpp
     synthetic_csv.cpp

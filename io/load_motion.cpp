@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <utility>
 
+#include <synergy/io/capture_format.hpp>
 #include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
@@ -45,64 +47,66 @@ std::string find_skeleton_for_amc(const std::string& amc_path) {
   throw IoError(where(amc_path, 0, "no ASF skeleton found beside it or in ../asf/: give it with --skeleton FILE.asf"));
 }
 
-std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOptions& o) {
-  const std::string ext = file_extension(path);
-  LoadedCapture out;
-  if (ext == ".bvh") {
-    out.format = "BVH";
-    out.skeleton_path = path;
-    out.capture = read_bvh(path, o.bvh);
-  } else if (ext == ".amc") {
-    out.format = "ASF/AMC";
-    out.skeleton_path = o.skeleton.empty() ? find_skeleton_for_amc(path) : o.skeleton;
-    const AsfSkeleton asf = read_asf(out.skeleton_path, o.asf);
-    out.capture = read_amc(path, asf, o.amc);
-  } else {
-    return std::nullopt;
+namespace {
+
+/// The formats whose extensions include `ext`, in name order.
+std::vector<std::pair<std::string, CaptureFormat>> formats_of(const std::string& ext) {
+  std::vector<std::pair<std::string, CaptureFormat>> out;
+  for (const std::string& name : capture_format_names()) {
+    CaptureFormat f = capture_format(name);
+    if (std::find(f.extensions.begin(), f.extensions.end(), ext) != f.extensions.end())
+      out.emplace_back(name, std::move(f));
   }
-  if (out.capture.motion.frames() < 1) throw IoError(where(path, 0, "no frames"));
-  out.arm = find_arm(out.capture.skeleton, o.arm);
   return out;
 }
 
-std::vector<std::string> motion_formats() { return {"bvh", "amc", "hugmp", "synthetic", "csv"}; }
+}  // namespace
+
+std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOptions& o) {
+  for (const auto& [name, format] : formats_of(file_extension(path)))
+    if (format.capture) return format.capture(path, o);
+  return std::nullopt;
+}
+
+std::vector<std::string> motion_formats() { return capture_format_names(); }
 
 std::string motion_file_format(const std::string& path) {
   const std::string ext = file_extension(path);
-  if (ext != ".bvh" && ext != ".amc" && ext != ".csv")
-    throw IoError(where(path, 0, "unknown motion file type '" + ext + "' (expected .bvh, .amc or .csv)"));
+  const auto candidates = formats_of(ext);
+  if (candidates.empty()) {
+    std::vector<std::string> known;
+    for (const std::string& name : capture_format_names())
+      for (const std::string& e : capture_format(name).extensions)
+        if (std::find(known.begin(), known.end(), e) == known.end()) known.push_back(e);
+    std::sort(known.begin(), known.end());
+    std::string list;
+    for (size_t i = 0; i < known.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == known.size() ? " or " : ", ") + known[i];
+    throw IoError(where(path, 0, "unknown motion file type '" + ext + "' (expected " + list + ")"));
+  }
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw IoError(where(path, 0, "not found (or not a file)"));
-  if (ext == ".bvh") return "bvh";
-  if (ext == ".amc") return "amc";
-  if (ext == ".csv") {
-    const std::string head = read_text_file(path).substr(0, 4096);
-    if (looks_like_hugmp_csv(head)) return "hugmp";
-    if (looks_like_synthetic_reaching(head)) return "synthetic";
-    if (head.rfind("frame,time_s", 0) == 0) return "csv";
+  // A format that sniffs claims the files it recognises; one that does not, the rest.
+  std::string head, fallback, tried;
+  bool read = false;
+  for (const auto& [name, format] : candidates) {
+    if (!format.sniff) {
+      if (fallback.empty()) fallback = name;
+      continue;
+    }
+    if (!read) {
+      head = read_text_file(path).substr(0, 4096);
+      read = true;
+    }
+    if (format.sniff(head)) return name;
+    tried += (tried.empty() ? "" : "; ") + name + " (" + format.summary + ")";
   }
-  throw IoError(where(path, 1, "CSV is neither a synergy motion CSV, HuG-MP joint angles nor a synthetic reaching set"));
+  if (!fallback.empty()) return fallback;
+  throw IoError(where(path, 1, "not a file of any format read from " + ext + " files: " + tried));
 }
 
 std::vector<Motion> load_any_motion(const std::string& path, const LoadOptions& options) {
-  const std::string format = motion_file_format(path);
-  if (format == "bvh" || format == "amc") {
-    const auto c = load_capture(path, options);
-    Motion m = extract_arm(c->capture, c->arm);
-    m.tags["format"] = c->format;
-    if (c->format == "ASF/AMC") m.tags["asf"] = c->skeleton_path;
-    return {std::move(m)};
-  }
-  // Extension point: one branch per further format.
-  if (format == "hugmp") return read_hugmp_file(path, options.hugmp);
-  if (format == "synthetic") {
-    std::vector<Motion> out;
-    for (SegmentedMotion& t : read_synthetic_reaching_csv(path)) out.push_back(std::move(t.motion));
-    return out;
-  }
-  Motion m = read_motion_csv(path);
-  if (m.name.empty()) m.name = fs::path(path).stem().string();
-  return {std::move(m)};
+  return capture_format(motion_file_format(path)).read(path, options);
 }
 
 }  // namespace synergy::io

@@ -1,7 +1,8 @@
-// One entry point that loads any supported motion file as arm Motions in the trunk frame, chosen
-// by file extension: .bvh (BVH), .amc (Acclaim, with its ASF given or found beside it). The CLI's
-// inspect and convert go through here, so a new format is one branch in load_any_motion (see the
-// "Extension point" comments in load_motion.cpp) plus, if it needs any, a field in LoadOptions.
+// One entry point that loads any motion file as arm Motions in the trunk frame, in whichever
+// registered capture format (io/capture_format.hpp) recognises it: by its extension and, where
+// several formats share one (.csv), its first lines. The CLI's inspect, convert and fit go through
+// here, and study sources through the same registrations, so a new format is its reader plus one
+// register_capture_format call (docs/extending.md).
 #pragma once
 
 #include <optional>
@@ -25,7 +26,6 @@ struct LoadOptions {
   AmcOptions amc;
   /// ASF skeleton of an AMC file; empty = find_skeleton_for_amc.
   std::string skeleton;
-  // Extension point: options of further formats go below.
   HugmpOptions hugmp;  ///< HuG-MP joint-angle CSV (io/hugmp.hpp): arm lengths, motions table
 };
 
@@ -45,21 +45,23 @@ struct LoadedCapture {
   ArmMapping arm;
 };
 
-/// Loads a .bvh or .amc file with its skeleton and finds the arm; nullopt for a file type that is
-/// not skeleton-based. Throws IoError for unreadable or malformed input.
+/// Loads a skeleton-based file (.bvh, .amc: a format with CaptureFormat::capture) with its skeleton
+/// and finds the arm; nullopt for a file type that is not skeleton-based. Throws IoError for
+/// unreadable or malformed input.
 std::optional<LoadedCapture> load_capture(const std::string& path, const LoadOptions& options = {});
 
-/// The format of a motion file, from its extension and, for .csv, its first line: "bvh", "amc",
-/// "hugmp" (HuG-MP joint angles), "synthetic" (the bundled synthetic set) or "csv" (synergy's own
-/// motion CSV, io/motion_csv.hpp). Throws IoError naming the file when it is missing or none fits.
-/// The one dispatch of formats: a new format is a reader plus a branch here and in load_any_motion.
+/// The registered format of a motion file, from its extension and, where several formats share
+/// it, their sniffs of its first 4096 characters: "bvh", "amc", "hugmp" (HuG-MP joint angles),
+/// "synthetic" (the bundled synthetic set), "csv" (synergy's own motion CSV, io/motion_csv.hpp) or
+/// a user's. Throws IoError naming the file when it is missing or no format fits.
 std::string motion_file_format(const std::string& path);
 
-/// The format names motion_file_format returns (and study files accept as a source's format).
+/// The registered format names (capture_format_names(): what study files accept as a format).
 std::vector<std::string> motion_formats();
 
-/// Every arm motion the file holds (one for BVH and AMC; many for a dataset file). Throws IoError
-/// naming the file for an unknown type or malformed content.
+/// Every arm motion the file holds (one for BVH and AMC; many for a dataset file), read by its
+/// format's CaptureFormat::read. Throws IoError naming the file for an unknown type or malformed
+/// content.
 std::vector<Motion> load_any_motion(const std::string& path, const LoadOptions& options = {});
 
 }  // namespace synergy::io
