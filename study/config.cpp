@@ -10,7 +10,7 @@
 
 #include <synergy/core/errors.hpp>
 #include <synergy/core/validation.hpp>
-#include <synergy/io/load_motion.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/search/searcher.hpp>
 
@@ -213,11 +213,42 @@ void parse_options(Table t, T& o) {
   if (const std::string e = o.validate(); !e.empty()) t.fail_here(t.qualified(e));
 }
 
+/// Refuses a selection key the source's format does not take (io::CaptureFormat::selection_keys)
+/// when it selects anything: a recorded study (resolved_toml) writes every key at its default.
+void check_selection_keys(Table& t, const MotionSource& s, const std::vector<std::string>& formats) {
+  struct Key {
+    const char* name;
+    bool set;
+    const char* does;
+  };
+  const Key keys[] = {{"tasks", !s.select.tasks.empty(), "select by task"},
+                      {"repetitions", !s.select.repetitions.empty(), "select by repetition"},
+                      {"motion_ids", !s.select.motion_ids.empty(), "select by motion id"},
+                      {"kinds", !s.select.kinds.empty(), "select by kind"},
+                      {"targets", !s.select.targets.empty(), "select by target"},
+                      {"pair_with_return", s.select.pair_with_return, "pair reaches with returns"},
+                      {"segment", s.select.segment != "all", "segment by hand speed"}};
+  const auto takes = [](const io::CaptureFormat& f, const std::string& key) {
+    return std::find(f.selection_keys.begin(), f.selection_keys.end(), key) != f.selection_keys.end();
+  };
+  const io::CaptureFormat format = io::capture_format(s.format);
+  for (const Key& k : keys) {
+    if (!k.set || takes(format, k.name)) continue;
+    std::string takers, own = "subjects";
+    for (const std::string& f : formats)
+      if (takes(io::capture_format(f), k.name)) takers += (takers.empty() ? "" : ", ") + f;
+    for (const std::string& key : format.selection_keys) own += ", " + key;
+    t.fail(*t.get(k.name), k.name,
+           (takers.empty() ? std::string("no format's sources ") : "only " + takers + " sources ") + k.does + " (a " +
+               s.format + " source selects by " + own + ", limit)");
+  }
+}
+
 MotionSource parse_source(Table t, const std::string& data_root) {
   MotionSource s;
   s.line = static_cast<long>(t.raw().source().begin.line);
   const auto format = t.string("format");
-  const std::vector<std::string> formats = io::motion_formats();
+  const std::vector<std::string> formats = io::capture_format_names();
   std::string known;
   for (const std::string& f : formats) known += (known.empty() ? "" : ", ") + f;
   if (!format) t.fail_here(t.qualified("format") + ": missing (" + known + ")");
@@ -244,8 +275,7 @@ MotionSource parse_source(Table t, const std::string& data_root) {
     s.select.segment = *v;
   }
   if (auto v = t.integer("limit", 0, 1'000'000)) s.select.limit = static_cast<int>(*v);
-  if (s.select.pair_with_return && s.format != "hugmp")
-    t.fail(*t.get("pair_with_return"), "pair_with_return", "only hugmp sources pair reaches with returns");
+  check_selection_keys(t, s, formats);
   t.finish();
   return s;
 }

@@ -18,27 +18,18 @@
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/motion.hpp>
 #include <synergy/core/options.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/prep/retarget.hpp>
 #include <synergy/search/objective.hpp>
 
 namespace synergy::study {
 
-/// Which motions of a source to keep; empty lists match everything.
-struct MotionSelection {
-  std::vector<std::string> subjects;   ///< "S01", "P02", "bd", …
-  std::vector<int> tasks;              ///< HuG-MP task numbers
-  std::vector<int> repetitions;        ///< HuG-MP repetition rows (1-based)
-  std::vector<int> motion_ids;         ///< HuG-MP motion ids (of the reach when pairing)
-  std::vector<std::string> kinds;      ///< "reach", "return", …
-  std::vector<std::string> targets;    ///< end posture / target codes ("1".."12", "R")
-  bool pair_with_return = false;       ///< HuG-MP: each reach with the return after it, task [target, rest]
-  std::string segment = "all";         ///< speed-segmented sources: "all", "reach" (first reach only)
-  int limit = 0;                       ///< keep the first N after selection (0 = all)
-};
+/// Which motions of a source to keep (io/capture_format.hpp: which keys each format takes).
+using MotionSelection = io::MotionSelection;
 
 /// One [[sources]] entry.
 struct MotionSource {
-  std::string format;    ///< "hugmp", "synthetic", "amc", "bvh", "csv" (synergy's motion CSV)
+  std::string format;    ///< a registered capture format (io/capture_format.hpp): "hugmp", "bvh", …
   std::string path;      ///< resolved path (file or folder)
   std::string skeleton;  ///< ASF for AMC files (empty: found beside them)
   bool right_arm = true;

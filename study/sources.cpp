@@ -6,12 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <set>
 
-#include <synergy/io/hugmp.hpp>
-#include <synergy/io/load_motion.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/io/run_record.hpp>
-#include <synergy/io/synthetic_csv.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/prep/segmentation.hpp>
 
@@ -24,7 +23,6 @@ namespace {
 bool in(const std::vector<std::string>& list, const std::string& v) {
   return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
 }
-bool in(const std::vector<int>& list, int v) { return list.empty() || std::find(list.begin(), list.end(), v) != list.end(); }
 
 std::string tag(const Motion& m, const std::string& key) {
   const auto it = m.tags.find(key);
@@ -41,100 +39,55 @@ struct Loaded {
   throw io::IoError(io::where(study.file, s.line, "source '" + s.path + "': " + what));
 }
 
-std::vector<Loaded> load_hugmp(const StudyConfig& study, const MotionSource& s) {
-  std::vector<Motion> all;
-  if (fs::is_directory(s.path)) all = io::read_hugmp_dir(s.path);
-  else all = io::read_hugmp_csv(s.path);
+/// A source in a registered format (io/capture_format.hpp): its motions, selected, each with
+/// the task its format records or, failing that, the one its tags or hand speed give.
+std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s) {
+  io::SourceRequest request;
+  request.path = s.path;
+  request.options.skeleton = s.skeleton;
+  request.options.arm.side = s.right_arm ? io::Side::Right : io::Side::Left;
+  request.select = s.select;
+  const io::CaptureFormat format = io::capture_format(s.format);
+  std::vector<io::SourceMotion> motions;
+  try {
+    motions = io::load_source_motions(s.format, request);
+  } catch (const InputError& e) {
+    source_fail(study, s, e.what());  // a malformed tag, say; a reader's IoError names its file
+  }
   std::vector<Loaded> out;
-  for (const Motion& m : all) {
-    const std::string subject = tag(m, "subject");
-    int task = 0, rep = 0, id = 0;
-    try {
-      task = io::hugmp_int_tag(m, "task");
-      rep = io::hugmp_int_tag(m, "repetition");
-      id = io::hugmp_int_tag(m, "motion_id");
-    } catch (const InputError& e) {
-      source_fail(study, s, e.what());
-    }
-    const std::string kind = tag(m, "kind"), to = tag(m, "to");
-    if (!in(s.select.subjects, subject) || !in(s.select.tasks, task) || !in(s.select.repetitions, rep) ||
-        !in(s.select.motion_ids, id) || !in(s.select.kinds, kind) || !in(s.select.targets, to))
+  for (io::SourceMotion& sm : motions) {
+    if (!in(s.select.subjects, sm.subject)) continue;
+    if (sm.task) {
+      out.push_back({SegmentedMotion{std::move(sm.motion), std::move(*sm.task)}, sm.subject,
+                     sm.target.empty() ? "all" : sm.target});
       continue;
-    if (s.select.pair_with_return) {
-      if (kind != "reach") continue;
-      try {
-        Loaded l{io::hugmp_reach_and_return(all, subject, task, rep, id), subject, to};
-        out.push_back(std::move(l));
-      } catch (const InputError& e) {
-        continue;  // a reach whose return was not kept (e.g. a partial repetition)
-      }
-    } else {
-      out.push_back({SegmentedMotion{m, prep::extract_task(m)}, subject, to});
     }
-  }
-  return out;
-}
-
-std::vector<Loaded> load_synthetic(const StudyConfig& study, const MotionSource& s) {
-  (void)study;
-  std::vector<Loaded> out;
-  for (SegmentedMotion& sm : io::read_synthetic_reaching_csv(s.path)) {
-    const std::string subject = tag(sm.motion, "subject"), target = tag(sm.motion, "target");
-    if (!in(s.select.subjects, subject) || !in(s.select.targets, target)) continue;
-    out.push_back({std::move(sm), subject, target});
-  }
-  return out;
-}
-
-std::vector<Loaded> load_capture_files(const StudyConfig& study, const MotionSource& s) {
-  std::vector<std::string> files;
-  const std::string ext = "." + s.format;  // .amc, .bvh or .csv
-  if (fs::is_directory(s.path)) {
-    for (const auto& e : fs::directory_iterator(s.path))
-      if (e.is_regular_file() && io::file_extension(e.path().string()) == ext) files.push_back(e.path().string());
-    std::sort(files.begin(), files.end());
-  } else {
-    files.push_back(s.path);
-  }
-  io::LoadOptions options;
-  options.skeleton = s.skeleton;
-  options.arm.side = s.right_arm ? io::Side::Right : io::Side::Left;
-  std::vector<Loaded> out;
-  for (const std::string& f : files) {
-    for (Motion& m : io::load_any_motion(f, options)) {
-      std::string subject = tag(m, "subject");
-      if (subject.empty()) {
-        // HDM05 names: HDM_<actor>_<class>_<nnn>_<rate>.amc
-        const std::string stem = fs::path(f).stem().string();
-        const size_t a = stem.find('_'), b = a == std::string::npos ? a : stem.find('_', a + 1);
-        subject = (a != std::string::npos && b != std::string::npos) ? stem.substr(a + 1, b - a - 1) : stem;
-      }
-      if (!in(s.select.subjects, subject)) continue;
-      if (m.name.empty()) m.name = fs::path(f).stem().string();
+    Motion& m = sm.motion;
+    if (s.select.segment == "reach") {
+      // Segment on the hand in the capture's world frame (as SOURCES.md's ranges were found):
+      // the trunk-frame arm hides the hand's travel when the subject steps toward the shelf.
+      const std::optional<io::LoadedCapture> capture =
+          format.capture ? std::optional(format.capture(sm.file, request.options)) : std::nullopt;
+      const auto segments = capture ? prep::segment_by_speed(prep::world_hand_motion(capture->capture, capture->arm))
+                                    : prep::segment_by_speed(m);
+      const auto it = std::find_if(segments.begin(), segments.end(),
+                                   [](const prep::HandSegment& h) { return h.kind == prep::SegmentKind::Reach; });
+      if (it == segments.end()) continue;  // no reach in this clip
+      Motion reach = m.slice(it->first, it->last);
+      reach.name = m.name + "_reach";
+      Task task = task_of_single_segment(reach);
+      out.push_back({SegmentedMotion{std::move(reach), std::move(task)}, sm.subject,
+                     sm.target.empty() ? "reach" : sm.target});
+    } else {
       Task task;
-      if (s.select.segment == "reach") {
-        // Segment on the hand in the capture's world frame (as SOURCES.md's ranges were found):
-        // the trunk-frame arm hides the hand's travel when the subject steps toward the shelf.
-        const auto capture = io::load_capture(f, options);
-        const auto segments = capture ? prep::segment_by_speed(prep::world_hand_motion(capture->capture, capture->arm))
-                                      : prep::segment_by_speed(m);
-        const auto it = std::find_if(segments.begin(), segments.end(),
-                                     [](const prep::HandSegment& h) { return h.kind == prep::SegmentKind::Reach; });
-        if (it == segments.end()) continue;  // no reach in this clip
-        Motion reach = m.slice(it->first, it->last);
-        reach.name = m.name + "_reach";
-        task = task_of_single_segment(reach);
-        out.push_back({SegmentedMotion{std::move(reach), task}, subject, "reach"});
-      } else {
-        if (study.fixed_targets.empty()) {
-          task = prep::extract_task(m);
-          if (task.targets.empty()) {
-            if (s.format == "csv") source_fail(study, s, "motion '" + m.name + "': no reach found in its hand speed");
-            continue;
-          }
+      if (study.fixed_targets.empty()) {
+        task = prep::extract_task(m);
+        if (task.targets.empty()) {
+          if (format.require_reach) source_fail(study, s, "motion '" + m.name + "': no reach found in its hand speed");
+          continue;
         }
-        out.push_back({SegmentedMotion{std::move(m), task}, subject, "all"});
       }
+      out.push_back({SegmentedMotion{std::move(m), std::move(task)}, sm.subject, sm.target.empty() ? "all" : sm.target});
     }
   }
   return out;
@@ -235,9 +188,7 @@ std::vector<Loaded> load_selected(const StudyConfig& study, const MotionSource& 
     got = load_memory(study, s);
   } else {
     if (!fs::exists(s.path)) source_fail(study, s, "not found (set [data] root or --data-root)");
-    if (s.format == "hugmp") got = load_hugmp(study, s);
-    else if (s.format == "synthetic") got = load_synthetic(study, s);
-    else got = load_capture_files(study, s);
+    got = load_format(study, s);
   }
   if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
   if (got.empty()) source_fail(study, s, "the selection matches no motion");

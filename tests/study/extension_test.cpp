@@ -1,13 +1,17 @@
 // Extending synergy from the user's own code (docs/extending.md): a synergy model and a searcher
-// with options, registered here and nowhere in the library, named by a study file, run through
-// the sweep, stored in the archive and replayed.
+// with options, and a capture format, registered here and nowhere in the library, named by a study
+// file, run through the sweep, stored in the archive and replayed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <synergy/core/synergy_model.hpp>
+#include <synergy/io/capture_format.hpp>
+#include <synergy/io/text_file.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/replay.hpp>
@@ -120,6 +124,125 @@ TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
     EXPECT_NE(std::string(e.what()).find("bad.toml:6: searcher.user_grid.grid: 1: must be in [2, 1000]"),
               std::string::npos)
         << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+
+/// A capture format the library does not have: "userpts", a first line "userpts SUBJECT RATE_HZ
+/// SWITCH" (the frame where the return begins: its own segmentation, kept as the switch_frames tag
+/// that prep's extract_task reads), then per frame the shoulder, elbow and hand positions in metres
+/// (trunk frame), 9 numbers.
+std::vector<Motion> read_userpts(const std::string& path, const io::LoadOptions&) {
+  std::istringstream in(io::read_text_file(path));
+  std::string line, magic;
+  Motion m;
+  std::getline(in, line);
+  std::istringstream head(line);
+  int switch_frame = 0;
+  if (!(head >> magic >> m.tags["subject"] >> m.rate_hz >> switch_frame) || magic != "userpts" || !(m.rate_hz > 0))
+    throw io::IoError(io::where(path, 1, "expected 'userpts SUBJECT RATE_HZ SWITCH'"));
+  m.tags["switch_frames"] = std::to_string(switch_frame);
+  std::vector<Eigen::Vector3d> points;
+  for (long n = 2; std::getline(in, line); ++n) {
+    std::istringstream row(line);
+    double v[9];
+    for (double& x : v)
+      if (!(row >> x)) throw io::IoError(io::where(path, n, "expected 9 numbers (shoulder, elbow, hand xyz)"));
+    for (int k = 0; k < 3; ++k) points.emplace_back(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+  }
+  m.resize(static_cast<int>(points.size() / 3), {Role::Shoulder, Role::Elbow, Role::EndEffector});
+  for (size_t i = 0; i < points.size(); ++i) m.positions.col(static_cast<Eigen::Index>(i)) = points[i];
+  m.name = fs::path(path).stem().string();
+  return {std::move(m)};
+}
+
+void write_userpts(const fs::path& path, const SegmentedMotion& trial) {
+  const Motion& m = trial.motion;
+  std::ofstream out(path);
+  out.precision(17);
+  out << "userpts " << m.tags.at("subject") << " " << m.rate_hz << " " << trial.task.targets.at(1).begin_frame << "\n";
+  for (int f = 0; f < m.frames(); ++f) {
+    for (const Role r : {Role::Shoulder, Role::Elbow, Role::EndEffector}) {
+      const Eigen::Vector3d x = m.point(f, m.role_index(r));
+      out << x.x() << " " << x.y() << " " << x.z() << " ";
+    }
+    out << "\n";
+  }
+}
+
+TEST(Extension, AUserCaptureFormatIsReadByLoadAnyMotionAndRunsThroughAStudy) {
+  io::CaptureFormat userpts;
+  userpts.summary = "shoulder, elbow and hand points per frame (a test's format)";
+  userpts.extensions = {".upts", ".csv"};
+  userpts.sniff = [](std::string_view head) { return head.rfind("userpts ", 0) == 0; };
+  userpts.read = read_userpts;
+  io::register_capture_format("userpts", userpts);
+  const fs::path dir = fs::path(::testing::TempDir()) / ("extension_format_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "takes");
+  prep::SyntheticReachingOptions o;
+  o.subjects = 1;
+  const std::vector<SegmentedMotion> trials = prep::generate_synthetic_reaching(o);
+  ASSERT_GE(trials.size(), 2u);
+  write_userpts(dir / "takes" / "a.upts", trials[0]);
+  write_userpts(dir / "takes" / "b.upts", trials[1]);
+  write_userpts(dir / "shared_extension.csv", trials[0]);
+
+  // load_any_motion: by the extension, and by the sniff among the formats of .csv files.
+  EXPECT_EQ(io::motion_file_format((dir / "takes" / "a.upts").string()), "userpts");
+  EXPECT_EQ(io::motion_file_format((dir / "shared_extension.csv").string()), "userpts");
+  const std::vector<Motion> got = io::load_any_motion((dir / "takes" / "a.upts").string());
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].frames(), trials[0].motion.frames());
+  EXPECT_EQ(got[0].tags.at("subject"), "P01");
+  const auto names = io::capture_format_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "userpts"), names.end());
+
+  // A study source of the format, a folder of its files, through the sweep.
+  std::ofstream(dir / "user.toml") << "[study]\nname = \"user\"\noutput = \"user.h5\"\n[[sources]]\n"
+                                      "format = \"userpts\"\npath = \"takes\"\n"
+                                      "[fit]\nbudget = 100\n[sweep]\nmodels = [\"SA\"]\n";
+  const StudyConfig study = read_study((dir / "user.toml").string());
+  const std::vector<TrainingGroup> groups = resolve_training_groups(study);
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].motions.at(0).subject, "P01");
+  EXPECT_EQ(groups[0].motions.at(0).task.targets.size(), 2u);  // reach and return, from the tags
+  run_sweep(study, groups, {});
+  const io::ArchiveReader reader(study.output);
+  ASSERT_EQ(reader.run_ids().size(), 2u);
+  for (const std::string& id : reader.run_ids()) EXPECT_EQ(reader.run(id).status, io::RunStatus::Ok) << id;
+  EXPECT_TRUE(reader.has_run("a.SA.JT.anneal_adaptive.s1"));
+
+  // Misuse: a selection key the format does not take, a malformed file, a bad registration.
+  std::ofstream(dir / "bad.toml") << "[study]\n[[sources]]\nformat = \"userpts\"\npath = \"takes\"\ntasks = [4]\n";
+  try {
+    read_study((dir / "bad.toml").string());
+    ADD_FAILURE() << "tasks accepted for a userpts source";
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.toml:5: sources.tasks: only hugmp sources select by task"),
+              std::string::npos)
+        << e.what();
+  }
+  std::ofstream(dir / "takes" / "broken.upts") << "userpts P01 100 50\n0 0 0 1 2\n";
+  try {
+    io::load_any_motion((dir / "takes" / "broken.upts").string());
+    ADD_FAILURE() << "broken.upts read";
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.upts:2: expected 9 numbers"), std::string::npos) << e.what();
+  }
+  io::CaptureFormat bad = userpts;
+  bad.extensions = {"upts"};
+  EXPECT_THROW(io::register_capture_format("nodot", bad), InputError);
+  bad.extensions = {".upts"};
+  bad.selection_keys = {"taskz"};
+  EXPECT_THROW(io::register_capture_format("badkey", bad), InputError);
+  EXPECT_TRUE(io::unregister_capture_format("userpts"));
+  try {
+    read_study((dir / "user.toml").string());
+    ADD_FAILURE() << "an unregistered format accepted";
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("sources.format: unknown format 'userpts'"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
 }
