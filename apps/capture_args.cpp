@@ -1,6 +1,7 @@
 #include "apps/capture_args.hpp"
 
 #include "apps/cli_common.hpp"
+#include <synergy/io/capture_format.hpp>
 
 namespace synergy::cli {
 
@@ -13,6 +14,12 @@ void CaptureArgs::add(CLI::App& app) {
   app.add_option("--trunk-joint", trunk, "Joint that carries the trunk frame (default: the arm's parent joint)");
   app.add_option("--bvh-unit", bvh_metres_per_unit, "BVH length unit in metres per file unit (default: detected)")
       ->check(CLI::NonNegativeNumber);
+}
+
+std::string capture_formats_help() {
+  std::string list;
+  for (const std::string& name : io::capture_format_names()) list += (list.empty() ? "" : ", ") + name;
+  return "a motion file in any registered capture format (" + list + "; synergy options lists them)";
 }
 
 io::LoadOptions CaptureArgs::options() const {

@@ -1,5 +1,6 @@
 // Options shared by the commands that read captured motion files (inspect, convert): the ASF of an
-// AMC, which arm, explicit joint names, and the BVH length unit, mapped onto io::LoadOptions.
+// AMC, which arm, explicit joint names, and the BVH length unit, mapped onto io::LoadOptions; and
+// the registered capture formats as their help text names them.
 #pragma once
 
 #include <string>
@@ -21,5 +22,8 @@ struct CaptureArgs {
   void add(CLI::App& app);
   io::LoadOptions options() const;
 };
+
+/// "a motion file in any registered format (amc: …; bvh: …; …)", for an argument's help.
+std::string capture_formats_help();
 
 }  // namespace synergy::cli

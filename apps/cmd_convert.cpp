@@ -1,4 +1,4 @@
-// synergy convert: a captured motion file (BVH, AMC) to the arm's joint positions in the trunk
+// synergy convert: a captured motion file (any capture format) to the arm's joint positions in the trunk
 // frame, written as BVH (io/bvh_writer.hpp) or CSV (io/motion_csv.hpp).
 #include <filesystem>
 #include <iostream>
@@ -39,8 +39,8 @@ void run(const ConvertArgs& a) {
 
 void add_convert_command(CLI::App& app) {
   auto args = std::make_shared<ConvertArgs>();
-  CLI::App* cmd = app.add_subcommand("convert", "Convert a BVH or AMC capture to the arm's joint positions (.bvh or .csv)");
-  cmd->add_option("in", args->in, "Input: .bvh or .amc")->required()->check(CLI::ExistingFile);
+  CLI::App* cmd = app.add_subcommand("convert", "Convert a captured motion (BVH, AMC, …) to the arm's joint positions (.bvh or .csv)");
+  cmd->add_option("in", args->in, "Input: " + capture_formats_help())->required()->check(CLI::ExistingFile);
   cmd->add_option("out", args->out, "Output: .bvh or .csv (trunk frame, metres)")->required();
   args->capture.add(*cmd);
   cmd->add_option("--out-unit", args->out_unit, "BVH output: metres per written unit (0.01 writes centimetres)")

@@ -13,6 +13,7 @@
 #include <numbers>
 #include <optional>
 
+#include "apps/capture_args.hpp"
 #include "apps/cli_common.hpp"
 #include "apps/json_output.hpp"
 #include <synergy/core/errors.hpp>
@@ -176,7 +177,7 @@ void add_fit_command(CLI::App& app) {
   a->chain.add(*cmd);
   a->ik.add(*cmd);
   cmd->add_option("--motion", a->motions,
-                  "Motion file: synergy CSV (synthesize --out), HuG-MP S0i_trajs.csv, a synthetic set, BVH or AMC; "
+                  "Motion file: " + capture_formats_help() + ", e.g. synergy CSV (synthesize --out); "
                   "repeatable (all are fitted together)")
       ->required();
   cmd->add_option("--subject", a->subject, "HuG-MP selection: subject (S01…)");

@@ -116,7 +116,7 @@ void run(const InspectArgs& a) {
 void add_inspect_command(CLI::App& app) {
   auto args = std::make_shared<InspectArgs>();
   CLI::App* cmd = app.add_subcommand("inspect", "Describe a motion file: skeleton, frames, rate, the arm and its roles");
-  cmd->add_option("file", args->file, "BVH or AMC file")->required()->check(CLI::ExistingFile);
+  cmd->add_option("file", args->file, "The file: " + capture_formats_help())->required()->check(CLI::ExistingFile);
   args->capture.add(*cmd);
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->callback([args] { run(*args); });

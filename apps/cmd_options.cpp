@@ -5,6 +5,7 @@
 
 #include "apps/cli_common.hpp"
 #include <synergy/core/controller.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/config.hpp>
 
@@ -48,6 +49,33 @@ void table(std::ostream& out, bool markdown, const std::string& title, const std
   out << "\n";
 }
 
+/// The registered capture formats: a study source's `format` and what `inspect`, `convert` and
+/// `fit` read.
+void formats(std::ostream& out, bool markdown) {
+  const std::string intro =
+      "A study source's `format` (`[[sources]]`), and what `synergy inspect`, `convert` and `fit` read "
+      "(`io/capture_format.hpp`). Every format takes `subjects` and `limit`; *selects by*: its other "
+      "selection keys.";
+  if (markdown)
+    out << "## [[sources]] format: capture formats\n\n" << intro
+        << "\n\n| format | files | selects by | what |\n| --- | --- | --- | --- |\n";
+  else
+    out << "[[sources]] format: " << intro << "\n";
+  for (const std::string& name : io::capture_format_names()) {
+    const io::CaptureFormat f = io::capture_format(name);
+    std::string files, keys;
+    for (const std::string& e : f.extensions) files += (files.empty() ? "" : ", ") + e;
+    if (f.sniff) files += " (by content)";
+    for (const std::string& k : f.selection_keys) keys += (keys.empty() ? "" : ", ") + k;
+    if (markdown)
+      out << "| `" << name << "` | " << files << " | " << keys << " | " << f.summary << " |\n";
+    else
+      out << "  " << name << "  (" << files << (keys.empty() ? "" : "; selects by " + keys) << ")  " << f.summary
+          << "\n";
+  }
+  out << "\n";
+}
+
 void run(const OptionsArgs& a) {
   std::ostringstream out;
   if (a.markdown)
@@ -71,6 +99,7 @@ void run(const OptionsArgs& a) {
     const search::SearcherEntry e = search::searcher_registration(name);
     table(out, a.markdown, "[searcher." + name + "]", e.summary + ".", e.options);
   }
+  formats(out, a.markdown);
   std::cout << out.str();
 }
 
@@ -78,7 +107,7 @@ void run(const OptionsArgs& a) {
 
 void add_options_command(CLI::App& app) {
   auto args = std::make_shared<OptionsArgs>();
-  CLI::App* cmd = app.add_subcommand("options", "List every option of the optimisers, the controller and the searchers");
+  CLI::App* cmd = app.add_subcommand("options", "List every option of the optimisers, the controller and the searchers, and the capture formats");
   cmd->add_flag("--markdown", args->markdown, "Write the tables of docs/options.md");
   cmd->callback([args] { run(*args); });
 }
