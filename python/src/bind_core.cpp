@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -22,6 +23,7 @@
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/core/tabulated_model.hpp>
 #include <synergy/core/validation.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/study/config.hpp>
 #include <synergy/study/sources.hpp>
@@ -271,6 +273,15 @@ void bind_chain(py::module_& m) {
 /// Motions from capture files, selected as a study source selects them.
 void bind_loading(py::module_& m) {
   m.def(
+      "formats",
+      [] {
+        std::map<std::string, std::string> out;
+        for (const std::string& name : io::capture_format_names()) out[name] = io::capture_format(name).summary;
+        return out;
+      },
+      "The registered capture formats (io/capture_format.hpp), name → one-line summary: what load's and a "
+      "study source's format may name.");
+  m.def(
       "load",
       [](const std::string& path, const py::object& format, const std::string& skeleton, bool left,
          const std::vector<std::string>& subjects, const std::vector<int>& tasks, const std::vector<int>& repetitions,
@@ -304,7 +315,8 @@ void bind_loading(py::module_& m) {
       py::arg("tasks") = std::vector<int>{}, py::arg("repetitions") = std::vector<int>{},
       py::arg("motion_ids") = std::vector<int>{}, py::arg("kinds") = std::vector<std::string>{},
       py::arg("targets") = std::vector<std::string>{}, py::arg("limit") = 0,
-      "Arm motions of a capture file (BVH, ASF/AMC, HuG-MP S0i_trajs.csv, the synthetic set, synergy CSV), "
+      "Arm motions of a capture file in any registered format (formats(): BVH, ASF/AMC, HuG-MP S0i_trajs.csv, "
+      "the synthetic set, synergy CSV), "
       "selected as a study source selects them (docs/study.md). Positions in the trunk frame (m).");
 }
 

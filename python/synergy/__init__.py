@@ -34,6 +34,7 @@ from ._synergy import (
     Motion,
     arm_chain,
     distance,
+    formats,
     frame_distances,
     ik_names,
     load,
@@ -54,9 +55,9 @@ __version__: str = _synergy.__version__
 
 __all__ = [
     "Archive", "Chain", "Error", "Failure", "FitResult", "InputError", "InternalError", "Motion",
-    "StudyResult", "arm_chain", "distance", "fit", "frame_distances", "ik_names", "load", "model_names",
-    "model_parameters", "parse_chain", "register_model", "run_study", "searcher_names", "study_toml",
-    "synthesize", "unregister_model",
+    "StudyResult", "arm_chain", "distance", "fit", "formats", "frame_distances", "ik_names", "load",
+    "model_names", "model_parameters", "parse_chain", "register_model", "run_study", "searcher_names",
+    "study_toml", "synthesize", "unregister_model",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]

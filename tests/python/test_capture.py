@@ -16,6 +16,13 @@ def test_load_selects_like_a_study_source():
     assert m.tags["subject"] == "P01"
 
 
+def test_formats_lists_the_registered_capture_formats():
+    formats = synergy.formats()
+    assert {"amc", "bvh", "csv", "hugmp", "synthetic"} <= set(formats)
+    assert all(isinstance(s, str) and s for s in formats.values())
+    assert "HuG-MP" in formats["hugmp"]
+
+
 def test_positions_are_read_only_views_of_the_motion():
     m = synergy.load(str(SYNTHETIC), subjects=["P01"], targets=["1"])[0]
     a, b = m.positions, m.positions
