@@ -54,12 +54,20 @@ std::vector<Motion> arm_motion(const LoadedCapture& c) {
   return {std::move(m)};
 }
 
+/// The HuG-MP options with the format's option values assigned (names, types, ranges) and validated.
+HugmpOptions hugmp_options(const LoadOptions& o) {
+  HugmpOptions h = o.hugmp;
+  if (const std::string e = assign_options(h, o.format_options); !e.empty()) throw InputError("hugmp: " + e);
+  if (const std::string e = h.validate(); !e.empty()) throw InputError("hugmp: " + e);
+  return h;
+}
+
 /// HuG-MP: a folder (csv/S*_trajs.csv with motions.csv) or one subject's file; the selection by
 /// its tags; each reach paired with its return where asked.
 std::vector<SourceMotion> hugmp_source(const SourceRequest& r) {
   const MotionSelection& sel = r.select;
   const std::vector<Motion> all =
-      fs::is_directory(r.path) ? read_hugmp_dir(r.path, r.options.hugmp) : read_hugmp_csv(r.path, r.options.hugmp);
+      fs::is_directory(r.path) ? read_hugmp_dir(r.path, hugmp_options(r.options)) : read_hugmp_csv(r.path, hugmp_options(r.options));
   std::vector<SourceMotion> out;
   for (const Motion& m : all) {
     const std::string subject = tag(m, "subject"), kind = tag(m, "kind"), to = tag(m, "to");
@@ -133,8 +141,9 @@ CaptureFormat hugmp_format() {
   f.summary = "HuG-MP joint angles (io/hugmp.hpp): a subject's S0i_trajs.csv or the dataset's folder";
   f.extensions = {".csv"};
   f.sniff = looks_like_hugmp_csv;
-  f.read = [](const std::string& p, const LoadOptions& o) { return read_hugmp_file(p, o.hugmp); };
+  f.read = [](const std::string& p, const LoadOptions& o) { return read_hugmp_file(p, hugmp_options(o)); };
   f.load_source = hugmp_source;
+  f.options = option_specs<HugmpOptions>();
   f.selection_keys = {"tasks", "repetitions", "motion_ids", "kinds", "targets", "pair_with_return"};
   return f;
 }
@@ -212,8 +221,19 @@ std::string subject_from_file(const Motion& motion, const std::string& path) {
   return (a != std::string::npos && b != std::string::npos) ? stem.substr(a + 1, b - a - 1) : stem;
 }
 
+void check_format_options(const std::string& name, const CaptureFormat& format, const OptionValues& values) {
+  for (const auto& [key, value] : values) {
+    if (std::any_of(format.options.begin(), format.options.end(), [&](const OptionSpec& s) { return s.name == key; }))
+      continue;
+    std::string known;
+    for (const OptionSpec& s : format.options) known += (known.empty() ? "" : ", ") + s.name;
+    throw InputError(name + ": " + key + ": unknown option (known: " + (known.empty() ? "none" : known) + ")");
+  }
+}
+
 std::vector<SourceMotion> load_source_motions(const std::string& name, const SourceRequest& request) {
   const CaptureFormat format = capture_format(name);
+  check_format_options(name, format, request.options.format_options);
   if (format.load_source) return format.load_source(request);
   std::vector<std::string> files;
   if (fs::is_directory(request.path)) {

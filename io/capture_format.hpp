@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <synergy/core/motion.hpp>
+#include <synergy/core/options.hpp>
 #include <synergy/core/task.hpp>
 #include <synergy/io/load_motion.hpp>
 
@@ -81,6 +82,10 @@ struct CaptureFormat {
   /// (a file made for fitting, like the motion CSV); false when it is skipped (a clip of a larger
   /// capture, like a BVH take).
   bool require_reach = false;
+  /// The format's options (core/options.hpp, e.g. option_specs<HugmpOptions>()): what a study
+  /// source's `options` table and `--format-option` may set; `read` and `load_source` find the
+  /// values in LoadOptions::format_options, names already checked against these.
+  std::vector<OptionSpec> options;
 };
 
 /// Registers (or replaces) the format `name` (the study file's `format = "NAME"`). Throws
@@ -93,6 +98,9 @@ bool unregister_capture_format(const std::string& name);
 std::vector<std::string> capture_format_names();
 /// The registration of `name`; throws InputError listing the known names when unknown.
 CaptureFormat capture_format(std::string_view name);
+
+/// Throws InputError "NAME: KEY: unknown option (known: …)" for a value `format` does not describe.
+void check_format_options(const std::string& name, const CaptureFormat& format, const OptionValues& values);
 
 /// A study source's motions: the format's load_source, or the default one (see load_source).
 /// Throws InputError for an unknown format, IoError from the reader.

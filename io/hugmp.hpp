@@ -17,6 +17,7 @@
 #include <synergy/core/chain.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/motion.hpp>
+#include <synergy/core/options.hpp>
 #include <synergy/core/task.hpp>
 
 namespace synergy::io {
@@ -81,6 +82,23 @@ struct HugmpOptions {
   /// Empty when valid, otherwise "field: value: reason".
   std::string validate() const;
 };
+
+/// The simple-valued fields of HugmpOptions (core/options.hpp): the format's options, which a study
+/// source's `options` table and `--format-option` set. The shoulder's placement, the subject and
+/// the motions table are not simple values and stay in the struct.
+template <class V, class O>
+  requires std::same_as<std::remove_const_t<O>, HugmpOptions>
+void describe_options(V& v, O& o) {
+  v.real(o.arm.upper_arm, {"upper_arm", "m", "gleno-humeral centre to elbow of the exoskeleton chain",
+                           Range::open_closed(0.05, 1.0)});
+  v.real(o.arm.forearm_hand, {"forearm_hand", "m", "elbow to the hand's end effector (no wrist DoF in the data)",
+                              Range::open_closed(0.05, 1.5)});
+  v.real(o.rate_hz, {"rate_hz", "Hz", "the dataset's sampling rate", Range::open_closed(0, 1e5)});
+  v.integer(o.max_samples_per_motion, {"max_samples_per_motion", "", "longer motions are rejected as absurd",
+                                       Range::closed(2, 1e9)});
+  v.integer(o.max_motions, {"max_motions", "", "more motions in a file are rejected as absurd", Range::closed(1, 1e9)});
+  v.real(o.max_abs_angle_deg, {"max_abs_angle_deg", "deg", "larger |q| is rejected as absurd", Range::positive()});
+}
 
 /// "S01_t4_r03_m19": subject, task, repetition, motion id.
 std::string hugmp_motion_name(std::string_view subject, int task, int repetition, int motion_id);

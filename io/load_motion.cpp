@@ -106,7 +106,10 @@ std::string motion_file_format(const std::string& path) {
 }
 
 std::vector<Motion> load_any_motion(const std::string& path, const LoadOptions& options) {
-  return capture_format(motion_file_format(path)).read(path, options);
+  const std::string name = motion_file_format(path);
+  const CaptureFormat format = capture_format(name);
+  check_format_options(name, format, options.format_options);
+  return format.read(path, options);
 }
 
 }  // namespace synergy::io

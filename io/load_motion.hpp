@@ -26,7 +26,11 @@ struct LoadOptions {
   AmcOptions amc;
   /// ASF skeleton of an AMC file; empty = find_skeleton_for_amc.
   std::string skeleton;
-  HugmpOptions hugmp;  ///< HuG-MP joint-angle CSV (io/hugmp.hpp): arm lengths, motions table
+  HugmpOptions hugmp;
+  /// Values of the options the file's format describes (CaptureFormat::options): a study source's
+  /// `options` table, `--format-option KEY=VALUE`. A key the format does not describe is an
+  /// InputError when the file is read.
+  OptionValues format_options;  ///< HuG-MP joint-angle CSV (io/hugmp.hpp): arm lengths, motions table
 };
 
 /// Lower-case extension with its dot (".bvh"), or empty.

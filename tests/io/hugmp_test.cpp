@@ -1,13 +1,17 @@
 // HuG-MP reader: the exoskeleton chain's signs, parsing, rejection of malformed input, selection,
-// reach+return concatenation, and the shared real files (skipped without ../shared/mocap).
+// reach+return concatenation, its format's options, and the shared real files (skipped without
+// ../shared/mocap).
 #include <synergy/io/hugmp.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <numbers>
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <synergy/core/kinematics.hpp>
 #include <synergy/io/load_motion.hpp>
@@ -289,6 +293,30 @@ TEST(HugmpShared, DirectoryReaderLoadsEverySubject) {
   EXPECT_EQ(per["S03"], 308);
   EXPECT_EQ(per["S04"], 314);
   EXPECT_EQ(per["S05"], 300);
+}
+
+
+TEST(HugmpFormat, ItsOptionsReachTheReaderAndUnknownOnesAreRefused) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("hugmp_format_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string file = (dir / "S01_trajs.csv").string();
+  std::ofstream(file) << kHeader << "4,1,19,R,1,0,0,0,0,0\n4,1,19,R,1,1,0,0,0,0\n";
+  LoadOptions o;
+  o.format_options = {{"upper_arm", 0.25}, {"forearm_hand", 0.40}};
+  const Motion m = load_any_motion(file, o).at(0);
+  EXPECT_TRUE(m.end_effector(0).isApprox(Eigen::Vector3d(0, 0, -0.65), 1e-12));
+  o.format_options = {{"upper_arm", 3.0}};
+  EXPECT_THROW(load_any_motion(file, o), InputError);
+  o.format_options = {{"bogus", 1.0}};
+  try {
+    load_any_motion(file, o);
+    ADD_FAILURE() << "bogus accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hugmp: bogus: unknown option (known: upper_arm,"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
