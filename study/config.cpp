@@ -135,6 +135,7 @@ class Table {
     }
   }
   const toml::table& raw() const { return table_; }
+  const std::string& file() const { return file_; }
 
  private:
   const toml::table& table_;
@@ -276,6 +277,11 @@ MotionSource parse_source(Table t, const std::string& data_root) {
   }
   if (auto v = t.integer("limit", 0, 1'000'000)) s.select.limit = static_cast<int>(*v);
   check_selection_keys(t, s, formats);
+  if (const toml::table* o = t.table("options")) {
+    Table options(*o, t.file(), t.qualified("options"));
+    s.format_options = read_option_values(options, io::capture_format(s.format).options);
+    options.finish();
+  }
   t.finish();
   return s;
 }
@@ -566,7 +572,17 @@ std::string StudyConfig::resolved_toml() const {
       << "\ntasks = " << list(s.select.tasks) << "\nrepetitions = " << list(s.select.repetitions)
       << "\nmotion_ids = " << list(s.select.motion_ids) << "\nkinds = " << list(s.select.kinds)
       << "\ntargets = " << list(s.select.targets) << "\npair_with_return = " << (s.select.pair_with_return ? "true" : "false")
-      << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n\n";
+      << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n";
+    if (!s.format_options.empty()) {
+      o << "options = {";
+      const char* sep = " ";
+      for (const auto& [key, value] : s.format_options) {
+        o << sep << key << " = " << option_value_text(value);
+        sep = ", ";
+      }
+      o << " }\n";
+    }
+    o << "\n";
   }
   o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
     << "\nevaluation = \"" << search::evaluation_name(evaluation) << "\"\nwarm_start = \"" << warm_start_name(warm_start)

@@ -34,6 +34,9 @@ struct MotionSource {
   std::string skeleton;  ///< ASF for AMC files (empty: found beside them)
   bool right_arm = true;
   MotionSelection select;
+  /// The `options` table: values of the format's options (io::CaptureFormat::options), checked
+  /// against their descriptions when the study is read.
+  OptionValues format_options;
   long line = 0;         ///< line of the entry in the study file
   /// Format "memory": motions handed over in memory (the Python package's fit of loaded
   /// motions), used instead of reading `path`, which then only names them in messages.

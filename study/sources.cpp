@@ -46,6 +46,7 @@ std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s)
   request.path = s.path;
   request.options.skeleton = s.skeleton;
   request.options.arm.side = s.right_arm ? io::Side::Right : io::Side::Left;
+  request.options.format_options = s.format_options;
   request.select = s.select;
   const io::CaptureFormat format = io::capture_format(s.format);
   std::vector<io::SourceMotion> motions;

@@ -101,6 +101,29 @@ void expect_error(const std::string& text, const std::string& fragment) {
   }
 }
 
+TEST(StudyFile, ASourceSetsItsFormatsOptionsAndTheSelectionKeysItTakes) {
+  const std::string hugmp = "[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\n";
+  const StudyConfig c = parse_study(hugmp + "options = { upper_arm = 0.32, max_motions = 50 }\n", "ok.toml");
+  EXPECT_EQ(c.sources.at(0).format_options.at("upper_arm"), OptionValue(0.32));
+  EXPECT_EQ(c.sources.at(0).format_options.at("max_motions"), OptionValue(std::int64_t{50}));
+  const std::string resolved = c.resolved_toml();
+  EXPECT_NE(resolved.find("options = { max_motions = 50, upper_arm = 0.32 }"), std::string::npos) << resolved;
+  EXPECT_EQ(parse_study(resolved, "ok.toml").sources.at(0).format_options, c.sources.at(0).format_options);
+  EXPECT_EQ(c.run_settings().at("sources[1].options"), "{ max_motions = 50, upper_arm = 0.32 }");
+  // A recorded study writes every selection key at its default: accepted for any format.
+  EXPECT_NO_THROW(parse_study(parse_study("[study]\n[[sources]]\nformat = \"bvh\"\npath = \"x\"\n", "ok.toml")
+                                  .resolved_toml(),
+                              "ok.toml"));
+  expect_error(hugmp + "options = { bogus = 1 }\n", "bad.toml:5: sources.options.bogus: unknown key");
+  expect_error(hugmp + "options = { upper_arm = 2 }\n", "bad.toml:5: sources.options.upper_arm: 2: must be in (0.05, 1]");
+  expect_error("[study]\n[[sources]]\nformat = \"bvh\"\npath = \"x\"\noptions = { upper_arm = 0.3 }\n",
+               "bad.toml:5: sources.options.upper_arm: unknown key");
+  expect_error("[study]\n[[sources]]\nformat = \"amc\"\npath = \"x\"\nkinds = [\"reach\"]\n",
+               "bad.toml:5: sources.kinds: only hugmp sources select by kind (a amc source selects by subjects, segment, limit)");
+  expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\nsegment = \"reach\"\n",
+               "bad.toml:5: sources.segment: only amc, bvh, csv sources segment by hand speed");
+}
+
 TEST(StudyFile, ErrorsNameTheFileLineAndKey) {
   const std::string base = kMinimal;
   expect_error(base + "[fit]\nbudgte = 3\n", "bad.toml:9: fit.budgte: unknown key");
