@@ -1,5 +1,8 @@
 #include "apps/capture_args.hpp"
 
+#include <cstdint>
+#include <cstdlib>
+
 #include "apps/cli_common.hpp"
 #include <synergy/io/capture_format.hpp>
 
@@ -14,6 +17,34 @@ void CaptureArgs::add(CLI::App& app) {
   app.add_option("--trunk-joint", trunk, "Joint that carries the trunk frame (default: the arm's parent joint)");
   app.add_option("--bvh-unit", bvh_metres_per_unit, "BVH length unit in metres per file unit (default: detected)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--format-option", format_options,
+                 "An option of the file's capture format, KEY=VALUE (synergy options lists each format's); repeatable");
+}
+
+OptionValues parse_format_options(const std::vector<std::string>& pairs) {
+  OptionValues out;
+  for (const std::string& p : pairs) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
+      throw UsageError("--format-option: expected KEY=VALUE, got '" + p + "'");
+    const std::string key = p.substr(0, eq), text = p.substr(eq + 1);
+    // The value's type as a study file would spell it; the format's description checks it.
+    OptionValue value = text;
+    if (text == "true" || text == "false") {
+      value = text == "true";
+    } else {
+      char* end = nullptr;
+      const long long n = std::strtoll(text.c_str(), &end, 10);
+      if (end && *end == '\0') {
+        value = static_cast<std::int64_t>(n);
+      } else {
+        const double d = std::strtod(text.c_str(), &end);
+        if (end && *end == '\0') value = d;
+      }
+    }
+    out[key] = value;
+  }
+  return out;
 }
 
 std::string capture_formats_help() {
@@ -28,6 +59,7 @@ io::LoadOptions CaptureArgs::options() const {
   o.arm.side = left ? io::Side::Left : io::Side::Right;
   o.arm.trunk = trunk;
   o.bvh.metres_per_unit = bvh_metres_per_unit;
+  o.format_options = parse_format_options(format_options);
   for (const std::string& j : joints) {
     const auto eq = j.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == j.size())

@@ -74,6 +74,12 @@ void formats(std::ostream& out, bool markdown) {
           << "\n";
   }
   out << "\n";
+  for (const std::string& name : io::capture_format_names()) {
+    const io::CaptureFormat f = io::capture_format(name);
+    if (!f.options.empty())
+      table(out, markdown, "[[sources]] format = \"" + name + "\": options",
+            "A source's `options` table and `--format-option KEY=VALUE` (`io/capture_format.hpp`).", f.options);
+  }
 }
 
 void run(const OptionsArgs& a) {
