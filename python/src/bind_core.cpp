@@ -286,7 +286,7 @@ void bind_loading(py::module_& m) {
       [](const std::string& path, const py::object& format, const std::string& skeleton, bool left,
          const std::vector<std::string>& subjects, const std::vector<int>& tasks, const std::vector<int>& repetitions,
          const std::vector<int>& motion_ids, const std::vector<std::string>& kinds,
-         const std::vector<std::string>& targets, int limit) {
+         const std::vector<std::string>& targets, int limit, const py::object& options) {
         study::StudyConfig c;
         c.file = "synergy.load";
         study::MotionSource s;
@@ -301,6 +301,7 @@ void bind_loading(py::module_& m) {
         s.select.kinds = kinds;
         s.select.targets = targets;
         s.select.limit = limit;
+        s.format_options = option_dict(options, "options");
         std::vector<SegmentedMotion> loaded;
         {
           py::gil_scoped_release release;
@@ -314,9 +315,9 @@ void bind_loading(py::module_& m) {
       py::arg("left") = false, py::arg("subjects") = std::vector<std::string>{},
       py::arg("tasks") = std::vector<int>{}, py::arg("repetitions") = std::vector<int>{},
       py::arg("motion_ids") = std::vector<int>{}, py::arg("kinds") = std::vector<std::string>{},
-      py::arg("targets") = std::vector<std::string>{}, py::arg("limit") = 0,
+      py::arg("targets") = std::vector<std::string>{}, py::arg("limit") = 0, py::arg("options") = py::none(),
       "Arm motions of a capture file in any registered format (formats(): BVH, ASF/AMC, HuG-MP S0i_trajs.csv, "
-      "the synthetic set, synergy CSV), "
+      "the synthetic set, synergy CSV; options: the format's options, docs/options.md), "
       "selected as a study source selects them (docs/study.md). Positions in the trunk frame (m).");
 }
 

@@ -80,6 +80,7 @@ def load(
     kinds: Sequence[str] = ...,
     targets: Sequence[str] = ...,
     limit: int = ...,
+    options: Optional[dict[str, Any]] = ...,
 ) -> list[Motion]: ...
 def synthesize(
     chain: Chain,

@@ -23,6 +23,16 @@ def test_formats_lists_the_registered_capture_formats():
     assert "HuG-MP" in formats["hugmp"]
 
 
+def test_load_passes_the_formats_options(hugmp):
+    def upper_arm(m):
+        return np.linalg.norm(m.positions[0, 1] - m.positions[0, 0])  # shoulder to elbow
+
+    assert upper_arm(synergy.load(str(hugmp), limit=1)[0]) == pytest.approx(0.30)
+    assert upper_arm(synergy.load(str(hugmp), limit=1, options={"upper_arm": 0.4})[0]) == pytest.approx(0.40)
+    with pytest.raises(synergy.InputError, match="bogus: unknown option"):
+        synergy.load(str(hugmp), options={"bogus": 1})
+
+
 def test_positions_are_read_only_views_of_the_motion():
     m = synergy.load(str(SYNTHETIC), subjects=["P01"], targets=["1"])[0]
     a, b = m.positions, m.positions
