@@ -240,8 +240,8 @@ void check_selection_keys(Table& t, const MotionSource& s, const std::vector<std
       if (takes(io::capture_format(f), k.name)) takers += (takers.empty() ? "" : ", ") + f;
     for (const std::string& key : format.selection_keys) own += ", " + key;
     t.fail(*t.get(k.name), k.name,
-           (takers.empty() ? std::string("no format's sources ") : "only " + takers + " sources ") + k.does + " (a " +
-               s.format + " source selects by " + own + ", limit)");
+           (takers.empty() ? std::string("no format's sources ") : "only " + takers + " sources ") + k.does + " (format " +
+               s.format + " selects by " + own + ", limit)");
   }
 }
 

@@ -119,7 +119,7 @@ TEST(StudyFile, ASourceSetsItsFormatsOptionsAndTheSelectionKeysItTakes) {
   expect_error("[study]\n[[sources]]\nformat = \"bvh\"\npath = \"x\"\noptions = { upper_arm = 0.3 }\n",
                "bad.toml:5: sources.options.upper_arm: unknown key");
   expect_error("[study]\n[[sources]]\nformat = \"amc\"\npath = \"x\"\nkinds = [\"reach\"]\n",
-               "bad.toml:5: sources.kinds: only hugmp sources select by kind (a amc source selects by subjects, segment, limit)");
+               "bad.toml:5: sources.kinds: only hugmp sources select by kind (format amc selects by subjects, segment, limit)");
   expect_error("[study]\n[[sources]]\nformat = \"hugmp\"\npath = \"x\"\nsegment = \"reach\"\n",
                "bad.toml:5: sources.segment: only amc, bvh, csv sources segment by hand speed");
 }
