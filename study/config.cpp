@@ -10,7 +10,7 @@
 
 #include <synergy/core/errors.hpp>
 #include <synergy/core/validation.hpp>
-#include <synergy/io/load_motion.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/search/searcher.hpp>
 
@@ -135,6 +135,7 @@ class Table {
     }
   }
   const toml::table& raw() const { return table_; }
+  const std::string& file() const { return file_; }
 
  private:
   const toml::table& table_;
@@ -213,11 +214,42 @@ void parse_options(Table t, T& o) {
   if (const std::string e = o.validate(); !e.empty()) t.fail_here(t.qualified(e));
 }
 
+/// Refuses a selection key the source's format does not take (io::CaptureFormat::selection_keys)
+/// when it selects anything: a recorded study (resolved_toml) writes every key at its default.
+void check_selection_keys(Table& t, const MotionSource& s, const std::vector<std::string>& formats) {
+  struct Key {
+    const char* name;
+    bool set;
+    const char* does;
+  };
+  const Key keys[] = {{"tasks", !s.select.tasks.empty(), "select by task"},
+                      {"repetitions", !s.select.repetitions.empty(), "select by repetition"},
+                      {"motion_ids", !s.select.motion_ids.empty(), "select by motion id"},
+                      {"kinds", !s.select.kinds.empty(), "select by kind"},
+                      {"targets", !s.select.targets.empty(), "select by target"},
+                      {"pair_with_return", s.select.pair_with_return, "pair reaches with returns"},
+                      {"segment", s.select.segment != "all", "segment by hand speed"}};
+  const auto takes = [](const io::CaptureFormat& f, const std::string& key) {
+    return std::find(f.selection_keys.begin(), f.selection_keys.end(), key) != f.selection_keys.end();
+  };
+  const io::CaptureFormat format = io::capture_format(s.format);
+  for (const Key& k : keys) {
+    if (!k.set || takes(format, k.name)) continue;
+    std::string takers, own = "subjects";
+    for (const std::string& f : formats)
+      if (takes(io::capture_format(f), k.name)) takers += (takers.empty() ? "" : ", ") + f;
+    for (const std::string& key : format.selection_keys) own += ", " + key;
+    t.fail(*t.get(k.name), k.name,
+           (takers.empty() ? std::string("no format's sources ") : "only " + takers + " sources ") + k.does + " (format " +
+               s.format + " selects by " + own + ", limit)");
+  }
+}
+
 MotionSource parse_source(Table t, const std::string& data_root) {
   MotionSource s;
   s.line = static_cast<long>(t.raw().source().begin.line);
   const auto format = t.string("format");
-  const std::vector<std::string> formats = io::motion_formats();
+  const std::vector<std::string> formats = io::capture_format_names();
   std::string known;
   for (const std::string& f : formats) known += (known.empty() ? "" : ", ") + f;
   if (!format) t.fail_here(t.qualified("format") + ": missing (" + known + ")");
@@ -244,8 +276,12 @@ MotionSource parse_source(Table t, const std::string& data_root) {
     s.select.segment = *v;
   }
   if (auto v = t.integer("limit", 0, 1'000'000)) s.select.limit = static_cast<int>(*v);
-  if (s.select.pair_with_return && s.format != "hugmp")
-    t.fail(*t.get("pair_with_return"), "pair_with_return", "only hugmp sources pair reaches with returns");
+  check_selection_keys(t, s, formats);
+  if (const toml::table* o = t.table("options")) {
+    Table options(*o, t.file(), t.qualified("options"));
+    s.format_options = read_option_values(options, io::capture_format(s.format).options);
+    options.finish();
+  }
   t.finish();
   return s;
 }
@@ -544,7 +580,17 @@ std::string StudyConfig::resolved_toml() const {
       << "\ntasks = " << list(s.select.tasks) << "\nrepetitions = " << list(s.select.repetitions)
       << "\nmotion_ids = " << list(s.select.motion_ids) << "\nkinds = " << list(s.select.kinds)
       << "\ntargets = " << list(s.select.targets) << "\npair_with_return = " << (s.select.pair_with_return ? "true" : "false")
-      << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n\n";
+      << "\nsegment = " << toml::value<std::string>(s.select.segment) << "\nlimit = " << s.select.limit << "\n";
+    if (!s.format_options.empty()) {
+      o << "options = {";
+      const char* sep = " ";
+      for (const auto& [key, value] : s.format_options) {
+        o << sep << key << " = " << option_value_text(value);
+        sep = ", ";
+      }
+      o << " }\n";
+    }
+    o << "\n";
   }
   o << "[fit]\ngrouping = \"" << grouping_name(grouping) << "\"\nbudget = " << budget << "\npopulation = " << population
     << "\nevaluation = \"" << search::evaluation_name(evaluation) << "\"\nwarm_start = \"" << warm_start_name(warm_start)
