@@ -89,10 +89,12 @@ include(SynergyVersion)
 # Headers are included as <synergy/LAYER/NAME.hpp>, the form an installed package has.
 include(SynergyIncludeTree)
 
-# The layers, bottom up: core (Eigen) -> io (files), prep (data preparation), search (oneTBB)
+# The layers, bottom up: core (Eigen) -> io (captures) -> archive (HDF5 runs), prep (data
+# preparation), search (oneTBB)
 # -> study (sweeps, reports) -> apps (the command-line tool).
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(archive)
 add_subdirectory(prep)
 add_subdirectory(search)
 add_subdirectory(study)

@@ -16,7 +16,7 @@ add_executable(synergy
   cmd_options.cpp
   cmd_view.cpp)
 target_include_directories(synergy PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(synergy PRIVATE core io prep search study cluster CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(synergy PRIVATE core io archive prep search study cluster CLI11::CLI11 nlohmann_json::nlohmann_json)
 # Where `report --plots` finds scripts/plot_results.py (apps/cmd_report.cpp): installed, at this path
 # relative to the executable's folder (bin -> share/synergy/scripts, computed from the install dirs
 # so a relocated prefix still works); in the build tree, the source tree's scripts/. Only

@@ -5,7 +5,7 @@
 
 #include "apps/cli_common.hpp"
 #include "apps/json_output.hpp"
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 
 namespace synergy::cli {
 namespace {
@@ -22,7 +22,7 @@ struct MergeArgs {
   bool json = false;
 };
 
-Json cell_json(const io::CellCoordinates& c) {
+Json cell_json(const archive::CellCoordinates& c) {
   Json o;
   o["model"] = c.model;
   o["ik"] = c.ik;
@@ -34,16 +34,16 @@ Json cell_json(const io::CellCoordinates& c) {
 }
 
 void list(const ListArgs& a) {
-  const io::ArchiveReader reader(a.archive);
+  const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   const std::vector<std::string> ids = reader.run_ids();
   if (a.json) {
     Json runs = Json::array();
     for (const std::string& id : ids) {
-      const io::RunSummary s = reader.summary(id);
+      const archive::RunSummary s = reader.summary(id);
       runs.push_back({{"run_id", s.run_id},
                       {"cell", cell_json(s.cell)},
-                      {"status", io::run_status_name(s.status)},
+                      {"status", archive::run_status_name(s.status)},
                       {"message", s.message},
                       {"stop_reason", s.stop_reason},
                       {"best_distance_m", s.best_distance},
@@ -55,7 +55,7 @@ void list(const ListArgs& a) {
     Json out;
     out["archive"] = a.archive;
     if (reader.has_provenance()) {
-      const io::Provenance& p = reader.provenance();
+      const archive::Provenance& p = reader.provenance();
       out["provenance"] = {{"format_version", p.format_version},
                            {"program_version", p.program_version},
                            {"git_commit", p.git_commit},
@@ -71,17 +71,17 @@ void list(const ListArgs& a) {
     return;
   }
   if (reader.has_provenance()) {
-    const io::Provenance& p = reader.provenance();
+    const archive::Provenance& p = reader.provenance();
     std::cout << "# " << a.archive << ": synergy " << p.program_version << " (" << p.git_commit
               << (p.git_dirty ? ", modified" : "") << "), host " << p.host << ", " << p.start_time << " to "
               << (p.end_time.empty() ? "unfinished" : p.end_time) << ", seed " << p.master_seed << "\n";
   }
   std::cout << "# " << ids.size() << " runs, " << reader.motion_ids().size() << " motions\n";
   // Columns as wide as their longest entry, so long run ids stay aligned; distances in cm.
-  std::vector<io::RunSummary> summaries;
+  std::vector<archive::RunSummary> summaries;
   for (const std::string& id : ids) summaries.push_back(reader.summary(id));
   std::size_t w_run = 3, w_model = 5, w_ik = 2, w_searcher = 8, w_set = 12;
-  for (const io::RunSummary& s : summaries) {
+  for (const archive::RunSummary& s : summaries) {
     w_run = std::max(w_run, s.run_id.size());
     w_model = std::max(w_model, s.cell.model.size());
     w_ik = std::max(w_ik, s.cell.ik.size());
@@ -91,18 +91,18 @@ void list(const ListArgs& a) {
   const auto w = [](std::size_t n) { return static_cast<int>(n); };
   std::printf("%-*s  %-*s  %-*s  %-*s  %-*s  %20s  %-7s  %12s  %9s\n", w(w_run), "run", w(w_model), "model", w(w_ik), "ik",
               w(w_searcher), "searcher", w(w_set), "training_set", "seed", "status", "distance_cm", "wall_s");
-  for (const io::RunSummary& s : summaries)
+  for (const archive::RunSummary& s : summaries)
     std::printf("%-*s  %-*s  %-*s  %-*s  %-*s  %20llu  %-7s  %12.6f  %9.3f\n", w(w_run), s.run_id.c_str(), w(w_model),
                 s.cell.model.c_str(), w(w_ik), s.cell.ik.c_str(), w(w_searcher), s.cell.searcher.c_str(), w(w_set),
                 s.cell.training_set.c_str(), static_cast<unsigned long long>(s.cell.seed),
-                std::string(io::run_status_name(s.status)).c_str(), s.best_distance * 100.0, s.wall_time_s);
+                std::string(archive::run_status_name(s.status)).c_str(), s.best_distance * 100.0, s.wall_time_s);
 }
 
 void merge(const MergeArgs& a) {
-  io::CommitOptions options;
+  archive::CommitOptions options;
   options.sync = !a.no_sync;
-  const io::ArchiveLock lock(a.archive);  // not while a sweep writes it
-  const io::MergeSummary s = io::merge_archive(a.archive, a.from, options);
+  const archive::ArchiveLock lock(a.archive);  // not while a sweep writes it
+  const archive::MergeSummary s = archive::merge_archive(a.archive, a.from, options);
   if (a.json) {
     print_json(std::cout, {{"archive", s.path},
                            {"runs", s.runs},

@@ -7,7 +7,7 @@
 
 #include "apps/cli_common.hpp"
 #include <synergy/core/errors.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/io/bvh_writer.hpp>
 #include <synergy/io/motion_csv.hpp>
 #include <synergy/prep/retarget.hpp>
@@ -27,13 +27,13 @@ struct ExportArgs {
 
 void run(const ExportArgs& a) {
   if (a.bvh.empty() && a.csv.empty()) throw UsageError("give --bvh FILE and/or --csv FILE");
-  const io::ArchiveReader reader(a.archive);
+  const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   if (!reader.has_run(a.run)) throw UsageError(a.archive + ": no run '" + a.run + "' (see: synergy archive list)");
-  const io::RunRecord r = reader.run(a.run);
+  const archive::RunRecord r = reader.run(a.run);
   if (r.syntheses.empty()) throw UsageError("run '" + a.run + "' has no synthesised motion (status " +
-                                            std::string(io::run_status_name(r.status)) + ")");
-  const io::SynthesisRecord* s = &r.syntheses.front();
+                                            std::string(archive::run_status_name(r.status)) + ")");
+  const archive::SynthesisRecord* s = &r.syntheses.front();
   if (!a.motion.empty()) {
     s = nullptr;
     for (const auto& x : r.syntheses)
@@ -48,7 +48,7 @@ void run(const ExportArgs& a) {
     if (up != io::BvhUp::Y) throw UsageError("--up z needs --bvh-format rig (the points format is Y up)");
     io::write_motion_bvh(a.bvh, motion, io::BvhWriteOptions{a.out_unit});
   } else if (!a.bvh.empty()) {
-    const Chain chain = io::rebuild_chain(s->chain);
+    const Chain chain = archive::rebuild_chain(s->chain);
     io::RigFrames frames;
     frames.name = motion.name;
     frames.rate_hz = motion.rate_hz;

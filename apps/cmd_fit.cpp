@@ -17,7 +17,7 @@
 #include "apps/json_output.hpp"
 #include <synergy/core/errors.hpp>
 #include <synergy/core/synergy_model.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/fit.hpp>
@@ -108,7 +108,7 @@ void run(const FitArgs& a) {
     if (m.rfind("theta0: ", 0) == 0) throw UsageError("--start-deg: " + m.substr(8));
     throw;
   }
-  const io::RunRecord& r = outcome.record;
+  const archive::RunRecord& r = outcome.record;
   const study::TrainingGroup& group = outcome.group;
   const std::string& archive = outcome.archive;
   const std::size_t n = group.motions.size();

@@ -6,7 +6,7 @@
 #include "apps/cli_common.hpp"
 #include "apps/json_output.hpp"
 #include <synergy/core/errors.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/io/motion_csv.hpp>
 #include <synergy/study/replay.hpp>
 
@@ -22,15 +22,15 @@ struct ReplayArgs {
 };
 
 void replay(const ReplayArgs& a) {
-  const io::ArchiveReader reader(a.archive);
+  const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
-  const io::RunRecord run = reader.run(a.run);
+  const archive::RunRecord run = reader.run(a.run);
   if (run.syntheses.empty())
     throw UsageError("run '" + a.run + "' stores no synthesised motion (status " +
-                     std::string(io::run_status_name(run.status)) + (run.message.empty() ? "" : ": " + run.message) +
+                     std::string(archive::run_status_name(run.status)) + (run.message.empty() ? "" : ": " + run.message) +
                      ")");
-  std::map<std::string, io::ReferenceMotion> captured;
-  for (const io::SynthesisRecord& s : run.syntheses)
+  std::map<std::string, archive::ReferenceMotion> captured;
+  for (const archive::SynthesisRecord& s : run.syntheses)
     if (!captured.count(s.motion_id) && reader.has_motion(s.motion_id))
       captured.emplace(s.motion_id, reader.motion(s.motion_id));
   const study::ReplayResult r = study::replay_run(run, [&](const std::string& id) -> const Motion* {

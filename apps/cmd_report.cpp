@@ -45,9 +45,9 @@ std::string plot_script() {
 void run(const ReportArgs& a) {
   if (a.csv && a.json) throw UsageError("--csv and --json exclude each other");
   if (a.speed_fidelity && a.json) throw UsageError("--speed-fidelity writes text or --csv, not --json");
-  const io::ArchiveReader reader(a.archive);
+  const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
-  std::vector<io::RunSummary> runs;
+  std::vector<archive::RunSummary> runs;
   for (const std::string& id : reader.run_ids()) runs.push_back(reader.summary(id));
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");
   const study::Report rep = study::build_report(runs, a.versus);

@@ -19,7 +19,7 @@
 #include "apps/cli_common.hpp"
 #include <synergy/cluster/mpi_sweep.hpp>
 #include <synergy/core/errors.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/study/generalise.hpp>
 #include <synergy/study/sweep.hpp>
 
@@ -66,8 +66,8 @@ void install_stop_handlers() {
 void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
   std::set<std::string> committed;
   std::error_code ec;
-  if (std::filesystem::exists(study.output, ec) || std::filesystem::exists(io::runs_folder(study.output), ec))
-    for (const std::string& id : io::ArchiveReader(study.output).run_ids()) committed.insert(id);
+  if (std::filesystem::exists(study.output, ec) || std::filesystem::exists(archive::runs_folder(study.output), ec))
+    for (const std::string& id : archive::ArchiveReader(study.output).run_ids()) committed.insert(id);
   std::size_t width = 6;
   for (const study::SweepJob& j : plan.jobs) width = std::max(width, j.run_id.size());
   double todo = 0, budgeted = 0;

@@ -9,7 +9,7 @@
 
 #include "apps/cli_common.hpp"
 #include <synergy/core/errors.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/study/view.hpp>
 
@@ -45,7 +45,7 @@ void run(ViewArgs& a) {
   const std::string ext = fs::path(a.out).extension().string();
   if (ext != ".html" && ext != ".htm") throw UsageError("--out: '" + a.out + "': expected a .html file");
   const std::string bundle = viewer_bundle();
-  const io::ArchiveReader reader(a.archive);
+  const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   a.select.runs = a.runs;
   const std::string title = fs::path(a.archive).filename().string();

@@ -6,7 +6,7 @@ add_executable(synergy_bench
   search_bench.cpp
   study_bench.cpp)
 target_include_directories(synergy_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(synergy_bench PRIVATE core io prep search study orocos-kdl benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(synergy_bench PRIVATE core io archive prep search study orocos-kdl benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(synergy_bench PRIVATE SYNERGY_MOCAP_DIR="${PROJECT_SOURCE_DIR}/../shared/mocap")
 synergy_target_warnings(synergy_bench)
 add_custom_target(run_bench COMMAND synergy_bench --benchmark_counters_tabular=true DEPENDS synergy_bench

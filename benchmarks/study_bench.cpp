@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include <synergy/io/archive.hpp>
-#include <synergy/io/integrity.hpp>
+#include <synergy/archive/archive.hpp>
+#include <synergy/archive/integrity.hpp>
 #include <synergy/study/sweep.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 
@@ -63,7 +63,7 @@ void BM_Sweep(benchmark::State& state, bool archive) {
     if (archive) {
       bytes = fs::file_size(s.output);
       fs::remove(s.output);
-      fs::remove_all(io::runs_folder(s.output));
+      fs::remove_all(archive::runs_folder(s.output));
     }
   }
   state.counters["runs"] = runs;
@@ -76,8 +76,8 @@ BENCHMARK_CAPTURE(BM_Sweep, no_archive, false)->Arg(4000)->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_Sweep, archive, true)->Arg(4000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 /// One run of the sweep above (budget 4000, the bundled example's), read back from its archive.
-const io::RunRecord& bench_run() {
-  static const io::RunRecord run = [] {
+const archive::RunRecord& bench_run() {
+  static const archive::RunRecord run = [] {
     SweepData& d = data();
     study::StudyConfig s = d.study;
     s.budget = 4000;
@@ -85,7 +85,7 @@ const io::RunRecord& bench_run() {
     study::SweepOptions opt;
     opt.threads = 1;
     (void)study::run_sweep(s, d.groups, opt);
-    const io::ArchiveReader reader(s.output);
+    const archive::ArchiveReader reader(s.output);
     return reader.run(reader.run_ids().front());
   }();
   return run;
@@ -95,35 +95,35 @@ const io::RunRecord& bench_run() {
 /// CRC-32C sealed, written with checked writes, renamed) against the way formats 1 and 2 were
 /// written (libhdf5 writing the file on disk, then closed), the same run, one run of the benchmark.
 void BM_CommitRun(benchmark::State& state, bool sealed) {
-  const io::RunRecord& run = bench_run();
+  const archive::RunRecord& run = bench_run();
   const fs::path folder = data().dir / (sealed ? "commit_sealed" : "commit_on_disk");
   fs::create_directories(folder);
-  io::CommitOptions o;
+  archive::CommitOptions o;
   o.sync = false;
   for (auto _ : state) {
     if (sealed) {
-      io::commit_run(folder.string(), run, o);
+      archive::commit_run(folder.string(), run, o);
     } else {
-      io::h5::File f = io::h5::File::create((folder / "run.h5").string(), true);
-      io::write_run(f.create_group("runs"), run, o.datasets);
+      archive::h5::File f = archive::h5::File::create((folder / "run.h5").string(), true);
+      archive::write_run(f.create_group("runs"), run, o.datasets);
       f.close();
     }
   }
   state.counters["file_bytes"] = static_cast<double>(
-      fs::file_size(sealed ? io::run_file(folder.string(), run.run_id) : (folder / "run.h5").string()));
+      fs::file_size(sealed ? archive::run_file(folder.string(), run.run_id) : (folder / "run.h5").string()));
 }
 BENCHMARK_CAPTURE(BM_CommitRun, format3_sealed, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CommitRun, on_disk_unsealed, false)->Unit(benchmark::kMillisecond);
 
 /// The integrity check alone: CRC-32C of a committed run file's bytes.
 void BM_Crc32cRunFile(benchmark::State& state) {
-  const io::RunRecord& run = bench_run();
+  const archive::RunRecord& run = bench_run();
   const fs::path folder = data().dir / "crc";
-  io::CommitOptions o;
+  archive::CommitOptions o;
   o.sync = false;
-  io::commit_run(folder.string(), run, o);
-  const std::vector<char> bytes = io::read_file_bytes(io::run_file(folder.string(), run.run_id));
-  for (auto _ : state) benchmark::DoNotOptimize(io::crc32c(bytes.data(), bytes.size()));
+  archive::commit_run(folder.string(), run, o);
+  const std::vector<char> bytes = archive::read_file_bytes(archive::run_file(folder.string(), run.run_id));
+  for (auto _ : state) benchmark::DoNotOptimize(archive::crc32c(bytes.data(), bytes.size()));
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes.size()));
   state.counters["file_bytes"] = static_cast<double>(bytes.size());
 }
@@ -132,24 +132,24 @@ BENCHMARK(BM_Crc32cRunFile)->Unit(benchmark::kMicrosecond);
 /// Reading one run back: a verified (format 3) file, and the same run in a file without an
 /// integrity record, which is parsed in a forked child first (the cost of reading format 1 and 2).
 void BM_ReadRun(benchmark::State& state, bool verified) {
-  const io::RunRecord& run = bench_run();
+  const archive::RunRecord& run = bench_run();
   const fs::path folder = data().dir / (verified ? "read_verified" : "read_unverified");
-  io::CommitOptions o;
+  archive::CommitOptions o;
   o.sync = false;
-  std::string path = io::run_file(folder.string(), run.run_id);
+  std::string path = archive::run_file(folder.string(), run.run_id);
   if (verified) {
-    io::commit_run(folder.string(), run, o);
+    archive::commit_run(folder.string(), run, o);
   } else {
     fs::create_directories(folder);
-    io::h5::File f = io::h5::File::create(path, true);
+    archive::h5::File f = archive::h5::File::create(path, true);
     f.set_attr("format", "synergy-run");
     f.set_attr("format_version", 2);
-    io::write_run(f.create_group("runs"), run, o.datasets);
+    archive::write_run(f.create_group("runs"), run, o.datasets);
     f.close();
   }
   for (auto _ : state) {
-    const io::h5::File f = io::h5::File::open_read(path);
-    benchmark::DoNotOptimize(io::read_run(f.open_group("runs"), run.run_id).best_distance);
+    const archive::h5::File f = archive::h5::File::open_read(path);
+    benchmark::DoNotOptimize(archive::read_run(f.open_group("runs"), run.run_id).best_distance);
   }
 }
 BENCHMARK_CAPTURE(BM_ReadRun, verified, true)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -21,7 +21,7 @@
 #include <thread>
 
 #include <synergy/core/errors.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/study/runner.hpp>
 #include <synergy/study/sources.hpp>
 #include <synergy/study/sweep.hpp>
@@ -456,7 +456,7 @@ class MpiExecutor final : public study::JobExecutor {
 /// The work loop of a rank other than 0: its slots run jobs and commit them, its main thread
 /// talks to rank 0.
 void worker(const MpiSession& s, const study::StudyPlan& plan, const MpiSweepOptions& options,
-            const io::RankCommitter& committer) {
+            const archive::RankCommitter& committer) {
   search::Engine engine(options.sweep.threads, options.sweep.stop, slot_count(options.sweep.threads));
   Slots slots(engine.threads(), [&](const study::Assignment& a) {
     study::JobResult r = study::run_job(plan.jobs, a, engine, s.rank());
@@ -524,7 +524,7 @@ MpiSession::MpiSession() {
   }
   check(MPI_Comm_rank(MPI_COMM_WORLD, &rank_), "MPI_Comm_rank");
   check(MPI_Comm_size(MPI_COMM_WORLD, &size_), "MPI_Comm_size");
-  host_ = io::host_name();
+  host_ = archive::host_name();
   constexpr int kHost = 256;
   std::vector<char> mine(kHost, '\0'), all(static_cast<std::size_t>(kHost) * static_cast<std::size_t>(size_), '\0');
   std::memcpy(mine.data(), host_.data(), std::min<std::size_t>(host_.size(), kHost - 1));
@@ -538,7 +538,7 @@ MpiSweepResult run_study_mpi(MpiSession& s, study::StudyConfig study, const MpiS
   std::vector<study::TrainingGroup> groups;
   collectively(s, [&] { groups = study::resolve_training_groups(study); });
   const study::StudyPlan plan = study::plan_study(study, groups);
-  std::optional<io::RankCommitter> committer;
+  std::optional<archive::RankCommitter> committer;
   collectively(s, [&] {
     if (s.rank() != 0) committer.emplace(study.output, options.runs_dir);
   });

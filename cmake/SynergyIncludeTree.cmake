@@ -2,7 +2,7 @@
 # folder <layer>, so every header is included as <synergy/core/chain.hpp>, as it will be from an
 # installed package, while the sources stay flat (core/chain.hpp). build_info.hpp is generated
 # into the same folder (cmake/SynergyVersion.cmake).
-foreach(layer core io prep search study cluster)
+foreach(layer core io archive prep search study cluster)
   set(link ${SYNERGY_GENERATED_DIR}/synergy/${layer})
   if(NOT EXISTS ${link})
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${link} SYMBOLIC)

@@ -15,7 +15,7 @@
 include(CMakePackageConfigHelpers)
 
 set(SYNERGY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/synergy)
-set(_layers core io prep search study)
+set(_layers core io archive prep search study)
 
 install(TARGETS ${_layers} EXPORT synergyTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -4,6 +4,6 @@
 foreach(parser bvh asf amc archive)
   add_executable(fuzz_${parser} fuzz_${parser}.cpp)
   target_include_directories(fuzz_${parser} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_${parser} PRIVATE io)
+  target_link_libraries(fuzz_${parser} PRIVATE io archive)
   target_link_options(fuzz_${parser} PRIVATE -fsanitize=fuzzer,address)
 endforeach()

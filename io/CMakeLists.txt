@@ -1,5 +1,6 @@
-# io: everything that touches files. Capture readers (BVH, ASF/AMC, HuG-MP, the synthetic set's
-# CSV), writers (BVH, motion CSV) and the HDF5 run archive's storage.
+# io: captures and motion files. Readers (BVH, ASF/AMC, HuG-MP, the synthetic set's CSV, synergy's
+# motion CSV), writers (BVH, motion CSV) and the text-file helpers every reader shares (IoError);
+# the run archive is its own layer, archive/.
 synergy_library(io
   SOURCES
     text_file.cpp
@@ -14,16 +15,4 @@ synergy_library(io
     motion_csv.cpp
     hugmp.cpp
     synthetic_csv.cpp
-    integrity.cpp
-    hdf5.cpp
-    run_record.cpp
-    archive_provenance.cpp
-    archive_layout.cpp
-    archive_commit.cpp
-    archive_merge.cpp
-    archive_reader.cpp
-    archive_writer.cpp
-    archive_lock.cpp
-  PUBLIC_LIBS core
-  # The archive: HDF5 (C API, private to io).
-  PRIVATE_LIBS HDF5::HDF5)
+  PUBLIC_LIBS core)

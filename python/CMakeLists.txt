@@ -33,7 +33,7 @@ pybind11_add_module(_synergy MODULE
   src/bind_core.cpp
   src/bind_study.cpp)
 target_include_directories(_synergy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(_synergy PRIVATE core io prep search study)
+target_link_libraries(_synergy PRIVATE core io archive prep search study)
 set_target_properties(_synergy PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 synergy_target_warnings(_synergy)
 # pybind11's headers trip -Wshadow and -Wconversion in the project's warning set.

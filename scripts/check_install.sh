@@ -32,7 +32,7 @@ cmake --install "$build_dir" --prefix "$prefix" >"$work/install.log"
 package_dir=$(dirname "$(find "$prefix" -path '*/cmake/synergy/synergyConfig.cmake' | head -n 1)")
 [[ "$package_dir" == "$prefix"/* ]] || fail "no lib*/cmake/synergy/synergyConfig.cmake under $prefix"
 for f in bin/synergy include/synergy/build_info.hpp include/synergy/core/chain.hpp \
-  include/synergy/core/synergy_model.hpp include/synergy/io/archive.hpp include/synergy/prep/retarget.hpp \
+  include/synergy/core/synergy_model.hpp include/synergy/archive/archive.hpp include/synergy/io/load_motion.hpp include/synergy/prep/retarget.hpp \
   include/synergy/search/searcher.hpp include/synergy/study/sweep.hpp \
   share/synergy/scripts/plot_results.py share/doc/synergy/README.md share/doc/synergy/LICENSE \
   share/doc/synergy/docs/extending.md; do
@@ -41,7 +41,7 @@ done
 for f in synergyConfig.cmake synergyConfigVersion.cmake synergyTargets.cmake; do
   [[ -f "$package_dir/$f" ]] || fail "missing $package_dir/$f"
 done
-for layer in core io prep search study; do
+for layer in core io archive prep search study; do
   ls "$package_dir"/../../libsynergy_$layer.a >/dev/null 2>&1 || fail "missing libsynergy_$layer.a"
 done
 # Public headers only (docs/extending.md, "Public and internal headers"): no internal header is

@@ -4,7 +4,7 @@
     scripts/mutate_archives.py --synergy build/apps/synergy --archive study.h5 \\
         --count 2000 --seed 1 --work /tmp/mutations [--legacy old.h5] [--json out.json]
     scripts/mutate_archives.py --synergy build/apps/synergy --make-archive STUDY.toml \\
-        --count 60 --seed 1 --work /tmp/mutations      (what CTest runs: io.mutate_archives)
+        --count 60 --seed 1 --work /tmp/mutations      (what CTest runs: archive.mutate_archives)
 
 Builds COUNT cases from the archive's committed run files and its consolidated file (and, with
 --legacy, from an archive of format 1 or 2, whose files carry no integrity record), each with 1 to

@@ -3,9 +3,9 @@
 # the CTest labels of the layers a change touches, in seconds to minutes instead of .ci/run's
 # half hour. .ci/run stays the check before a stop; this one is for every step in between.
 #   scripts/quick_check.sh               labels from the files changed since main (and uncommitted)
-#   scripts/quick_check.sh study cli     these labels (core io prep search study cli mpi viewer python)
+#   scripts/quick_check.sh study cli     these labels (core io archive prep search study cli mpi viewer python)
 #   SYNERGY_BUILD_DIR=build-x scripts/quick_check.sh   another build folder
-# A file maps to its layer's label: core/ core, io/ io, prep/ prep, search/ search, study/ study,
+# A file maps to its layer's label: core/ core, io/ io, archive/ archive, prep/ prep, search/ search, study/ study,
 # cluster/ mpi, apps/ cli, python/ python, viewer/ viewer, tests/LAYER/ LAYER; anything else
 # (CMake, scripts, docs) runs nothing but the build, unless labels are given.
 set -euo pipefail
@@ -20,7 +20,7 @@ if [ ${#labels[@]} -eq 0 ]; then
     top=${f%%/*}
     [[ $top == tests ]] && { rest=${f#tests/}; top=${rest%%/*}; }
     case $top in
-      core | io | prep | search | study | python | viewer) label=$top ;;
+      core | io | archive | prep | search | study | python | viewer) label=$top ;;
       cluster | mpi) label=mpi ;;
       apps | cli) label=cli ;;
       *) continue ;;
@@ -31,7 +31,7 @@ if [ ${#labels[@]} -eq 0 ]; then
 fi
 SYNERGY_BUILD_DIR="$build" scripts/build.sh
 if [ ${#labels[@]} -eq 0 ]; then
-  echo "quick_check: built; no layer changed since main (name labels to run tests: core io prep search study cli mpi viewer python)"
+  echo "quick_check: built; no layer changed since main (name labels to run tests: core io archive prep search study cli mpi viewer python)"
   exit 0
 fi
 regex="^($(IFS='|'; echo "${labels[*]}"))\$"

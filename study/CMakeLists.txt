@@ -13,6 +13,6 @@ synergy_library(study
     report.cpp
     replay.cpp
     view.cpp
-  PUBLIC_LIBS core io prep search
+  PUBLIC_LIBS core io archive prep search
   # Study files are TOML (toml++); reports as JSON through nlohmann-json.
   PRIVATE_LIBS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

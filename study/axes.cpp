@@ -59,8 +59,8 @@ std::vector<SweepAxis> builtin_axes() {
     a.splits_warm_start = false;  // nested warm starts run from one model to a larger one
     a.labels_model = false;
     a.apply = [](const AxisValue& v, SweepPoint& p) { p.model = v.text; };
-    a.record = [](const AxisValue& v, io::CellCoordinates& c) { c.model = v.text; };
-    a.archived = [](const io::RunSummary& r) { return r.cell.model; };
+    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.model = v.text; };
+    a.archived = [](const archive::RunSummary& r) { return r.cell.model; };
     a.get = [](const StudyConfig& s) { return values_of(s.models, name_value); };
     a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.models = texts(v); };
     axes.push_back(std::move(a));
@@ -74,8 +74,8 @@ std::vector<SweepAxis> builtin_axes() {
     a.defaults = {"JT"};
     a.labels_model = false;
     a.apply = [](const AxisValue& v, SweepPoint& p) { p.ik = v.text; };
-    a.record = [](const AxisValue& v, io::CellCoordinates& c) { c.ik = v.text; };
-    a.archived = [](const io::RunSummary& r) { return r.cell.ik; };
+    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.ik = v.text; };
+    a.archived = [](const archive::RunSummary& r) { return r.cell.ik; };
     a.get = [](const StudyConfig& s) { return values_of(s.iks, name_value); };
     a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.iks = texts(v); };
     axes.push_back(std::move(a));
@@ -89,8 +89,8 @@ std::vector<SweepAxis> builtin_axes() {
     a.defaults = {"anneal_adaptive"};
     a.labels_model = false;
     a.apply = [](const AxisValue& v, SweepPoint& p) { p.searcher = v.text; };
-    a.record = [](const AxisValue& v, io::CellCoordinates& c) { c.searcher = v.text; };
-    a.archived = [](const io::RunSummary& r) { return r.cell.searcher; };
+    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.searcher = v.text; };
+    a.archived = [](const archive::RunSummary& r) { return r.cell.searcher; };
     a.get = [](const StudyConfig& s) { return values_of(s.searchers, name_value); };
     a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.searchers = texts(v); };
     axes.push_back(std::move(a));
@@ -108,8 +108,8 @@ std::vector<SweepAxis> builtin_axes() {
     a.id_default = "0";
     a.id_prefix = "w";
     a.apply = [](const AxisValue& v, SweepPoint& p) { p.speed_weight = v.real; };
-    a.record = [](const AxisValue&, io::CellCoordinates&) {};  // the run's speed_weight (io/run_record.hpp)
-    a.archived = [](const io::RunSummary& r) { return real_value(r.speed_weight).text; };
+    a.record = [](const AxisValue&, archive::CellCoordinates&) {};  // the run's speed_weight (archive/run_record.hpp)
+    a.archived = [](const archive::RunSummary& r) { return real_value(r.speed_weight).text; };
     a.get = [](const StudyConfig& s) { return values_of(s.speed_weights, real_value); };
     a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) {
       s.speed_weights.clear();
@@ -129,8 +129,8 @@ std::vector<SweepAxis> builtin_axes() {
     a.id_prefix = "s";
     a.labels_model = false;  // the report aggregates over seeds
     a.apply = [](const AxisValue& v, SweepPoint& p) { p.seed = static_cast<std::uint64_t>(v.integer); };
-    a.record = [](const AxisValue& v, io::CellCoordinates& c) { c.seed = static_cast<std::uint64_t>(v.integer); };
-    a.archived = [](const io::RunSummary& r) { return std::to_string(r.cell.seed); };
+    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.seed = static_cast<std::uint64_t>(v.integer); };
+    a.archived = [](const archive::RunSummary& r) { return std::to_string(r.cell.seed); };
     a.get = [](const StudyConfig& s) { return values_of(s.seeds, seed_value); };
     a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) {
       s.seeds.clear();
@@ -146,7 +146,7 @@ std::vector<SweepAxis>& registry() {
   return axes;
 }
 
-/// Cell attributes and coordinates the archive already uses (io/run_record.hpp, the study's extras).
+/// Cell attributes and coordinates the archive already uses (archive/run_record.hpp, the study's extras).
 bool reserved_attribute(const std::string& name) {
   static const std::set<std::string> reserved{
       "model",  "ik",     "searcher", "training_set", "seed",    "role",       "scheme",   "fold",
@@ -277,7 +277,7 @@ std::vector<SweepPoint> sweep_points(const StudyConfig& study) {
   }
 }
 
-void record_point(const SweepPoint& point, io::CellCoordinates& cell) {
+void record_point(const SweepPoint& point, archive::CellCoordinates& cell) {
   const auto& axes = sweep_axes();
   for (size_t i = 0; i < axes.size() && i < point.values.size(); ++i) {
     if (axes[i].record) axes[i].record(point.values[i], cell);
@@ -285,13 +285,13 @@ void record_point(const SweepPoint& point, io::CellCoordinates& cell) {
   }
 }
 
-std::string archived_value(const SweepAxis& axis, const io::RunSummary& run) {
+std::string archived_value(const SweepAxis& axis, const archive::RunSummary& run) {
   if (axis.archived) return axis.archived(run);
   const auto it = run.cell.extra.find(axis.attribute);
   return it == run.cell.extra.end() ? axis.id_default : it->second;
 }
 
-std::string model_label(const io::RunSummary& run) {
+std::string model_label(const archive::RunSummary& run) {
   std::string label = run.cell.model;
   for (const SweepAxis& a : sweep_axes()) {
     if (!a.labels_model) continue;

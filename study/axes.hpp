@@ -18,7 +18,7 @@
 
 #include <synergy/core/controller.hpp>
 #include <synergy/core/ik_optimiser.hpp>
-#include <synergy/io/archive_layout.hpp>
+#include <synergy/archive/archive_layout.hpp>
 
 namespace synergy::study {
 
@@ -76,10 +76,10 @@ struct SweepAxis {
   /// What a value changes in a cell's fit.
   std::function<void(const AxisValue&, SweepPoint&)> apply;
   /// Writes a value into the archive's coordinates of a cell; unset: `extra[attribute]`.
-  std::function<void(const AxisValue&, io::CellCoordinates&)> record;
+  std::function<void(const AxisValue&, archive::CellCoordinates&)> record;
   /// The value a stored run has on the axis; unset: `extra[attribute]`, id_default when absent
   /// (a run from before the axis existed).
-  std::function<std::string(const io::RunSummary&)> archived;
+  std::function<std::string(const archive::RunSummary&)> archived;
   /// Where the study keeps the axis's values; unset: StudyConfig::axis_values[key].
   std::function<std::vector<AxisValue>(const StudyConfig&)> get;
   std::function<void(StudyConfig&, const std::vector<AxisValue>&)> set;
@@ -111,13 +111,13 @@ void for_each_point(const StudyConfig& study, F&& f) {
 }
 
 /// The archive coordinates of a point: every axis's value written by its `record`.
-void record_point(const SweepPoint& point, io::CellCoordinates& cell);
+void record_point(const SweepPoint& point, archive::CellCoordinates& cell);
 
 /// The value a stored run has on `axis` (its `archived`, else `extra[attribute]`, else id_default).
-std::string archived_value(const SweepAxis& axis, const io::RunSummary& run);
+std::string archived_value(const SweepAxis& axis, const archive::RunSummary& run);
 
 /// The report's name for a run's model: the model, then "+FRAGMENT" for each axis that labels
 /// models and is not at its default ("SC+w0.1").
-std::string model_label(const io::RunSummary& run);
+std::string model_label(const archive::RunSummary& run);
 
 }  // namespace synergy::study

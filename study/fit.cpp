@@ -9,7 +9,7 @@
 
 #include <synergy/core/errors.hpp>
 #include <synergy/core/synergy_model.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/search/searcher.hpp>
 
@@ -39,11 +39,11 @@ constexpr const char* kOldFitGroup = "fit";
 /// fitted on) cannot take new fits: report would pair its runs with nothing, or with each other
 /// across different motions. A study with grouping "all" names its group "all", one with another
 /// grouping records it, and fit_group_id never gives "fit", so such a run is an old fit.
-void refuse_old_fits(const io::ArchiveReader& reader, const std::string& archive) {
+void refuse_old_fits(const archive::ArchiveReader& reader, const std::string& archive) {
   for (const std::string& id : reader.run_ids()) {
-    const io::RunSummary s = reader.summary(id);
+    const archive::RunSummary s = reader.summary(id);
     const auto grouping = s.cell.extra.find("grouping");
-    if (s.cell.role != io::RunRole::Fit || s.cell.training_set != kOldFitGroup ||
+    if (s.cell.role != archive::RunRole::Fit || s.cell.training_set != kOldFitGroup ||
         (grouping != s.cell.extra.end() && grouping->second != "all"))
       continue;
     throw InputError(archive + ": run '" + id +
@@ -60,7 +60,7 @@ std::string fit_group_id(const std::vector<std::string>& motion_ids, const std::
   std::sort(sorted.begin(), sorted.end());
   std::string joined;
   for (std::size_t i = 0; i < sorted.size(); ++i) joined += (i ? "\n" : "") + sorted[i];
-  std::string id = sorted.size() == 1 ? io::sanitize_id(sorted.front()) : std::string();
+  std::string id = sorted.size() == 1 ? archive::sanitize_id(sorted.front()) : std::string();
   if (id.empty() || id == kOldFitGroup)
     id = "fit-" + std::to_string(sorted.size()) + (sorted.size() == 1 ? "motion-" : "motions-") + digest12(joined);
   const std::size_t room = kMaxFitRunId > point.size() + 1 ? kMaxFitRunId - point.size() - 1 : 0;
@@ -137,8 +137,8 @@ StudyConfig fit_study(const FitRequest& a) {
 FitOutcome run_fit(const FitRequest& request, SweepOptions options) {
   StudyConfig c = fit_study(request);
   std::error_code ec;
-  const bool extend = !c.output.empty() && (fs::exists(c.output, ec) || fs::exists(io::runs_folder(c.output), ec));
-  if (extend) refuse_old_fits(io::ArchiveReader(c.output), c.output);  // before the motions are loaded
+  const bool extend = !c.output.empty() && (fs::exists(c.output, ec) || fs::exists(archive::runs_folder(c.output), ec));
+  if (extend) refuse_old_fits(archive::ArchiveReader(c.output), c.output);  // before the motions are loaded
   std::vector<TrainingGroup> groups = resolve_training_groups(c);
   if (groups.empty()) throw InputError("motions: the files select no motion");
   TrainingGroup& group = groups.front();
@@ -149,7 +149,7 @@ FitOutcome run_fit(const FitRequest& request, SweepOptions options) {
   StudyPlan plan = plan_study(c, groups);
   if (extend) {
     // An archive of independent fits: a cell it already holds gets the next free id.
-    const io::ArchiveReader reader(c.output);
+    const archive::ArchiveReader reader(c.output);
     const std::string base = plan.cells.at(0).run_id;
     std::string id = base;
     for (int k = 2; reader.has_run(id); ++k) id = base + "." + std::to_string(k);
@@ -158,15 +158,15 @@ FitOutcome run_fit(const FitRequest& request, SweepOptions options) {
   options.write_archive = !c.output.empty();
   options.append = true;
   options.resume = false;
-  std::optional<io::RunRecord> record;
+  std::optional<archive::RunRecord> record;
   auto user = options.on_record;
-  options.on_record = [&record, user](const io::RunRecord& r) {
+  options.on_record = [&record, user](const archive::RunRecord& r) {
     record = r;
     if (user) user(r);
   };
   run_study(c, plan, options);
   if (!record) throw std::logic_error("fit: the runner returned no record");
-  if (record->status != io::RunStatus::Ok) throw Failure("fit " + record->run_id + " failed: " + record->message);
+  if (record->status != archive::RunStatus::Ok) throw Failure("fit " + record->run_id + " failed: " + record->message);
   FitOutcome out;
   out.record = std::move(*record);
   out.group = std::move(groups.front());

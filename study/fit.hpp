@@ -20,7 +20,7 @@
 
 #include <synergy/core/chain.hpp>
 #include <synergy/core/ik_optimiser.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/run_record.hpp>
 #include <synergy/study/config.hpp>
 #include <synergy/study/sources.hpp>
 #include <synergy/study/sweep.hpp>
@@ -53,7 +53,7 @@ struct FitRequest {
 /// group is named by name_fit_group once the sources are resolved.
 StudyConfig fit_study(const FitRequest& request);
 
-/// Longest run id a fit plans (bytes): an id is at most 200 (io::validate_id, so run-ID.h5 is a
+/// Longest run id a fit plans (bytes): an id is at most 200 (archive::validate_id, so run-ID.h5 is a
 /// legal file name), and a repeated fit of the same cell appends ".2", ".3", … (up to 7 bytes).
 inline constexpr std::size_t kMaxFitRunId = 192;
 
@@ -72,7 +72,7 @@ std::string fit_group_id(const std::vector<std::string>& motion_ids, const std::
 void name_fit_group(const StudyConfig& fit, TrainingGroup& group);
 
 struct FitOutcome {
-  io::RunRecord record;           ///< the run, as the archive stores it (syntheses included)
+  archive::RunRecord record;           ///< the run, as the archive stores it (syntheses included)
   TrainingGroup group;            ///< the motions it was fitted on, retargeted, and their chain
   std::string archive;            ///< absolute archive path, empty when none
 };

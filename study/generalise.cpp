@@ -69,7 +69,7 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
     if (train.empty() || test.empty()) return;
     TransferFold f;
     f.scheme = scheme;
-    f.id = io::sanitize_id(short_name(scheme) + "." + subject + ".t" + target);
+    f.id = archive::sanitize_id(short_name(scheme) + "." + subject + ".t" + target);
     f.label = "subject " + subject + ", target " + target + " held out";
     f.train = plan.fold_groups.size();
     f.test = std::move(test);
@@ -100,7 +100,7 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
   for (SweepCell& c : plan.fold_fits) {
     const TransferFold& f = *fold_of.at(c.group->id);
     c.settings.budget = per_motion * static_cast<std::int64_t>(c.group->motions.size());
-    c.coordinates.role = io::RunRole::Fold;
+    c.coordinates.role = archive::RunRole::Fold;
     c.coordinates.transfer.scheme = std::string(transfer_scheme_name(f.scheme));
     c.coordinates.transfer.fold = f.id;
     c.coordinates.extra["held_out"] = f.label;
@@ -125,11 +125,11 @@ GeneralisationPlan plan_generalisation(const StudyConfig& study, const std::vect
             j.source_run = j.sources.front();
             j.test = &test;
             j.point = point;
-            j.run_id = io::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + point.id());
-            io::CellCoordinates& c = j.coordinates;
+            j.run_id = archive::sanitize_id("xfer." + short_name(scheme) + "." + test.id + "." + point.id());
+            archive::CellCoordinates& c = j.coordinates;
             c.training_set = test.id;  // pairs with the held-out motion's own per-motion fit
             record_point(point, c);
-            c.role = io::RunRole::Transfer;
+            c.role = archive::RunRole::Transfer;
             c.transfer.scheme = std::string(transfer_scheme_name(scheme));
             c.transfer.fold = fold;
             c.transfer.source_run = j.source_run;
@@ -200,9 +200,9 @@ Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& 
   return p;
 }
 
-io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters) {
+archive::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters) {
   const auto start = std::chrono::steady_clock::now();
-  io::RunRecord r;
+  archive::RunRecord r;
   try {
     const TrainingGroup& g = *job.test;
     search::FitProblem problem = study_fit_problem(study, g, job.point);

@@ -40,7 +40,7 @@ struct TransferJob {
   std::vector<double> weights;       ///< one per source, summing to 1
   const TrainingGroup* test = nullptr;
   SweepPoint point;  ///< the axes' values, those of the source fits
-  io::CellCoordinates coordinates;
+  archive::CellCoordinates coordinates;
 };
 
 struct GeneralisationPlan {
@@ -62,7 +62,7 @@ Eigen::VectorXd transfer_parameters(const TransferJob& job, const FinishedRuns& 
 
 /// Scores `parameters` (the source run's best) on the transfer's held-out motion. Never throws:
 /// a failure becomes a failed record.
-io::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters);
+archive::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job, const Eigen::VectorXd& parameters);
 
 /// The jobs of a planned generalisation study: its fits (phase 0), then its transfers (phase 1).
 std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const GeneralisationPlan& plan);

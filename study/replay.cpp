@@ -14,12 +14,12 @@
 
 namespace synergy::study {
 
-Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummary* summary) {
+Motion resynthesize(const archive::RunRecord& run, std::size_t index, SynthesisSummary* summary) {
   if (index >= run.syntheses.size())
     throw InputError("run '" + run.run_id + "' has " + std::to_string(run.syntheses.size()) +
                                 " syntheses, no index " + std::to_string(index));
-  const io::SynthesisRecord& s = run.syntheses[index];
-  const Chain chain = io::rebuild_chain(s.chain);
+  const archive::SynthesisRecord& s = run.syntheses[index];
+  const Chain chain = archive::rebuild_chain(s.chain);
   const int n = chain.num_dofs();
   // A run of a model computed by callbacks (a Python model) replays from the tables it stored
   // when that model is not registered in this process.
@@ -41,11 +41,11 @@ Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummar
                       : synthesize(chain, theta0, s.task, *optimiser, *model, p, options, summary);
 }
 
-ReplayResult replay_run(const io::RunRecord& run, const CapturedLookup& captured) {
+ReplayResult replay_run(const archive::RunRecord& run, const CapturedLookup& captured) {
   ReplayResult result;
   result.run_id = run.run_id;
   for (std::size_t i = 0; i < run.syntheses.size(); ++i) {
-    const io::SynthesisRecord& s = run.syntheses[i];
+    const archive::SynthesisRecord& s = run.syntheses[i];
     SynthesisSummary summary;
     const Motion m = resynthesize(run, i, &summary);
     SynthesisReplay r;

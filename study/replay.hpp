@@ -1,5 +1,5 @@
 // Replay of an archived run: rebuilds the chain (from its stored arrays), the IK optimiser, the
-// synergy model and the controller options from what a io::RunRecord stores alone, re-synthesises each
+// synergy model and the controller options from what a archive::RunRecord stores alone, re-synthesises each
 // of its motions with core::synthesize_frames (free mode when frames ≤ 0) and compares the result
 // with the stored motion. On the build that wrote the archive the two are bit-identical.
 #pragma once
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <synergy/core/motion.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/run_record.hpp>
 
 namespace synergy::study {
 
@@ -37,13 +37,13 @@ struct ReplayResult {
 
 /// Synthesis `index` of `run` recomputed from the record alone. Throws InputError for
 /// unknown model or optimiser names, bad options or inconsistent sizes.
-Motion resynthesize(const io::RunRecord& run, std::size_t index, SynthesisSummary* summary = nullptr);
+Motion resynthesize(const archive::RunRecord& run, std::size_t index, SynthesisSummary* summary = nullptr);
 
 /// Looks up a captured motion by id (nullptr when unavailable).
 using CapturedLookup = std::function<const Motion*(const std::string& motion_id)>;
 
 /// Recomputes every synthesis of `run` and compares it with the stored motion; with `captured`,
 /// also recomputes the distance to the captured motion.
-ReplayResult replay_run(const io::RunRecord& run, const CapturedLookup& captured = {});
+ReplayResult replay_run(const archive::RunRecord& run, const CapturedLookup& captured = {});
 
 }  // namespace synergy::study

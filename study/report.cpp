@@ -139,7 +139,7 @@ void nesting_diagnostics(const Fits& fits, Report& rep) {
             c.worst_violation_percent = sf.distance > 0 ? 100.0 * excess / sf.distance : std::nan("");
           }
         }
-        const std::vector<std::string> sources = io::split_ids(b.warm_start);
+        const std::vector<std::string> sources = archive::split_ids(b.warm_start);
         const bool from_this = std::find(sources.begin(), sources.end(), sf.run_id) != sources.end();
         if (warm && from_this && sf.distance - b.distance < 0.01 * sf.distance) ++c.barely_improved;
       }
@@ -222,7 +222,7 @@ void nesting_diagnostics(const Fits& fits, Report& rep) {
   }
 }
 
-Report build_report(const std::vector<io::RunSummary>& runs, const std::string& versus) {
+Report build_report(const std::vector<archive::RunSummary>& runs, const std::string& versus) {
   Report rep;
   std::map<Key, std::vector<double>> values;
   std::map<Key, int> failures;
@@ -237,18 +237,18 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
     Eigen::Index parameters;
   };
   std::map<Key, std::map<std::pair<std::string, std::uint64_t>, Fit>> fits;  // per (training set, seed)
-  for (const io::RunSummary& r : runs) {
+  for (const archive::RunSummary& r : runs) {
     const Key key{model_label(r), r.cell.ik, r.cell.searcher};
     ++rep.runs;
-    if (r.cell.role == io::RunRole::Fold) {
+    if (r.cell.role == archive::RunRole::Fold) {
       ++rep.fold_fits;
-      if (r.status != io::RunStatus::Ok) ++rep.failed;
+      if (r.status != archive::RunStatus::Ok) ++rep.failed;
       continue;
     }
-    if (r.cell.role == io::RunRole::Transfer) {
+    if (r.cell.role == archive::RunRole::Transfer) {
       const TKey tk{r.cell.transfer.scheme.empty() ? "?" : r.cell.transfer.scheme, r.cell.model, r.cell.ik,
                     r.cell.searcher};
-      if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
+      if (r.status != archive::RunStatus::Ok || !std::isfinite(r.best_distance)) {
         ++transfer_failures[tk];
         ++rep.failed;
         transfer_sets[tk];
@@ -259,7 +259,7 @@ Report build_report(const std::vector<io::RunSummary>& runs, const std::string& 
       ++n;
       continue;
     }
-    if (r.status != io::RunStatus::Ok || !std::isfinite(r.best_distance)) {
+    if (r.status != archive::RunStatus::Ok || !std::isfinite(r.best_distance)) {
       ++failures[key];
       ++rep.failed;
       values[key];
@@ -433,9 +433,9 @@ void write_report_text(std::ostream& out, const Report& rep) {
   for (const std::string& w : rep.warnings) out << w << "\n";
 }
 
-std::string mixed_nodes_warning(const std::vector<io::RunSummary>& runs) {
+std::string mixed_nodes_warning(const std::vector<archive::RunSummary>& runs) {
   std::map<std::string, std::set<std::string>> hosts_by_cpu;
-  for (const io::RunSummary& r : runs)
+  for (const archive::RunSummary& r : runs)
     if (!r.cpu.empty()) hosts_by_cpu[r.cpu].insert(r.host);
   if (hosts_by_cpu.size() < 2) return {};
   std::string what;
@@ -566,15 +566,15 @@ void write_report_json(std::ostream& out, const Report& rep) {
 }
 
 
-std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive) {
+std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive) {
   std::map<Key, SpeedFidelity> rows;
   std::map<Key, int> correlations;
   for (const std::string& id : archive.run_ids()) {
-    const io::RunSummary s = archive.summary(id);
-    if (s.status != io::RunStatus::Ok || s.cell.role != io::RunRole::Fit) continue;
-    const io::RunRecord run = archive.run(id);
+    const archive::RunSummary s = archive.summary(id);
+    if (s.status != archive::RunStatus::Ok || s.cell.role != archive::RunRole::Fit) continue;
+    const archive::RunRecord run = archive.run(id);
     const Key key{model_label(s), s.cell.ik, s.cell.searcher};
-    for (const io::SynthesisRecord& syn : run.syntheses) {
+    for (const archive::SynthesisRecord& syn : run.syntheses) {
       if (!archive.has_motion(syn.motion_id) || !std::isfinite(syn.distance)) continue;
       const Motion captured = archive.motion(syn.motion_id).motion;
       const Eigen::VectorXd v = hand_speed_profile(syn.motion), c = hand_speed_profile(captured);
@@ -638,20 +638,20 @@ void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity
         << csv_number(f.correlation) << ',' << csv_number(f.speed_error) << ',' << csv_number(f.distance) << '\n';
 }
 
-SpeedProfiles speed_profiles(const io::ArchiveReader& archive, const std::string& ik, const std::string& versus) {
+SpeedProfiles speed_profiles(const archive::ArchiveReader& archive, const std::string& ik, const std::string& versus) {
   SpeedProfiles out;
   out.versus = versus;
   out.ik = ik;
   std::map<std::string, std::map<std::string, SpeedProfiles::Row>> sets;  // training set → model → row
   for (const std::string& id : archive.run_ids()) {
-    const io::RunSummary s = archive.summary(id);
-    if (s.status != io::RunStatus::Ok || s.cell.role != io::RunRole::Fit || s.cell.ik != ik) continue;
+    const archive::RunSummary s = archive.summary(id);
+    if (s.status != archive::RunStatus::Ok || s.cell.role != archive::RunRole::Fit || s.cell.ik != ik) continue;
     if (s.cell.model != "SA" && s.cell.model != versus) continue;
     auto& models = sets[s.cell.training_set];
     if (models.count(s.cell.model)) continue;  // the first seed or searcher
-    const io::RunRecord run = archive.run(id);
+    const archive::RunRecord run = archive.run(id);
     if (run.syntheses.size() != 1 || !archive.has_motion(run.syntheses[0].motion_id)) continue;
-    const io::SynthesisRecord& syn = run.syntheses[0];
+    const archive::SynthesisRecord& syn = run.syntheses[0];
     const Motion captured = archive.motion(syn.motion_id).motion;
     SpeedProfiles::Row r;
     r.training_set = s.cell.training_set;

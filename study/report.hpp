@@ -9,7 +9,7 @@
 #include <vector>
 
 #include <synergy/core/speed_profile.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/study/axes.hpp>
 
 namespace synergy::study {
@@ -91,12 +91,12 @@ struct Report {
 /// Builds the report from every run of the archive (per-motion and group fits in the distance
 /// tables; generalisation transfers in their own table; fold fits only counted); `versus` is the model raw SA is compared with.
 /// Models are ordered SA, SB, SC, SD, then the others alphabetically.
-Report build_report(const std::vector<io::RunSummary>& runs, const std::string& versus = "SC");
+Report build_report(const std::vector<archive::RunSummary>& runs, const std::string& versus = "SC");
 
 /// A warning when the runs were computed on more than one CPU model ("report: the runs were
 /// computed on 2 CPU models: … (hosts …); results are bit-identical only on identical nodes"),
 /// empty otherwise. Runs that do not record their CPU (format 1) are not counted.
-std::string mixed_nodes_warning(const std::vector<io::RunSummary>& runs);
+std::string mixed_nodes_warning(const std::vector<archive::RunSummary>& runs);
 
 /// The hand speed profiles (core/speed_profile.hpp) of the paper's Fig. 5: per training set with
 /// per-motion fits of SA and of `versus` under optimiser `ik` (single-synthesis runs), the
@@ -115,7 +115,7 @@ struct SpeedProfiles {
   int motions = 0;        ///< training sets with both models
   int closer = 0;         ///< of which `versus` correlates better with the captured profile than SA
 };
-SpeedProfiles speed_profiles(const io::ArchiveReader& archive, const std::string& ik, const std::string& versus);
+SpeedProfiles speed_profiles(const archive::ArchiveReader& archive, const std::string& ik, const std::string& versus);
 
 /// speed_profiles.csv: one row per training set and model (numbers exact, SI units).
 void write_speed_table_csv(std::ostream& out, const SpeedProfiles& profiles);
@@ -139,7 +139,7 @@ struct SpeedFidelity {
   double speed_error = 0;           ///< mean of mean_f |v_syn − v_cap|, m/s
   double distance = 0;              ///< mean distance of those syntheses, m
 };
-std::vector<SpeedFidelity> speed_fidelity(const io::ArchiveReader& archive);
+std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive);
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows);
 void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows);
 

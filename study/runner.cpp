@@ -32,7 +32,7 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 class Board final : public JobBoard {
  public:
   Board(const std::vector<SweepJob>& jobs, const std::set<std::string>& committed, FinishedRuns finished,
-        io::ArchiveWriter* writer, const SweepOptions& options)
+        archive::ArchiveWriter* writer, const SweepOptions& options)
       : jobs_(jobs), queue_(jobs, committed), finished_(std::move(finished)), writer_(writer), options_(options),
         start_(Clock::now()) {
     for (const SweepJob& j : jobs) phase_of_[j.run_id] = j.phase;
@@ -165,7 +165,7 @@ class Board final : public JobBoard {
   JobQueue queue_;
   FinishedRuns finished_;
   std::map<std::string, int> phase_of_;
-  io::ArchiveWriter* writer_;
+  archive::ArchiveWriter* writer_;
   const SweepOptions& options_;
   Clock::time_point start_;
   SweepProgress progress_;
@@ -208,7 +208,7 @@ class Monitor {
 
 /// The results of committed runs (--resume) that jobs of this study read.
 FinishedRuns committed_results(const StudyConfig& study, const std::vector<SweepJob>& jobs,
-                               const std::set<std::string>& committed, io::ArchiveWriter& writer) {
+                               const std::set<std::string>& committed, archive::ArchiveWriter& writer) {
   FinishedRuns out;
   int phases = 0;
   std::set<std::string> needed;
@@ -221,21 +221,21 @@ FinishedRuns committed_results(const StudyConfig& study, const std::vector<Sweep
     if (committed.count(j.run_id) && (needed.count(j.run_id) || j.phase + 1 < phases)) read.push_back(j.run_id);
   if (read.empty()) return out;
   writer.flush();
-  const io::ArchiveReader reader(study.output);
+  const archive::ArchiveReader reader(study.output);
   for (const std::string& id : read) {
-    const io::RunSummary r = reader.summary(id);
-    out[id] = {r.status == io::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters};
+    const archive::RunSummary r = reader.summary(id);
+    out[id] = {r.status == archive::RunStatus::Ok && std::isfinite(r.best_distance), r.best_parameters};
   }
   return out;
 }
 
 }  // namespace
 
-RunOutcome RunOutcome::of(const io::RunRecord& record) {
+RunOutcome RunOutcome::of(const archive::RunRecord& record) {
   RunOutcome o;
   o.run_id = record.run_id;
-  o.ok = record.status == io::RunStatus::Ok && std::isfinite(record.best_distance);
-  o.fit = record.cell.role == io::RunRole::Fit;
+  o.ok = record.status == archive::RunStatus::Ok && std::isfinite(record.best_distance);
+  o.fit = record.cell.role == archive::RunRole::Fit;
   o.distance = record.best_distance;
   o.parameters = record.best_parameters;
   return o;
@@ -324,13 +324,13 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
     for (const SweepJob& j : jobs)
       if (!ids.insert(j.run_id).second) throw InputError("two jobs share the run id '" + j.run_id + "'");
   }
-  std::unique_ptr<io::ArchiveWriter> writer;
+  std::unique_ptr<archive::ArchiveWriter> writer;
   std::set<std::string> committed;
   FinishedRuns finished;
   if (options.write_archive) {
-    io::ArchiveWriterOptions wo;
+    archive::ArchiveWriterOptions wo;
     wo.resume = options.resume || options.append;
-    writer = std::make_unique<io::ArchiveWriter>(study.output, study_provenance(study), wo);
+    writer = std::make_unique<archive::ArchiveWriter>(study.output, study_provenance(study), wo);
     if (options.resume && !options.append) check_resume(study, *writer);
     for (const std::string& id : writer->committed_runs()) committed.insert(id);
     finished = committed_results(study, jobs, committed, *writer);
@@ -410,7 +410,7 @@ std::string progress_line(const SweepProgress& p) {
   return line;
 }
 
-void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
+void check_resume(const StudyConfig& study, archive::ArchiveWriter& writer) {
   const std::string& recorded = writer.provenance().resolved_config;
   const std::string current = study.resolved_toml();
   if (recorded == current) return;
@@ -435,7 +435,7 @@ void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
       if (std::find(before.begin(), before.end(), v) == before.end())
         added += std::string(added.empty() ? "" : ", ") + axis.attribute + " " + v.text;
   }
-  std::string note = "resumed " + io::utc_now();
+  std::string note = "resumed " + archive::utc_now();
   for (const std::string& o : study.overrides) note += "; " + o;
   if (!added.empty()) note += "; cells added: " + added;
   StudyConfig extended = study;
@@ -443,8 +443,8 @@ void check_resume(const StudyConfig& study, io::ArchiveWriter& writer) {
   writer.set_resolved_config(history + "# " + note + "\n" + extended.resolved_toml());
 }
 
-io::Provenance study_provenance(const StudyConfig& study) {
-  io::Provenance p = io::current_provenance();
+archive::Provenance study_provenance(const StudyConfig& study) {
+  archive::Provenance p = archive::current_provenance();
   p.study_file = study.text;
   p.resolved_config = study.resolved_toml();
   p.master_seed = study.seed;

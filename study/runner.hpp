@@ -17,8 +17,8 @@
 
 #include <Eigen/Core>
 
-#include <synergy/io/archive.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/archive.hpp>
+#include <synergy/archive/run_record.hpp>
 #include <synergy/search/engine.hpp>
 #include <synergy/study/config.hpp>
 #include <synergy/study/sources.hpp>
@@ -45,7 +45,7 @@ struct SweepJob {
   /// Runs whose results this job reads (a transfer: its source fits; a nested fit: the fits it
   /// starts from). Empty in a later phase: every run of the earlier phases.
   std::vector<std::string> needs;
-  std::function<io::RunRecord(search::Engine&, const FinishedRuns&)> run;
+  std::function<archive::RunRecord(search::Engine&, const FinishedRuns&)> run;
 };
 
 struct SweepProgress {
@@ -73,7 +73,7 @@ struct SweepOptions {
   /// (synergy fit --archive); the archive is created when missing.
   bool append = false;
   /// Called with every record that finished in this process (one call at a time).
-  std::function<void(const io::RunRecord&)> on_record;
+  std::function<void(const archive::RunRecord&)> on_record;
   /// Called from a monitor thread about every `progress_interval` seconds and once at the end.
   std::function<void(const SweepProgress&)> progress;
   double progress_interval = 0.5;
@@ -87,7 +87,7 @@ struct SweepOptions {
 
 struct SweepResult {
   SweepProgress progress;
-  io::MergeSummary merge;
+  archive::MergeSummary merge;
   double archive_seconds = 0.0;  ///< time the writer thread spent committing runs (beside the fits)
   double merge_seconds = 0.0;    ///< time the consolidation took after the last run (on the wall)
   std::vector<double> busy_per_rank;  ///< seconds each rank spent on its jobs (MPI)
@@ -108,7 +108,7 @@ struct RunOutcome {
   bool fit = true;   ///< role fit (counts toward the best distance)
   double distance = 0.0;
   Eigen::VectorXd parameters;
-  static RunOutcome of(const io::RunRecord& record);
+  static RunOutcome of(const archive::RunRecord& record);
 };
 
 /// A job an executor ran. Where the run went decides what the runner does with it: `record` (ran
@@ -119,7 +119,7 @@ struct JobResult {
   bool stopped = false;  ///< the stop flag ended it: nothing to commit, --resume redoes it
   int rank = 0;
   double busy_seconds = 0.0;
-  std::optional<io::RunRecord> record;
+  std::optional<archive::RunRecord> record;
   RunOutcome outcome;
   std::vector<char> file;
   std::string error;  ///< the job's run could not be committed where it ran: the study stops
@@ -184,10 +184,10 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
 /// On --resume: throws IoError naming the first setting that differs from what the archive
 /// recorded (run_settings_change), so runs made under different settings never mix; when only
 /// cells were added, records the extension in the archive's resolved configuration.
-void check_resume(const StudyConfig& study, io::ArchiveWriter& writer);
+void check_resume(const StudyConfig& study, archive::ArchiveWriter& writer);
 
 /// Provenance of a sweep of this study (program, commit, host, start time, study text, config).
-io::Provenance study_provenance(const StudyConfig& study);
+archive::Provenance study_provenance(const StudyConfig& study);
 
 /// A duration for progress lines: "42s", "3m07s", "2h05m"; "?" when unknown (NaN, negative).
 std::string duration_text(double seconds);

@@ -10,7 +10,7 @@
 
 #include <synergy/io/hugmp.hpp>
 #include <synergy/io/load_motion.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/run_record.hpp>
 #include <synergy/io/synthetic_csv.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/prep/segmentation.hpp>
@@ -280,7 +280,7 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
   for (size_t g = 0; g < keys.size(); ++g) {
     TrainingGroup group;
     group.label = keys[g];
-    group.id = io::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
+    group.id = archive::sanitize_id(keys[g].substr(keys[g].find(' ') == std::string::npos ? 0 : keys[g].find(' ') + 1));
     if (group.id.empty()) group.id = "group" + std::to_string(g);
     std::vector<const Motion*> captured;
     for (const size_t i : members[g]) captured.push_back(&loaded[i].sm.motion);
@@ -295,8 +295,8 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
     group.chain = chain;
     for (const size_t i : members[g]) {
       Loaded& l = loaded[i];
-      std::string id = io::sanitize_id(l.sm.motion.name);
-      for (int k = 2; !used_ids.insert(id).second; ++k) id = io::sanitize_id(l.sm.motion.name) + "." + std::to_string(k);
+      std::string id = archive::sanitize_id(l.sm.motion.name);
+      for (int k = 2; !used_ids.insert(id).second; ++k) id = archive::sanitize_id(l.sm.motion.name) + "." + std::to_string(k);
       group.motions.push_back(retarget_motion(study, *chain, group.dimensions, l.sm.motion, l.sm.task, id, l.subject, l.target));
     }
     groups.push_back(std::move(group));
@@ -318,7 +318,7 @@ TrainingGroup regroup(const StudyConfig& study, std::string id, std::string labe
   for (const TrainingMotion* m : motions) {
     TrainingMotion t = retarget_motion(study, *chain, group.dimensions, m->captured, m->task, m->id, m->subject, m->target);
     // A motion that moved in the new chain frame is a different captured motion: its own id.
-    if (t.fit.root.norm() > 1e-12) t.captured.name = t.id = io::sanitize_id(m->id + "." + group.id);
+    if (t.fit.root.norm() > 1e-12) t.captured.name = t.id = archive::sanitize_id(m->id + "." + group.id);
     group.motions.push_back(std::move(t));
   }
   return group;

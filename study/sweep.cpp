@@ -48,7 +48,7 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
             SweepCell c;
             c.group = &g;
             c.point = point;
-            c.run_id = io::sanitize_id(g.id + "." + point.id());
+            c.run_id = archive::sanitize_id(g.id + "." + point.id());
             if (!ids.insert(c.run_id).second) throw InputError("two cells share the run id '" + c.run_id + "'");
             c.coordinates.training_set = g.id;
             record_point(point, c.coordinates);
@@ -70,21 +70,21 @@ std::vector<SweepCell> plan_sweep(const StudyConfig& study, const std::vector<Tr
   return cells;
 }
 
-io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
+archive::RunRecord make_run_record(const std::string& run_id, const archive::CellCoordinates& cell,
                               const search::FitProblem& problem, const search::FitSummary& s,
                               const std::vector<std::string>& motion_ids, const search::Objective* searched) {
   if (motion_ids.size() != problem.references.size())
     throw std::logic_error("make_run_record: one motion id per training motion is needed");
-  io::RunRecord r;
+  archive::RunRecord r;
   r.run_id = run_id;
   r.cell = cell;
   r.model = problem.model;
   r.ik = problem.ik;
   r.ik_options = problem.ik_options;
   r.controller = problem.controller;
-  r.host = io::host_name();
-  r.cpu = io::cpu_model();
-  r.status = io::RunStatus::Ok;
+  r.host = archive::host_name();
+  r.cpu = archive::cpu_model();
+  r.status = archive::RunStatus::Ok;
   r.message = s.message;
   r.stop_reason = std::string(search::fit_stop_name(s.stop));
   r.evaluations = s.evaluations;
@@ -103,9 +103,9 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
   auto ik = make_ik_optimiser(problem.ik, problem.ik_options);
   for (size_t i = 0; i < problem.references.size(); ++i) {
     const search::Reference& ref = problem.references[i];
-    io::SynthesisRecord sr;
+    archive::SynthesisRecord sr;
     sr.motion_id = motion_ids[i];
-    sr.chain = io::chain_record(*problem.chain);
+    sr.chain = archive::chain_record(*problem.chain);
     sr.theta0 = Eigen::VectorXd(ref.theta0);
     sr.task = ref.task;
     sr.frames = ref.captured.frames();
@@ -146,9 +146,9 @@ io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinat
   return r;
 }
 
-double syntheses_mean_distance(const io::RunRecord& record) {
+double syntheses_mean_distance(const archive::RunRecord& record) {
   double total = 0.0;
-  for (const io::SynthesisRecord& sr : record.syntheses) total += sr.distance;
+  for (const archive::SynthesisRecord& sr : record.syntheses) total += sr.distance;
   return total / static_cast<double>(record.syntheses.size());
 }
 
@@ -176,26 +176,26 @@ search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGro
   return study_fit_problem(study, group, point);
 }
 
-io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
+archive::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const archive::CellCoordinates& cell,
                          const std::string& model, const std::string& ik, const std::string& message) {
-  io::RunRecord r;
+  archive::RunRecord r;
   r.run_id = run_id;
   r.cell = cell;
   r.model = model;
   r.ik = ik;
   r.ik_options = study.ik;
   r.controller = study.controller;
-  r.status = io::RunStatus::Failed;
+  r.status = archive::RunStatus::Failed;
   r.message = message;
   r.stop_reason = "failed";
   r.best_distance = std::numeric_limits<double>::quiet_NaN();
   return r;
 }
 
-io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
+archive::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
                        const std::vector<WarmStartPoint>& warm) {
   const auto start = std::chrono::steady_clock::now();
-  io::RunRecord r;
+  archive::RunRecord r;
   try {
     const search::FitProblem problem = study_fit_problem(study, *cell.group, cell.point);
     std::vector<std::string> ids;
@@ -344,7 +344,7 @@ StudyPlan plan_study(const StudyConfig& study, const std::vector<TrainingGroup>&
 void rename_cell(StudyPlan& plan, std::size_t index, std::string run_id) {
   if (plan.generalisation || index >= plan.cells.size() || plan.jobs.size() != plan.cells.size())
     throw std::logic_error("rename_cell: no cell " + std::to_string(index) + " in a plain sweep's plan");
-  if (const std::string e = io::validate_id(run_id); !e.empty()) throw InputError("run id: " + e);
+  if (const std::string e = archive::validate_id(run_id); !e.empty()) throw InputError("run id: " + e);
   SweepCell& c = plan.cells[index];
   c.run_id = run_id;
   c.settings.cell = hash_id(run_id);

@@ -15,8 +15,8 @@
 
 #include <Eigen/Core>
 
-#include <synergy/io/archive.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/archive.hpp>
+#include <synergy/archive/run_record.hpp>
 #include <synergy/study/runner.hpp>
 #include <synergy/study/sources.hpp>
 #include <synergy/search/engine.hpp>
@@ -28,7 +28,7 @@ namespace synergy::study {
 /// One cell of the sweep: a training group and a point of the axes (study/axes.hpp).
 struct SweepCell {
   std::string run_id;  ///< "GROUP." + point.id()
-  io::CellCoordinates coordinates;
+  archive::CellCoordinates coordinates;
   const TrainingGroup* group = nullptr;
   SweepPoint point;
   search::SearchSettings settings;
@@ -44,12 +44,12 @@ std::unique_ptr<search::Searcher> make_study_searcher(const std::string& name, c
 /// training motion (stored beside the captured motion, whose id is `motion_ids[r]`). `searched`
 /// is the objective the search used: when it was batched, the record says so (instruction set,
 /// lanes, the search's own best value) and its best_distance is the scalar syntheses' mean.
-io::RunRecord make_run_record(const std::string& run_id, const io::CellCoordinates& cell,
+archive::RunRecord make_run_record(const std::string& run_id, const archive::CellCoordinates& cell,
                               const search::FitProblem& problem, const search::FitSummary& summary,
                               const std::vector<std::string>& motion_ids, const search::Objective* searched = nullptr);
 
 /// The mean of a record's synthesis distances (metres): what replay recomputes for the run.
-double syntheses_mean_distance(const io::RunRecord& record);
+double syntheses_mean_distance(const archive::RunRecord& record);
 
 /// The fitting problem of `group` at `point`: its model, optimiser, speed weight and the [ik] and
 /// [controller] options as the point's axes leave them.
@@ -59,7 +59,7 @@ search::FitProblem study_fit_problem(const StudyConfig& study, const TrainingGro
                                      const std::string& model, const std::string& ik, double speed_weight = 0.0);
 
 /// The record of a run that failed with `message` (status Failed, distance NaN).
-io::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const io::CellCoordinates& cell,
+archive::RunRecord failed_run(const StudyConfig& study, const std::string& run_id, const archive::CellCoordinates& cell,
                          const std::string& model, const std::string& ik, const std::string& message);
 
 /// A warm start of a nested fit: the run it comes from and its best parameters, embedded in the
@@ -71,7 +71,7 @@ struct WarmStartPoint {
 
 /// Runs one cell: the fit and the best syntheses, the search started from `warm` (recorded as the
 /// cell attribute warm_start, the source run ids). Never throws: a failure becomes a failed record.
-io::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
+archive::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, const SweepCell& cell,
                        const std::vector<WarmStartPoint>& warm = {});
 
 /// Nested warm starts: for cell i, `sources[i]` the indices of the cells whose models its model contains

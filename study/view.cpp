@@ -115,7 +115,7 @@ std::string base64(const void* data, std::size_t size) {
   return out;
 }
 
-ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& title, const ViewSelection& sel,
+ViewPage build_view_page(const archive::ArchiveReader& reader, const std::string& title, const ViewSelection& sel,
                          const std::string& bundle) {
   if (sel.max_runs < 1) throw InputError("--max-runs must be at least 1, got " + std::to_string(sel.max_runs));
   std::vector<std::string> ids = sel.runs;
@@ -127,7 +127,7 @@ ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& tit
   };
   std::vector<std::string> chosen;
   for (const std::string& id : ids) {
-    const io::RunSummary s = reader.summary(id);
+    const archive::RunSummary s = reader.summary(id);
     if (keep(sel.models, s.cell.model) && keep(sel.iks, s.cell.ik)) chosen.push_back(id);
   }
   if (chosen.empty()) throw InputError(title + ": no run matches the selection");
@@ -135,18 +135,18 @@ ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& tit
     throw InputError(title + ": " + std::to_string(chosen.size()) + " runs selected, more than --max-runs " +
                      std::to_string(sel.max_runs) +
                      ": name runs (synergy archive list), narrow with --model, --ik or --motion, or raise --max-runs");
-  std::vector<io::RunRecord> runs;
+  std::vector<archive::RunRecord> runs;
   std::map<std::string, Motion> captured;
   for (const std::string& id : chosen) {
     runs.push_back(reader.run(id));
-    for (const io::SynthesisRecord& s : runs.back().syntheses)
+    for (const archive::SynthesisRecord& s : runs.back().syntheses)
       if (!captured.count(s.motion_id) && reader.has_motion(s.motion_id))
         captured.emplace(s.motion_id, reader.motion(s.motion_id).motion);
   }
   return build_view_page(runs, captured, title, sel, bundle);
 }
 
-ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<std::string, Motion>& captured_motions,
+ViewPage build_view_page(const std::vector<archive::RunRecord>& runs, const std::map<std::string, Motion>& captured_motions,
                          const std::string& title, const ViewSelection& sel, const std::string& bundle) {
   if (bundle.find("</script") != std::string::npos)
     throw InputError("viewer bundle contains \"</script\" and cannot be inlined");
@@ -161,7 +161,7 @@ ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<
   json runs_json = json::array();
   json motions = json::object();
   std::set<std::string> motion_ids;
-  for (const io::RunRecord& r : runs) {
+  for (const archive::RunRecord& r : runs) {
     json j;
     j["id"] = r.run_id;
     j["model"] = r.cell.model;
@@ -169,8 +169,8 @@ ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<
     j["searcher"] = r.cell.searcher;
     j["seed"] = r.cell.seed;
     j["training_set"] = r.cell.training_set;
-    j["role"] = std::string(io::run_role_name(r.cell.role));
-    j["status"] = std::string(io::run_status_name(r.status));
+    j["role"] = std::string(archive::run_role_name(r.cell.role));
+    j["status"] = std::string(archive::run_status_name(r.status));
     j["message"] = r.message;
     if (std::isfinite(r.best_distance)) j["distance_m"] = r.best_distance;
     j["evaluations"] = r.evaluations;
@@ -183,7 +183,7 @@ ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<
     }
     j["parameters"] = params;
     json syn = json::array();
-    for (const io::SynthesisRecord& s : r.syntheses) {
+    for (const archive::SynthesisRecord& s : r.syntheses) {
       if (!sel.motion.empty() && s.motion_id != sel.motion) continue;
       json sj = motion_json(s.motion);
       sj["motion"] = s.motion_id;

@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 
 namespace synergy::study {
 
@@ -43,12 +43,12 @@ struct ViewPage {
 /// escaped). `bundle` is the viewer's JavaScript. Throws InputError naming the problem: an unknown
 /// run, a selection that is empty or larger than max_runs (with how to narrow it), a page over
 /// max_megabytes, a bundle that contains "</script".
-ViewPage build_view_page(const io::ArchiveReader& reader, const std::string& title, const ViewSelection& sel,
+ViewPage build_view_page(const archive::ArchiveReader& reader, const std::string& title, const ViewSelection& sel,
                          const std::string& bundle);
 
 /// The page of `runs` (already selected: sel.runs, models, iks and max_runs are not applied here),
 /// with the captured motions of their syntheses looked up by motion id in `captured`.
-ViewPage build_view_page(const std::vector<io::RunRecord>& runs, const std::map<std::string, Motion>& captured,
+ViewPage build_view_page(const std::vector<archive::RunRecord>& runs, const std::map<std::string, Motion>& captured,
                          const std::string& title, const ViewSelection& sel, const std::string& bundle);
 
 /// Text safe inside HTML elements and quoted attributes (& < > " ' escaped).

@@ -21,6 +21,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(archive)
 add_subdirectory(prep)
 add_subdirectory(search)
 add_subdirectory(study)
@@ -44,8 +45,8 @@ set_tests_properties(viewer.check_viewer PROPERTIES LABELS viewer TIMEOUT 300 SK
                      ENVIRONMENT "SYNERGY_MOCAP_DIR=${SYNERGY_MOCAP_DIR}")
 # A sweep and a merge on a 2 MiB tmpfs that fills up (scripts/check_disk_full.sh): about 8 s;
 # needs mount (root or passwordless sudo): skipped (exit 77) without it, a failure under CI.
-add_test(NAME io.check_disk_full COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_disk_full.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(io.check_disk_full PROPERTIES LABELS io TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+add_test(NAME archive.check_disk_full COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_disk_full.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(archive.check_disk_full PROPERTIES LABELS archive TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # 60 bit-flipped run files and archives, each read by archive list, replay and merge
 # (scripts/mutate_archives.py): zero signals, zero hangs, one-line refusals. Each kind runs under
 # the trust that promises it: stale files (their record no longer matches) and records of format 1
@@ -53,14 +54,14 @@ set_tests_properties(io.check_disk_full PROPERTIES LABELS io TIMEOUT 300 SKIP_RE
 # the process, docs/archive.md "Trust") under SYNERGY_UNTRUSTED=1, where libhdf5's own faults on
 # them are contained in the child parse. About 15 s (45 s under ASan). The full 2,000-case run is
 # a documented command (docs/archive.md).
-add_test(NAME io.mutate_archives
+add_test(NAME archive.mutate_archives
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/mutate_archives.py --synergy $<TARGET_FILE:synergy>
                  --make-archive ${PROJECT_SOURCE_DIR}/datasets/studies/synthetic_quick.toml --count 40 --seed 1
                  --kinds stale,legacy --work ${CMAKE_BINARY_DIR}/tests/mutate_archives --timeout 60)
-set_tests_properties(io.mutate_archives PROPERTIES LABELS io TIMEOUT 600)
-add_test(NAME io.mutate_archives_untrusted
+set_tests_properties(archive.mutate_archives PROPERTIES LABELS archive TIMEOUT 600)
+add_test(NAME archive.mutate_archives_untrusted
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/mutate_archives.py --synergy $<TARGET_FILE:synergy>
                  --make-archive ${PROJECT_SOURCE_DIR}/datasets/studies/synthetic_quick.toml --count 20 --seed 1
                  --kinds resealed --untrusted --work ${CMAKE_BINARY_DIR}/tests/mutate_archives_untrusted
                  --timeout 60)
-set_tests_properties(io.mutate_archives_untrusted PROPERTIES LABELS io TIMEOUT 600)
+set_tests_properties(archive.mutate_archives_untrusted PROPERTIES LABELS archive TIMEOUT 600)

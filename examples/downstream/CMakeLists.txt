@@ -17,6 +17,6 @@ endif()
 find_package(synergy 0.1 REQUIRED)
 
 add_executable(downstream_sweep main.cpp)
-# synergy::study brings the layers below it (core, io, prep, search) and their packages.
+# synergy::study brings the layers below it (core, io, archive, prep, search) and their packages.
 target_link_libraries(downstream_sweep PRIVATE synergy::study)
 target_compile_options(downstream_sweep PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

@@ -20,7 +20,7 @@
 
 #include <synergy/core/options.hpp>
 #include <synergy/core/synergy_model.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/search/random.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/config.hpp>
@@ -187,14 +187,14 @@ int run(const fs::path& data, const fs::path& output) {
   const std::vector<synergy::study::TrainingGroup> groups = synergy::study::resolve_training_groups(study);
   const synergy::study::SweepResult result = synergy::study::run_sweep(study, groups, {});
 
-  const synergy::io::ArchiveReader reader(study.output);
+  const synergy::archive::ArchiveReader reader(study.output);
   const std::vector<std::string> ids = reader.run_ids();
   int problems = 0;
   std::printf("%-56s %-14s %-12s %6s %8s %-9s %s\n", "run_id", "model", "searcher", "evals", "dist_cm", "stop",
               "replay");
   for (const std::string& id : ids) {
-    const synergy::io::RunRecord r = reader.run(id);
-    const bool ok = r.status == synergy::io::RunStatus::Ok && std::isfinite(r.best_distance) &&
+    const synergy::archive::RunRecord r = reader.run(id);
+    const bool ok = r.status == synergy::archive::RunStatus::Ok && std::isfinite(r.best_distance) &&
                     r.evaluations > 0 && r.evaluations <= budget;
     const bool replayed = ok && synergy::study::replay_run(r).bit_identical;
     std::printf("%-56s %-14s %-12s %6lld %8.3f %-9s %s%s\n", id.c_str(), r.model.c_str(), r.cell.searcher.c_str(),

@@ -12,7 +12,7 @@
 
 #include <synergy/core/errors.hpp>
 #include <synergy/core/synergy_model.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/search/engine.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/config.hpp>
@@ -61,12 +61,12 @@ struct ProgressRelay {
   }
 };
 
-py::dict history_dict(const std::vector<io::GenerationRecord>& h) {
+py::dict history_dict(const std::vector<archive::GenerationRecord>& h) {
   const auto n = static_cast<py::ssize_t>(h.size());
   py::array_t<std::int64_t> generation(n), evaluations(n);
   py::array_t<double> best(n), mean(n), worst(n), acceptance(n), step(n);
   for (py::ssize_t i = 0; i < n; ++i) {
-    const io::GenerationRecord& g = h[static_cast<size_t>(i)];
+    const archive::GenerationRecord& g = h[static_cast<size_t>(i)];
     generation.mutable_at(i) = g.generation;
     evaluations.mutable_at(i) = g.evaluations;
     best.mutable_at(i) = g.best;
@@ -86,7 +86,7 @@ py::dict history_dict(const std::vector<io::GenerationRecord>& h) {
   return d;
 }
 
-py::dict synthesis_dict(const io::SynthesisRecord& s) {
+py::dict synthesis_dict(const archive::SynthesisRecord& s) {
   py::dict d;
   d["motion_id"] = s.motion_id;
   d["frames"] = s.frames;
@@ -104,7 +104,7 @@ py::dict synthesis_dict(const io::SynthesisRecord& s) {
   }
   d["targets"] = targets;
   d["begin_frames"] = begins;
-  d["chain"] = std::make_shared<Chain>(io::rebuild_chain(s.chain));
+  d["chain"] = std::make_shared<Chain>(archive::rebuild_chain(s.chain));
   d["motion"] = motion_object(s.motion);
   if (s.model_tables) {
     py::dict t;
@@ -125,7 +125,7 @@ py::dict synthesis_dict(const io::SynthesisRecord& s) {
   return d;
 }
 
-py::dict run_dict(const io::RunRecord& r) {
+py::dict run_dict(const archive::RunRecord& r) {
   py::dict d;
   d["run_id"] = r.run_id;
   d["model"] = r.model;
@@ -133,8 +133,8 @@ py::dict run_dict(const io::RunRecord& r) {
   d["searcher"] = r.cell.searcher;
   d["training_set"] = r.cell.training_set;
   d["seed"] = r.cell.seed;
-  d["role"] = std::string(io::run_role_name(r.cell.role));
-  d["status"] = std::string(io::run_status_name(r.status));
+  d["role"] = std::string(archive::run_role_name(r.cell.role));
+  d["status"] = std::string(archive::run_status_name(r.status));
   d["message"] = r.message;
   d["stop_reason"] = r.stop_reason;
   d["distance"] = r.best_distance;
@@ -156,7 +156,7 @@ py::dict run_dict(const io::RunRecord& r) {
   d["extra"] = r.cell.extra;
   d["history"] = history_dict(r.history);
   py::list syntheses;
-  for (const io::SynthesisRecord& s : r.syntheses) syntheses.append(synthesis_dict(s));
+  for (const archive::SynthesisRecord& s : r.syntheses) syntheses.append(synthesis_dict(s));
   d["syntheses"] = syntheses;
   return d;
 }
@@ -237,10 +237,10 @@ py::dict report_dict(const study::Report& rep) {
   return out;
 }
 
-/// The archive, read through io::ArchiveReader (one reader per object; not shared across threads).
+/// The archive, read through archive::ArchiveReader (one reader per object; not shared across threads).
 class Archive {
  public:
-  explicit Archive(std::string path) : path_(std::move(path)), reader_(std::make_unique<io::ArchiveReader>(path_)) {}
+  explicit Archive(std::string path) : path_(std::move(path)), reader_(std::make_unique<archive::ArchiveReader>(path_)) {}
   const std::string& path() const { return path_; }
   std::vector<std::string> run_ids() const { return reader_->run_ids(); }
   std::vector<std::string> motion_ids() const { return reader_->motion_ids(); }
@@ -251,9 +251,9 @@ class Archive {
     const auto& axes = study::sweep_axes();
     std::vector<py::list> axis_columns(axes.size());  // one column per sweep axis, typed by its kind
     for (const std::string& r : reader_->run_ids()) {
-      const io::RunSummary s = reader_->summary(r);
+      const archive::RunSummary s = reader_->summary(r);
       id.push_back(s.run_id), training_set.push_back(s.cell.training_set);
-      role.emplace_back(io::run_role_name(s.cell.role)), status.emplace_back(io::run_status_name(s.status));
+      role.emplace_back(archive::run_role_name(s.cell.role)), status.emplace_back(archive::run_status_name(s.status));
       stop.push_back(s.stop_reason), message.push_back(s.message);
       dist.push_back(s.best_distance), seconds.push_back(s.wall_time_s), evaluations.push_back(s.evaluations);
       warm.push_back(s.warm_start);
@@ -277,7 +277,7 @@ class Archive {
   py::dict run(const std::string& id) const { return run_dict(reader_->run(id)); }
   py::object motion(const std::string& id) const { return motion_object(reader_->motion(id).motion); }
   py::dict provenance() const {
-    const io::Provenance& p = reader_->provenance();
+    const archive::Provenance& p = reader_->provenance();
     py::dict d;
     d["format_version"] = p.format_version;
     d["program_version"] = p.program_version;
@@ -293,15 +293,15 @@ class Archive {
     return d;
   }
   py::dict replay(const std::string& id) const {
-    const io::RunRecord run = reader_->run(id);
-    std::vector<io::ReferenceMotion> captured;
-    for (const io::SynthesisRecord& s : run.syntheses)
+    const archive::RunRecord run = reader_->run(id);
+    std::vector<archive::ReferenceMotion> captured;
+    for (const archive::SynthesisRecord& s : run.syntheses)
       if (reader_->has_motion(s.motion_id)) captured.push_back(reader_->motion(s.motion_id));
     study::ReplayResult r;
     {
       py::gil_scoped_release release;
       r = study::replay_run(run, [&captured](const std::string& m) -> const Motion* {
-        for (const io::ReferenceMotion& c : captured)
+        for (const archive::ReferenceMotion& c : captured)
           if (c.id == m) return &c.motion;
         return nullptr;
       });
@@ -327,14 +327,14 @@ class Archive {
     return d;
   }
   py::dict report(const std::string& versus) const {
-    std::vector<io::RunSummary> runs;
+    std::vector<archive::RunSummary> runs;
     for (const std::string& id : reader_->run_ids()) runs.push_back(reader_->summary(id));
     return report_dict(study::build_report(runs, versus));
   }
 
  private:
   std::string path_;
-  std::unique_ptr<io::ArchiveReader> reader_;
+  std::unique_ptr<archive::ArchiveReader> reader_;
 };
 
 study::SweepResult run_study_config(study::StudyConfig& study, bool resume, int threads, const py::object& progress,

@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include <synergy/io/archive.hpp>
-#include <synergy/io/hdf5.hpp>
-#include "tests/io/archive_fixtures.hpp"
+#include <synergy/archive/archive.hpp>
+#include <synergy/archive/hdf5.hpp>
+#include "tests/archive/archive_fixtures.hpp"
 
 namespace synergy {
 namespace {
@@ -25,23 +25,23 @@ using testing::TempDir;
 /// An archive with one fitted run, one failed run and the captured motion, consolidated.
 std::string make_archive(const TempDir& dir, const std::string& name, bool tamper) {
   const std::string archive = dir.file(name);
-  const std::string folder = io::runs_folder(archive);
-  io::Provenance p = io::current_provenance();
+  const std::string folder = archive::runs_folder(archive);
+  archive::Provenance p = archive::current_provenance();
   p.master_seed = 5;
-  io::commit_provenance(folder, p, testing::no_sync());
-  io::commit_motion(folder, {"captured-1", testing::captured_motion(1, 120)}, testing::no_sync());
-  io::RunRecord ok = testing::real_run("SC.DLS.annealer.captured-1.s1", 1, 120, 6);
+  archive::commit_provenance(folder, p, testing::no_sync());
+  archive::commit_motion(folder, {"captured-1", testing::captured_motion(1, 120)}, testing::no_sync());
+  archive::RunRecord ok = testing::real_run("SC.DLS.annealer.captured-1.s1", 1, 120, 6);
   if (tamper) ok.syntheses[0].motion.positions(0, 40) += 1e-7;
-  io::commit_run(folder, ok, testing::no_sync());
-  io::RunRecord failed;
+  archive::commit_run(folder, ok, testing::no_sync());
+  archive::RunRecord failed;
   failed.run_id = "SD.JT.annealer.captured-1.s1";
-  failed.cell = {"SD", "JT", "annealer", "captured-1", 1, io::RunRole::Fit, {}, {}};
-  failed.status = io::RunStatus::Failed;
+  failed.cell = {"SD", "JT", "annealer", "captured-1", 1, archive::RunRole::Fit, {}, {}};
+  failed.status = archive::RunStatus::Failed;
   failed.message = "numerical failure at frame 3";
   failed.model = "SD";
   failed.ik = "JT";
-  io::commit_run(folder, failed, testing::no_sync());
-  io::merge_archive(archive, {}, testing::no_sync());
+  archive::commit_run(folder, failed, testing::no_sync());
+  archive::merge_archive(archive, {}, testing::no_sync());
   return archive;
 }
 
@@ -161,11 +161,11 @@ TEST(CliArchive, MergeTakesFoldersFromOtherMachines) {
   TempDir dir("cli-merge");
   const std::string archive = make_archive(dir, "a.h5", false);
   const std::string other = dir.file("other.runs");
-  io::commit_run(other, testing::real_run("extra-run", 0, 40, 2), testing::no_sync());
+  archive::commit_run(other, testing::real_run("extra-run", 0, 40, 2), testing::no_sync());
   auto r = run_synergy("archive merge " + archive + " --from " + other);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("3 runs, 1 motions"), std::string::npos) << r.out;
-  EXPECT_EQ(io::ArchiveReader(archive).run_ids().size(), 3u);
+  EXPECT_EQ(archive::ArchiveReader(archive).run_ids().size(), 3u);
   r = run_synergy("archive merge " + archive + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json merged = json::parse(r.out);
@@ -182,14 +182,14 @@ TEST(CliArchive, MergeTakesFoldersFromOtherMachines) {
 TEST(CliArchive, MergeKilledBeforeItsRenameLeavesTheOldArchiveIntact) {
   TempDir dir("cli-kill");
   const std::string archive = make_archive(dir, "a.h5", false);
-  io::commit_run(io::runs_folder(archive), testing::real_run("late-run", 0, 40, 2), testing::no_sync());
+  archive::commit_run(archive::runs_folder(archive), testing::real_run("late-run", 0, 40, 2), testing::no_sync());
   // The environment hook makes the process SIGKILL itself between writing and renaming.
   const std::string cmd = "env SYNERGY_ARCHIVE_KILL_AT=merge:written:1 " + std::string(SYNERGY_EXE) +
                           " archive merge " + archive + " 2>/dev/null";
   const int status = std::system(cmd.c_str());
   EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the merge was not interrupted";
   {
-    const io::h5::File f = io::h5::File::open_read(archive);  // still the previous, complete archive
+    const archive::h5::File f = archive::h5::File::open_read(archive);  // still the previous, complete archive
     EXPECT_EQ(f.open_group("runs").children().size(), 2u);
   }
   auto r = run_synergy("archive merge " + archive);  // removes the dead merge's temporary file

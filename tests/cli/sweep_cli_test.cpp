@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 
 namespace synergy {
@@ -52,11 +52,11 @@ class SweepCli : public ::testing::Test {
 
   /// Every run of `path` equals the uninterrupted sweep's (timings and provenance aside).
   static void expect_same_as_full(const std::string& path) {
-    const io::ArchiveReader full((dir_ / "full.h5").string()), got(path);
+    const archive::ArchiveReader full((dir_ / "full.h5").string()), got(path);
     ASSERT_EQ(got.run_ids(), full.run_ids());
     ASSERT_EQ(got.motion_ids(), full.motion_ids());
     for (const std::string& id : full.run_ids()) {
-      const io::RunRecord a = full.run(id), b = got.run(id);
+      const archive::RunRecord a = full.run(id), b = got.run(id);
       EXPECT_EQ(a.best_distance, b.best_distance) << id;
       EXPECT_EQ(a.best_parameters, b.best_parameters) << id;
       EXPECT_EQ(a.evaluations, b.evaluations) << id;
@@ -85,7 +85,7 @@ TEST_F(SweepCli, KilledAtEachCommitStepThenResumedGivesTheSameArchive) {
     const auto killed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet", "SYNERGY_ARCHIVE_KILL_AT=" + step + ":" + n);
     EXPECT_EQ(killed.exit_code, -1) << step << ": expected a SIGKILL\n" << killed.err;
     // Whatever survived opens, and holds only complete runs.
-    const io::ArchiveReader partial(fs::exists(out) ? out : io::runs_folder(out));
+    const archive::ArchiveReader partial(fs::exists(out) ? out : archive::runs_folder(out));
     for (const auto& id : partial.run_ids()) EXPECT_NO_THROW(partial.run(id)) << step << " " << id;
     const auto resumed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet --resume");
     ASSERT_EQ(resumed.exit_code, 0) << step << "\n" << resumed.err;
@@ -94,7 +94,7 @@ TEST_F(SweepCli, KilledAtEachCommitStepThenResumedGivesTheSameArchive) {
 }
 
 TEST_F(SweepCli, ADiskThatFillsUpEndsTheSweepInOneLineAndResumeFinishesIt) {
-  // The fifth run file and every write after it fail with ENOSPC (io/archive_commit.hpp), as on a
+  // The fifth run file and every write after it fail with ENOSPC (archive/archive_commit.hpp), as on a
   // disk that filled up; then a merge that runs out of space; both resume once space is freed.
   const std::string out = (dir_ / "full_disk.h5").string();
   const auto full = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet",
@@ -107,7 +107,7 @@ TEST_F(SweepCli, ADiskThatFillsUpEndsTheSweepInOneLineAndResumeFinishesIt) {
   ASSERT_EQ(errors.size(), 1u) << full.err;
   EXPECT_NE(errors[0].find("No space left on device"), std::string::npos) << errors[0];
   EXPECT_NE(errors[0].find(".h5.runs/run-"), std::string::npos) << errors[0];  // names the run file
-  EXPECT_EQ(io::committed_run_ids(io::runs_folder(out)).size(), 4u);
+  EXPECT_EQ(archive::committed_run_ids(archive::runs_folder(out)).size(), 4u);
   const auto resumed = run_synergy("sweep " + study() + " --out " + out + " --threads 2 --quiet --resume",
                                    "SYNERGY_ARCHIVE_ENOSPC_AT=merge:1");
   EXPECT_EQ(resumed.exit_code, 1) << resumed.err;
@@ -155,7 +155,7 @@ TEST_F(SweepCli, ReportPrintsThePapersTablesAsTextCsvAndJson) {
   r = run_synergy("report " + full + " --json");
   ASSERT_EQ(r.exit_code, 0);
   const json j = json::parse(r.out);
-  const io::ArchiveReader archive(full);
+  const archive::ArchiveReader archive(full);
   EXPECT_EQ(j.at("runs"), archive.run_ids().size());
   EXPECT_EQ(j.at("failed"), 0);
   ASSERT_EQ(j.at("distances").size(), 3u) << r.out;  // SA, SB, SC with JT and the default searcher
@@ -275,7 +275,7 @@ TEST_F(SweepCli, DryRunListsTheRunsAndWritesNothing) {
 }
 
 TEST_F(SweepCli, ExportWritesTheSynthesisedMotionAsBvh) {
-  const io::ArchiveReader full((dir_ / "full.h5").string());
+  const archive::ArchiveReader full((dir_ / "full.h5").string());
   const std::string run = full.run_ids().front();
   const std::string bvh = (dir_ / "run.bvh").string();
   auto r = run_synergy("export " + (dir_ / "full.h5").string() + " " + run + " --bvh " + bvh);
@@ -320,7 +320,7 @@ TEST_F(SweepCli, BudgetAndLimitOverrideTheStudyAndAreRecorded) {
   const auto r = run_synergy("sweep " + study() + " --out " + out + " --quiet --limit 2 --budget 40");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("2 motions in 2 training groups (motion), 6 runs, budget 40 evaluations"), std::string::npos) << r.err;
-  const io::ArchiveReader a(out);
+  const archive::ArchiveReader a(out);
   ASSERT_EQ(a.run_ids().size(), 6u);
   for (const std::string& id : a.run_ids()) EXPECT_LE(a.summary(id).evaluations, 40 + 8) << id;  // one generation over at most
   EXPECT_NE(a.provenance().resolved_config.find("budget = 40"), std::string::npos);
@@ -329,7 +329,7 @@ TEST_F(SweepCli, BudgetAndLimitOverrideTheStudyAndAreRecorded) {
   const std::string seeded = (dir_ / "seeded.h5").string();
   const auto s = run_synergy("sweep " + study() + " --out " + seeded + " --quiet --limit 1 --budget 40 --seeds 4,7");
   ASSERT_EQ(s.exit_code, 0) << s.err;
-  const io::ArchiveReader b(seeded);
+  const archive::ArchiveReader b(seeded);
   ASSERT_EQ(b.run_ids().size(), 6u);  // 1 motion × 3 models × 2 seeds
   EXPECT_TRUE(b.has_run(b.run_ids().front().substr(0, b.run_ids().front().rfind(".s")) + ".s7"));
   EXPECT_EQ(run_synergy("sweep " + study() + " --seeds 1,x").exit_code, 2);
@@ -347,18 +347,18 @@ TEST_F(SweepCli, AGeneralisationStudyKilledDuringItsTransfersResumesToTheSameArc
   // 12 fits, then the kill at the 15th run commit: in the middle of the transfers.
   r = run_synergy("sweep " + file + " --out " + killed + " --quiet", "SYNERGY_ARCHIVE_KILL_AT=run:renamed:15");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_EQ(io::committed_run_ids(io::runs_folder(killed)).size(), 15u);
+  EXPECT_EQ(archive::committed_run_ids(archive::runs_folder(killed)).size(), 15u);
   r = run_synergy("sweep " + file + " --out " + killed + " --quiet --resume");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const io::ArchiveReader a(full), b(killed);
+  const archive::ArchiveReader a(full), b(killed);
   ASSERT_EQ(a.run_ids().size(), 24u);
   ASSERT_EQ(b.run_ids(), a.run_ids());
   int transfers = 0;
   for (const std::string& id : a.run_ids()) {
-    const io::RunRecord x = a.run(id), y = b.run(id);
+    const archive::RunRecord x = a.run(id), y = b.run(id);
     EXPECT_EQ(x.best_distance, y.best_distance) << id;
     EXPECT_EQ(x.best_parameters, y.best_parameters) << id;
-    transfers += x.cell.role == io::RunRole::Transfer;
+    transfers += x.cell.role == archive::RunRole::Transfer;
   }
   EXPECT_EQ(transfers, 12);
   r = run_synergy("report " + full);

@@ -15,11 +15,11 @@ synergy_add_test(synergy_core_tests
   LIBS core orocos-kdl)
 
 # Every project exception's kind and exit code (core/errors.hpp); a binary of its own because the
-# exceptions of io and search are checked too.
+# exceptions of io, archive and search are checked too.
 synergy_add_test(synergy_errors_tests
   LABELS core
   SOURCES errors_test.cpp
-  LIBS core io search)
+  LIBS core io archive search)
 
 # A separate binary: it replaces the global operator new to count allocations.
 synergy_add_test(synergy_alloc_tests

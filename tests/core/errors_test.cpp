@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <synergy/core/chain.hpp>
-#include <synergy/io/hdf5.hpp>
+#include <synergy/archive/hdf5.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/search/engine.hpp>
 
@@ -33,7 +33,7 @@ TEST(Errors, EveryProjectExceptionHasItsDocumentedKind) {
   expect_kind(InternalError("broken"), ErrorKind::Internal, 3, "internal");
   expect_kind(io::IoError("f.csv:3: bad number"), ErrorKind::Input, 2, "input");
   expect_kind(io::WriteError("f.csv: write failed: No space left on device"), ErrorKind::Failure, 1, "failure");
-  expect_kind(io::h5::Hdf5Error("a.h5:/runs: missing group"), ErrorKind::Input, 2, "input");
+  expect_kind(archive::h5::Hdf5Error("a.h5:/runs: missing group"), ErrorKind::Input, 2, "input");
   expect_kind(ChainError("arm.chain:3: bad axis"), ErrorKind::Input, 2, "input");
   expect_kind(search::Stopped(), ErrorKind::Failure, 1, "failure");
   for (const ErrorKind k : {ErrorKind::Input, ErrorKind::Failure, ErrorKind::Internal}) {

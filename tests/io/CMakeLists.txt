@@ -18,10 +18,3 @@ synergy_add_test(synergy_io_tests
     hugmp_test.cpp
     board_test.cpp
   LIBS io)
-
-# The HDF5 archive: layer, records, writer, merge, and kills of a writing child process.
-synergy_add_test(synergy_archive_tests
-  LABELS io
-  SOURCES archive_test.cpp archive_kill_test.cpp integrity_test.cpp
-  # Raw HDF5 too: tests edit archives behind the io layer's back to check that it refuses them.
-  LIBS io HDF5::HDF5)

@@ -22,7 +22,7 @@
 #include <gtest/gtest.h>
 
 #include <synergy/core/kinematics.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/io/bvh_writer.hpp>
 #include <synergy/prep/retarget.hpp>
 #include <synergy/study/fit.hpp>
@@ -278,11 +278,11 @@ TEST_P(BvhRigReal, ExportsReadBackToTheArchivesPositions) {
   study::SweepOptions so;
   so.threads = 1;
   const study::FitOutcome out = study::run_fit(req, so);
-  const io::ArchiveReader reader(out.archive);
-  const io::RunRecord run = reader.run(out.record.run_id);
+  const archive::ArchiveReader reader(out.archive);
+  const archive::RunRecord run = reader.run(out.record.run_id);
   ASSERT_FALSE(run.syntheses.empty());
-  const io::SynthesisRecord& s = run.syntheses.front();
-  const Chain chain = io::rebuild_chain(s.chain);
+  const archive::SynthesisRecord& s = run.syntheses.front();
+  const Chain chain = archive::rebuild_chain(s.chain);
   const Motion& syn = s.motion;
   ASSERT_EQ(syn.angles.cols(), syn.frames());
 

@@ -102,11 +102,11 @@ TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
   const StudyConfig study = read_study((dir / "user.toml").string());
   EXPECT_EQ(study.searcher_options.at("user_grid").at("grid"), OptionValue(std::int64_t{7}));
   run_sweep(study, resolve_training_groups(study), {});
-  const io::ArchiveReader reader(study.output);
+  const archive::ArchiveReader reader(study.output);
   ASSERT_EQ(reader.run_ids().size(), 2u);
   for (const std::string& id : reader.run_ids()) {
-    const io::RunRecord run = reader.run(id);
-    EXPECT_EQ(run.status, io::RunStatus::Ok) << run.message;
+    const archive::RunRecord run = reader.run(id);
+    EXPECT_EQ(run.status, archive::RunStatus::Ok) << run.message;
     EXPECT_EQ(run.cell.searcher, "user_grid");
     EXPECT_EQ(run.evaluations, 7) << id;  // the study's option reached the searcher
     EXPECT_TRUE(replay_run(run).bit_identical) << id;  // the archive names the user's model
@@ -209,12 +209,12 @@ TEST(Extension, AUserSweepAxisNamesItsRunsSplitsWarmStartsAndReachesTheArchiveAn
       }
     }
     run_study(study, plan, {});
-    const io::ArchiveReader reader(study.output);
+    const archive::ArchiveReader reader(study.output);
     ASSERT_EQ(reader.run_ids().size(), 4u);
-    std::vector<io::RunSummary> summaries;
+    std::vector<archive::RunSummary> summaries;
     for (const SweepCell& c : plan.cells) {
-      const io::RunRecord run = reader.run(c.run_id);
-      EXPECT_EQ(run.status, io::RunStatus::Ok) << run.message;
+      const archive::RunRecord run = reader.run(c.run_id);
+      EXPECT_EQ(run.status, archive::RunStatus::Ok) << run.message;
       EXPECT_EQ(run.cell.extra.at("jt_gain_scale"), c.point.values[sweep_axes().size() - 2].text) << c.run_id;
       EXPECT_DOUBLE_EQ(run.ik_options.jt_gain, c.point.ik_options.jt_gain);  // what the fit used
       EXPECT_TRUE(replay_run(run).bit_identical) << c.run_id;

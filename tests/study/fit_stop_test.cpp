@@ -72,14 +72,14 @@ TEST(Fit, TheGroupIdNamesTheMotions) {
 TEST(Fit, ARunIdOver200BytesIsShortenedAndStaysDistinct) {
   const std::string point = "SC.JT.anneal_adaptive.s1";
   const std::string a = std::string(190, 'm') + "_a", b = std::string(190, 'm') + "_b";
-  ASSERT_TRUE(io::validate_id(a).empty());  // a legal motion id, but a.POINT would be 217 bytes
+  ASSERT_TRUE(archive::validate_id(a).empty());  // a legal motion id, but a.POINT would be 217 bytes
   const std::string ga = fit_group_id({a}, point), gb = fit_group_id({b}, point);
   EXPECT_EQ(ga.size() + 1 + point.size(), kMaxFitRunId);
   EXPECT_EQ(ga.substr(0, 40), a.substr(0, 40));
   EXPECT_EQ(ga[ga.size() - 13], '-');
   EXPECT_NE(ga, gb);
   // Room is left for a repeated fit's suffix.
-  EXPECT_EQ(io::validate_id(ga + "." + point + ".99999"), "");
+  EXPECT_EQ(archive::validate_id(ga + "." + point + ".99999"), "");
   EXPECT_EQ(fit_group_id({std::string(150, 'm')}, point), std::string(150, 'm'));  // short enough: kept
 }
 
@@ -98,9 +98,9 @@ TEST(Fit, AnOldSchemeArchiveReadsButIsNotExtended) {
   // The same fit as an archive of the old scheme wrote it: training set "fit", run id fit.MODEL.….
   const std::string old = (dir / "old.h5").string();
   {
-    const io::ArchiveReader source(fit.archive);
-    io::RunRecord r = source.run(fit.record.run_id);
-    io::ArchiveWriter writer(old, io::current_provenance());
+    const archive::ArchiveReader source(fit.archive);
+    archive::RunRecord r = source.run(fit.record.run_id);
+    archive::ArchiveWriter writer(old, archive::current_provenance());
     writer.add_motion(source.motion(r.syntheses.at(0).motion_id));
     r.run_id = "fit.SC.JT.anneal.s1";
     r.cell.training_set = "fit";
@@ -108,8 +108,8 @@ TEST(Fit, AnOldSchemeArchiveReadsButIsNotExtended) {
     writer.submit(r);
     writer.finish();
   }
-  std::vector<io::RunSummary> runs;
-  const io::ArchiveReader before(old);
+  std::vector<archive::RunSummary> runs;
+  const archive::ArchiveReader before(old);
   for (const std::string& id : before.run_ids()) runs.push_back(before.summary(id));
   const Report rep = build_report(runs);
   ASSERT_EQ(rep.cells.size(), 1u);
@@ -123,7 +123,7 @@ TEST(Fit, AnOldSchemeArchiveReadsButIsNotExtended) {
     EXPECT_NE(m.find(old + ": run 'fit.SC.JT.anneal.s1' is a fit of the old naming scheme"), std::string::npos) << m;
     EXPECT_NE(m.find("write this fit to a new archive"), std::string::npos) << m;
   }
-  EXPECT_EQ(io::ArchiveReader(old).run_ids(), std::vector<std::string>{"fit.SC.JT.anneal.s1"});
+  EXPECT_EQ(archive::ArchiveReader(old).run_ids(), std::vector<std::string>{"fit.SC.JT.anneal.s1"});
   // A motion called "fit" is not mistaken for the old scheme: its archive takes a second fit.
   StudyConfig c;
   MotionSource s;
@@ -163,20 +163,20 @@ TEST(Sweep, AStopEndsTheSweepAndResumeFinishesItIdentically) {
   SweepOptions o;
   o.threads = 2;
   o.stop = &stop;
-  o.on_record = [&stop](const io::RunRecord&) { stop.store(true); };  // stop after the first run
+  o.on_record = [&stop](const archive::RunRecord&) { stop.store(true); };  // stop after the first run
   EXPECT_THROW(run_sweep(study, groups, o), search::Stopped);
-  const std::size_t committed = io::ArchiveReader(study.output).run_ids().size();
+  const std::size_t committed = archive::ArchiveReader(study.output).run_ids().size();
   EXPECT_GE(committed, 1u);
   EXPECT_LT(committed, static_cast<std::size_t>(ref.progress.done)) << "the stop did not stop the sweep";
-  for (const std::string& id : io::ArchiveReader(study.output).run_ids())
-    EXPECT_EQ(io::ArchiveReader(study.output).summary(id).status, io::RunStatus::Ok) << "a stop is not a failure";
+  for (const std::string& id : archive::ArchiveReader(study.output).run_ids())
+    EXPECT_EQ(archive::ArchiveReader(study.output).summary(id).status, archive::RunStatus::Ok) << "a stop is not a failure";
 
   SweepOptions resume;
   resume.threads = 1;
   resume.resume = true;
   const SweepResult rest = run_sweep(study, groups, resume);
   EXPECT_EQ(rest.progress.skipped, static_cast<int>(committed));
-  const io::ArchiveReader a(study.output), b(whole.output);
+  const archive::ArchiveReader a(study.output), b(whole.output);
   ASSERT_EQ(a.run_ids(), b.run_ids());
   for (const std::string& id : a.run_ids()) {
     EXPECT_EQ(a.summary(id).best_distance, b.summary(id).best_distance) << id;
@@ -208,11 +208,11 @@ TEST(Sweep, ACallbackModelsRunsStoreTheirTablesAndReplayWithoutTheModel) {
   const StudyConfig study = read_study((dir / "t.toml").string());
   run_sweep(study, resolve_training_groups(study), {});
   ASSERT_TRUE(unregister_synergy_model("CallbackOnset"));
-  const io::ArchiveReader reader(study.output);
+  const archive::ArchiveReader reader(study.output);
   ASSERT_EQ(reader.run_ids().size(), 2u);
   for (const std::string& id : reader.run_ids()) {
-    const io::RunRecord run = reader.run(id);
-    ASSERT_EQ(run.status, io::RunStatus::Ok) << run.message;
+    const archive::RunRecord run = reader.run(id);
+    ASSERT_EQ(run.status, archive::RunStatus::Ok) << run.message;
     ASSERT_TRUE(run.syntheses.at(0).model_tables.has_value());
     EXPECT_EQ(run.syntheses[0].model_tables->phi.cols(), run.syntheses[0].frames);
     const ReplayResult r = replay_run(run);  // the model is gone: the stored tables replay it

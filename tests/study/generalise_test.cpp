@@ -86,7 +86,7 @@ TEST_F(GeneraliseFixture, FoldsHoldOutExactlyTheirTargetOrSubject) {
   ASSERT_EQ(plan.fold_fits.size(), 24u);
   for (const SweepCell& c : plan.fold_fits) {
     EXPECT_EQ(c.settings.budget, 40 * static_cast<std::int64_t>(c.group->motions.size()));
-    EXPECT_EQ(c.coordinates.role, io::RunRole::Fold);
+    EXPECT_EQ(c.coordinates.role, archive::RunRole::Fold);
   }
   // Transfers: every motion once per scheme and model.
   ASSERT_EQ(plan.transfers.size(), 6u * 3 * 2);
@@ -145,10 +145,10 @@ TEST_F(GeneraliseFixture, InterpolatedTargetIsTheInverseSquareDistanceWeightedMe
   }
   // Run: each transfer's parameters are the weighted mean of its sources' stored parameters.
   run_sweep(s, groups, {});
-  const io::ArchiveReader reader(s.output);
+  const archive::ArchiveReader reader(s.output);
   for (const TransferJob& t : plan.transfers) {
-    const io::RunRecord r = reader.run(t.run_id);
-    ASSERT_EQ(r.status, io::RunStatus::Ok) << r.message;
+    const archive::RunRecord r = reader.run(t.run_id);
+    ASSERT_EQ(r.status, archive::RunStatus::Ok) << r.message;
     Eigen::VectorXd mean = Eigen::VectorXd::Zero(r.best_parameters.size());
     for (size_t i = 0; i < t.sources.size(); ++i) mean += t.weights[i] * reader.run(t.sources[i]).best_parameters;
     EXPECT_LT((r.best_parameters - mean).cwiseAbs().maxCoeff(), 1e-12) << t.run_id;
@@ -205,15 +205,15 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
   for (const TransferJob& t : planned.transfers) work += mean_frames(*t.test);
   EXPECT_EQ(r.progress.work_todo, work);
   EXPECT_EQ(r.progress.work_done, r.progress.work_todo);
-  const io::ArchiveReader reader(s.output);
+  const archive::ArchiveReader reader(s.output);
   ASSERT_EQ(reader.run_ids().size(), 72u);
   std::map<std::string, const study::TrainingGroup*> group_of;
   for (const study::TrainingGroup& g : groups) group_of[g.id] = &g;
   int checked = 0;
   for (const std::string& id : reader.run_ids()) {
-    const io::RunRecord t = reader.run(id);
-    if (t.cell.role != io::RunRole::Transfer) continue;
-    const io::RunRecord source = reader.run(t.cell.transfer.source_run);
+    const archive::RunRecord t = reader.run(id);
+    if (t.cell.role != archive::RunRole::Transfer) continue;
+    const archive::RunRecord source = reader.run(t.cell.transfer.source_run);
     EXPECT_EQ(t.best_parameters, source.best_parameters) << id;
     EXPECT_EQ(t.cell.model, source.cell.model);
     // Independently: the objective of the held-out motion alone, at the source's parameters.
@@ -237,22 +237,22 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
   // A motion's own per-motion parameters, transferred to itself, give back the fit's distance.
   const GeneralisationPlan plan = plan_generalisation(s, groups);
   const SweepCell& own = plan.motion_fits.front();
-  const io::RunRecord fit = reader.run(own.run_id);
+  const archive::RunRecord fit = reader.run(own.run_id);
   TransferJob self;
   self.run_id = "self";
   self.test = own.group;
   self.point = own.point;
   self.source_run = own.run_id;
-  const io::RunRecord back = run_transfer(s, self, fit.best_parameters);
-  ASSERT_EQ(back.status, io::RunStatus::Ok) << back.message;
+  const archive::RunRecord back = run_transfer(s, self, fit.best_parameters);
+  ASSERT_EQ(back.status, archive::RunStatus::Ok) << back.message;
   EXPECT_NEAR(back.best_distance, fit.best_distance, 1e-12);
   // Parameters of the wrong length make a failed record, not an exception.
-  const io::RunRecord bad = run_transfer(s, self, Eigen::VectorXd::Zero(2));
-  EXPECT_EQ(bad.status, io::RunStatus::Failed);
+  const archive::RunRecord bad = run_transfer(s, self, Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(bad.status, archive::RunStatus::Failed);
   EXPECT_NE(bad.message.find("parameters"), std::string::npos) << bad.message;
 
   // The report pairs each transfer with the motion's own fits (ceiling: the model; floor: SA).
-  std::vector<io::RunSummary> summaries;
+  std::vector<archive::RunSummary> summaries;
   for (const auto& id : reader.run_ids()) summaries.push_back(reader.summary(id));
   const Report rep = build_report(summaries, "SC");
   EXPECT_EQ(rep.fold_fits, 24);
@@ -278,14 +278,14 @@ TEST_F(GeneraliseFixture, AResumedStudyReadsCommittedFitsBackForItsTransfers) {
   run_sweep(a, groups, {});
   // A crash after the fits and before any transfer: b.h5.runs holds only a's phase-0 runs.
   const study::StudyConfig b = study(kAll, "b.h5");
-  const io::ArchiveReader ra(a.output);
-  io::CommitOptions quick;
+  const archive::ArchiveReader ra(a.output);
+  archive::CommitOptions quick;
   quick.sync = false;
   int fits = 0;
   for (const std::string& id : ra.run_ids()) {
-    const io::RunRecord r = ra.run(id);
-    if (r.cell.role == io::RunRole::Transfer) continue;
-    io::commit_run(io::runs_folder(b.output), r, quick);
+    const archive::RunRecord r = ra.run(id);
+    if (r.cell.role == archive::RunRole::Transfer) continue;
+    archive::commit_run(archive::runs_folder(b.output), r, quick);
     ++fits;
   }
   ASSERT_EQ(fits, 36);
@@ -295,10 +295,10 @@ TEST_F(GeneraliseFixture, AResumedStudyReadsCommittedFitsBackForItsTransfers) {
   EXPECT_EQ(r.progress.skipped, 36);
   EXPECT_EQ(r.progress.done, 36);
   EXPECT_EQ(r.progress.failed, 0);
-  const io::ArchiveReader rb(b.output);
+  const archive::ArchiveReader rb(b.output);
   ASSERT_EQ(rb.run_ids(), ra.run_ids());
   for (const std::string& id : ra.run_ids()) {
-    const io::RunSummary x = ra.summary(id), y = rb.summary(id);
+    const archive::RunSummary x = ra.summary(id), y = rb.summary(id);
     EXPECT_EQ(x.best_distance, y.best_distance) << id;
   }
 }
@@ -327,8 +327,8 @@ TEST(GeneraliseHugMp, EverySchemeRunsOnRealReachesOfTwoSubjects) {
   const SweepResult r = run_generalisation(s, groups, plan, {});
   EXPECT_EQ(r.progress.failed, 0);
   EXPECT_EQ(r.merge.motions, 8);
-  const io::ArchiveReader reader(s.output);
-  std::vector<io::RunSummary> summaries;
+  const archive::ArchiveReader reader(s.output);
+  std::vector<archive::RunSummary> summaries;
   for (const auto& id : reader.run_ids()) summaries.push_back(reader.summary(id));
   const Report rep = build_report(summaries, "SC");
   ASSERT_EQ(rep.transfers.size(), 8u);  // 4 schemes × 2 models

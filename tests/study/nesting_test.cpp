@@ -72,9 +72,9 @@ TEST_F(Nesting, NoLargerModelEndsWorseThanAModelItContainsOnRealMotionsWithAnySe
   const SweepResult r = run_study(s, plan, opt);
   EXPECT_EQ(r.progress.failed, 0);
 
-  const io::ArchiveReader archive(s.output);
-  std::map<std::string, io::RunSummary> runs;
-  std::vector<io::RunSummary> all;
+  const archive::ArchiveReader archive(s.output);
+  std::map<std::string, archive::RunSummary> runs;
+  std::vector<archive::RunSummary> all;
   for (const std::string& id : archive.run_ids()) {
     runs[id] = archive.summary(id);
     all.push_back(runs[id]);
@@ -85,7 +85,7 @@ TEST_F(Nesting, NoLargerModelEndsWorseThanAModelItContainsOnRealMotionsWithAnySe
     if (run.warm_start.empty()) continue;
     std::string list = run.warm_start + ",";
     for (size_t at = 0, comma; (comma = list.find(',', at)) != std::string::npos; at = comma + 1) {
-      const io::RunSummary& smaller = runs.at(list.substr(at, comma - at));
+      const archive::RunSummary& smaller = runs.at(list.substr(at, comma - at));
       EXPECT_EQ(smaller.cell.training_set, run.cell.training_set);
       EXPECT_EQ(smaller.cell.searcher, run.cell.searcher);
       EXPECT_EQ(smaller.cell.ik, run.cell.ik);
@@ -118,12 +118,12 @@ TEST_F(Nesting, AResumedStudyStartsTheLargerModelFromTheCommittedSmallerFit) {
   const SweepResult r = run_sweep(second, resolve_training_groups(second), opt);
   EXPECT_EQ(r.progress.skipped, 2);
   EXPECT_EQ(r.progress.done, 2);
-  const io::ArchiveReader archive(second.output);
+  const archive::ArchiveReader archive(second.output);
   int warm = 0;
   for (const std::string& id : archive.run_ids()) {
-    const io::RunSummary run = archive.summary(id);
+    const archive::RunSummary run = archive.summary(id);
     if (run.cell.model != "SB") continue;
-    const io::RunSummary sa = archive.summary(run.warm_start);
+    const archive::RunSummary sa = archive.summary(run.warm_start);
     EXPECT_EQ(sa.cell.model, "SA");
     EXPECT_LE(run.best_distance, sa.best_distance * (1 + 1e-9));
     ++warm;
@@ -177,9 +177,9 @@ TEST_F(Nesting, ModelsThatDeclareACycleAreRefusedWhenTheStudyIsPlanned) {
   unregister_synergy_model("cycle_b");
 }
 
-io::RunSummary fit(const std::string& model, const std::string& set, std::uint64_t seed, double d,
+archive::RunSummary fit(const std::string& model, const std::string& set, std::uint64_t seed, double d,
                    const std::string& warm = "", const std::string& searcher = "anneal") {
-  io::RunSummary r;
+  archive::RunSummary r;
   r.run_id = set + "." + model + ".JT." + searcher + ".s" + std::to_string(seed);
   r.cell.model = model;
   r.cell.ik = "JT";
@@ -194,7 +194,7 @@ io::RunSummary fit(const std::string& model, const std::string& set, std::uint64
 
 TEST(NestingReport, CountsViolationsBarelyImprovedStartsSpreadAndUnstableSigns) {
   // Cold: on m1 SB is 1 cm worse than SA (seed 1) and 0.5 cm better (seed 2); on m2 SB wins both.
-  std::vector<io::RunSummary> runs = {fit("SA", "m1", 1, 0.020), fit("SB", "m1", 1, 0.030),
+  std::vector<archive::RunSummary> runs = {fit("SA", "m1", 1, 0.020), fit("SB", "m1", 1, 0.030),
                                       fit("SA", "m1", 2, 0.020), fit("SB", "m1", 2, 0.015),
                                       fit("SA", "m2", 1, 0.040), fit("SB", "m2", 1, 0.010),
                                       fit("SA", "m2", 2, 0.040), fit("SB", "m2", 2, 0.030)};
@@ -226,7 +226,7 @@ TEST(NestingReport, CountsViolationsBarelyImprovedStartsSpreadAndUnstableSigns) 
 
   // Warm: SB started from SA's fit; one barely improved (0.5%), one by half; and a second searcher
   // that ranks them the other way.
-  std::vector<io::RunSummary> warm = {fit("SA", "m1", 1, 0.020), fit("SB", "m1", 1, 0.0199, "m1.SA.JT.anneal.s1"),
+  std::vector<archive::RunSummary> warm = {fit("SA", "m1", 1, 0.020), fit("SB", "m1", 1, 0.0199, "m1.SA.JT.anneal.s1"),
                                       fit("SA", "m2", 1, 0.040), fit("SB", "m2", 1, 0.020, "m2.SA.JT.anneal.s1"),
                                       fit("SA", "m1", 1, 0.020, "", "cmaes"), fit("SB", "m1", 1, 0.021, "", "cmaes")};
   rep = build_report(warm);

@@ -9,16 +9,16 @@
 #include <fstream>
 #include <iostream>
 
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/study/sweep.hpp>
 #include <synergy/core/errors.hpp>
-#include "io/archive_fixtures.hpp"
+#include "archive/archive_fixtures.hpp"
 #include "tests/test_support.hpp"
 
 namespace synergy::study {
 namespace {
 
-using namespace synergy::io;
+using namespace synergy::archive;
 using synergy::testing::TempDir;
 namespace fs = std::filesystem;
 

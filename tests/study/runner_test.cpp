@@ -37,9 +37,9 @@ struct Recorder {
         order.push_back(id);
         seen[id] = finished;
       }
-      io::RunRecord r;
+      archive::RunRecord r;
       r.run_id = id;
-      r.status = io::RunStatus::Ok;
+      r.status = archive::RunStatus::Ok;
       r.best_distance = 0.01 * static_cast<double>(id.size());
       r.best_parameters = Eigen::VectorXd::Constant(2, static_cast<double>(id.size()));
       return r;
@@ -117,7 +117,7 @@ TEST(Runner, AStopEndsTheStudyWithWhatWasDone) {
   std::vector<SweepJob> jobs{rec.job("first", 3), rec.job("second", 2), rec.job("third", 1)};
   const auto run_first = jobs[0].run;
   jobs[0].run = [&stop, run_first](search::Engine& e, const FinishedRuns& f) {
-    io::RunRecord r = run_first(e, f);
+    archive::RunRecord r = run_first(e, f);
     stop = true;  // a signal while the first job runs
     return r;
   };

@@ -57,7 +57,7 @@ TEST_F(SweepFixture, PlansOneCellPerGroupModelOptimiserSearcherAndSeed) {
   for (const SweepCell& c : cells) {
     ids.insert(c.run_id);
     keys.insert(c.settings.cell);
-    EXPECT_EQ(io::validate_id(c.run_id), "") << c.run_id;
+    EXPECT_EQ(archive::validate_id(c.run_id), "") << c.run_id;
     EXPECT_EQ(c.settings.budget, 96);
   }
   EXPECT_EQ(ids.size(), cells.size());
@@ -74,10 +74,10 @@ TEST_F(SweepFixture, SearcherOptionsReachTheSearcher) {
   SweepOptions opt;
   opt.threads = 1;
   run_sweep(s, study::resolve_training_groups(s), opt);
-  const io::ArchiveReader reader(s.output);
+  const archive::ArchiveReader reader(s.output);
   ASSERT_FALSE(reader.run_ids().empty());
   for (const std::string& id : reader.run_ids()) {
-    const io::RunSummary r = reader.summary(id);
+    const archive::RunSummary r = reader.summary(id);
     EXPECT_EQ(r.stop_reason, "stable") << id;
     EXPECT_EQ(r.evaluations, 16) << id;
   }
@@ -104,15 +104,15 @@ TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
   EXPECT_EQ(r.progress.work_done, r.progress.work_todo);
   EXPECT_EQ(r.merge.runs, 4);
   EXPECT_EQ(r.merge.motions, 2);
-  const io::ArchiveReader ra(a.output);
+  const archive::ArchiveReader ra(a.output);
   ASSERT_EQ(ra.run_ids().size(), 4u);
   // The same study with one thread into another archive: bit-identical results.
   const study::StudyConfig b = study("[sweep]\nmodels = [\"SA\", \"SC\"]\n", "b.h5");
   opt.threads = 1;
   run_sweep(b, study::resolve_training_groups(b), opt);
-  const io::ArchiveReader rb(b.output);
+  const archive::ArchiveReader rb(b.output);
   for (const std::string& id : ra.run_ids()) {
-    const io::RunRecord x = ra.run(id), y = rb.run(id);
+    const archive::RunRecord x = ra.run(id), y = rb.run(id);
     EXPECT_EQ(x.best_distance, y.best_distance) << id;
     EXPECT_EQ(x.best_parameters, y.best_parameters) << id;
     ASSERT_EQ(x.syntheses.size(), 1u);
@@ -120,12 +120,12 @@ TEST_F(SweepFixture, ASweepStoresEveryRunAndIsDeterministic) {
     EXPECT_EQ(x.history.size(), y.history.size());
   }
   // The synthesised motion is stored beside the captured one and its distance is consistent.
-  const io::RunRecord run = ra.run(ra.run_ids().front());
-  const io::ReferenceMotion captured = ra.motion(run.syntheses[0].motion_id);
+  const archive::RunRecord run = ra.run(ra.run_ids().front());
+  const archive::ReferenceMotion captured = ra.motion(run.syntheses[0].motion_id);
   EXPECT_EQ(captured.motion.frames(), run.syntheses[0].motion.frames());
   EXPECT_NEAR(run.syntheses[0].distance, run.best_distance, 1e-12);
   // The report sees both models, and SC (which contains SA's gains) does not lose to SA here.
-  std::vector<io::RunSummary> summaries;
+  std::vector<archive::RunSummary> summaries;
   for (const auto& id : ra.run_ids()) summaries.push_back(ra.summary(id));
   const Report rep = build_report(summaries, "SC");
   ASSERT_EQ(rep.cells.size(), 2u);
@@ -154,13 +154,13 @@ TEST_F(SweepFixture, RunsOfMotionsCapturedAt120HzReplayExactly) {
   const auto groups = resolve_training_groups(s);
   ASSERT_EQ(groups.at(0).motions.at(0).captured.rate_hz, 120.0);
   run_sweep(s, groups, SweepOptions{});
-  const io::ArchiveReader reader(s.output);
+  const archive::ArchiveReader reader(s.output);
   ASSERT_EQ(reader.run_ids().size(), 4u);
   for (const std::string& id : reader.run_ids()) {
-    const io::RunRecord run = reader.run(id);
+    const archive::RunRecord run = reader.run(id);
     ASSERT_EQ(run.syntheses.size(), 1u);
     EXPECT_EQ(run.syntheses[0].rate_hz, 120.0) << id;
-    const io::ReferenceMotion captured = reader.motion(run.syntheses[0].motion_id);
+    const archive::ReferenceMotion captured = reader.motion(run.syntheses[0].motion_id);
     const ReplayResult r = replay_run(run, [&](const std::string&) { return &captured.motion; });
     EXPECT_TRUE(r.bit_identical) << id << ": " << r.max_position_diff << " m";
     EXPECT_EQ(r.syntheses[0].distance, run.syntheses[0].distance) << id;
@@ -181,11 +181,11 @@ TEST_F(SweepFixture, AFailingRunIsStoredAsFailedAndTheSweepGoesOn) {
   const SweepResult r = run_sweep(s, study::resolve_training_groups(s), {});
   EXPECT_EQ(r.progress.done, 4);
   EXPECT_EQ(r.progress.failed, 2);
-  const io::ArchiveReader reader(s.output);
+  const archive::ArchiveReader reader(s.output);
   int failed = 0;
   for (const auto& id : reader.run_ids()) {
-    const io::RunSummary sum = reader.summary(id);
-    if (sum.status == io::RunStatus::Failed) {
+    const archive::RunSummary sum = reader.summary(id);
+    if (sum.status == archive::RunStatus::Failed) {
       ++failed;
       EXPECT_NE(sum.message.find("numerical failure injected"), std::string::npos);
       EXPECT_EQ(sum.cell.searcher, "broken");
@@ -204,10 +204,10 @@ TEST_F(SweepFixture, ARunSaysHowItsSearchWasEvaluated) {
   const study::StudyConfig scalar =
       study("evaluation = \"scalar\"\n[sweep]\nmodels = [\"SC\"]\nik = [\"JT\", \"SVD\"]\n", "scalar.h5");
   run_sweep(scalar, study::resolve_training_groups(scalar), opt);
-  const io::ArchiveReader rb(batched.output), rs(scalar.output);
+  const archive::ArchiveReader rb(batched.output), rs(scalar.output);
   ASSERT_EQ(rb.run_ids().size(), 4u);
   for (const std::string& id : rb.run_ids()) {
-    const io::RunRecord b = rb.run(id), s = rs.run(id);
+    const archive::RunRecord b = rb.run(id), s = rs.run(id);
     EXPECT_EQ(b.evaluation, "batched") << id;
     EXPECT_EQ(rb.summary(id).evaluation, "batched") << id;
     EXPECT_EQ(b.simd_isa, simd_isa_name(default_simd_isa())) << id;
@@ -276,7 +276,7 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
   evaluation.evaluation = search::Evaluation::Scalar;  // sweep --evaluation scalar
   refused(evaluation, "fit.evaluation: \"batched\" in the archive, \"scalar\" now");
   // Nothing was run or recorded by the refused attempts.
-  EXPECT_EQ(io::ArchiveReader(s.output).run_ids().size(), 2u);
+  EXPECT_EQ(archive::ArchiveReader(s.output).run_ids().size(), 2u);
   // More cells (a model, a seed; a thread count) are allowed and recorded.
   study::StudyConfig more = s;
   more.models = {"SA", "SC"};
@@ -286,7 +286,7 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
   const SweepResult r = run_sweep(more, groups, resume);
   EXPECT_EQ(r.progress.skipped, 2);
   EXPECT_EQ(r.progress.done, 6);
-  const io::ArchiveReader reader(s.output);
+  const archive::ArchiveReader reader(s.output);
   EXPECT_EQ(reader.run_ids().size(), 8u);
   const std::string config = reader.provenance().resolved_config;
   EXPECT_NE(config.find("# resumed "), std::string::npos) << config;
@@ -297,7 +297,7 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
 }
 
 TEST(Report, RunsFromSeveralCpuModelsAreWarnedAbout) {
-  std::vector<io::RunSummary> runs(4);
+  std::vector<archive::RunSummary> runs(4);
   runs[0].host = "a", runs[0].cpu = "CPU X";
   runs[1].host = "b", runs[1].cpu = "CPU X";
   runs[2].host = "c";  // format 1: no CPU recorded, not counted
@@ -310,9 +310,9 @@ TEST(Report, RunsFromSeveralCpuModelsAreWarnedAbout) {
 }
 
 TEST(Report, ReductionsArePairedOverTrainingSets) {
-  std::vector<io::RunSummary> runs;
+  std::vector<archive::RunSummary> runs;
   const auto add = [&](const std::string& model, const std::string& set, double d) {
-    io::RunSummary r;
+    archive::RunSummary r;
     r.run_id = set + "." + model;
     r.cell.model = model;
     r.cell.ik = "JT";
@@ -344,9 +344,9 @@ TEST(Report, ReductionsArePairedOverTrainingSets) {
 // Fits of two models on different motions (synergy fit into one archive): nothing to pair, and the
 // text report says so rather than printing a figure or nothing; CSV and JSON keep paired rows only.
 TEST(Report, AStepWithNoCommonTrainingSetSaysSo) {
-  std::vector<io::RunSummary> runs;
+  std::vector<archive::RunSummary> runs;
   const auto add = [&](const std::string& model, const std::string& set, double d) {
-    io::RunSummary r;
+    archive::RunSummary r;
     r.run_id = set + "." + model + ".JT.anneal_adaptive.s1";
     r.cell.model = model;
     r.cell.ik = "JT";
@@ -390,15 +390,15 @@ TEST_F(SweepFixture, ASpeedWeightedRunKeepsItsObjectiveDistanceAndSpeedErrorApar
   const SweepResult r = run_sweep(s, study::resolve_training_groups(s), {});
   EXPECT_EQ(r.progress.done, 2 * 2 * 2);
   EXPECT_EQ(r.progress.failed, 0);
-  const io::ArchiveReader archive(s.output);
+  const archive::ArchiveReader archive(s.output);
   int weighted = 0;
   for (const std::string& id : archive.run_ids()) {
-    const io::RunRecord run = archive.run(id);
+    const archive::RunRecord run = archive.run(id);
     const bool w = id.find(".w0.2.") != std::string::npos;
     EXPECT_EQ(run.speed_weight, w ? 0.2 : 0.0) << id;
     // Every run replays from the archive alone, MJ's shaped targets included.
-    std::map<std::string, io::ReferenceMotion> captured;
-    for (const io::SynthesisRecord& syn : run.syntheses) captured.emplace(syn.motion_id, archive.motion(syn.motion_id));
+    std::map<std::string, archive::ReferenceMotion> captured;
+    for (const archive::SynthesisRecord& syn : run.syntheses) captured.emplace(syn.motion_id, archive.motion(syn.motion_id));
     const ReplayResult replay =
         replay_run(run, [&](const std::string& m) { return &captured.at(m).motion; });
     EXPECT_TRUE(replay.bit_identical) << id << ": " << replay.max_position_diff << " m";
@@ -411,7 +411,7 @@ TEST_F(SweepFixture, ASpeedWeightedRunKeepsItsObjectiveDistanceAndSpeedErrorApar
     ++weighted;
     // J = d + w·e, each from the stored syntheses: d their mean distance, e their mean speed error.
     double d = 0, e = 0;
-    for (const io::SynthesisRecord& syn : run.syntheses) {
+    for (const archive::SynthesisRecord& syn : run.syntheses) {
       d += syn.distance;
       e += speed_error(hand_speed_profile(syn.motion), hand_speed_profile(archive.motion(syn.motion_id).motion));
     }
@@ -424,7 +424,7 @@ TEST_F(SweepFixture, ASpeedWeightedRunKeepsItsObjectiveDistanceAndSpeedErrorApar
   }
   EXPECT_EQ(weighted, 4);
   // The report gives the weighted fits rows of their own, and the speed table measures every model.
-  std::vector<io::RunSummary> runs;
+  std::vector<archive::RunSummary> runs;
   for (const std::string& id : archive.run_ids()) runs.push_back(archive.summary(id));
   const Report rep = build_report(runs);
   std::set<std::string> models;

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <synergy/core/errors.hpp>
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/study/fit.hpp>
 
@@ -58,20 +58,20 @@ const FitOutcome& one_fit() {
 /// the motion's tags and the last run's message hostile.
 std::string cloned_archive(const std::string& name, int runs) {
   const FitOutcome& fit = one_fit();
-  const io::ArchiveReader source(fit.archive);
-  const io::RunRecord base = source.run(fit.record.run_id);
-  const io::ReferenceMotion motion = source.motion(base.syntheses.front().motion_id);
+  const archive::ArchiveReader source(fit.archive);
+  const archive::RunRecord base = source.run(fit.record.run_id);
+  const archive::ReferenceMotion motion = source.motion(base.syntheses.front().motion_id);
   const fs::path dir = fresh(name);
   const std::string path = (dir / "a.h5").string();
-  io::ArchiveWriterOptions wo;
+  archive::ArchiveWriterOptions wo;
   wo.commit.sync = false;
-  io::ArchiveWriter writer(path, io::current_provenance(), wo);
+  archive::ArchiveWriter writer(path, archive::current_provenance(), wo);
   for (int i = 0; i < runs; ++i) {
-    io::ReferenceMotion m = motion;
+    archive::ReferenceMotion m = motion;
     m.id = "motion_" + std::to_string(i);
     m.motion.tags["note"] = kHostile;
     writer.add_motion(m);
-    io::RunRecord r = base;
+    archive::RunRecord r = base;
     r.run_id = "run_" + std::to_string(i);
     r.cell.model = i % 2 ? "SA" : "SC";
     r.syntheses.front().motion_id = m.id;
@@ -110,7 +110,7 @@ TEST(View, EscapingKeepsMarkupOutOfThePage) {
 
 TEST(View, AHostileArchiveStaysTextAndTheDataReadsBack) {
   const std::string path = cloned_archive("view_hostile", 3);
-  const io::ArchiveReader reader(path);
+  const archive::ArchiveReader reader(path);
   const ViewPage page = build_view_page(reader, kHostile, ViewSelection{}, kBundle);
   // The page's own script elements only: the data and the bundle.
   std::size_t ends = 0;
@@ -125,7 +125,7 @@ TEST(View, AHostileArchiveStaysTextAndTheDataReadsBack) {
   EXPECT_EQ(data["runs"][2]["message"], kHostile);
   EXPECT_EQ(data["motions"]["motion_0"]["tags"]["note"], kHostile);
   // Positions decode to the archive's, as float32.
-  const io::RunRecord r = reader.run("run_0");
+  const archive::RunRecord r = reader.run("run_0");
   const std::string b64 = data["runs"][0]["syntheses"][0]["positions"];
   EXPECT_EQ(b64, [&] {
     std::vector<float> v;
@@ -136,12 +136,12 @@ TEST(View, AHostileArchiveStaysTextAndTheDataReadsBack) {
   EXPECT_EQ(data["runs"][0]["syntheses"][0]["frames"], r.syntheses[0].motion.frames());
 }
 
-// Run ids from an archive are plain (io::validate_id), but the page does not rely on it: a record
+// Run ids from an archive are plain (archive::validate_id), but the page does not rely on it: a record
 // with a hostile id, straight to the page builder, stays text too.
 TEST(View, AHostileRunIdStaysText) {
   const FitOutcome& fit = one_fit();
-  const io::ArchiveReader reader(fit.archive);
-  io::RunRecord r = reader.run(fit.record.run_id);
+  const archive::ArchiveReader reader(fit.archive);
+  archive::RunRecord r = reader.run(fit.record.run_id);
   r.run_id = kHostile;
   r.cell.model = kHostile;
   const std::map<std::string, Motion> captured{
@@ -156,7 +156,7 @@ TEST(View, AHostileRunIdStaysText) {
 
 TEST(View, SelectionsAreCheckedAndFiltered) {
   const std::string path = cloned_archive("view_select", 4);
-  const io::ArchiveReader reader(path);
+  const archive::ArchiveReader reader(path);
   ViewSelection sel;
   sel.models = {"SA"};
   EXPECT_EQ(build_view_page(reader, "a", sel, kBundle).runs, 2);
@@ -186,7 +186,7 @@ TEST(View, SelectionsAreCheckedAndFiltered) {
 
 TEST(View, A200RunArchiveMakesAPageUnder20MB) {
   const std::string path = cloned_archive("view_200", 201);
-  const io::ArchiveReader reader(path);
+  const archive::ArchiveReader reader(path);
   ViewSelection sel;
   EXPECT_THROW(build_view_page(reader, "a", sel, kBundle), InputError) << "201 runs pass --max-runs 200";
   for (int i = 0; i < 200; ++i) sel.runs.push_back("run_" + std::to_string(i));

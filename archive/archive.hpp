@@ -5,15 +5,15 @@
 // at most the runs in flight; merge_archive() consolidates folders into the single archive file,
 // again through a temporary file and rename. ArchiveWriter is the one writer: worker threads hand
 // it finished records through a bounded queue and never touch HDF5.
-// This header includes the archive's parts: provenance (io/archive_provenance.hpp), the layout of
-// runs and motions (io/archive_layout.hpp), commits to ARCHIVE.runs/ (io/archive_commit.hpp),
-// consolidation (io/archive_merge.hpp), the reader and the writer.
+// This header includes the archive's parts: provenance (archive/archive_provenance.hpp), the layout of
+// runs and motions (archive/archive_layout.hpp), commits to ARCHIVE.runs/ (archive/archive_commit.hpp),
+// consolidation (archive/archive_merge.hpp), the reader and the writer.
 #pragma once
 
-#include <synergy/io/archive_commit.hpp>
-#include <synergy/io/archive_layout.hpp>
-#include <synergy/io/archive_lock.hpp>
-#include <synergy/io/archive_merge.hpp>
-#include <synergy/io/archive_provenance.hpp>
-#include <synergy/io/archive_reader.hpp>
-#include <synergy/io/archive_writer.hpp>
+#include <synergy/archive/archive_commit.hpp>
+#include <synergy/archive/archive_layout.hpp>
+#include <synergy/archive/archive_lock.hpp>
+#include <synergy/archive/archive_merge.hpp>
+#include <synergy/archive/archive_provenance.hpp>
+#include <synergy/archive/archive_reader.hpp>
+#include <synergy/archive/archive_writer.hpp>

@@ -8,7 +8,7 @@
 
 #include <string>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// ARCHIVE.lock beside the archive.
 std::string lock_file(const std::string& archive_path);
@@ -16,7 +16,7 @@ std::string lock_file(const std::string& archive_path);
 class ArchiveLock {
  public:
   /// Takes the lock without waiting. Throws synergy::Failure when another process holds it, and
-  /// IoError when the lock file cannot be created.
+  /// io::IoError when the lock file cannot be created.
   explicit ArchiveLock(const std::string& archive_path);
   ~ArchiveLock();
   ArchiveLock(const ArchiveLock&) = delete;
@@ -26,4 +26,4 @@ class ArchiveLock {
   int fd_ = -1;
 };
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

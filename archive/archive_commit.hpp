@@ -9,11 +9,11 @@
 #include <string_view>
 #include <vector>
 
-#include <synergy/io/archive_provenance.hpp>
-#include <synergy/io/hdf5.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/archive_provenance.hpp>
+#include <synergy/archive/hdf5.hpp>
+#include <synergy/archive/run_record.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// ARCHIVE.runs: the folder of committed files beside an archive.
 std::string runs_folder(const std::string& archive_path);
@@ -32,7 +32,7 @@ void commit_motion(const std::string& folder, const ReferenceMotion& motion, con
 /// are checked first: their integrity record must match, and they must hold exactly run `id`.
 void commit_run_bytes(const std::string& folder, const std::string& id, const std::vector<char>& bytes,
                       const CommitOptions& options = {});
-/// The bytes of a file (a committed run file to send elsewhere); throws IoError.
+/// The bytes of a file (a committed run file to send elsewhere); throws io::IoError.
 std::vector<char> read_file_bytes(const std::string& path);
 void commit_provenance(const std::string& folder, const Provenance& provenance, const CommitOptions& options = {});
 
@@ -47,10 +47,10 @@ std::string run_file(const std::string& folder, const std::string& id);
 std::string motion_file(const std::string& folder, const std::string& id);
 std::string provenance_file(const std::string& folder);
 
-// Building blocks of a commit, shared with merge_archive (io/archive_merge.hpp).
+// Building blocks of a commit, shared with merge_archive (archive/archive_merge.hpp).
 /// Free space kept on a disk beyond the file being committed.
 inline constexpr std::size_t kFreeSpaceMarginBytes = std::size_t{1} << 20;
-/// Throws IoError ("disk full: ...") when FOLDER's filesystem has less than `bytes` plus
+/// Throws io::IoError ("disk full: ...") when FOLDER's filesystem has less than `bytes` plus
 /// kFreeSpaceMarginBytes available to this user.
 void check_free_space(const std::string& folder, std::size_t bytes);
 /// Commits a sealed file image as FOLDER/final_name (free space checked, temporary file written
@@ -60,9 +60,9 @@ void write_image(const std::string& folder, const std::string& final_name, const
                  const std::string& step, const CommitOptions& options);
 /// A unique temporary name in FOLDER for FINAL_NAME: ".tmp~HOST~PID~N~FINAL_NAME".
 std::string temporary_name(const std::string& folder, const std::string& final_name);
-/// fsync of a file or a folder; throws IoError.
+/// fsync of a file or a folder; throws io::IoError.
 void sync_path(const std::string& path, bool directory);
-/// rename(2) FROM over TO; throws IoError.
+/// rename(2) FROM over TO; throws io::IoError.
 void rename_into_place(const std::string& from, const std::string& to);
 /// Reports a commit step to the fault hook (below) and to SYNERGY_ARCHIVE_KILL_AT.
 void fault(std::string_view step);
@@ -78,4 +78,4 @@ void set_archive_fault_hook(std::function<void(std::string_view step)> hook);
 /// sets it to ENOSPC for any synergy process.
 void set_archive_write_failure(const std::string& step, long from, int error);
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

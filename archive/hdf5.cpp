@@ -1,4 +1,4 @@
-#include <synergy/io/hdf5.hpp>
+#include <synergy/archive/hdf5.hpp>
 
 #include <hdf5.h>
 
@@ -19,9 +19,9 @@
 #include <filesystem>
 #include <type_traits>
 
-#include <synergy/io/integrity.hpp>
+#include <synergy/archive/integrity.hpp>
 
-namespace synergy::io::h5 {
+namespace synergy::archive::h5 {
 namespace {
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "HDF5 1.10 identifiers are 64-bit");
@@ -917,4 +917,4 @@ std::string library_version() {
   return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(release);
 }
 
-}  // namespace synergy::io::h5
+}  // namespace synergy::archive::h5

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// Size of the user block that holds the integrity record (HDF5 needs a power of two >= 512).
 inline constexpr std::size_t kIntegrityBlockBytes = 512;
@@ -19,7 +19,7 @@ inline constexpr std::size_t kIntegrityBlockBytes = 512;
 std::uint32_t crc32c(const void* data, std::size_t size, std::uint32_t crc = 0);
 
 /// Writes the integrity record into the first kIntegrityBlockBytes of `image`: the user block of
-/// an HDF5 file created with one of that size, which libhdf5 never reads or writes. Throws IoError
+/// an HDF5 file created with one of that size, which libhdf5 never reads or writes. Throws io::IoError
 /// if `image` is shorter than the block.
 void seal_image(std::vector<char>& image);
 
@@ -37,4 +37,4 @@ struct IntegrityCheck {
 /// Checks the integrity record of a file image read from disk.
 IntegrityCheck check_image(const std::vector<char>& image);
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,4 +1,4 @@
-#include <synergy/io/integrity.hpp>
+#include <synergy/archive/integrity.hpp>
 
 #include <array>
 #include <bit>
@@ -8,7 +8,7 @@
 
 #include <synergy/io/text_file.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace {
 
 // Slicing-by-8 tables: table[0] is the byte-wise table, table[k][b] advances b by k more zero bytes.
@@ -51,12 +51,12 @@ static_assert(std::endian::native == std::endian::little, "crc32c's slicing read
 
 void seal_image(std::vector<char>& image) {
   if (image.size() < kIntegrityBlockBytes)
-    throw IoError("integrity: a file image of " + std::to_string(image.size()) + " bytes has no user block");
+    throw io::IoError("integrity: a file image of " + std::to_string(image.size()) + " bytes has no user block");
   const std::uint32_t crc = crc32c(image.data() + kIntegrityBlockBytes, image.size() - kIntegrityBlockBytes);
   char record[kIntegrityBlockBytes] = {};
   const int n = std::snprintf(record, sizeof record, "%.*sbytes %zu\ncrc32c %08x\n", static_cast<int>(kMagic.size()),
                               kMagic.data(), image.size(), static_cast<unsigned>(crc));
-  if (n <= 0 || static_cast<std::size_t>(n) >= sizeof record) throw IoError("integrity: cannot format the record");
+  if (n <= 0 || static_cast<std::size_t>(n) >= sizeof record) throw io::IoError("integrity: cannot format the record");
   std::memcpy(image.data(), record, sizeof record);
 }
 
@@ -101,4 +101,4 @@ IntegrityCheck check_image(const std::vector<char>& image) {
   return out;
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -20,7 +20,7 @@
 #include <synergy/core/motion.hpp>
 #include <synergy/core/tabulated_model.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// What a run is in its study: an ordinary fit, a generalisation study's fold fit, or a transfer
 /// (another run's parameters scored on a held-out motion; study/generalise.hpp).
@@ -166,4 +166,4 @@ struct ReferenceMotion {
   Motion motion;
 };
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,8 +1,8 @@
 // The one writer of an archive: worker threads hand it finished records through a bounded queue
-// and never touch HDF5; a single writer thread commits each to ARCHIVE.runs/ (io/archive_commit.hpp)
-// and finish() consolidates the archive (io/archive_merge.hpp). Writing a fresh archive, the
+// and never touch HDF5; a single writer thread commits each to ARCHIVE.runs/ (archive/archive_commit.hpp)
+// and finish() consolidates the archive (archive/archive_merge.hpp). Writing a fresh archive, the
 // writer thread also stages every committed record into the consolidated archive in memory
-// (io::MergeStage), so finish() has only the rest to read and write.
+// (archive::MergeStage), so finish() has only the rest to read and write.
 #pragma once
 
 #include <condition_variable>
@@ -16,13 +16,13 @@
 #include <thread>
 #include <vector>
 
-#include <synergy/io/archive_commit.hpp>
-#include <synergy/io/archive_lock.hpp>
-#include <synergy/io/archive_merge.hpp>
-#include <synergy/io/archive_provenance.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/archive_commit.hpp>
+#include <synergy/archive/archive_lock.hpp>
+#include <synergy/archive/archive_merge.hpp>
+#include <synergy/archive/archive_provenance.hpp>
+#include <synergy/archive/run_record.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 struct ArchiveWriterOptions {
   bool resume = false;              ///< continue an interrupted study: keep what ARCHIVE.runs/ holds
@@ -38,8 +38,8 @@ struct ArchiveWriterOptions {
 /// rethrown by the next submit(), flush() or finish(); records already committed stay committed.
 class ArchiveWriter {
  public:
-  /// Takes ARCHIVE.lock (io/archive_lock.hpp: synergy::Failure when another process writes the
-  /// archive) and opens ARCHIVE.runs/ (creating it). Without `resume`, throws IoError when ARCHIVE
+  /// Takes ARCHIVE.lock (archive/archive_lock.hpp: synergy::Failure when another process writes the
+  /// archive) and opens ARCHIVE.runs/ (creating it). Without `resume`, throws io::IoError when ARCHIVE
   /// or a non-empty ARCHIVE.runs/ exists. With it, the folder's provenance (if any) is kept.
   ArchiveWriter(std::string archive_path, Provenance provenance, ArchiveWriterOptions options = {});
   ~ArchiveWriter();  ///< commits what is queued and stops; does not merge
@@ -59,10 +59,10 @@ class ArchiveWriter {
 
   /// Queues a captured motion; ids already committed or queued are ignored.
   void add_motion(ReferenceMotion motion);
-  /// Queues a finished run. Throws IoError for an invalid record or an earlier writer failure.
+  /// Queues a finished run. Throws io::IoError for an invalid record or an earlier writer failure.
   void submit(RunRecord run);
   /// Records a run that another process committed into folder() itself (a distributed sweep's
-  /// rank); throws IoError when its file is not there.
+  /// rank); throws io::IoError when its file is not there.
   void adopt(const std::string& run_id);
   /// Commits the bytes of a run file another process committed on its own disk (a distributed
   /// sweep's rank with --runs-dir; checked as commit_run_bytes checks them) and records the run.
@@ -116,7 +116,7 @@ class ArchiveWriter {
 /// files travel to the writer as bytes and are removed here once the writer holds them.
 class RankCommitter {
  public:
-  /// Throws IoError when `own_folder` is the archive's runs folder, by any name: removing the
+  /// Throws io::IoError when `own_folder` is the archive's runs folder, by any name: removing the
   /// rank's copies there would delete committed runs.
   explicit RankCommitter(std::string archive_path, std::string own_folder = {}, CommitOptions options = {});
   /// Commits `run`; returns the committed file's bytes to send to the writer (own folder), or
@@ -130,4 +130,4 @@ class RankCommitter {
   CommitOptions options_;
 };
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,4 +1,4 @@
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -16,12 +16,12 @@
 #include <hdf5.h>
 
 #include "archive_fixtures.hpp"
-#include <synergy/io/hdf5.hpp>
-#include <synergy/io/integrity.hpp>
+#include <synergy/archive/hdf5.hpp>
+#include <synergy/archive/integrity.hpp>
 #include <synergy/core/errors.hpp>
 #include "tests/test_support.hpp"
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace {
 
 using synergy::testing::TempDir;
@@ -155,7 +155,7 @@ TEST(RunRecord, ValidationNamesTheProblem) {
   r.syntheses[0].theta0.resize(3);
   EXPECT_NE(validate(r).find("theta0"), std::string::npos);
   TempDir dir("val");
-  EXPECT_THROW(commit_run(dir.file("a.runs"), r, {}), IoError);
+  EXPECT_THROW(commit_run(dir.file("a.runs"), r, {}), io::IoError);
   EXPECT_TRUE(committed_run_ids(dir.file("a.runs")).empty());
 }
 
@@ -189,7 +189,7 @@ TEST(Archive, CommittedRunReadsBackFieldByField) {
     const RunSummary s = reader.summary(run.run_id);
     EXPECT_EQ(s.cell.training_set, "captured-0");
     EXPECT_EQ(s.best_distance, run.best_distance);
-    EXPECT_THROW((void)reader.run("absent"), IoError);
+    EXPECT_THROW((void)reader.run("absent"), io::IoError);
     if (pass == 0) {
       const MergeSummary m = merge_archive(archive, {}, synergy::testing::no_sync());
       EXPECT_EQ(m.runs, 1);
@@ -206,7 +206,7 @@ TEST(Archive, AnyOtherFolderIsNotReadAsAnEmptyArchive) {
     try {
       const ArchiveReader reader(path);
       ADD_FAILURE() << path << " read as an archive of " << reader.run_ids().size() << " runs";
-    } catch (const IoError& e) {
+    } catch (const io::IoError& e) {
       EXPECT_EQ(std::string(e.what()),
                 path + ": not an archive's runs folder (no provenance.h5, run-*.h5 or motion-*.h5 in it)");
     }
@@ -214,7 +214,7 @@ TEST(Archive, AnyOtherFolderIsNotReadAsAnEmptyArchive) {
   expect_refused(dir.path().string());
   std::ofstream(dir.file("notes.txt")) << "not a run\n";
   expect_refused(dir.path().string());
-  EXPECT_THROW(ArchiveReader(dir.file("missing.h5")), IoError);
+  EXPECT_THROW(ArchiveReader(dir.file("missing.h5")), io::IoError);
   // The runs folder of a study killed before its first commit is empty, and reads as empty.
   fs::create_directories(dir.file("killed.h5.runs"));
   EXPECT_TRUE(ArchiveReader(dir.file("killed.h5")).run_ids().empty());
@@ -273,7 +273,7 @@ void expect_refusal(F f, const std::string& needle) {
   try {
     f();
     ADD_FAILURE() << "no error; expected one containing '" << needle << "'";
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find(needle), std::string::npos) << m;
     EXPECT_EQ(m.find('\n'), std::string::npos) << m;
@@ -355,7 +355,7 @@ TEST(RankCommitter, StreamsARunToTheWriterAndRefusesTheArchivesOwnFolder) {
   // the spelling (a rank deletes its copies there once the writer holds them).
   std::filesystem::create_directories(runs);
   for (const std::string& bad : {runs, runs + "/", dir.file("./a.h5.runs"), runs + "/rank0", dir.path().string()})
-    EXPECT_THROW(RankCommitter(archive, bad), IoError) << bad;
+    EXPECT_THROW(RankCommitter(archive, bad), io::IoError) << bad;
   // A folder of its own: the committed file's bytes go to the writer, which commits them, and the
   // rank's copy goes once released.
   const std::string own = dir.file("rank1");
@@ -369,7 +369,7 @@ TEST(RankCommitter, StreamsARunToTheWriterAndRefusesTheArchivesOwnFolder) {
     options.commit = synergy::testing::no_sync();
     ArchiveWriter writer(archive, current_provenance(), options);
     writer.adopt("streamed", bytes);
-    EXPECT_THROW(writer.adopt("other", bytes), IoError) << "bytes of another run";
+    EXPECT_THROW(writer.adopt("other", bytes), io::IoError) << "bytes of another run";
     rank.release("streamed");
     EXPECT_FALSE(std::filesystem::exists(run_file(own, "streamed")));
     writer.add_motion({"captured-0", synergy::testing::captured_motion(0, 60)});
@@ -426,7 +426,7 @@ TEST(ArchiveWriter, WorkerThreadsFeedOneWriter) {
   ASSERT_EQ(reader.run_ids().size(), expected.size());
   for (const RunRecord& r : expected) synergy::testing::expect_same_run(reader.run(r.run_id), r);
   // A second study into the same output is refused unless it resumes.
-  EXPECT_THROW(ArchiveWriter(archive, current_provenance(), {}), IoError);
+  EXPECT_THROW(ArchiveWriter(archive, current_provenance(), {}), io::IoError);
   ArchiveWriterOptions resume;
   resume.resume = true;
   ArchiveWriter again(archive, current_provenance(), resume);
@@ -490,7 +490,7 @@ TEST(ArchiveWriter, InvalidRecordsAreRejectedAtSubmit) {
   TempDir dir("inv");
   ArchiveWriter writer(dir.file("i.h5"), current_provenance(), {});
   RunRecord r = synergy::testing::real_run("bad id", 0, 20, 2);
-  EXPECT_THROW(writer.submit(r), IoError);
+  EXPECT_THROW(writer.submit(r), io::IoError);
   r.run_id = "good";
   writer.submit(r);
   writer.flush();
@@ -516,7 +516,7 @@ TEST(Archive, MergeCombinesFoldersFromSeveralMachines) {
   commit_run(b, synergy::testing::real_run("a0", 0, 40, 4), synergy::testing::no_sync());  // the same run done twice
   commit_motion(a, {"captured-0", synergy::testing::captured_motion(0, 40)}, synergy::testing::no_sync());
   commit_motion(b, {"captured-0", synergy::testing::captured_motion(0, 40)}, synergy::testing::no_sync());
-  EXPECT_THROW(merge_archive(archive, {}), IoError);  // nothing there yet
+  EXPECT_THROW(merge_archive(archive, {}), io::IoError);  // nothing there yet
   MergeSummary m = merge_archive(archive, {a, b}, synergy::testing::no_sync());
   EXPECT_EQ(m.runs, 5);
   EXPECT_EQ(m.motions, 1);
@@ -578,9 +578,9 @@ TEST(Archive, SizeAndCommitTimePerRun) {
 }
 
 }  // namespace
-}  // namespace synergy::io
+}  // namespace synergy::archive
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace {
 
 // A distributed sweep's pieces (cluster/, docs/cluster.md): a run file committed by another
@@ -595,9 +595,9 @@ TEST(ArchiveCluster, RunBytesFromAnotherRankAreCheckedThenCommitted) {
   const std::vector<char> bytes = read_file_bytes(run_file(local, run.run_id));
   const std::string archive = dir.file("a.h5");
   // The wrong id, or bytes that are no run file, are refused and leave nothing behind.
-  EXPECT_THROW(commit_run_bytes(runs_folder(archive), "other.run", bytes, synergy::testing::no_sync()), IoError);
+  EXPECT_THROW(commit_run_bytes(runs_folder(archive), "other.run", bytes, synergy::testing::no_sync()), io::IoError);
   std::vector<char> garbage(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(bytes.size() / 2));
-  EXPECT_THROW(commit_run_bytes(runs_folder(archive), run.run_id, garbage, synergy::testing::no_sync()), IoError);
+  EXPECT_THROW(commit_run_bytes(runs_folder(archive), run.run_id, garbage, synergy::testing::no_sync()), io::IoError);
   EXPECT_TRUE(committed_run_ids(runs_folder(archive)).empty());
   EXPECT_EQ(std::distance(fs::directory_iterator(runs_folder(archive)), fs::directory_iterator{}), 0);
   commit_run_bytes(runs_folder(archive), run.run_id, bytes, synergy::testing::no_sync());
@@ -606,7 +606,7 @@ TEST(ArchiveCluster, RunBytesFromAnotherRankAreCheckedThenCommitted) {
     o.resume = true;
     o.commit = synergy::testing::no_sync();
     ArchiveWriter w(archive, current_provenance(), o);
-    EXPECT_THROW(w.adopt("never.committed"), IoError);
+    EXPECT_THROW(w.adopt("never.committed"), io::IoError);
     w.adopt(run.run_id);
     w.set_cluster(4, {"node2", "node1"});
     w.set_cluster(2, {"node3"});  // a resume on fewer ranks keeps every host and the largest count
@@ -653,4 +653,4 @@ TEST(ArchiveRun, ABatchedRunKeepsHowItWasEvaluatedAndABadValueIsRefused) {
 }
 
 }  // namespace
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,4 +1,4 @@
-// Integrity of archive files (io/integrity.hpp, docs/archive.md "Integrity"): the CRC-32C against
+// Integrity of archive files (archive/integrity.hpp, docs/archive.md "Integrity"): the CRC-32C against
 // published check values and an independent bit-wise implementation, sealed files that refuse any
 // flipped bit, verified files that refuse variable-length strings unread, unverified files parsed
 // in a forked child (a libhdf5 hang there is an error here), and writes that fail with ENOSPC.
@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "archive_fixtures.hpp"
-#include <synergy/io/archive.hpp>
-#include <synergy/io/integrity.hpp>
+#include <synergy/archive/archive.hpp>
+#include <synergy/archive/integrity.hpp>
 #include "tests/test_support.hpp"
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace {
 
 using synergy::testing::TempDir;
@@ -259,7 +259,7 @@ TEST(Integrity, ADiskThatFillsUpFailsTheCommitAndLeavesNothingBehind) {
   const std::string e = error_of([&] { commit_run(folder, b, synergy::testing::no_sync()); });
   EXPECT_NE(e.find(": cannot write "), std::string::npos) << e;
   EXPECT_NE(e.find(std::strerror(ENOSPC)), std::string::npos) << e;
-  EXPECT_THROW(commit_run(folder, b, synergy::testing::no_sync()), WriteError);  // still full
+  EXPECT_THROW(commit_run(folder, b, synergy::testing::no_sync()), io::WriteError);  // still full
   set_archive_write_failure("run", 0, 0);
   EXPECT_EQ(committed_run_ids(folder), (std::vector<std::string>{a.run_id}));
   for (const auto& entry : fs::directory_iterator(folder))
@@ -281,7 +281,7 @@ TEST(Integrity, AMergeThatRunsOutOfSpaceKeepsTheOldArchive) {
   const std::vector<char> before = bytes_of(archive);
   commit_run(runs_folder(archive), synergy::testing::real_run("SB.JT.anneal.m0.s1", 0, 40, 2), synergy::testing::no_sync());
   set_archive_write_failure("merge", 1, ENOSPC);
-  EXPECT_THROW(merge_archive(archive, {}, synergy::testing::no_sync()), WriteError);
+  EXPECT_THROW(merge_archive(archive, {}, synergy::testing::no_sync()), io::WriteError);
   set_archive_write_failure("merge", 0, 0);
   EXPECT_EQ(bytes_of(archive), before);
   for (const auto& entry : fs::directory_iterator(dir.path()))
@@ -290,4 +290,4 @@ TEST(Integrity, AMergeThatRunsOutOfSpaceKeepsTheOldArchive) {
 }
 
 }  // namespace
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -8,10 +8,10 @@
 
 #include <Eigen/Core>
 
-#include <synergy/io/hdf5.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/hdf5.hpp>
+#include <synergy/archive/run_record.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// The most frames a stored motion may declare (10^7: 28 hours at 100 Hz); a reader refuses a
 /// larger positions dataset before reading it.
@@ -20,7 +20,7 @@ inline constexpr int kMaxStoredFrames = 10'000'000;
 inline constexpr double kMinRateHz = 0.1;
 inline constexpr double kMaxRateHz = 100'000.0;
 
-/// Writes /runs/<id> below `runs` (the "runs" group). Throws IoError when validate(run) fails.
+/// Writes /runs/<id> below `runs` (the "runs" group). Throws io::IoError when validate(run) fails.
 void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOptions& options = {});
 RunRecord read_run(const h5::Group& runs, const std::string& id);
 void write_motion(const h5::Group& motions, const ReferenceMotion& motion, const h5::DatasetOptions& options = {});
@@ -47,4 +47,4 @@ struct RunSummary {
 };
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id);
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include <synergy/io/archive_commit.hpp>
-#include <synergy/io/hdf5.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/archive_commit.hpp>
+#include <synergy/archive/hdf5.hpp>
+#include <synergy/archive/run_record.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 struct MergeSummary {
   std::string path;
@@ -53,4 +53,4 @@ class MergeStage {
 MergeSummary merge_archive(const std::string& archive_path, const std::vector<std::string>& extra_folders = {},
                            const CommitOptions& options = {}, MergeStage* stage = nullptr);
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,4 +1,4 @@
-#include <synergy/io/archive_lock.hpp>
+#include <synergy/archive/archive_lock.hpp>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -11,7 +11,7 @@
 #include <synergy/core/errors.hpp>
 #include <synergy/io/text_file.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 std::string lock_file(const std::string& archive_path) { return archive_path + ".lock"; }
 
@@ -21,10 +21,10 @@ ArchiveLock::ArchiveLock(const std::string& archive_path) {
   if (const std::filesystem::path parent = std::filesystem::path(archive_path).parent_path(); !parent.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(parent, ec);
-    if (ec) throw IoError(parent.string() + ": cannot create the archive's folder: " + ec.message());
+    if (ec) throw io::IoError(parent.string() + ": cannot create the archive's folder: " + ec.message());
   }
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw IoError(path + ": cannot create the lock file: " + std::strerror(errno));
+  if (fd_ < 0) throw io::IoError(path + ": cannot create the lock file: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     ::close(fd_);
@@ -32,7 +32,7 @@ ArchiveLock::ArchiveLock(const std::string& archive_path) {
     if (err == EWOULDBLOCK)
       throw Failure(archive_path + ": another process is writing this archive (" + path +
                     " is locked); wait for it to finish, or choose another output");
-    throw IoError(path + ": cannot lock: " + std::strerror(err));
+    throw io::IoError(path + ": cannot lock: " + std::strerror(err));
   }
 }
 
@@ -40,4 +40,4 @@ ArchiveLock::~ArchiveLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

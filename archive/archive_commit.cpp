@@ -1,4 +1,4 @@
-#include <synergy/io/archive_commit.hpp>
+#include <synergy/archive/archive_commit.hpp>
 
 #include <fcntl.h>
 #include <sys/statvfs.h>
@@ -17,10 +17,10 @@
 #include <mutex>
 #include <utility>
 
-#include <synergy/io/archive_layout.hpp>
-#include <synergy/io/integrity.hpp>
+#include <synergy/archive/archive_layout.hpp>
+#include <synergy/archive/integrity.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace fs = std::filesystem;
 namespace {
 
@@ -85,10 +85,10 @@ void write_bytes(const std::string& path, const std::string& final_path, const s
                  const std::string& step, bool sync) {
   const std::string temp = " (its temporary file " + fs::path(path).filename().string() + ")";
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw WriteError(final_path + ": cannot create" + temp + ": " + std::strerror(errno));
+  if (fd < 0) throw io::WriteError(final_path + ": cannot create" + temp + ": " + std::strerror(errno));
   auto fail = [&](const std::string& what, int e) {
     ::close(fd);
-    throw WriteError(final_path + ": " + what + temp + ": " + std::strerror(e));
+    throw io::WriteError(final_path + ": " + what + temp + ": " + std::strerror(e));
   };
   if (const int e = injected_write_error(step)) fail("cannot write " + std::to_string(bytes.size()) + " bytes", e);
   std::size_t done = 0;
@@ -100,7 +100,7 @@ void write_bytes(const std::string& path, const std::string& final_path, const s
     done += static_cast<std::size_t>(n);
   }
   if (sync && ::fsync(fd) != 0) fail("fsync failed", errno);
-  if (::close(fd) != 0) throw WriteError(final_path + ": close failed" + temp + ": " + std::strerror(errno));
+  if (::close(fd) != 0) throw io::WriteError(final_path + ": close failed" + temp + ": " + std::strerror(errno));
 }
 
 /// Commits the file image `bytes` as FOLDER/final_name: free space checked, a temporary file
@@ -131,7 +131,7 @@ void commit_file(const std::string& folder, const std::string& final_name, const
   fault(step + ":begin");
   std::error_code ec;
   fs::create_directories(folder, ec);
-  if (ec) throw IoError(folder + ": cannot create the folder: " + ec.message());
+  if (ec) throw io::IoError(folder + ": cannot create the folder: " + ec.message());
   std::vector<char> image;
   {
     h5::File f = h5::File::create_image((fs::path(folder) / final_name).string());
@@ -177,7 +177,7 @@ void check_free_space(const std::string& folder, std::size_t bytes) {
   const unsigned long long free_bytes = static_cast<unsigned long long>(st.f_bavail) * st.f_frsize;
   const unsigned long long need = bytes + kFreeSpaceMarginBytes;
   if (free_bytes < need)
-    throw WriteError(folder + ": disk full: " + std::to_string(free_bytes / 1024) + " KiB free, " +
+    throw io::WriteError(folder + ": disk full: " + std::to_string(free_bytes / 1024) + " KiB free, " +
                   std::to_string(need / 1024) + " KiB needed to commit " + std::to_string(bytes / 1024) +
                   " KiB with a margin (free some space and resume)");
 }
@@ -195,11 +195,11 @@ void write_image(const std::string& folder, const std::string& final_name, const
 
 void sync_path(const std::string& path, bool directory) {
   const int fd = ::open(path.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
-  if (fd < 0) throw WriteError(path + ": cannot open to sync: " + std::strerror(errno));
+  if (fd < 0) throw io::WriteError(path + ": cannot open to sync: " + std::strerror(errno));
   const int rc = ::fsync(fd);
   const int err = errno;
   ::close(fd);
-  if (rc != 0) throw WriteError(path + ": fsync failed: " + std::strerror(err));
+  if (rc != 0) throw io::WriteError(path + ": fsync failed: " + std::strerror(err));
 }
 
 std::string temporary_name(const std::string& folder, const std::string& final_name) {
@@ -211,7 +211,7 @@ std::string temporary_name(const std::string& folder, const std::string& final_n
 
 void rename_into_place(const std::string& from, const std::string& to) {
   if (std::rename(from.c_str(), to.c_str()) != 0)
-    throw WriteError(to + ": cannot rename " + from + " into place: " + std::strerror(errno));
+    throw io::WriteError(to + ": cannot rename " + from + " into place: " + std::strerror(errno));
 }
 
 std::string run_file(const std::string& folder, const std::string& id) {
@@ -230,7 +230,7 @@ void set_archive_fault_hook(std::function<void(std::string_view)> h) {
 std::string runs_folder(const std::string& archive_path) { return archive_path + ".runs"; }
 
 void commit_run(const std::string& folder, const RunRecord& run, const CommitOptions& options) {
-  if (const std::string e = validate(run); !e.empty()) throw IoError(folder + ": " + e);
+  if (const std::string e = validate(run); !e.empty()) throw io::IoError(folder + ": " + e);
   commit_file(folder, "run-" + run.run_id + ".h5", "run", options, [&](const h5::File& f) {
     f.set_attr("format", "synergy-run");
     f.set_attr("format_version", kArchiveFormatVersion);
@@ -239,7 +239,7 @@ void commit_run(const std::string& folder, const RunRecord& run, const CommitOpt
 }
 
 void commit_motion(const std::string& folder, const ReferenceMotion& motion, const CommitOptions& options) {
-  if (const std::string e = validate_id(motion.id); !e.empty()) throw IoError(folder + ": motion " + e);
+  if (const std::string e = validate_id(motion.id); !e.empty()) throw io::IoError(folder + ": motion " + e);
   commit_file(folder, "motion-" + motion.id + ".h5", "motion", options, [&](const h5::File& f) {
     f.set_attr("format", "synergy-motion");
     f.set_attr("format_version", kArchiveFormatVersion);
@@ -256,32 +256,32 @@ void commit_provenance(const std::string& folder, const Provenance& provenance, 
 
 std::vector<char> read_file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path + ": cannot open: " + std::strerror(errno));
+  if (!in) throw io::IoError(path + ": cannot open: " + std::strerror(errno));
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(path + ": cannot read");
+  if (in.bad()) throw io::IoError(path + ": cannot read");
   return bytes;
 }
 
 void commit_run_bytes(const std::string& folder, const std::string& id, const std::vector<char>& bytes,
                       const CommitOptions& options) {
-  if (const std::string e = validate_id(id); !e.empty()) throw IoError(folder + ": run " + e);
+  if (const std::string e = validate_id(id); !e.empty()) throw io::IoError(folder + ": run " + e);
   const std::string final_name = "run-" + id + ".h5";
   const std::string name = (fs::path(folder) / final_name).string() + " (received)";
   fault("run:begin");
   std::error_code ec;
   fs::create_directories(folder, ec);
-  if (ec) throw IoError(folder + ": cannot create the folder: " + ec.message());
+  if (ec) throw io::IoError(folder + ": cannot create the folder: " + ec.message());
   // The bytes came from another process: they must be a sealed run file of exactly this run.
   if (const IntegrityCheck c = check_image(bytes); c.state != Integrity::kVerified)
-    throw IoError(name + ": the received bytes are not a sealed synergy run file" +
+    throw io::IoError(name + ": the received bytes are not a sealed synergy run file" +
                   (c.problem.empty() ? std::string() : " (" + c.problem + ")"));
   {
     const h5::File f = h5::File::open_image(name, bytes);
     if (!f.has_attr("format") || f.attr_string("format") != "synergy-run" || !f.has_group("runs"))
-      throw IoError(name + ": the received bytes are not a synergy run file");
+      throw io::IoError(name + ": the received bytes are not a synergy run file");
     const std::vector<std::string> runs = f.open_group("runs").children();
     if (runs.size() != 1 || runs.front() != id)
-      throw IoError(name + ": the received run file does not hold exactly run '" + id + "'");
+      throw io::IoError(name + ": the received run file does not hold exactly run '" + id + "'");
   }
   commit_image(folder, final_name, bytes, "run", options);
 }
@@ -309,4 +309,4 @@ int remove_stale_temporaries(const std::string& folder) {
   return removed;
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,4 +1,4 @@
-#include <synergy/io/archive_layout.hpp>
+#include <synergy/archive/archive_layout.hpp>
 
 #include <synergy/core/validation.hpp>
 
@@ -9,7 +9,7 @@
 #include <string_view>
 #include <cstdint>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace {
 
 
@@ -26,7 +26,7 @@ std::vector<double> flatten(const std::vector<Eigen::Vector3d>& points) {
 }
 
 std::vector<Eigen::Vector3d> unflatten(const h5::Array<double>& a, const h5::Group& g, const std::string& name) {
-  if (a.shape.size() != 2 || a.shape[1] != 3) throw IoError(g.where("dataset '" + name + "' must be an n × 3 array"));
+  if (a.shape.size() != 2 || a.shape[1] != 3) throw io::IoError(g.where("dataset '" + name + "' must be an n × 3 array"));
   std::vector<Eigen::Vector3d> out(a.shape[0]);
   for (size_t i = 0; i < out.size(); ++i) out[i] = {a.data[3 * i], a.data[3 * i + 1], a.data[3 * i + 2]};
   return out;
@@ -35,7 +35,7 @@ std::vector<Eigen::Vector3d> unflatten(const h5::Array<double>& a, const h5::Gro
 void units(const h5::Dataset& d, const char* u) { d.set_attr("units", u); }
 
 int to_int(std::int64_t v, const h5::Group& g, const std::string& what) {
-  if (v < INT32_MIN || v > INT32_MAX) throw IoError(g.where(what + " " + std::to_string(v) + " is out of range"));
+  if (v < INT32_MIN || v > INT32_MAX) throw io::IoError(g.where(what + " " + std::to_string(v) + " is out of range"));
   return static_cast<int>(v);
 }
 
@@ -63,7 +63,7 @@ void write_motion_group(const h5::Group& g, const Motion& m, const h5::DatasetOp
 /// A stored frame rate: finite, in [kMinRateHz, kMaxRateHz].
 double checked_rate(const h5::Group& g, double rate_hz) {
   if (!(rate_hz >= kMinRateHz && rate_hz <= kMaxRateHz))
-    throw IoError(g.where("rate_hz " + std::to_string(rate_hz) + " is outside [" + std::to_string(kMinRateHz) + ", " +
+    throw io::IoError(g.where("rate_hz " + std::to_string(rate_hz) + " is outside [" + std::to_string(kMinRateHz) + ", " +
                           std::to_string(kMaxRateHz) + "] Hz"));
   return rate_hz;
 }
@@ -75,20 +75,20 @@ Motion read_motion_group(const h5::Group& g) {
   std::vector<Role> roles;
   for (const std::string& r : g.read_strings("roles")) {
     const auto role = parse_role(r);
-    if (!role) throw IoError(g.where("unknown role '" + r + "'"));
+    if (!role) throw io::IoError(g.where("unknown role '" + r + "'"));
     roles.push_back(*role);
   }
   // Shapes are checked against the roles and the limits before anything is read.
   const std::vector<std::size_t> shape = g.open_dataset("positions").shape();
   if (shape.size() != 3 || shape[1] != roles.size() || shape[2] != 3)
-    throw IoError(g.where("positions must be frames × " + std::to_string(roles.size()) + " × 3"));
+    throw io::IoError(g.where("positions must be frames × " + std::to_string(roles.size()) + " × 3"));
   if (shape[0] > static_cast<std::size_t>(kMaxStoredFrames))
-    throw IoError(g.where("positions declare " + std::to_string(shape[0]) + " frames, more than the limit of " +
+    throw io::IoError(g.where("positions declare " + std::to_string(shape[0]) + " frames, more than the limit of " +
                           std::to_string(kMaxStoredFrames)));
   if (g.has("angles")) {
     const std::vector<std::size_t> a = g.open_dataset("angles").shape();
     if (a.size() != 2 || a[0] != shape[0] || a[1] > static_cast<std::size_t>(kMaxDofs))
-      throw IoError(g.where("angles must be frames × dofs (" + std::to_string(shape[0]) + " × at most " +
+      throw io::IoError(g.where("angles must be frames × dofs (" + std::to_string(shape[0]) + " × at most " +
                             std::to_string(kMaxDofs) + ")"));
   }
   const h5::Array<double> pos = g.read_doubles("positions");
@@ -98,7 +98,7 @@ Motion read_motion_group(const h5::Group& g) {
   if (g.has("angles")) {
     const h5::Array<double> ang = g.read_doubles("angles");
     if (ang.shape.size() != 2 || ang.shape[0] != static_cast<size_t>(frames))
-      throw IoError(g.where("angles must be frames × dofs"));
+      throw io::IoError(g.where("angles must be frames × dofs"));
     m.angles = Eigen::Map<const Eigen::MatrixXd>(ang.data.data(), static_cast<Eigen::Index>(ang.shape[1]), frames);
     m.dof_names = g.read_strings("dof_names");
   }
@@ -136,7 +136,7 @@ ChainRecord read_chain_group(const h5::Group& g) {
   c.dof_lower = g.read_doubles("dof_lower").data;
   c.dof_upper = g.read_doubles("dof_upper").data;
   const auto e = g.read_doubles("end_offset").data;
-  if (e.size() != 3) throw IoError(g.where("end_offset must have 3 entries"));
+  if (e.size() != 3) throw io::IoError(g.where("end_offset must have 3 entries"));
   c.end_offset = {e[0], e[1], e[2]};
   return c;
 }
@@ -168,7 +168,7 @@ CellCoordinates read_cell(const h5::Group& run) {
   if (g.has_attr("role")) {
     const std::string role = g.attr_string("role");
     const auto r = parse_run_role(role);
-    if (!r) throw IoError(g.where("role '" + role + "' is neither fit, fold nor transfer"));
+    if (!r) throw io::IoError(g.where("role '" + role + "' is neither fit, fold nor transfer"));
     c.role = *r;
   }
   TransferSource& t = c.transfer;
@@ -180,14 +180,14 @@ CellCoordinates read_cell(const h5::Group& run) {
     for (const std::string& w : split_list(g.attr_string("weights"))) {
       char* end = nullptr;
       const double v = std::strtod(w.c_str(), &end);
-      if (w.empty() || *end != '\0' || !std::isfinite(v)) throw IoError(g.where("weights: '" + w + "' is not a number"));
+      if (w.empty() || *end != '\0' || !std::isfinite(v)) throw io::IoError(g.where("weights: '" + w + "' is not a number"));
       t.weights.push_back(v);
     }
   if (t.sources.empty() && !t.source_run.empty() && c.role == RunRole::Transfer) {
     t.sources = {t.source_run};  // a single source is stored as source_run alone
     t.weights = {1.0};
   }
-  if (t.sources.size() != t.weights.size()) throw IoError(g.where("sources and weights differ in length"));
+  if (t.sources.size() != t.weights.size()) throw io::IoError(g.where("sources and weights differ in length"));
   for (const std::string& k : g.attr_names())
     if (std::find(std::begin(kFixedCell), std::end(kFixedCell), k) == std::end(kFixedCell))
       c.extra[k] = g.attr_string(k);
@@ -198,7 +198,7 @@ RunStatus parse_status(const h5::Group& g) {
   const std::string s = g.attr_string("status");
   if (s == "ok") return RunStatus::Ok;
   if (s == "failed") return RunStatus::Failed;
-  throw IoError(g.where("status '" + s + "' is neither 'ok' nor 'failed'"));
+  throw io::IoError(g.where("status '" + s + "' is neither 'ok' nor 'failed'"));
 }
 
 /// Writes every value as an attribute of `g`, typed as the field is (core/options.hpp).
@@ -226,14 +226,14 @@ T read_options(const h5::Group& g, std::initializer_list<std::string_view> optio
     }
   }
   T o;
-  if (const std::string e = assign_options(o, values); !e.empty()) throw IoError(g.where(e));
+  if (const std::string e = assign_options(o, values); !e.empty()) throw io::IoError(g.where(e));
   return o;
 }
 
 }  // namespace
 
 void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOptions& o) {
-  if (const std::string e = validate(run); !e.empty()) throw IoError(runs.where(e));
+  if (const std::string e = validate(run); !e.empty()) throw io::IoError(runs.where(e));
   const h5::Group g = runs.create_group(run.run_id);
   g.set_attr("run_id", run.run_id);
   g.set_attr("status", std::string(run_status_name(run.status)));
@@ -364,7 +364,7 @@ namespace {
 std::string checked_run_id(const h5::Group& g, const std::string& group_name) {
   const std::string id = g.attr_string("run_id");
   if (id != group_name)
-    throw IoError(g.where("run_id '" + id + "' disagrees with its group's name '" + group_name + "'"));
+    throw io::IoError(g.where("run_id '" + id + "' disagrees with its group's name '" + group_name + "'"));
   return id;
 }
 }  // namespace
@@ -396,7 +396,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
   const size_t n = generation.size();
   if (evaluations.size() != n || best.size() != n || mean.size() != n || worst.size() != n || acceptance.size() != n ||
       step.size() != n)
-    throw IoError(h.where("history datasets differ in length"));
+    throw io::IoError(h.where("history datasets differ in length"));
   run.history.resize(n);
   for (size_t i = 0; i < n; ++i)
     run.history[i] = {generation[i], evaluations[i], best[i], mean[i], worst[i], acceptance[i], step[i]};
@@ -408,7 +408,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
   if (g.has_attr("rank")) run.rank = to_int(g.attr_int("rank"), g, "rank");
   if (g.has_attr("evaluation")) run.evaluation = g.attr_string("evaluation");
   if (run.evaluation != "scalar" && run.evaluation != "batched")
-    throw IoError(g.where("evaluation: '" + run.evaluation + "': must be scalar or batched"));
+    throw io::IoError(g.where("evaluation: '" + run.evaluation + "': must be scalar or batched"));
   if (run.evaluation == "batched") {
     run.simd_isa = g.attr_string("simd_isa");
     run.batch_lanes = to_int(g.attr_int("batch_lanes"), g, "batch_lanes");
@@ -436,7 +436,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
     const h5::Array<double> targets = sg.read_doubles("targets");
     const auto begins = sg.read_ints("begin_frames").data;
     const auto points = unflatten(targets, sg, "targets");
-    if (points.size() != begins.size()) throw IoError(sg.where("targets and begin_frames differ in length"));
+    if (points.size() != begins.size()) throw io::IoError(sg.where("targets and begin_frames differ in length"));
     for (size_t k = 0; k < points.size(); ++k)
       s.task.targets.push_back({points[k], to_int(begins[k], sg, "begin frame")});
     s.chain = read_chain_group(sg.open_group("chain"));
@@ -450,13 +450,13 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
       const h5::Array<double> gains = mt.read_doubles("gains");
       const h5::Array<double> phi = mt.read_doubles("phi");
       if (gains.shape.size() != 2 || phi.shape.size() != 2)
-        throw IoError(mt.where("gains and phi must be two-dimensional"));
+        throw io::IoError(mt.where("gains and phi must be two-dimensional"));
       t.gains = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           gains.data.data(), static_cast<Eigen::Index>(gains.shape[0]), static_cast<Eigen::Index>(gains.shape[1]));
       t.phi = Eigen::Map<const Eigen::MatrixXd>(phi.data.data(), static_cast<Eigen::Index>(phi.shape[1]),
                                                 static_cast<Eigen::Index>(phi.shape[0]));
       if (const std::string e = t.validate(static_cast<int>(s.theta0.size())); !e.empty())
-        throw IoError(mt.where(e));
+        throw io::IoError(mt.where(e));
       s.model_tables = std::move(t);
     }
     run.syntheses.push_back(std::move(s));
@@ -487,9 +487,9 @@ RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
 }
 
 void write_motion(const h5::Group& motions, const ReferenceMotion& motion, const h5::DatasetOptions& o) {
-  if (const std::string e = validate_id(motion.id); !e.empty()) throw IoError(motions.where("motion " + e));
+  if (const std::string e = validate_id(motion.id); !e.empty()) throw io::IoError(motions.where("motion " + e));
   if (const std::string e = motion.motion.validate(); !e.empty())
-    throw IoError(motions.where("motion '" + motion.id + "': " + e));
+    throw io::IoError(motions.where("motion '" + motion.id + "': " + e));
   write_motion_group(motions.create_group(motion.id), motion.motion, o);
 }
 
@@ -497,4 +497,4 @@ ReferenceMotion read_motion(const h5::Group& motions, const std::string& id) {
   return {id, read_motion_group(motions.open_group(id))};
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,12 +1,12 @@
-#include <synergy/io/archive_merge.hpp>
+#include <synergy/archive/archive_merge.hpp>
 
-#include <synergy/io/archive_layout.hpp>
+#include <synergy/archive/archive_layout.hpp>
 
 #include <chrono>
 #include <filesystem>
 #include <set>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace fs = std::filesystem;
 
 MergeStage::MergeStage(const std::string& archive_path) : file_(h5::File::create_image(archive_path)) {
@@ -37,11 +37,11 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
   std::vector<std::string> folders;
   if (fs::is_directory(own, ec)) folders.push_back(own);
   for (const std::string& f : extra_folders) {
-    if (!fs::is_directory(f, ec)) throw IoError(f + ": not a folder of committed runs");
+    if (!fs::is_directory(f, ec)) throw io::IoError(f + ": not a folder of committed runs");
     if (fs::equivalent(f, own, ec)) continue;
     folders.push_back(f);
   }
-  if (!have_archive && folders.empty()) throw IoError(archive_path + ": no archive and no " + own + " to merge");
+  if (!have_archive && folders.empty()) throw io::IoError(archive_path + ": no archive and no " + own + " to merge");
 
   // Provenance: the study's own folder, else the archive, else the first contributor that has one.
   Provenance provenance;
@@ -57,7 +57,7 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
         break;
       }
   if (provenance_source.empty())
-    throw IoError(archive_path + ": no provenance.h5 in any folder to merge and no existing archive");
+    throw io::IoError(archive_path + ": no provenance.h5 in any folder to merge and no existing archive");
   provenance = read_provenance(h5::File::open_read(provenance_source));
 
   const std::string dir = fs::absolute(archive_path).parent_path().string();
@@ -145,4 +145,4 @@ MergeSummary merge_archive(const std::string& archive_path, const std::vector<st
   return summary;
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

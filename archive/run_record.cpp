@@ -1,4 +1,4 @@
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/run_record.hpp>
 
 #include <synergy/core/errors.hpp>
 #include <synergy/core/validation.hpp>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 std::string_view run_status_name(RunStatus status) { return status == RunStatus::Ok ? "ok" : "failed"; }
 
@@ -157,4 +157,4 @@ std::string validate(const RunRecord& run) {
   return {};
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include <synergy/io/archive_layout.hpp>
-#include <synergy/io/archive_provenance.hpp>
-#include <synergy/io/hdf5.hpp>
+#include <synergy/archive/archive_layout.hpp>
+#include <synergy/archive/archive_provenance.hpp>
+#include <synergy/archive/hdf5.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// Read access to an archive: the consolidated file and/or its ARCHIVE.runs folder (runs not yet
 /// merged are visible too). `path` may also name a runs folder directly. Not thread-safe.
@@ -43,4 +43,4 @@ class ArchiveReader {
   std::string integrity_warning_;
 };
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

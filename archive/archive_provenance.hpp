@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include <synergy/io/hdf5.hpp>
+#include <synergy/archive/hdf5.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 /// Version of the layout written by this code; readers refuse newer major layouts.
 inline constexpr int kArchiveFormatVersion = 3;
@@ -44,7 +44,7 @@ std::string host_name();
 void write_provenance(const h5::Group& root, const Provenance& provenance);
 Provenance read_provenance(const h5::Group& root);
 
-/// Throws IoError unless `root` carries a format_version this program reads.
+/// Throws io::IoError unless `root` carries a format_version this program reads.
 void check_format(const h5::Group& root);
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

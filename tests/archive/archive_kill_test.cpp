@@ -15,9 +15,9 @@
 #include <thread>
 
 #include "archive_fixtures.hpp"
-#include <synergy/io/archive.hpp>
+#include <synergy/archive/archive.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace {
 
 using synergy::testing::TempDir;
@@ -211,4 +211,4 @@ TEST(ArchiveKill, RandomKillsUntilTheStudyCompletes) {
 }
 
 }  // namespace
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,10 +1,10 @@
-#include <synergy/io/archive_reader.hpp>
+#include <synergy/archive/archive_reader.hpp>
 
 #include <filesystem>
 
-#include <synergy/io/archive_commit.hpp>
+#include <synergy/archive/archive_commit.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace fs = std::filesystem;
 
 ArchiveReader::ArchiveReader(const std::string& path) {
@@ -16,7 +16,7 @@ ArchiveReader::ArchiveReader(const std::string& path) {
     if (fs::is_directory(runs_folder(path), ec)) folder_ = runs_folder(path);
   }
   if (file_path_.empty() && folder_.empty())
-    throw IoError(path + ": no archive there (neither the file nor " + runs_folder(path) + ")");
+    throw io::IoError(path + ": no archive there (neither the file nor " + runs_folder(path) + ")");
   if (!file_path_.empty()) {
     file_ = std::make_shared<h5::File>(h5::File::open_read(file_path_, h5::StaleFiles::kProbe));
     if (!file_->verified() && file_->unverified_reason() != "no integrity record")
@@ -45,7 +45,7 @@ ArchiveReader::ArchiveReader(const std::string& path) {
     const bool runs_suffix = fs::path(path).lexically_normal().filename().string().ends_with(".runs") ||
                              fs::path(path).lexically_normal().parent_path().filename().string().ends_with(".runs");
     if (named_folder && !runs_suffix && !has_provenance_ && folder_runs_.empty() && folder_motions_.empty())
-      throw IoError(path + ": not an archive's runs folder (no provenance.h5, run-*.h5 or motion-*.h5 in it)");
+      throw io::IoError(path + ": not an archive's runs folder (no provenance.h5, run-*.h5 or motion-*.h5 in it)");
   }
 }
 
@@ -79,7 +79,7 @@ auto read_entry(const std::shared_ptr<h5::File>& file, bool in_file, bool in_fol
     check_format(f);
     return read(f.open_group(kind), id);
   }
-  throw IoError(where + ": no " + (std::string(kind) == "runs" ? "run" : "motion") + " '" + id + "'");
+  throw io::IoError(where + ": no " + (std::string(kind) == "runs" ? "run" : "motion") + " '" + id + "'");
 }
 
 }  // namespace
@@ -99,4 +99,4 @@ ReferenceMotion ArchiveReader::motion(const std::string& id) const {
                     "motions", id, file_path_.empty() ? folder_ : file_path_, read_motion);
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

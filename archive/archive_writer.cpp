@@ -1,4 +1,4 @@
-#include <synergy/io/archive_writer.hpp>
+#include <synergy/archive/archive_writer.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 
 #include <synergy/core/errors.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 namespace fs = std::filesystem;
 
 std::string ArchiveWriterOptions::validate() const {
@@ -22,16 +22,16 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
       lock_(archive_),
       provenance_(std::move(provenance)),
       options_(std::move(options)) {
-  if (const std::string e = options_.validate(); !e.empty()) throw IoError(archive_ + ": writer options: " + e);
+  if (const std::string e = options_.validate(); !e.empty()) throw io::IoError(archive_ + ": writer options: " + e);
   std::error_code ec;
   const bool have_archive = fs::is_regular_file(archive_, ec);
   if (!options_.resume) {
-    if (fs::exists(archive_, ec)) throw IoError(archive_ + ": exists (resume it or choose another output)");
+    if (fs::exists(archive_, ec)) throw io::IoError(archive_ + ": exists (resume it or choose another output)");
     if (!committed_run_ids(folder_).empty())
-      throw IoError(folder_ + ": holds committed runs of an earlier study (resume it or choose another output)");
+      throw io::IoError(folder_ + ": holds committed runs of an earlier study (resume it or choose another output)");
   }
   fs::create_directories(folder_, ec);
-  if (ec) throw IoError(folder_ + ": cannot create the folder: " + ec.message());
+  if (ec) throw io::IoError(folder_ + ": cannot create the folder: " + ec.message());
   remove_stale_temporaries(folder_);
   for (const std::string& id : committed_run_ids(folder_)) committed_.insert(id);
   for (const std::string& id : committed_motion_ids(folder_)) motions_.insert(id);
@@ -66,7 +66,7 @@ void ArchiveWriter::set_resolved_config(std::string resolved_config) {
 void ArchiveWriter::adopt(const std::string& run_id) {
   std::error_code ec;
   if (!fs::is_regular_file(run_file(folder_, run_id), ec))
-    throw IoError(run_file(folder_, run_id) + ": a rank reported this run committed, but the file is not there "
+    throw io::IoError(run_file(folder_, run_id) + ": a rank reported this run committed, but the file is not there "
                                               "(is ARCHIVE.runs/ on a filesystem every rank shares? else use --runs-dir)");
   std::lock_guard lock(mutex_);
   committed_.insert(run_id);
@@ -165,9 +165,9 @@ bool ArchiveWriter::is_committed(const std::string& run_id) const {
 }
 
 void ArchiveWriter::add_motion(ReferenceMotion motion) {
-  if (const std::string e = validate_id(motion.id); !e.empty()) throw IoError(folder_ + ": motion " + e);
+  if (const std::string e = validate_id(motion.id); !e.empty()) throw io::IoError(folder_ + ": motion " + e);
   if (const std::string e = motion.motion.validate(); !e.empty())
-    throw IoError(folder_ + ": motion '" + motion.id + "': " + e);
+    throw io::IoError(folder_ + ": motion '" + motion.id + "': " + e);
   std::unique_lock lock(mutex_);
   rethrow_locked();
   if (finished_) throw std::logic_error("ArchiveWriter::add_motion after finish()");
@@ -182,7 +182,7 @@ void ArchiveWriter::add_motion(ReferenceMotion motion) {
 }
 
 void ArchiveWriter::submit(RunRecord run) {
-  if (const std::string e = validate(run); !e.empty()) throw IoError(folder_ + ": " + e);
+  if (const std::string e = validate(run); !e.empty()) throw io::IoError(folder_ + ": " + e);
   std::unique_lock lock(mutex_);
   rethrow_locked();
   if (finished_) throw std::logic_error("ArchiveWriter::submit after finish()");
@@ -251,10 +251,10 @@ RankCommitter::RankCommitter(std::string archive_path, std::string own_folder, C
     return o == outer.end();
   };
   if (own == shared)
-    throw IoError("--runs-dir " + own_ + ": is the archive's own runs folder " + shared_ +
+    throw io::IoError("--runs-dir " + own_ + ": is the archive's own runs folder " + shared_ +
                   " (a rank removes its copies once committed): give each rank a folder of its own");
   if (within(own, shared) || within(shared, own))
-    throw IoError("--runs-dir " + own_ + ": " + (within(own, shared) ? "is inside" : "contains") +
+    throw io::IoError("--runs-dir " + own_ + ": " + (within(own, shared) ? "is inside" : "contains") +
                   " the archive's runs folder " + shared_ +
                   " (a rank removes its copies once committed): give each rank a folder of its own, apart from it");
 }
@@ -274,4 +274,4 @@ void RankCommitter::release(const std::string& run_id) const {
   fs::remove(run_file(own_, run_id), ec);
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

@@ -1,4 +1,4 @@
-#include <synergy/io/archive_provenance.hpp>
+#include <synergy/archive/archive_provenance.hpp>
 
 #include <fstream>
 #include <sstream>
@@ -9,7 +9,7 @@
 
 #include <synergy/build_info.hpp>
 
-namespace synergy::io {
+namespace synergy::archive {
 
 std::string host_name() {
   char buf[256] = {};
@@ -21,16 +21,16 @@ std::string host_name() {
 }
 
 void check_format(const h5::Group& root) {
-  if (!root.has_attr("format_version")) throw IoError(root.where("not a synergy archive (no format_version)"));
+  if (!root.has_attr("format_version")) throw io::IoError(root.where("not a synergy archive (no format_version)"));
   // Format 2 files say what they are; format 1 archives may not.
   if (root.has_attr("format")) {
     const std::string f = root.attr_string("format");
     if (f != "synergy-archive" && f != "synergy-run" && f != "synergy-motion" && f != "synergy-provenance")
-      throw IoError(root.where("format '" + f + "' is not a synergy archive's (synergy-archive, -run, -motion or -provenance)"));
+      throw io::IoError(root.where("format '" + f + "' is not a synergy archive's (synergy-archive, -run, -motion or -provenance)"));
   }
   const std::int64_t v = root.attr_int("format_version");
   if (v > kArchiveFormatVersion)
-    throw IoError(root.where("archive format " + std::to_string(v) + " is newer than this program's (" +
+    throw io::IoError(root.where("archive format " + std::to_string(v) + " is newer than this program's (" +
                              std::to_string(kArchiveFormatVersion) + ")"));
 }
 
@@ -107,7 +107,7 @@ Provenance read_provenance(const h5::Group& root) {
   p.master_seed = root.attr_uint("master_seed");
   if (root.has_attr("mpi_ranks")) {
     const std::int64_t ranks = root.attr_int("mpi_ranks");
-    if (ranks < 1 || ranks > 1'000'000) throw IoError(root.where("mpi_ranks: " + std::to_string(ranks) + ": out of range"));
+    if (ranks < 1 || ranks > 1'000'000) throw io::IoError(root.where("mpi_ranks: " + std::to_string(ranks) + ": out of range"));
     p.ranks = static_cast<int>(ranks);
     std::stringstream hosts(root.attr_string("mpi_hosts"));
     for (std::string h; std::getline(hosts, h, ',');)
@@ -116,4 +116,4 @@ Provenance read_provenance(const h5::Group& root) {
   return p;
 }
 
-}  // namespace synergy::io
+}  // namespace synergy::archive

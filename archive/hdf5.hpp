@@ -4,7 +4,7 @@
 // Hdf5Error naming the file, the object path and HDF5's own reason. Files are written in the
 // earliest (1.8-compatible) format without SWMR, the only mode that survives kills (docs/archive.md).
 // Archive files are built in memory (File::create_image), sealed with an integrity record
-// (io/integrity.hpp) and written by the caller with checked writes; they are read back by
+// (archive/integrity.hpp) and written by the caller with checked writes; they are read back by
 // File::open_read, which gives libhdf5 only bytes it has verified, and parses any file it cannot
 // verify in a forked child first, so that a libhdf5 crash on a corrupt file is an error, not a signal.
 #pragma once
@@ -16,14 +16,14 @@
 
 #include <synergy/io/text_file.hpp>
 
-namespace synergy::io::h5 {
+namespace synergy::archive::h5 {
 
-/// Thrown for every HDF5 failure; what() reads "file:/path: problem (HDF5: reason)". An IoError
+/// Thrown for every HDF5 failure; what() reads "file:/path: problem (HDF5: reason)". An io::IoError
 /// (bad input, exit code 2): a file libhdf5 cannot read; the archive's writes to disk are checked
-/// separately and throw WriteError.
-class Hdf5Error : public IoError {
+/// separately and throw io::WriteError.
+class Hdf5Error : public io::IoError {
  public:
-  using IoError::IoError;
+  using io::IoError::IoError;
 };
 
 /// An HDF5 identifier that closes itself (file, group, dataset, attribute, space, type or list).
@@ -199,7 +199,7 @@ class File : public Group {
   /// Flushes and closes every object of the file; throws Hdf5Error on failure.
   void close();
   /// For a file made by create_image: flushes, closes, and returns its bytes with the integrity
-  /// record sealed (io/integrity.hpp).
+  /// record sealed (archive/integrity.hpp).
   std::vector<char> close_to_image();
   /// For an opened file: "" when verified, else why not ("no integrity record", or the mismatch).
   const std::string& unverified_reason() const { return unverified_reason_; }
@@ -222,4 +222,4 @@ bool is_hdf5_file(const std::string& path);
 /// The HDF5 library version "1.10.8".
 std::string library_version();
 
-}  // namespace synergy::io::h5
+}  // namespace synergy::archive::h5

@@ -13,8 +13,8 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
 #include <synergy/core/synergy_model.hpp>
-#include <synergy/io/archive.hpp>
-#include <synergy/io/run_record.hpp>
+#include <synergy/archive/archive.hpp>
+#include <synergy/archive/run_record.hpp>
 
 namespace synergy::testing {
 
@@ -44,8 +44,8 @@ class TempDir {
 
 /// Commits without fsync: a test process never outlives its kernel, so durability against power
 /// loss is not what these tests check (Archive.SizeAndCommitTimePerRun and the random kills do sync).
-inline io::CommitOptions no_sync() {
-  io::CommitOptions o;
+inline archive::CommitOptions no_sync() {
+  archive::CommitOptions o;
   o.sync = false;
   return o;
 }
@@ -82,18 +82,18 @@ inline Motion captured_motion(int variant, int frames) {
 }
 
 /// A complete RunRecord filled from a real synthesis (what a sweep stores for one fit).
-inline io::RunRecord real_run(const std::string& id, int variant, int frames = 150, int generations = 40) {
+inline archive::RunRecord real_run(const std::string& id, int variant, int frames = 150, int generations = 40) {
   const Chain chain = default_arm_chain();
   const auto model = make_synergy_model("SC");
   const int n = chain.num_dofs();
-  io::RunRecord r;
+  archive::RunRecord r;
   r.run_id = id;
   r.cell = {"SC",
             "DLS",
             "annealer",
             "captured-" + std::to_string(variant),
             1000u + static_cast<unsigned>(variant),
-            io::RunRole::Fit, {}, {{"group", "per_motion"}, {"repetition", std::to_string(variant % 3)}}};
+            archive::RunRole::Fit, {}, {{"group", "per_motion"}, {"repetition", std::to_string(variant % 3)}}};
   r.stop_reason = "stable";
   r.wall_time_s = 1.25 + variant;
   r.evaluations = 100 * generations;
@@ -115,9 +115,9 @@ inline io::RunRecord real_run(const std::string& id, int variant, int frames = 1
   r.controller.rate_hz = 100.0;
   r.controller.reach_tolerance = 0.004;
 
-  io::SynthesisRecord s;
+  archive::SynthesisRecord s;
   s.motion_id = "captured-" + std::to_string(variant);
-  s.chain = io::chain_record(chain);
+  s.chain = archive::chain_record(chain);
   s.theta0 = reach_start();
   s.task = two_target_task(variant);
   s.frames = frames;
@@ -158,7 +158,7 @@ inline void expect_same_motion(const Motion& a, const Motion& b) {
 }
 
 /// Field-by-field equality, exact for doubles (the archive stores IEEE doubles verbatim).
-inline void expect_same_run(const io::RunRecord& a, const io::RunRecord& b) {
+inline void expect_same_run(const archive::RunRecord& a, const archive::RunRecord& b) {
   EXPECT_EQ(a.run_id, b.run_id);
   EXPECT_EQ(a.cell.model, b.cell.model);
   EXPECT_EQ(a.cell.ik, b.cell.ik);
