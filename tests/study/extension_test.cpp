@@ -231,6 +231,8 @@ TEST(Extension, AUserSweepAxisNamesItsRunsSplitsWarmStartsAndReachesTheArchiveAn
     fs::remove_all(dir);
   }
   EXPECT_EQ(sweep_axes().size(), builtin);
+}
+
 /// A capture format the library does not have: "userpts", a first line "userpts SUBJECT RATE_HZ
 /// SWITCH" (the frame where the return begins: its own segmentation, kept as the switch_frames tag
 /// that prep's extract_task reads), then per frame the shoulder, elbow and hand positions in metres
