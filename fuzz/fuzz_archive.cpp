@@ -17,6 +17,7 @@
 #include <synergy/io/text_file.hpp>
 
 namespace io = synergy::io;
+namespace archive = synergy::archive;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // The input after the user block: seeds are whole committed files, so skip a record if present.

@@ -222,7 +222,8 @@ std::string subject_from_file(const Motion& motion, const std::string& path) {
 }
 
 void check_format_options(const std::string& name, const CaptureFormat& format, const OptionValues& values) {
-  for (const auto& [key, value] : values) {
+  for (const auto& entry : values) {
+    const std::string& key = entry.first;  // a named reference: clang 14 cannot capture a structured binding
     if (std::any_of(format.options.begin(), format.options.end(), [&](const OptionSpec& s) { return s.name == key; }))
       continue;
     std::string known;
