@@ -39,106 +39,115 @@ std::vector<std::string> texts(const std::vector<AxisValue>& v) {
   return out;
 }
 
+/// [sweep] models: synergy models, the axis nested warm starts run across.
+SweepAxis models_axis() {
+  SweepAxis a;
+  a.key = "models";
+  a.attribute = "model";
+  a.help = "synergy models (core/synergy_model.hpp: SA..SD, any GAIN-TIME pair, registered ones)";
+  a.check = [](const std::string& name) -> std::string {
+    try {
+      make_synergy_model(name);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return {};
+  };
+  a.defaults = {"SA", "SC"};
+  a.splits_warm_start = false;  // nested warm starts run from one model to a larger one
+  a.labels_model = false;
+  a.apply = [](const AxisValue& v, SweepPoint& p) { p.model = v.text; };
+  a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.model = v.text; };
+  a.archived = [](const archive::RunSummary& r) { return r.cell.model; };
+  a.get = [](const StudyConfig& s) { return values_of(s.models, name_value); };
+  a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.models = texts(v); };
+  return a;
+}
+
+/// [sweep] ik: IK optimisers.
+SweepAxis ik_axis() {
+  SweepAxis a;
+  a.key = "ik";
+  a.attribute = "ik";
+  a.help = "IK optimisers (core/ik_optimiser.hpp: JT, NJT, SVD, DLS, registered ones)";
+  a.check = [](const std::string& name) { return unknown_name(name, ik_optimiser_names(), "IK optimiser"); };
+  a.defaults = {"JT"};
+  a.labels_model = false;
+  a.apply = [](const AxisValue& v, SweepPoint& p) { p.ik = v.text; };
+  a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.ik = v.text; };
+  a.archived = [](const archive::RunSummary& r) { return r.cell.ik; };
+  a.get = [](const StudyConfig& s) { return values_of(s.iks, name_value); };
+  a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.iks = texts(v); };
+  return a;
+}
+
+/// [sweep] searchers.
+SweepAxis searchers_axis() {
+  SweepAxis a;
+  a.key = "searchers";
+  a.attribute = "searcher";
+  a.help = "searchers (search/searcher.hpp), each with its [searcher.NAME] options";
+  a.check = [](const std::string& name) { return unknown_name(name, search::searcher_names(), "searcher"); };
+  a.defaults = {"anneal_adaptive"};
+  a.labels_model = false;
+  a.apply = [](const AxisValue& v, SweepPoint& p) { p.searcher = v.text; };
+  a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.searcher = v.text; };
+  a.archived = [](const archive::RunSummary& r) { return r.cell.searcher; };
+  a.get = [](const StudyConfig& s) { return values_of(s.searchers, name_value); };
+  a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.searchers = texts(v); };
+  return a;
+}
+
+/// [sweep] speed_weights: w of the speed-aware objective; kept in the run's speed_weight, not its cell.
+SweepAxis speed_weights_axis() {
+  SweepAxis a;
+  a.key = "speed_weights";
+  a.attribute = "speed_weight";
+  a.help = "w of the speed-aware objective J = d + w·mean|v_syn − v_cap|; 0: the distance alone";
+  a.kind = AxisKind::Reals;
+  a.lo = 0;
+  a.hi = 1000;
+  a.unit = "seconds";
+  a.defaults = {"0"};
+  a.id_default = "0";
+  a.id_prefix = "w";
+  a.apply = [](const AxisValue& v, SweepPoint& p) { p.speed_weight = v.real; };
+  a.record = [](const AxisValue&, archive::CellCoordinates&) {};  // the run's speed_weight (archive/run_record.hpp)
+  a.archived = [](const archive::RunSummary& r) { return real_value(r.speed_weight).text; };
+  a.get = [](const StudyConfig& s) { return values_of(s.speed_weights, real_value); };
+  a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) {
+    s.speed_weights.clear();
+    for (const AxisValue& x : v) s.speed_weights.push_back(x.real);
+  };
+  return a;
+}
+
+/// [sweep] seeds: the innermost axis, aggregated by the report.
+SweepAxis seeds_axis() {
+  SweepAxis a;
+  a.key = "seeds";
+  a.attribute = "seed";
+  a.help = "values of the seeds axis: each gives the fits other random streams";
+  a.kind = AxisKind::Integers;
+  a.integer_lo = 0;
+  a.integer_hi = std::numeric_limits<std::int64_t>::max();
+  a.defaults = {"1"};
+  a.id_prefix = "s";
+  a.labels_model = false;  // the report aggregates over seeds
+  a.apply = [](const AxisValue& v, SweepPoint& p) { p.seed = static_cast<std::uint64_t>(v.integer); };
+  a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.seed = static_cast<std::uint64_t>(v.integer); };
+  a.archived = [](const archive::RunSummary& r) { return std::to_string(r.cell.seed); };
+  a.get = [](const StudyConfig& s) { return values_of(s.seeds, seed_value); };
+  a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) {
+    s.seeds.clear();
+    for (const AxisValue& x : v) s.seeds.push_back(static_cast<std::uint64_t>(x.integer));
+  };
+  return a;
+}
+
 /// The axes every study has, in sweep order.
 std::vector<SweepAxis> builtin_axes() {
-  std::vector<SweepAxis> axes;
-  {
-    SweepAxis a;
-    a.key = "models";
-    a.attribute = "model";
-    a.help = "synergy models (core/synergy_model.hpp: SA..SD, any GAIN-TIME pair, registered ones)";
-    a.check = [](const std::string& name) -> std::string {
-      try {
-        make_synergy_model(name);
-      } catch (const InputError& e) {
-        return e.what();
-      }
-      return {};
-    };
-    a.defaults = {"SA", "SC"};
-    a.splits_warm_start = false;  // nested warm starts run from one model to a larger one
-    a.labels_model = false;
-    a.apply = [](const AxisValue& v, SweepPoint& p) { p.model = v.text; };
-    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.model = v.text; };
-    a.archived = [](const archive::RunSummary& r) { return r.cell.model; };
-    a.get = [](const StudyConfig& s) { return values_of(s.models, name_value); };
-    a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.models = texts(v); };
-    axes.push_back(std::move(a));
-  }
-  {
-    SweepAxis a;
-    a.key = "ik";
-    a.attribute = "ik";
-    a.help = "IK optimisers (core/ik_optimiser.hpp: JT, NJT, SVD, DLS, registered ones)";
-    a.check = [](const std::string& name) { return unknown_name(name, ik_optimiser_names(), "IK optimiser"); };
-    a.defaults = {"JT"};
-    a.labels_model = false;
-    a.apply = [](const AxisValue& v, SweepPoint& p) { p.ik = v.text; };
-    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.ik = v.text; };
-    a.archived = [](const archive::RunSummary& r) { return r.cell.ik; };
-    a.get = [](const StudyConfig& s) { return values_of(s.iks, name_value); };
-    a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.iks = texts(v); };
-    axes.push_back(std::move(a));
-  }
-  {
-    SweepAxis a;
-    a.key = "searchers";
-    a.attribute = "searcher";
-    a.help = "searchers (search/searcher.hpp), each with its [searcher.NAME] options";
-    a.check = [](const std::string& name) { return unknown_name(name, search::searcher_names(), "searcher"); };
-    a.defaults = {"anneal_adaptive"};
-    a.labels_model = false;
-    a.apply = [](const AxisValue& v, SweepPoint& p) { p.searcher = v.text; };
-    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.searcher = v.text; };
-    a.archived = [](const archive::RunSummary& r) { return r.cell.searcher; };
-    a.get = [](const StudyConfig& s) { return values_of(s.searchers, name_value); };
-    a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) { s.searchers = texts(v); };
-    axes.push_back(std::move(a));
-  }
-  {
-    SweepAxis a;
-    a.key = "speed_weights";
-    a.attribute = "speed_weight";
-    a.help = "w of the speed-aware objective J = d + w·mean|v_syn − v_cap|; 0: the distance alone";
-    a.kind = AxisKind::Reals;
-    a.lo = 0;
-    a.hi = 1000;
-    a.unit = "seconds";
-    a.defaults = {"0"};
-    a.id_default = "0";
-    a.id_prefix = "w";
-    a.apply = [](const AxisValue& v, SweepPoint& p) { p.speed_weight = v.real; };
-    a.record = [](const AxisValue&, archive::CellCoordinates&) {};  // the run's speed_weight (archive/run_record.hpp)
-    a.archived = [](const archive::RunSummary& r) { return real_value(r.speed_weight).text; };
-    a.get = [](const StudyConfig& s) { return values_of(s.speed_weights, real_value); };
-    a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) {
-      s.speed_weights.clear();
-      for (const AxisValue& x : v) s.speed_weights.push_back(x.real);
-    };
-    axes.push_back(std::move(a));
-  }
-  {
-    SweepAxis a;
-    a.key = "seeds";
-    a.attribute = "seed";
-    a.help = "values of the seeds axis: each gives the fits other random streams";
-    a.kind = AxisKind::Integers;
-    a.integer_lo = 0;
-    a.integer_hi = std::numeric_limits<std::int64_t>::max();
-    a.defaults = {"1"};
-    a.id_prefix = "s";
-    a.labels_model = false;  // the report aggregates over seeds
-    a.apply = [](const AxisValue& v, SweepPoint& p) { p.seed = static_cast<std::uint64_t>(v.integer); };
-    a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.seed = static_cast<std::uint64_t>(v.integer); };
-    a.archived = [](const archive::RunSummary& r) { return std::to_string(r.cell.seed); };
-    a.get = [](const StudyConfig& s) { return values_of(s.seeds, seed_value); };
-    a.set = [](StudyConfig& s, const std::vector<AxisValue>& v) {
-      s.seeds.clear();
-      for (const AxisValue& x : v) s.seeds.push_back(static_cast<std::uint64_t>(x.integer));
-    };
-    axes.push_back(std::move(a));
-  }
-  return axes;
+  return {models_axis(), ik_axis(), searchers_axis(), speed_weights_axis(), seeds_axis()};
 }
 
 std::vector<SweepAxis>& registry() {
