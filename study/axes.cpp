@@ -206,8 +206,8 @@ void register_sweep_axis(SweepAxis axis) {
 }
 
 bool unregister_sweep_axis(const std::string& key) {
-  static const std::set<std::string> builtin{"models", "ik", "searchers", "speed_weights", "seeds"};
-  if (builtin.count(key)) throw InputError("unregister_sweep_axis '" + key + "': a built-in axis");
+  for (const SweepAxis& b : builtin_axes())
+    if (b.key == key) throw InputError("unregister_sweep_axis '" + key + "': a built-in axis");
   auto& axes = registry();
   const auto it = std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == key; });
   if (it == axes.end()) return false;

@@ -83,6 +83,18 @@ class GridSearcher final : public search::Searcher {
   GridOptions options_;
 };
 
+/// A fresh folder holding one synthetic subject's reaches as reaching.csv (a study source).
+fs::path synthetic_folder(const std::string& tag) {
+  const fs::path dir = fs::path(::testing::TempDir()) / (tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  prep::SyntheticReachingOptions o;
+  o.subjects = 1;
+  std::ofstream out(dir / "reaching.csv");
+  prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
+  return dir;
+}
+
 TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
   register_synergy_model("UserOnset", [] { return std::make_unique<OnsetModel>(); });
   search::register_searcher("user_grid",
@@ -90,15 +102,7 @@ TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
                                 "tries evenly spaced gains", [](const GridOptions& o) {
                                   return std::make_unique<GridSearcher>(o);
                                 }));
-  const fs::path dir = fs::path(::testing::TempDir()) / ("extension_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  prep::SyntheticReachingOptions o;
-  o.subjects = 1;
-  {
-    std::ofstream out(dir / "reaching.csv");
-    prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
-  }
+  const fs::path dir = synthetic_folder("extension");
   std::ofstream(dir / "user.toml") << "[study]\nname = \"user\"\noutput = \"user.h5\"\n[[sources]]\n"
                                       "format = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1]\n"
                                       "[fit]\nbudget = 100\n[sweep]\nmodels = [\"UserOnset\", \"SA\"]\n"
@@ -166,15 +170,7 @@ TEST(Extension, AUserSweepAxisNamesItsRunsSplitsWarmStartsAndReachesTheArchiveAn
     EXPECT_THROW(register_sweep_axis(reserved), InputError);
     EXPECT_THROW(unregister_sweep_axis("models"), InputError);
 
-    const fs::path dir = fs::path(::testing::TempDir()) / ("extension_axis_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    prep::SyntheticReachingOptions o;
-    o.subjects = 1;
-    {
-      std::ofstream out(dir / "reaching.csv");
-      prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
-    }
+    const fs::path dir = synthetic_folder("extension_axis");
     const std::string head = "[study]\nname = \"axis\"\noutput = \"axis.h5\"\n[[sources]]\n"
                              "format = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [1]\n"
                              "[fit]\nbudget = 60\nwarm_start = \"nested\"\n";
