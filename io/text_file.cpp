@@ -7,6 +7,8 @@
 #include <fstream>
 #include <system_error>
 
+#include <synergy/io/sha256.hpp>
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -14,6 +16,23 @@ namespace synergy::io {
 
 std::string where(const std::string& path, long line, const std::string& message) {
   return line > 0 ? path + ":" + std::to_string(line) + ": " + message : path + ": " + message;
+}
+
+namespace {
+thread_local FileDigestLog* active_log = nullptr;
+}
+
+FileDigestLog::FileDigestLog() : outer_(active_log) { active_log = this; }
+FileDigestLog::~FileDigestLog() { active_log = outer_; }
+
+void FileDigestLog::record(const std::string& path, const std::string& bytes) {
+  if (!active_log) return;
+  const std::string digest = sha256_hex(bytes);
+  for (FileDigestLog* log = active_log; log; log = log->outer_) {
+    bool seen = false;
+    for (const FileDigest& f : log->files_) seen = seen || f.path == path;
+    if (!seen) log->files_.push_back({path, digest, bytes.size()});
+  }
 }
 
 std::string read_text_file(const std::string& path, std::size_t max_bytes) {
@@ -31,6 +50,7 @@ std::string read_text_file(const std::string& path, std::size_t max_bytes) {
   in.seekg(0);
   in.read(data.data(), size);
   if (!in) throw IoError(where(path, 0, "read failed"));
+  FileDigestLog::record(path, data);
   return data;
 }
 
