@@ -101,8 +101,10 @@ void list(const ListArgs& a) {
 void merge(const MergeArgs& a) {
   archive::CommitOptions options;
   options.sync = !a.no_sync;
-  const archive::ArchiveLock lock(a.archive);  // not while a sweep writes it
-  const archive::MergeSummary s = archive::merge_archive(a.archive, a.from, options);
+  // Through a link: the target is merged and replaced, the link stays a link.
+  const std::string path = archive::resolve_archive_path(a.archive);
+  const archive::ArchiveLock lock(path);  // not while a sweep writes it
+  const archive::MergeSummary s = archive::merge_archive(path, a.from, options);
   if (a.json) {
     print_json(std::cout, {{"archive", s.path},
                            {"runs", s.runs},

@@ -127,7 +127,7 @@ void commit_image(const std::string& folder, const std::string& final_name, cons
 /// Builds FOLDER/final_name in memory with `write` and commits it (commit_image).
 template <typename WriteFn>
 void commit_file(const std::string& folder, const std::string& final_name, const std::string& step,
-                 const CommitOptions& options, WriteFn&& write) {
+                 const CommitOptions& options, WriteFn&& write, std::string_view fingerprint = {}) {
   fault(step + ":begin");
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -137,7 +137,7 @@ void commit_file(const std::string& folder, const std::string& final_name, const
     h5::File f = h5::File::create_image((fs::path(folder) / final_name).string());
     fault(step + ":open");
     write(f);
-    image = f.close_to_image();
+    image = f.close_to_image(fingerprint);
   }
   commit_image(folder, final_name, image, step, options);
 }
@@ -235,7 +235,7 @@ void commit_run(const std::string& folder, const RunRecord& run, const CommitOpt
     f.set_attr("format", "synergy-run");
     f.set_attr("format_version", kArchiveFormatVersion);
     write_run(f.create_group("runs"), run, options.datasets);
-  });
+  }, run.fingerprint.text());
 }
 
 void commit_motion(const std::string& folder, const ReferenceMotion& motion, const CommitOptions& options) {

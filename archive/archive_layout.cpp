@@ -1,4 +1,5 @@
 #include <synergy/archive/archive_layout.hpp>
+#include <synergy/archive/integrity.hpp>
 
 #include <synergy/core/validation.hpp>
 
@@ -254,6 +255,10 @@ void write_run(const h5::Group& runs, const RunRecord& run, const h5::DatasetOpt
     g.set_attr("search_distance_m", run.search_distance);
   }
   g.set_attr("warm_start", run.warm_start);
+  if (!run.fingerprint.empty()) {
+    g.set_attr("fingerprint_settings", run.fingerprint.settings);
+    g.set_attr("fingerprint_data", run.fingerprint.data);
+  }
   if (run.speed_weight != 0) {
     g.set_attr("speed_weight_s", run.speed_weight);
     g.set_attr("objective_m", run.objective);
@@ -369,6 +374,18 @@ std::string checked_run_id(const h5::Group& g, const std::string& group_name) {
 }
 }  // namespace
 
+Fingerprint read_fingerprint(const h5::Group& g) {
+  if (!g.has_attr("fingerprint_settings") && !g.has_attr("fingerprint_data")) return {};
+  Fingerprint f{g.attr_string("fingerprint_settings"), g.attr_string("fingerprint_data")};
+  if (!valid_fingerprint(f.text()))
+    throw io::IoError(g.where("fingerprint_settings, fingerprint_data: two SHA-256 digests (64 lowercase hex digits) expected"));
+  return f;
+}
+
+Fingerprint read_run_fingerprint(const h5::Group& runs, const std::string& id) {
+  return read_fingerprint(runs.open_group(id));
+}
+
 RunRecord read_run(const h5::Group& runs, const std::string& id) {
   const h5::Group g = runs.open_group(id);
   RunRecord run;
@@ -415,6 +432,7 @@ RunRecord read_run(const h5::Group& runs, const std::string& id) {
     run.search_distance = g.attr_double("search_distance_m");
   }
   if (g.has_attr("warm_start")) run.warm_start = g.attr_string("warm_start");
+  run.fingerprint = read_fingerprint(g);
   if (g.has_attr("speed_weight_s")) {
     run.speed_weight = g.attr_double("speed_weight_s");
     run.objective = g.attr_double("objective_m");

@@ -46,5 +46,7 @@ struct RunSummary {
   std::string source;  ///< file it was read from
 };
 RunSummary read_run_summary(const h5::Group& runs, const std::string& id);
+/// The fingerprint attributes of /runs/<id> alone (empty for a run written before them).
+Fingerprint read_run_fingerprint(const h5::Group& runs, const std::string& id);
 
 }  // namespace synergy::archive

@@ -89,6 +89,19 @@ void write_provenance(const h5::Group& root, const Provenance& p) {
     for (const std::string& h : p.hosts) hosts += (hosts.empty() ? "" : ",") + h;
     root.set_attr("mpi_hosts", hosts);
   }
+  if (!p.captures.empty()) {
+    const h5::Group g = root.create_group("captures");
+    std::vector<std::string> paths, digests;
+    std::vector<std::int64_t> bytes;
+    for (const io::FileDigest& f : p.captures) {
+      paths.push_back(f.path);
+      digests.push_back(f.sha256);
+      bytes.push_back(static_cast<std::int64_t>(f.bytes));
+    }
+    g.write_strings("path", paths);
+    g.write_strings("sha256", digests);
+    g.write_ints("bytes", bytes);
+  }
 }
 
 Provenance read_provenance(const h5::Group& root) {
@@ -112,6 +125,19 @@ Provenance read_provenance(const h5::Group& root) {
     std::stringstream hosts(root.attr_string("mpi_hosts"));
     for (std::string h; std::getline(hosts, h, ',');)
       if (!h.empty()) p.hosts.push_back(h);
+  }
+  if (root.has_group("captures")) {
+    const h5::Group g = root.open_group("captures");
+    const std::vector<std::string> paths = g.read_strings("path"), digests = g.read_strings("sha256");
+    const std::vector<std::int64_t> bytes = g.read_ints("bytes").data;
+    if (digests.size() != paths.size() || bytes.size() != paths.size())
+      throw io::IoError(g.where("path, sha256 and bytes differ in length"));
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      bool hex = digests[i].size() == 64;
+      for (const char c : digests[i]) hex = hex && ((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'));
+      if (!hex || bytes[i] < 0) throw io::IoError(g.where("capture " + std::to_string(i) + ": malformed digest or size"));
+      p.captures.push_back({paths[i], digests[i], static_cast<std::uint64_t>(bytes[i])});
+    }
   }
   return p;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <synergy/archive/hdf5.hpp>
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::archive {
 
@@ -30,6 +31,10 @@ struct Provenance {
   /// otherwise. A resumed study keeps the largest rank count and every host it ever ran on.
   int ranks = 0;
   std::vector<std::string> hosts;
+  /// Every capture file the study read, in reading order: its path relative to the study's data
+  /// root (absolute when outside it), the SHA-256 of its bytes and its size (group /captures,
+  /// docs/archive.md "Fingerprints"). Empty for archives written before fingerprints.
+  std::vector<io::FileDigest> captures;
 };
 
 /// Provenance of this build and host, start_time = now.

@@ -5,6 +5,10 @@
 #include <filesystem>
 #include <set>
 
+#include <sys/stat.h>
+
+#include <synergy/archive/archive_layout.hpp>
+#include <synergy/archive/integrity.hpp>
 #include <synergy/core/errors.hpp>
 
 namespace synergy::archive {
@@ -17,7 +21,7 @@ std::string ArchiveWriterOptions::validate() const {
 }
 
 ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, ArchiveWriterOptions options)
-    : archive_(std::move(archive_path)),
+    : archive_(resolve_archive_path(archive_path)),
       folder_(runs_folder(archive_)),
       lock_(archive_),
       provenance_(std::move(provenance)),
@@ -30,17 +34,27 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
     if (!committed_run_ids(folder_).empty())
       throw io::IoError(folder_ + ": holds committed runs of an earlier study (resume it or choose another output)");
   }
+  created_folder_ = !fs::exists(folder_, ec);
   fs::create_directories(folder_, ec);
   if (ec) throw io::IoError(folder_ + ": cannot create the folder: " + ec.message());
   remove_stale_temporaries(folder_);
-  for (const std::string& id : committed_run_ids(folder_)) committed_.insert(id);
+  for (const std::string& id : committed_run_ids(folder_)) {
+    committed_.insert(id);
+    recorded_[id] = Fingerprint::parse(archive::recorded_fingerprint(run_file(folder_, id)));
+  }
   for (const std::string& id : committed_motion_ids(folder_)) motions_.insert(id);
   bool keep = false;
   if (options_.resume) {
     if (have_archive) {
       const h5::File f = h5::File::open_read(archive_, h5::StaleFiles::kProbe);
-      if (f.has_group("runs"))
-        for (const std::string& id : f.open_group("runs").children()) committed_.insert(id);
+      if (f.has_group("runs")) {
+        const h5::Group runs = f.open_group("runs");
+        for (const std::string& id : runs.children())
+          if (committed_.insert(id).second) {
+            recorded_[id] = read_run_fingerprint(runs, id);
+            in_archive_.insert(id);
+          }
+      }
       if (f.has_group("motions"))
         for (const std::string& id : f.open_group("motions").children()) motions_.insert(id);
       provenance_ = read_provenance(f);
@@ -52,7 +66,10 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
     }
   }
   provenance_.end_time.clear();
-  if (!keep) commit_provenance(folder_, provenance_, options_.commit);
+  // Runs without their study's record: the caller checks them by their fingerprints before any
+  // provenance is written (one written now would let a later resume trust them unchecked).
+  provenance_missing_ = options_.resume && !keep && !committed_.empty();
+  if (!keep && !provenance_missing_) commit_provenance(folder_, provenance_, options_.commit);
   if (options_.merge_on_finish && !have_archive) stage_ = std::make_unique<MergeStage>(archive_);
   thread_ = std::thread([this] { loop(); });
 }
@@ -60,7 +77,23 @@ ArchiveWriter::ArchiveWriter(std::string archive_path, Provenance provenance, Ar
 void ArchiveWriter::set_resolved_config(std::string resolved_config) {
   std::lock_guard lock(mutex_);
   provenance_.resolved_config = std::move(resolved_config);
+  lock_.check();
   commit_provenance(folder_, provenance_, options_.commit);
+  provenance_missing_ = false;
+}
+
+void ArchiveWriter::set_captures(std::vector<io::FileDigest> captures) {
+  std::lock_guard lock(mutex_);
+  provenance_.captures = std::move(captures);
+}
+
+Fingerprint ArchiveWriter::recorded_fingerprint(const std::string& run_id) const {
+  const auto it = recorded_.find(run_id);
+  return it == recorded_.end() ? Fingerprint{} : it->second;
+}
+
+std::string ArchiveWriter::recorded_place(const std::string& run_id) const {
+  return in_archive_.count(run_id) ? archive_ + ", run " + run_id : run_file(folder_, run_id);
 }
 
 void ArchiveWriter::adopt(const std::string& run_id) {
@@ -74,6 +107,7 @@ void ArchiveWriter::adopt(const std::string& run_id) {
 }
 
 void ArchiveWriter::adopt(const std::string& run_id, const std::vector<char>& file_bytes) {
+  lock_.check();
   commit_run_bytes(folder_, run_id, file_bytes, options_.commit);
   adopt(run_id);
 }
@@ -84,6 +118,7 @@ void ArchiveWriter::set_cluster(int ranks, const std::vector<std::string>& hosts
   std::set<std::string> all(provenance_.hosts.begin(), provenance_.hosts.end());
   all.insert(hosts.begin(), hosts.end());
   provenance_.hosts.assign(all.begin(), all.end());
+  lock_.check();
   commit_provenance(folder_, provenance_, options_.commit);
 }
 
@@ -94,6 +129,12 @@ ArchiveWriter::~ArchiveWriter() {
   }
   changed_.notify_all();
   if (thread_.joinable()) thread_.join();
+  // A command refused before it committed a run (a resume that would mix runs, say) leaves no
+  // runs folder of its own behind: what is in it (motions, provenance) it wrote itself.
+  if (created_folder_ && !finished_ && stats_.runs == 0 && committed_run_ids(folder_).empty()) {
+    std::error_code ec;
+    fs::remove_all(folder_, ec);
+  }
 }
 
 void ArchiveWriter::loop() {
@@ -109,6 +150,7 @@ void ArchiveWriter::loop() {
     std::exception_ptr error;
     const auto t0 = std::chrono::steady_clock::now();
     try {
+      lock_.check();  // a removed or replaced lock file: another writer may run, so stop
       if (item.is_run)
         commit_run(folder_, item.run, options_.commit);
       else
@@ -207,6 +249,7 @@ MergeSummary ArchiveWriter::finish() {
     finished_ = true;
   }
   provenance_.end_time = utc_now();
+  lock_.check();
   commit_provenance(folder_, provenance_, options_.commit);
   if (!options_.merge_on_finish) return {};
   MergeSummary merged = merge_archive(archive_, {}, options_.commit, stage_.get());
@@ -246,11 +289,22 @@ RankCommitter::RankCommitter(std::string archive_path, std::string own_folder, C
   // Equal, inside or holding it (the header says "by any name"): either way a rank's removal of
   // its copies would reach committed runs.
   const fs::path own = resolved(own_), shared = resolved(shared_);
-  const auto within = [](const fs::path& inner, const fs::path& outer) {
-    const auto [o, i] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
-    return o == outer.end();
+  // By name, and by device and inode (a bind mount or another mount of the same folder has
+  // another name): `inner` is `outer` or lies inside it when `outer` is `inner` or an ancestor.
+  const auto same_inode = [](const fs::path& a, const fs::path& b) {
+    struct stat sa {}, sb {};
+    return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
   };
-  if (own == shared)
+  const auto within = [&](const fs::path& inner, const fs::path& outer) {
+    const auto [o, i] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
+    if (o == outer.end()) return true;
+    for (fs::path p = inner; !p.empty(); p = p.parent_path()) {
+      if (same_inode(p, outer)) return true;
+      if (p == p.parent_path()) break;
+    }
+    return false;
+  };
+  if (own == shared || same_inode(own, shared))
     throw io::IoError("--runs-dir " + own_ + ": is the archive's own runs folder " + shared_ +
                   " (a rank removes its copies once committed): give each rank a folder of its own");
   if (within(own, shared) || within(shared, own))

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <exception>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -52,10 +53,21 @@ class ArchiveWriter {
   /// Replaces the provenance's resolved configuration (a resumed study records its extensions)
   /// and commits the provenance at once.
   void set_resolved_config(std::string resolved_config);
+  /// The capture files the study read (Provenance::captures), committed with the next provenance.
+  void set_captures(std::vector<io::FileDigest> captures);
 
   /// Run ids committed (before this writer opened, when resuming, and since), sorted.
   std::vector<std::string> committed_runs() const;
   bool is_committed(const std::string& run_id) const;
+  /// A run committed before this writer opened (resume): the fingerprint its file's integrity
+  /// record holds (ARCHIVE.runs/) or its attributes (ARCHIVE); empty when it has none.
+  Fingerprint recorded_fingerprint(const std::string& run_id) const;
+  /// Where a run committed before this writer opened is stored: its run file, or "ARCHIVE, run ID".
+  std::string recorded_place(const std::string& run_id) const;
+  /// Resuming a folder of committed runs whose provenance.h5 is gone (and no archive): the writer
+  /// has not written one; the caller checks every run by its fingerprint and then records the
+  /// study with set_resolved_config, or refuses.
+  bool provenance_missing() const { return provenance_missing_; }
 
   /// Queues a captured motion; ids already committed or queued are ignored.
   void add_motion(ReferenceMotion motion);
@@ -97,6 +109,9 @@ class ArchiveWriter {
 
   std::string archive_, folder_;
   ArchiveLock lock_;
+  bool created_folder_ = false, provenance_missing_ = false;
+  std::map<std::string, Fingerprint> recorded_;  ///< runs committed before, by id
+  std::set<std::string> in_archive_;             ///< of those, the ones in ARCHIVE (not in the folder)
   Provenance provenance_;
   ArchiveWriterOptions options_;
   mutable std::mutex mutex_;

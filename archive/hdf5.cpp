@@ -844,7 +844,7 @@ File File::create_image(const std::string& name) {
   return File(std::move(f), name, true);
 }
 
-std::vector<char> File::close_to_image() {
+std::vector<char> File::close_to_image(std::string_view fingerprint) {
   quiet();
   if (!handle_.valid()) throw Hdf5Error(file_ + ": the file is closed");
   check_status(H5Fflush(id(), H5F_SCOPE_GLOBAL), file_, "/", "cannot flush the file");
@@ -856,7 +856,7 @@ std::vector<char> File::close_to_image() {
   if (H5Fget_file_image(id(), image.data() + kIntegrityBlockBytes, static_cast<std::size_t>(size)) != size)
     fail(file_ + ": cannot copy the file's image");
   close();
-  seal_image(image);
+  seal_image(image, fingerprint);
   return image;
 }
 

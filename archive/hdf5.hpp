@@ -200,7 +200,8 @@ class File : public Group {
   void close();
   /// For a file made by create_image: flushes, closes, and returns its bytes with the integrity
   /// record sealed (archive/integrity.hpp).
-  std::vector<char> close_to_image();
+  /// record sealed (archive/integrity.hpp), with `fingerprint` in it when given (a run file's).
+  std::vector<char> close_to_image(std::string_view fingerprint = {});
   /// For an opened file: "" when verified, else why not ("no integrity record", or the mismatch).
   const std::string& unverified_reason() const { return unverified_reason_; }
 

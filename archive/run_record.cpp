@@ -1,5 +1,7 @@
 #include <synergy/archive/run_record.hpp>
 
+#include <synergy/archive/integrity.hpp>
+
 #include <synergy/core/errors.hpp>
 #include <synergy/core/validation.hpp>
 
@@ -135,6 +137,8 @@ std::string validate(const RunRecord& run) {
     return where + "speed_weight_s " + exact_number(run.speed_weight) + ": must be finite and >= 0";
   for (const std::string& id : split_ids(run.warm_start))
     if (std::string e = validate_id(id); !e.empty()) return where + "warm_start: " + e;
+  if (!run.fingerprint.empty() && !valid_fingerprint(run.fingerprint.text()))
+    return where + "fingerprint: two SHA-256 digests (64 lowercase hex digits each) expected";
   if (const std::string e = run.controller.validate(); !e.empty()) return where + "controller: " + e;
   for (size_t i = 0; i < run.syntheses.size(); ++i) {
     const SynthesisRecord& s = run.syntheses[i];
@@ -155,6 +159,11 @@ std::string validate(const RunRecord& run) {
     }
   }
   return {};
+}
+
+Fingerprint Fingerprint::parse(const std::string& text) {
+  if (!valid_fingerprint(text)) return {};
+  return {text.substr(0, 64), text.substr(65)};
 }
 
 }  // namespace synergy::archive

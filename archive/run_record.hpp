@@ -103,6 +103,21 @@ struct SynthesisRecord {
   std::optional<ModelTables> model_tables;
 };
 
+/// What a run was made from (docs/archive.md, "Fingerprints"): the SHA-256 of the study's resolved
+/// run settings as its searcher sees them, and the SHA-256 of the captures its training group
+/// read, each as 64 lowercase hex digits. Both empty for runs written before fingerprints and for
+/// runs made outside a study. A resume takes a committed run only when its fingerprint is the one
+/// the study gives it now.
+struct Fingerprint {
+  std::string settings, data;
+  bool empty() const { return settings.empty() && data.empty(); }
+  /// "SETTINGS DATA" (as the run file's integrity record holds it), empty when empty().
+  std::string text() const { return empty() ? std::string() : settings + " " + data; }
+  /// The inverse of text(); an empty or malformed text gives an empty fingerprint.
+  static Fingerprint parse(const std::string& text);
+  bool operator==(const Fingerprint&) const = default;
+};
+
 /// Everything one run stores.
 struct RunRecord {
   std::string run_id;  ///< unique in the study; letters, digits and ". _ - +" only
@@ -141,6 +156,7 @@ struct RunRecord {
   /// Run ids whose best parameters seeded the search (nested warm starts, comma-separated, the
   /// richest first), empty when it started cold.
   std::string warm_start;
+  Fingerprint fingerprint;  ///< attributes fingerprint_settings and fingerprint_data, when not empty
   // The speed-aware objective (written only when speed_weight > 0): J = d + w·e was searched;
   // best_distance is then d, the stored syntheses' mean distance, and these keep the rest.
   double speed_weight = 0.0;                                          ///< w, seconds

@@ -93,10 +93,13 @@ const archive::RunRecord& bench_run() {
 
 /// Committing one run file, without fsync (its cost is the disk's): format 3 (built in memory,
 /// CRC-32C sealed, written with checked writes, renamed) against the way formats 1 and 2 were
-/// written (libhdf5 writing the file on disk, then closed), the same run, one run of the benchmark.
-void BM_CommitRun(benchmark::State& state, bool sealed) {
-  const archive::RunRecord& run = bench_run();
-  const fs::path folder = data().dir / (sealed ? "commit_sealed" : "commit_on_disk");
+/// written (libhdf5 writing the file on disk, then closed), the same run, one run of the benchmark;
+/// and format 3 with the run's study fingerprint (two attributes and a line of the record).
+void BM_CommitRun(benchmark::State& state, bool sealed, bool fingerprinted) {
+  archive::RunRecord run = bench_run();
+  if (fingerprinted) run.fingerprint = {std::string(64, 'a'), std::string(64, 'b')};
+  const fs::path folder =
+      data().dir / (sealed ? (fingerprinted ? "commit_fingerprinted" : "commit_sealed") : "commit_on_disk");
   fs::create_directories(folder);
   archive::CommitOptions o;
   o.sync = false;
@@ -112,8 +115,22 @@ void BM_CommitRun(benchmark::State& state, bool sealed) {
   state.counters["file_bytes"] = static_cast<double>(
       fs::file_size(sealed ? archive::run_file(folder.string(), run.run_id) : (folder / "run.h5").string()));
 }
-BENCHMARK_CAPTURE(BM_CommitRun, format3_sealed, true)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_CommitRun, on_disk_unsealed, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CommitRun, format3_sealed, true, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CommitRun, format3_fingerprinted, true, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_CommitRun, on_disk_unsealed, false, false)->Unit(benchmark::kMillisecond);
+
+/// What a resume reads of each committed run file to check it: the fingerprint in its record.
+void BM_RecordedFingerprint(benchmark::State& state) {
+  archive::RunRecord run = bench_run();
+  run.fingerprint = {std::string(64, 'a'), std::string(64, 'b')};
+  const fs::path folder = data().dir / "recorded_fingerprint";
+  archive::CommitOptions o;
+  o.sync = false;
+  archive::commit_run(folder.string(), run, o);
+  const std::string path = archive::run_file(folder.string(), run.run_id);
+  for (auto _ : state) benchmark::DoNotOptimize(archive::recorded_fingerprint(path));
+}
+BENCHMARK(BM_RecordedFingerprint)->Unit(benchmark::kMicrosecond);
 
 /// The integrity check alone: CRC-32C of a committed run file's bytes.
 void BM_Crc32cRunFile(benchmark::State& state) {

@@ -5,6 +5,7 @@ synergy_library(study
     axes.cpp
     config.cpp
     sources.cpp
+    fingerprint.cpp
     sweep.cpp
     runner.cpp
     fit.cpp

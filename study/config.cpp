@@ -655,13 +655,51 @@ std::map<std::string, std::string> StudyConfig::run_settings() const {
       const std::string path = toml::parse("v = " + value)["v"].value_or(std::string());
       value = fs::path(path).lexically_relative(data_root).generic_string();
     }
+    if (table.rfind("searcher.", 0) == 0) continue;  // resolved below
+    if (table.rfind("sources[", 0) == 0 && key == "options") continue;
     out[table + "." + key] = value;
   }
+  // Options as a run sees them: every option of each searcher the sweep uses and of each source's
+  // format, the default where the study sets none, so writing a default out is not a change, nor
+  // is an option of a searcher no run uses.
+  const auto resolved = [&out](const std::string& prefix, const std::vector<OptionSpec>& specs, const OptionValues* set) {
+    for (const OptionSpec& spec : specs) {
+      const auto it = set ? set->find(spec.name) : OptionValues::const_iterator{};
+      out[prefix + spec.name] = set && it != set->end() ? option_value_text(it->second) : spec.default_text;
+    }
+  };
+  for (const std::string& searcher : searchers) {
+    const auto it = searcher_options.find(searcher);
+    resolved("searcher." + searcher + ".", search::searcher_registration(searcher).options,
+             it == searcher_options.end() ? nullptr : &it->second);
+  }
+  const std::vector<std::string> formats = io::capture_format_names();
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    if (std::find(formats.begin(), formats.end(), sources[i].format) != formats.end())
+      resolved("sources[" + std::to_string(i + 1) + "].options.", io::capture_format(sources[i].format).options,
+               &sources[i].format_options);
   return out;
 }
 
+std::string run_settings_text(const StudyConfig& study, const std::string& searcher) {
+  std::string text;
+  for (const auto& [key, value] : study.run_settings())
+    if (key.rfind("searcher.", 0) != 0 || key.rfind("searcher." + searcher + ".", 0) == 0)
+      text += key + " = " + value + "\n";
+  return text;
+}
+
 std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& current) {
-  const auto a = recorded.run_settings(), b = current.run_settings();
+  auto a = recorded.run_settings(), b = current.run_settings();
+  // A searcher only one side's sweep uses has no runs on the other side to mix with.
+  const auto searcher_of = [](const std::string& key) {
+    return key.rfind("searcher.", 0) == 0 ? key.substr(9, key.find('.', 9) - 9) : std::string();
+  };
+  const auto uses = [](const StudyConfig& s, const std::string& name) {
+    return std::find(s.searchers.begin(), s.searchers.end(), name) != s.searchers.end();
+  };
+  std::erase_if(a, [&](const auto& kv) { const std::string s = searcher_of(kv.first); return !s.empty() && !uses(current, s); });
+  std::erase_if(b, [&](const auto& kv) { const std::string s = searcher_of(kv.first); return !s.empty() && !uses(recorded, s); });
   for (const auto& [key, value] : a) {
     const auto it = b.find(key);
     if (it == b.end()) return key + ": " + value + " in the archive, not set now";

@@ -137,6 +137,11 @@ struct StudyConfig {
 /// first difference: "fit.budget: 3000 in the archive, 4000 now".
 std::string run_settings_change(const StudyConfig& recorded, const StudyConfig& current);
 
+/// The run settings a run of `searcher` is made under, one "table.key = value" line each in key
+/// order (run_settings without the options of the other searchers): what the settings half of a
+/// run's fingerprint hashes (study/fingerprint.hpp).
+std::string run_settings_text(const StudyConfig& study, const std::string& searcher);
+
 /// A study's own options, its [fit] table (core/options.hpp): the fit settings every cell shares.
 template <class V, class O>
   requires std::same_as<std::remove_const_t<O>, StudyConfig>

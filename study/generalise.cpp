@@ -1,4 +1,5 @@
 #include <synergy/study/generalise.hpp>
+#include <synergy/study/fingerprint.hpp>
 
 #include <synergy/core/errors.hpp>
 
@@ -242,14 +243,20 @@ std::vector<SweepJob> generalisation_jobs(const StudyConfig& study, const Genera
   for (SweepJob& j : sweep_jobs(study, plan.fold_fits)) jobs.push_back(std::move(j));
   int transfer_phase = 1;  // after every fit (nested warm starts put fits in several phases)
   for (const SweepJob& j : jobs) transfer_phase = std::max(transfer_phase, j.phase + 1);
-  for (const TransferJob& t : plan.transfers)
+  std::map<std::string, std::string> settings;
+  for (const TransferJob& t : plan.transfers) {
+    auto s = settings.find(t.point.searcher);
+    if (s == settings.end()) s = settings.emplace(t.point.searcher, settings_fingerprint(study, t.point.searcher)).first;
+    const archive::Fingerprint fingerprint{s->second, t.test ? data_fingerprint({t.test}) : data_fingerprint({})};
     jobs.push_back({t.run_id, transfer_phase, job_cost(1.0, t.test ? mean_frames(*t.test) : 1.0, t.point.ik), 1.0, t.sources,
                     [&study, &t](search::Engine&, const FinishedRuns& finished) {
                       std::string error;
                       const Eigen::VectorXd p = transfer_parameters(t, finished, error);
                       return error.empty() ? run_transfer(study, t, p)
                                            : failed_run(study, t.run_id, t.coordinates, t.point.model, t.point.ik, error);
-                    }});
+                    },
+                    fingerprint});
+  }
   return jobs;
 }
 

@@ -1,10 +1,12 @@
 #include <synergy/study/runner.hpp>
+#include <synergy/study/fingerprint.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <iostream>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -206,6 +208,59 @@ class Monitor {
   std::thread thread_;
 };
 
+/// Resume and append: the captures the archive recorded must be unchanged, and every committed run
+/// this study would make again must carry the fingerprint the study gives it now; such a run is
+/// never taken as committed (nor a warm start) otherwise. Records the study's captures.
+void check_fingerprints(const StudyConfig& study, const std::vector<SweepJob>& jobs,
+                        const std::vector<io::FileDigest>& captures, archive::ArchiveWriter& writer,
+                        const SweepOptions& options) {
+  const std::vector<std::string> committed = writer.committed_runs();
+  if (committed.empty()) return;
+  const auto warn = [&](const std::string& line) {
+    if (options.warning) options.warning(line);
+    else std::cerr << line << "\n";
+  };
+  const std::vector<io::FileDigest>& recorded = writer.provenance().captures;
+  if (!writer.provenance_missing() && !recorded.empty())
+    if (const std::string change = capture_change(recorded, captures); !change.empty())
+      throw io::IoError(study.output + ": --resume would mix runs made from different data: " + change +
+                        "; resume with the captures the archive was made from, or write a new archive with --out");
+  const std::set<std::string> ids(committed.begin(), committed.end());
+  int unchecked = 0;
+  for (const SweepJob& j : jobs) {
+    if (!ids.count(j.run_id)) continue;
+    const archive::Fingerprint f = writer.recorded_fingerprint(j.run_id);
+    if (f.empty()) {
+      ++unchecked;
+      continue;
+    }
+    if (f == j.fingerprint) continue;
+    const bool settings = f.settings != j.fingerprint.settings;
+    throw io::IoError(writer.recorded_place(j.run_id) + ": committed under this run id, but made " +
+                      (settings ? "under other run settings" : "from other captures") + " than this study's (" +
+                      (settings ? "settings" : "data") + " fingerprint " +
+                      (settings ? f.settings : f.data).substr(0, 12) + "…, this study's " +
+                      (settings ? j.fingerprint.settings : j.fingerprint.data).substr(0, 12) +
+                      "…): it is not taken as committed; move it away to run it again, or write a new archive with --out");
+  }
+  if (writer.provenance_missing() && unchecked > 0)
+    throw io::IoError(archive::provenance_file(writer.folder()) + ": missing, and " + std::to_string(unchecked) +
+                      " committed run" + (unchecked == 1 ? "" : "s") +
+                      " carry no fingerprint to check them by (written before fingerprints): cannot tell which "
+                      "settings they were made under; restore the file, or write a new archive with --out");
+  if (unchecked > 0 || (recorded.empty() && !writer.provenance_missing()))
+    warn(study.output + ": warning: written before study fingerprints: " +
+         (unchecked > 0 ? std::to_string(unchecked) + " committed runs were resumed" : std::string("resumed")) +
+         " without checking that their captures are unchanged");
+  // Record what this study read: the recorded files, then any new ones.
+  std::vector<io::FileDigest> all = writer.provenance_missing() ? std::vector<io::FileDigest>{} : recorded;
+  std::set<std::string> seen;
+  for (const io::FileDigest& f : all) seen.insert(f.path);
+  for (const io::FileDigest& f : captures)
+    if (seen.insert(f.path).second) all.push_back(f);
+  writer.set_captures(std::move(all));
+}
+
 /// The results of committed runs (--resume) that jobs of this study read.
 FinishedRuns committed_results(const StudyConfig& study, const std::vector<SweepJob>& jobs,
                                const std::set<std::string>& committed, archive::ArchiveWriter& writer) {
@@ -254,6 +309,7 @@ JobResult run_job(const std::vector<SweepJob>& jobs, const Assignment& a, search
   }
   if (r.record) {
     r.record->rank = rank;
+    r.record->fingerprint = jobs.at(a.index).fingerprint;
     r.outcome = RunOutcome::of(*r.record);
   }
   r.busy_seconds = seconds_since(start);
@@ -330,8 +386,13 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
   if (options.write_archive) {
     archive::ArchiveWriterOptions wo;
     wo.resume = options.resume || options.append;
-    writer = std::make_unique<archive::ArchiveWriter>(study.output, study_provenance(study), wo);
+    const std::vector<io::FileDigest> captures = study_captures(study, groups);
+    archive::Provenance provenance = study_provenance(study);
+    provenance.captures = captures;
+    writer = std::make_unique<archive::ArchiveWriter>(study.output, provenance, wo);
     if (options.resume && !options.append) check_resume(study, *writer);
+    check_fingerprints(study, jobs, captures, *writer, options);
+    if (writer->provenance_missing()) writer->set_resolved_config(study.resolved_toml());
     for (const std::string& id : writer->committed_runs()) committed.insert(id);
     finished = committed_results(study, jobs, committed, *writer);
     for (const TrainingGroup* g : groups)

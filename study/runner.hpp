@@ -46,6 +46,9 @@ struct SweepJob {
   /// starts from). Empty in a later phase: every run of the earlier phases.
   std::vector<std::string> needs;
   std::function<archive::RunRecord(search::Engine&, const FinishedRuns&)> run;
+  /// What its record is made from (study/fingerprint.hpp): run_job stamps it on the record, and a
+  /// resume takes a committed run of this id only when the run's recorded fingerprint equals it.
+  archive::Fingerprint fingerprint;
 };
 
 struct SweepProgress {
@@ -80,6 +83,9 @@ struct SweepOptions {
   /// When given and set (from another thread), the sweep stops within one evaluation per worker
   /// and run_jobs throws search::Stopped; runs committed so far stay, --resume does the rest.
   const search::StopFlag* stop = nullptr;
+  /// Called with a one-line warning (a resumed archive written before fingerprints); empty:
+  /// printed on stderr.
+  std::function<void(const std::string&)> warning;
   /// A distributed sweep's ranks and their hosts, recorded in the archive (0: one process).
   int ranks = 0;
   std::vector<std::string> hosts;

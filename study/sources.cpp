@@ -33,6 +33,8 @@ std::string tag(const Motion& m, const std::string& key) {
 struct Loaded {
   SegmentedMotion sm;
   std::string subject, target;
+  std::vector<io::FileDigest> files;  ///< TrainingMotion::files
+  std::string own_file;               ///< the file it came from (load_format), empty in memory
 };
 
 [[noreturn]] void source_fail(const StudyConfig& study, const MotionSource& s, const std::string& what) {
@@ -50,6 +52,7 @@ std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s)
   request.select = s.select;
   const io::CaptureFormat format = io::capture_format(s.format);
   std::vector<io::SourceMotion> motions;
+  const io::FileDigestLog log;  // every file the format reads for this source, for the fingerprints
   try {
     motions = io::load_source_motions(s.format, request);
   } catch (const InputError& e) {
@@ -60,7 +63,7 @@ std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s)
     if (!in(s.select.subjects, sm.subject)) continue;
     if (sm.task) {
       out.push_back({SegmentedMotion{std::move(sm.motion), std::move(*sm.task)}, sm.subject,
-                     sm.target.empty() ? "all" : sm.target});
+                     sm.target.empty() ? "all" : sm.target, {}, sm.file});
       continue;
     }
     Motion& m = sm.motion;
@@ -78,7 +81,7 @@ std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s)
       reach.name = m.name + "_reach";
       Task task = task_of_single_segment(reach);
       out.push_back({SegmentedMotion{std::move(reach), std::move(task)}, sm.subject,
-                     sm.target.empty() ? "reach" : sm.target});
+                     sm.target.empty() ? "reach" : sm.target, {}, sm.file});
     } else {
       Task task;
       if (study.fixed_targets.empty()) {
@@ -88,8 +91,18 @@ std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s)
           continue;
         }
       }
-      out.push_back({SegmentedMotion{std::move(m), std::move(task)}, sm.subject, sm.target.empty() ? "all" : sm.target});
+      out.push_back({SegmentedMotion{std::move(m), std::move(task)}, sm.subject, sm.target.empty() ? "all" : sm.target,
+                     {}, sm.file});
     }
+  }
+  // Each motion's files: its own, then every file of the source that is no motion's own.
+  std::set<std::string> own;
+  for (const io::SourceMotion& sm : motions) own.insert(sm.file);
+  for (Loaded& l : out) {
+    for (const io::FileDigest& f : log.files())
+      if (f.path == l.own_file) l.files.push_back(f);
+    for (const io::FileDigest& f : log.files())
+      if (!own.count(f.path)) l.files.push_back(f);
   }
   return out;
 }
@@ -178,7 +191,7 @@ std::vector<Loaded> load_memory(const StudyConfig& study, const MotionSource& s)
       task = prep::extract_task(m);
       if (task.targets.empty()) source_fail(study, s, "motion '" + m.name + "': no reach found in its hand speed");
     }
-    out.push_back({SegmentedMotion{m, task}, subject, "all"});
+    out.push_back({SegmentedMotion{m, task}, subject, "all", {}, {}});
   }
   return out;
 }
@@ -250,6 +263,7 @@ std::vector<TrainingGroup> resolve_training_groups(const StudyConfig& study) {
       std::string id = archive::sanitize_id(l.sm.motion.name);
       for (int k = 2; !used_ids.insert(id).second; ++k) id = archive::sanitize_id(l.sm.motion.name) + "." + std::to_string(k);
       group.motions.push_back(retarget_motion(study, *chain, group.dimensions, l.sm.motion, l.sm.task, id, l.subject, l.target));
+      group.motions.back().files = l.files;
     }
     groups.push_back(std::move(group));
   }
@@ -271,6 +285,7 @@ TrainingGroup regroup(const StudyConfig& study, std::string id, std::string labe
     TrainingMotion t = retarget_motion(study, *chain, group.dimensions, m->captured, m->task, m->id, m->subject, m->target);
     // A motion that moved in the new chain frame is a different captured motion: its own id.
     if (t.fit.root.norm() > 1e-12) t.captured.name = t.id = archive::sanitize_id(m->id + "." + group.id);
+    t.files = m->files;
     group.motions.push_back(std::move(t));
   }
   return group;

@@ -13,6 +13,7 @@
 #include <synergy/core/motion.hpp>
 #include <synergy/core/task.hpp>
 #include <synergy/prep/retarget.hpp>
+#include <synergy/io/text_file.hpp>
 #include <synergy/study/config.hpp>
 
 namespace synergy::study {
@@ -25,6 +26,10 @@ struct TrainingMotion {
   Task task;               ///< chain frame
   std::string subject, target;
   prep::RetargetResult fit;  ///< residuals of Θ0
+  /// The capture files it was read from, with the SHA-256 of their bytes: its own file and every
+  /// other file its source read (an index such as HuG-MP's motions.csv, an AMC's skeleton, the
+  /// files of motions the selection left out). Empty for a motion given in memory (Python).
+  std::vector<io::FileDigest> files;
 };
 
 /// The motions fitted together, on one chain (median segment lengths of its motions).

@@ -1,10 +1,12 @@
 #include <synergy/study/sweep.hpp>
+#include <synergy/study/fingerprint.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -297,6 +299,16 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
   const auto [sources, phase] = nested_sources(study, cells);
   std::vector<SweepJob> jobs;
   jobs.reserve(cells.size());
+  // One settings digest per searcher and one data digest per group, whatever the cell count.
+  std::map<std::string, std::string> settings;
+  std::map<const TrainingGroup*, std::string> data;
+  const auto fingerprint = [&](const SweepCell& cell) {
+    auto s = settings.find(cell.point.searcher);
+    if (s == settings.end()) s = settings.emplace(cell.point.searcher, settings_fingerprint(study, cell.point.searcher)).first;
+    auto d = data.find(cell.group);
+    if (d == data.end()) d = data.emplace(cell.group, data_fingerprint({cell.group})).first;
+    return archive::Fingerprint{s->second, d->second};
+  };
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const SweepCell& cell = cells[i];
     std::vector<std::string> needs, source_models;
@@ -319,7 +331,8 @@ std::vector<SweepJob> sweep_jobs(const StudyConfig& study, const std::vector<Swe
       return run_cell(engine, study, cell, warm);
     };
     jobs.push_back({cell.run_id, phase[i], job_cost(static_cast<double>(cell.settings.budget), mean_frames(*cell.group), cell.point.ik),
-                    static_cast<double>(cell.settings.budget), std::move(needs), std::move(run)});
+                    static_cast<double>(cell.settings.budget), std::move(needs), std::move(run),
+                    fingerprint(cell)});
   }
   return jobs;
 }

@@ -159,6 +159,7 @@ inline void expect_same_motion(const Motion& a, const Motion& b) {
 
 /// Field-by-field equality, exact for doubles (the archive stores IEEE doubles verbatim).
 inline void expect_same_run(const archive::RunRecord& a, const archive::RunRecord& b) {
+  EXPECT_EQ(a.fingerprint, b.fingerprint);
   EXPECT_EQ(a.run_id, b.run_id);
   EXPECT_EQ(a.cell.model, b.cell.model);
   EXPECT_EQ(a.cell.ik, b.cell.ik);

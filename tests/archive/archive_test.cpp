@@ -162,7 +162,8 @@ TEST(RunRecord, ValidationNamesTheProblem) {
 TEST(Archive, CommittedRunReadsBackFieldByField) {
   TempDir dir("rt");
   const std::string archive = dir.file("study.h5");
-  const RunRecord run = synergy::testing::real_run("SC.DLS.annealer.m0.s1", 0);
+  RunRecord run = synergy::testing::real_run("SC.DLS.annealer.m0.s1", 0);
+  run.fingerprint = {std::string(64, 'a'), std::string(63, '0') + "9"};
   const ReferenceMotion captured{"captured-0", synergy::testing::captured_motion(0, 150)};
   Provenance p = current_provenance();
   p.study_file = "[study]\nname = \"t\"\n";
@@ -462,6 +463,65 @@ TEST(ArchiveWriter, OneWriterPerArchiveAndTheLockDiesWithItsProcess) {
   waitpid(child, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_NO_THROW(ArchiveLock{archive});
+}
+
+TEST(ArchiveLock, EveryNameOfAnArchiveLeadsToOneLock) {
+  TempDir dir("lock_names");
+  const std::string archive = dir.file("l.h5");
+  // A link to the archive (which does not exist yet), and a path through a linked folder.
+  std::filesystem::create_symlink("l.h5", dir.file("alias.h5"));
+  std::filesystem::create_directory_symlink(dir.path(), dir.file("linked"));
+  EXPECT_EQ(lock_file(dir.file("alias.h5")), lock_file(archive));
+  EXPECT_EQ(lock_file(dir.file("linked") + "/l.h5"), lock_file(archive));
+  ArchiveWriterOptions options;
+  options.commit = synergy::testing::no_sync();
+  {
+    ArchiveWriter first(archive, current_provenance(), options);
+    EXPECT_THROW(ArchiveLock{dir.file("alias.h5")}, Failure);
+    EXPECT_THROW(ArchiveLock{dir.file("linked") + "/l.h5"}, Failure);
+    ArchiveWriterOptions resume = options;
+    resume.resume = true;
+    EXPECT_THROW(ArchiveWriter(dir.file("alias.h5"), current_provenance(), resume), Failure);
+  }
+  // A writer through the link writes beside the archive, and the link stays a link.
+  {
+    ArchiveWriterOptions resume = options;
+    resume.resume = true;
+    ArchiveWriter through(dir.file("alias.h5"), current_provenance(), resume);
+    EXPECT_EQ(through.folder(), archive + ".runs");
+    through.submit(synergy::testing::real_run("r1", 0, 20, 2));
+    through.finish();
+  }
+  EXPECT_TRUE(std::filesystem::is_symlink(dir.file("alias.h5")));
+  EXPECT_TRUE(std::filesystem::is_regular_file(archive));
+  EXPECT_FALSE(std::filesystem::exists(archive + ".lock")) << "the lock file outlived its writer";
+}
+
+TEST(ArchiveLock, ARemovedOrReplacedLockFileStopsItsHolder) {
+  TempDir dir("lock_removed");
+  const std::string archive = dir.file("l.h5");
+  ArchiveWriterOptions options;
+  options.commit = synergy::testing::no_sync();
+  for (const bool replace : {false, true}) {
+    std::filesystem::remove_all(archive + ".runs");
+    ArchiveWriter writer(archive, current_provenance(), options);
+    writer.submit(synergy::testing::real_run("before", 0, 20, 2));
+    writer.flush();
+    std::filesystem::remove(lock_file(archive));
+    if (replace) std::ofstream(lock_file(archive)) << "";
+    // A second writer can now lock the new file; the first must not write beside it.
+    const ArchiveLock second(archive);
+    try {
+      writer.submit(synergy::testing::real_run("after", 0, 20, 2));
+      writer.flush();
+      ADD_FAILURE() << "the writer went on after its lock file was " << (replace ? "replaced" : "removed");
+    } catch (const Failure& e) {
+      EXPECT_NE(std::string(e.what()).find("was removed or replaced while this process wrote the archive"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(committed_run_ids(archive + ".runs"), std::vector<std::string>{"before"});
+  }
 }
 
 TEST(ArchiveWriter, RunsThatVanishBeforeConsolidationAreAFailureNotASuccess) {

@@ -127,6 +127,33 @@ TEST(Integrity, CommittedFilesAreSealedAndAnyFlippedBitIsRefused) {
   EXPECT_EQ(bad, good);
 }
 
+TEST(Integrity, ARunFilesRecordHoldsItsFingerprintForAResumeToReadAlone) {
+  TempDir dir("fingerprint");
+  RunRecord run = synergy::testing::real_run("SC.JT.anneal.m0.s1", 0, 60, 4);
+  run.fingerprint = {std::string(64, 'e'), std::string(64, '7')};
+  commit_run(dir.path().string(), run, synergy::testing::no_sync());
+  const std::string path = run_file(dir.path().string(), run.run_id);
+  const std::vector<char> good = bytes_of(path);
+  const IntegrityCheck c = check_image(good);
+  EXPECT_EQ(c.state, Integrity::kVerified);
+  EXPECT_EQ(c.fingerprint, run.fingerprint.text());
+  EXPECT_EQ(recorded_fingerprint(path), run.fingerprint.text());
+  EXPECT_EQ(ArchiveReader(dir.path().string()).run(run.run_id).fingerprint, run.fingerprint);
+  // A damaged fingerprint line makes a malformed record (the file is refused), and a file
+  // without one (written before fingerprints) reads as no fingerprint.
+  std::vector<char> bad = good;
+  bad[std::string_view(good.data(), 512).find("fingerprint ") + 20] = 'X';
+  EXPECT_NE(check_image(bad).problem.find("integrity record is malformed"), std::string::npos);
+  put(path, bad);
+  EXPECT_EQ(recorded_fingerprint(path), "");
+  run.fingerprint = {};
+  commit_run(dir.path().string(), run, synergy::testing::no_sync());
+  EXPECT_EQ(recorded_fingerprint(path), "");
+  EXPECT_TRUE(check_image(bytes_of(path)).fingerprint.empty());
+  std::vector<char> image(1024, '\0');
+  EXPECT_THROW(seal_image(image, "not a fingerprint"), io::IoError);
+}
+
 TEST(Integrity, VerifiedFilesRefuseVariableLengthStringsUnread) {
   TempDir dir("vlen");
   const std::string path = dir.file("v.h5");

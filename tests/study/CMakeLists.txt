@@ -5,6 +5,7 @@ synergy_add_test(synergy_study_tests
   SOURCES
     config_test.cpp
     sweep_test.cpp
+    fingerprint_test.cpp
     generalise_test.cpp
     replay_test.cpp
     extension_test.cpp

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <synergy/prep/synthetic_reaching.hpp>
+#include <synergy/io/capture_format.hpp>
 #include <synergy/io/text_file.hpp>
 #include "tests/test_support.hpp"
 
@@ -109,7 +110,14 @@ TEST(StudyFile, ASourceSetsItsFormatsOptionsAndTheSelectionKeysItTakes) {
   const std::string resolved = c.resolved_toml();
   EXPECT_NE(resolved.find("options = { max_motions = 50, upper_arm = 0.32 }"), std::string::npos) << resolved;
   EXPECT_EQ(parse_study(resolved, "ok.toml").sources.at(0).format_options, c.sources.at(0).format_options);
-  EXPECT_EQ(c.run_settings().at("sources[1].options"), "{ max_motions = 50, upper_arm = 0.32 }");
+  // Every option of the format, at its default where the source sets none: an explicit default is
+  // not a change.
+  const auto settings = c.run_settings();
+  EXPECT_EQ(settings.at("sources[1].options.max_motions"), "50");
+  EXPECT_EQ(settings.at("sources[1].options.upper_arm"), "0.32");
+  const StudyConfig plain = parse_study(hugmp, "ok.toml");
+  for (const OptionSpec& spec : io::capture_format("hugmp").options)
+    EXPECT_EQ(plain.run_settings().at("sources[1].options." + spec.name), spec.default_text) << spec.name;
   // A recorded study writes every selection key at its default: accepted for any format.
   EXPECT_NO_THROW(parse_study(parse_study("[study]\n[[sources]]\nformat = \"bvh\"\npath = \"x\"\n", "ok.toml")
                                   .resolved_toml(),

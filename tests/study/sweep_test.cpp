@@ -267,8 +267,8 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
   limit.sources[0].select.limit = 1;  // sweep --limit 1
   refused(limit, "sources[1].limit: 0 in the archive, 1 now");
   study::StudyConfig option = s;
-  option.searcher_options["anneal"]["initial_step"] = 0.2;
-  refused(option, "searcher.anneal.initial_step: not set in the archive, 0.2 now");
+  option.searcher_options["anneal_adaptive"]["initial_step"] = 0.2;
+  refused(option, "searcher.anneal_adaptive.initial_step: 0.05 in the archive, 0.2 now");
   study::StudyConfig ik = s;
   ik.ik.jt_gain = 10;
   refused(ik, "ik.jt_gain: 18 in the archive, 10 now");
@@ -277,6 +277,11 @@ TEST_F(SweepFixture, ResumeRefusesChangedSettingsAndRecordsAddedCells) {
   refused(evaluation, "fit.evaluation: \"batched\" in the archive, \"scalar\" now");
   // Nothing was run or recorded by the refused attempts.
   EXPECT_EQ(archive::ArchiveReader(s.output).run_ids().size(), 2u);
+  // Not changes: a default written out, and the options of a searcher no run uses.
+  study::StudyConfig same = s;
+  same.searcher_options["anneal_adaptive"]["initial_step"] = 0.05;
+  same.searcher_options["anneal"]["initial_step"] = 0.2;
+  EXPECT_EQ(run_sweep(same, groups, resume).progress.skipped, 2);
   // More cells (a model, a seed; a thread count) are allowed and recorded.
   study::StudyConfig more = s;
   more.models = {"SA", "SC"};
