@@ -10,7 +10,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   assimp-utils clang libclang-rt-14-dev
   python3-h5py python3-matplotlib python3-pandas python3-numpy
-  pybind11-dev python3-dev python3-pytest mypy
+  pybind11-dev python3-dev python3-pytest python3-hypothesis mypy
   libopenmpi-dev openmpi-bin
   chromium
 )
