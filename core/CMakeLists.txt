@@ -9,6 +9,7 @@ synergy_library(core
     tabulated_model.cpp
     task.cpp
     options.cpp
+    arguments.cpp
     speed_profile.cpp
     motion.cpp
     distance.cpp

@@ -25,13 +25,10 @@ bool finish(VectorQ& v) {
 FactoryRegistry<IkFactory>& registry() {
   static FactoryRegistry<IkFactory> r;
   static const bool built_in = [] {
-    const char* what = "register_ik_optimiser";
-    r.add("JT", [](const IkOptions& o) { return std::make_unique<JacobianTranspose>(o.jt_gain); }, what);
-    r.add("NJT", [](const IkOptions& o) { return std::make_unique<NormalisedTranspose>(o.njt_speed); }, what);
-    r.add("SVD", [](const IkOptions& o) { return std::make_unique<PseudoInverse>(o.svd_gain, o.svd_min_singular); },
-          what);
-    r.add("DLS", [](const IkOptions& o) { return std::make_unique<DampedLeastSquares>(o.dls_gain, o.dls_damping); },
-          what);
+    r.add_builtin("JT", [](const IkOptions& o) { return std::make_unique<JacobianTranspose>(o.jt_gain); });
+    r.add_builtin("NJT", [](const IkOptions& o) { return std::make_unique<NormalisedTranspose>(o.njt_speed); });
+    r.add_builtin("SVD", [](const IkOptions& o) { return std::make_unique<PseudoInverse>(o.svd_gain, o.svd_min_singular); });
+    r.add_builtin("DLS", [](const IkOptions& o) { return std::make_unique<DampedLeastSquares>(o.dls_gain, o.dls_damping); });
     return true;
   }();
   (void)built_in;

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -15,15 +16,57 @@
 
 namespace synergy {
 
+/// `text` with every character outside printable ASCII as \xNN, so that a message stays one line.
+inline std::string printable_name(std::string_view text) {
+  static constexpr char hex[] = "0123456789abcdef";
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) out += c;
+    else out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+  }
+  return out;
+}
+
+/// The rule of every user-registered name (models, IK optimisers, searchers, capture formats, sweep
+/// axes): 1 to 64 letters, digits, '_', '-' or '+' — a run id's characters (archive ids) less its
+/// '.', which separates a run id's parts — so that two names never make one run id; and no name a
+/// built-in has (`builtin`). Throws InputError "WHAT: 'NAME': problem".
+inline void check_registered_name(const char* what, std::string_view name, bool builtin) {
+  const auto fail = [&](const std::string& why) {
+    throw InputError(std::string(what) + ": '" + printable_name(name) + "': " + why);
+  };
+  if (name.empty()) throw InputError(std::string(what) + ": empty name");
+  if (name.size() > 64) fail("longer than 64 characters");
+  for (const char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+          c == '+'))
+      fail("a name holds letters, digits, _ - + only (it is part of run ids)");
+  if (builtin) fail("a built-in name");
+}
+
 template <typename Factory>
 class FactoryRegistry {
  public:
-  /// Adds `name`, or replaces it. `what` names the registering function in errors.
+  /// Adds a user's `name`, or replaces a user's: the name follows check_registered_name and is no
+  /// built-in's. `what` names the registering function in errors.
   void add(const std::string& name, Factory factory, const char* what) {
-    if (name.empty()) throw InputError(std::string(what) + ": empty name");
+    bool builtin = false;
+    {
+      std::lock_guard lock(mutex_);
+      builtin = builtins_.count(name) > 0;
+    }
+    check_registered_name(what, name, builtin);
     if constexpr (std::is_constructible_v<bool, const Factory&>)
       if (!factory) throw InputError(std::string(what) + ": '" + name + "': empty factory");
     std::lock_guard lock(mutex_);
+    factories_[name] = std::move(factory);
+  }
+
+  /// Adds one of the project's own entries, which a user registration may not replace.
+  void add_builtin(const std::string& name, Factory factory) {
+    std::lock_guard lock(mutex_);
+    builtins_.insert(name);
     factories_[name] = std::move(factory);
   }
 
@@ -58,6 +101,7 @@ class FactoryRegistry {
  private:
   mutable std::mutex mutex_;
   std::map<std::string, Factory, std::less<>> factories_;
+  std::set<std::string, std::less<>> builtins_;
 };
 
 }  // namespace synergy

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <synergy/core/arguments.hpp>
 #include <synergy/core/registry.hpp>
 
 namespace synergy {
@@ -68,9 +69,13 @@ int ComposedModel::time_count(int n) const {
   return 0;
 }
 
-int ComposedModel::parameter_count(int n) const { return gain_count(n) + time_count(n); }
+int ComposedModel::parameter_count(int n) const {
+  check_dof_count(n);
+  return gain_count(n) + time_count(n);
+}
 
 void ComposedModel::bounds(int n, Eigen::VectorXd& lower, Eigen::VectorXd& upper) const {
+  check_dof_count(n);
   if (time_ == TimeKind::MinJerk) {
     const int g = gain_count(n);
     lower.resize(g + 1);
@@ -93,6 +98,7 @@ void ComposedModel::bounds(int n, Eigen::VectorXd& lower, Eigen::VectorXd& upper
 }
 
 std::vector<std::string> ComposedModel::parameter_names(int n) const {
+  check_dof_count(n);
   std::vector<std::string> names;
   switch (gain_) {
     case GainKind::Shared: names.push_back("g"); break;
@@ -117,6 +123,7 @@ std::vector<std::string> ComposedModel::parameter_names(int n) const {
 }
 
 Params ComposedModel::neutral(int n) const {
+  check_dof_count(n);
   const int g = gain_count(n), h = time_count(n) / 2;
   Params p(g + 2 * h);
   if (gain_ == GainKind::Full) {
@@ -197,6 +204,7 @@ Eigen::Vector3d MinJerkTarget::shaped_target(double t, const Eigen::Vector3d& st
 }
 
 std::optional<Params> ComposedModel::embed(const SynergyModel& smaller, const Params& p, int n) const {
+  check_dof_count(n);
   const auto* other = dynamic_cast<const ComposedModel*>(&smaller);
   if (!other || n < 1) return std::nullopt;
   const auto& a = bounds_;
@@ -236,7 +244,19 @@ bool model_contains(const SynergyModel& larger, const SynergyModel& smaller, int
   return larger.embed(smaller, smaller.neutral(n), n).has_value();
 }
 
+namespace {
+
+/// The names make_synergy_model knows without a registration: SA–SD, MJ and every GAIN-TIME.
+bool builtin_model_name(std::string_view name) {
+  if (name == "SA" || name == "SB" || name == "SC" || name == "SD" || name == "MJ") return true;
+  const size_t dash = name.find('-');
+  return dash != std::string_view::npos && parse_gain(name.substr(0, dash)) && parse_time(name.substr(dash + 1));
+}
+
+}  // namespace
+
 void register_synergy_model(const std::string& name, ModelFactory factory) {
+  check_registered_name("register_synergy_model", name, builtin_model_name(name));
   registry().add(name, std::move(factory), "register_synergy_model");
 }
 

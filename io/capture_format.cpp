@@ -167,11 +167,11 @@ FactoryRegistry<CaptureFormat>& registry() {
   static FactoryRegistry<CaptureFormat> r;
   // The built-in formats: one registration each.
   static const bool built_in = [] {
-    r.add("bvh", bvh_format(), "register_capture_format");
-    r.add("amc", amc_format(), "register_capture_format");
-    r.add("csv", motion_csv_format(), "register_capture_format");
-    r.add("hugmp", hugmp_format(), "register_capture_format");
-    r.add("synthetic", synthetic_format(), "register_capture_format");
+    r.add_builtin("bvh", bvh_format());
+    r.add_builtin("amc", amc_format());
+    r.add_builtin("csv", motion_csv_format());
+    r.add_builtin("hugmp", hugmp_format());
+    r.add_builtin("synthetic", synthetic_format());
     return true;
   }();
   (void)built_in;

@@ -17,16 +17,14 @@ FactoryRegistry<SearcherEntry>& registry() {
   static FactoryRegistry<SearcherEntry> r;
   // The built-in searchers: one registration line each.
   static const bool built_in = [] {
-    r.add("anneal",
+    r.add_builtin("anneal",
           searcher_entry<AnnealerOptions>("the paper's population meta-heuristic (search/annealer.hpp)",
-                                          [](const AnnealerOptions& o) { return std::make_unique<AnnealSearcher>(o); }),
-          "register_searcher");
-    r.add("anneal_adaptive",
+                                          [](const AnnealerOptions& o) { return std::make_unique<AnnealSearcher>(o); }));
+    r.add_builtin("anneal_adaptive",
           searcher_entry<AdaptiveAnnealerOptions>(
               "the paper's meta-heuristic with per-coordinate adaptive steps, line steps and restarts "
               "(search/adaptive_annealer.hpp)",
-              [](const AdaptiveAnnealerOptions& o) { return std::make_unique<AdaptiveAnnealSearcher>(o); }),
-          "register_searcher");
+              [](const AdaptiveAnnealerOptions& o) { return std::make_unique<AdaptiveAnnealSearcher>(o); }));
     const std::pair<PagmoKind, const char*> pagmo[] = {
         {PagmoKind::Cmaes, "pagmo2's CMA-ES with IPOP restarts"},
         {PagmoKind::De, "pagmo2's differential evolution"},
@@ -35,11 +33,10 @@ FactoryRegistry<SearcherEntry>& registry() {
         {PagmoKind::PsoGen, "pagmo2's generational particle swarm, a generation per batch fitness call"},
         {PagmoKind::Gaco, "pagmo2's extended ant colony optimisation, a generation per batch fitness call"}};
     for (const auto& [k, summary] : pagmo)
-      r.add(std::string(pagmo_kind_name(k)),
+      r.add_builtin(std::string(pagmo_kind_name(k)),
             searcher_entry<PagmoOptions>(
                 summary, [k](const PagmoOptions& o) { return std::make_unique<PagmoSearcher>(k, o); },
-                pagmo_option_names(k)),
-            "register_searcher");
+                pagmo_option_names(k)));
     return true;
   }();
   (void)built_in;

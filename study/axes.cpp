@@ -7,6 +7,7 @@
 #include <set>
 
 #include <synergy/core/errors.hpp>
+#include <synergy/core/registry.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/core/validation.hpp>
 #include <synergy/search/searcher.hpp>
@@ -189,6 +190,10 @@ void register_sweep_axis(SweepAxis axis) {
     throw InputError("register_sweep_axis '" + axis.key + "': " + why);
   };
   if (axis.key.empty() || axis.attribute.empty()) refuse("needs a key and an attribute");
+  bool builtin_key = false;
+  for (const SweepAxis& b : builtin_axes()) builtin_key = builtin_key || b.key == axis.key;
+  check_registered_name("register_sweep_axis", axis.key, builtin_key);
+  if (!axis.id_prefix.empty()) check_registered_name("register_sweep_axis: id_prefix", axis.id_prefix, false);
   if (find_sweep_axis(axis.key)) refuse("the [sweep] key is taken");
   for (const SweepAxis& a : sweep_axes())
     if (a.attribute == axis.attribute) refuse("the attribute '" + axis.attribute + "' is taken by axis " + a.key);

@@ -12,6 +12,7 @@ synergy_add_test(synergy_core_tests
     speed_profile_test.cpp
     tabulated_model_test.cpp
     batch_scorer_test.cpp
+    arguments_test.cpp
   LIBS core orocos-kdl)
 
 # Every project exception's kind and exit code (core/errors.hpp); a binary of its own because the
