@@ -73,21 +73,26 @@ std::string OptionFlags::help(const OptionInfo& i) {
   return h;
 }
 
-void OptionFlags::add(const OptionInfo& i, CLI::Option* option, bool numeric) {
-  if (!numeric) return;
-  const Range range = i.range;
-  option->check(CLI::Validator(
-      [range](std::string& text) -> std::string {
-        double v = 0.0;
-        try {
-          v = std::stod(text);
-        } catch (const std::exception&) {
-          return "'" + text + "' is not a number";
-        }
-        return range.contains(v) ? std::string() : text + " must be " + range.text();
-      },
-      range.text()));
+void OptionFlags::add(const OptionInfo& i, CLI::Option* option, OptionType type) {
+  OptionSpec spec;
+  spec.name = i.name;
+  spec.type = type;
+  spec.range = i.range;
+  option->check(described_value(spec));
 }
+
+CLI::Validator described_value(const OptionSpec& spec) {
+  return CLI::Validator(
+      [spec](std::string& text) -> std::string {
+        std::string e = check_argument_text(spec, text, spec.name);
+        // CLI11 prefixes the flag: keep the problem after "name: ".
+        if (e.rfind(spec.name + ": ", 0) == 0) e = e.substr(spec.name.size() + 2);
+        return e;
+      },
+      spec.type == OptionType::Integer ? "INTEGER " + spec.range.text() : spec.range.text());
+}
+
+CLI::Validator described_argument(std::string_view name) { return described_value(argument_spec(name)); }
 
 void IkArgs::add(CLI::App& app) {
   app.add_option("--ik", name, "IK optimiser: JT, NJT, SVD, DLS or a registered name")->capture_default_str();

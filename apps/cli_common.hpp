@@ -10,6 +10,7 @@
 #include <map>
 #include <span>
 
+#include <synergy/core/arguments.hpp>
 #include <synergy/core/chain.hpp>
 #include <synergy/core/errors.hpp>
 #include <synergy/core/ik_optimiser.hpp>
@@ -53,11 +54,11 @@ class OptionFlags {
   explicit OptionFlags(CLI::App& app) : app_(app) {}
   template <class D>
   void real(D& x, const OptionInfo& i) {
-    add(i, app_.add_option(flag(i), x, help(i))->capture_default_str(), true);
+    add(i, app_.add_option(flag(i), x, help(i))->capture_default_str(), OptionType::Real);
   }
   template <class N>
   void integer(N& x, const OptionInfo& i) {
-    add(i, app_.add_option(flag(i), x, help(i))->capture_default_str(), true);
+    add(i, app_.add_option(flag(i), x, help(i))->capture_default_str(), OptionType::Integer);
   }
   void boolean(bool& x, const OptionInfo& i) {
     app_.add_option(flag(i), x, help(i) + " (true or false)")->capture_default_str();
@@ -72,9 +73,15 @@ class OptionFlags {
  private:
   static std::string flag(const OptionInfo& i);
   static std::string help(const OptionInfo& i);
-  static void add(const OptionInfo& i, CLI::Option* option, bool numeric);
+  static void add(const OptionInfo& i, CLI::Option* option, OptionType type);
   CLI::App& app_;
 };
+
+/// A flag's check against a described field (core/arguments.hpp check_argument_text), run on the
+/// text before CLI11 converts it: no wrapped negative unsigned, no truncated fraction, no empty value.
+CLI::Validator described_value(const OptionSpec& spec);
+/// described_value for a RunArguments field (threads, limit, seed, …).
+CLI::Validator described_argument(std::string_view name);
 
 /// Adds a flag for every field of `options` a user may set.
 template <class T>

@@ -186,8 +186,9 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--motion-id", a->motion_id, "HuG-MP selection: motion id");
   cmd->add_option("--kind", a->kind, "HuG-MP selection: kind (reach, return, …)");
   cmd->add_option("--to", a->to, "HuG-MP selection: end posture code (1–12, R, …)");
+  const std::vector<OptionSpec> fit = option_specs<study::StudyConfig>();
   cmd->add_option("--limit", a->limit, "Use at most this many motions of each file (0 = all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(described_argument("limit"));
   cmd->add_option("--target", a->targets,
                   "Task target x,y,z in metres (chain frame) for every motion; repeat for a sequence "
                   "(default: the task of each motion)");
@@ -196,14 +197,19 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--searcher", a->searcher, "Searcher: anneal_adaptive (the default: the paper's rule with adaptive steps), anneal (the paper's "
                   "Algorithm 1), cmaes, de, xnes, pagmo_sa, pso_gen, gaco or registered")
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed, "Seed (the value of the study's seeds axis; run id …sSEED)")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "Seed (the value of the study's seeds axis; run id …sSEED)")
+      ->capture_default_str()
+      ->check(described_argument("seed"));
+  cmd->add_option("--threads", a->threads, "Worker threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(described_argument("threads"));
   cmd->add_option("--budget", a->budget,
                   "Evaluations per motion (one evaluation = one motion synthesised and scored): a fit on n motions "
                   "gets n times this")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(described_value(*find_option_spec(fit, "budget")));
   cmd->add_option("--population", a->population, "Population size (0 = the searcher's default)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(described_value(*find_option_spec(fit, "population")));
   cmd->add_option("--evaluation", a->evaluation,
                   "batched: several parameter vectors per SIMD batch where the model and optimiser allow; scalar: "
                   "one at a time (same values up to rounding)")

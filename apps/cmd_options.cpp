@@ -93,6 +93,13 @@ void run(const OptionsArgs& a) {
   table(out, a.markdown, "[fit]: the fit settings",
         "A study's own options (`study/config.hpp`); `synergy fit` takes them as flags.",
         option_specs<study::StudyConfig>());
+  table(out, a.markdown, "Arguments: threads, limits, seeds, sizes",
+        "What the command line's flags (`--threads`, `--limit`, `--seed`, `--seeds 1,2,3`) and Python's keyword "
+        "arguments (`threads`, `limit`, `seed`, `progress_interval`, `dofs` of `model_parameters`) take besides "
+        "the [fit] settings (`core/arguments.hpp`), checked as those are: an integer where an integer is meant "
+        "(`100.7` and `-1` are refused, never truncated or wrapped), finite numbers, non-empty lists. A bad "
+        "value is one line naming the argument: exit 2, or `synergy.InputError` in Python.",
+        option_specs<RunArguments>());
   table(out, a.markdown, "[ik]: IK optimisers", "`IkOptions` (`core/ik_optimiser.hpp`); archive group `ik/`.",
         option_specs<IkOptions>());
   table(out, a.markdown, "[controller]: the controller",

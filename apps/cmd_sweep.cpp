@@ -34,6 +34,7 @@ struct SweepArgs {
   std::int64_t budget = 0;
   std::string evaluation;
   int limit = 0;
+  std::string seeds_text;
   std::vector<std::uint64_t> seeds;
   bool resume = false;
   bool no_archive = false;
@@ -42,6 +43,24 @@ struct SweepArgs {
   bool mpi = false;
   std::string runs_dir;
 };
+
+/// --seeds "1,2,3": a non-empty list of integers, each checked against the seed's description.
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const OptionSpec& spec = argument_spec("seed");
+  std::vector<std::uint64_t> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    std::string item = text.substr(pos, comma - pos);
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    if (const std::string e = check_argument_text(spec, item, "--seeds"); !e.empty())
+      throw UsageError(e + " (expected a list of integers, e.g. 1,2,3)");
+    out.push_back(std::stoull(item));
+    pos = comma + 1;
+  }
+  return out;
+}
 
 /// SIGTERM (a batch system's time limit) and SIGINT set this: every worker ends its current
 /// evaluation, what is committed stays, and --resume finishes the study.
@@ -267,16 +286,20 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("study", args->study, "Study file (TOML, see docs/study.md)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Archive to write (default: the study's [study] output)");
   cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to (overrides [data] root)");
-  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
-  cmd->add_option("--budget", args->budget, "Evaluations per fit (overrides [fit] budget)")->check(CLI::Range(1, 1000000000));
+  const std::vector<OptionSpec> fit = option_specs<study::StudyConfig>();
+  cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(described_argument("threads"));
+  cmd->add_option("--budget", args->budget, "Evaluations per fit (overrides [fit] budget)")
+      ->check(described_value(*find_option_spec(fit, "budget")));
   cmd->add_option("--evaluation", args->evaluation,
                   "batched or scalar (overrides [fit] evaluation; batched: several parameter vectors per SIMD batch)")
       ->check(CLI::IsMember({"batched", "scalar"}));
   cmd->add_option("--limit", args->limit,
-                  "Keep the first N motions of every source (overrides each source's limit; for quick looks)")
-      ->check(CLI::Range(1, 1000000));
-  cmd->add_option("--seeds", args->seeds, "Values of the seeds axis, e.g. 1,2,3 (overrides [sweep] seeds)")
-      ->delimiter(',');
+                  "Keep the first N motions of every source (overrides each source's limit; 0: keep them; for quick "
+                  "looks)")
+      ->check(described_argument("limit"));
+  // Each value is checked as text, before conversion: "-1" is refused, not wrapped to 2^64 − 1.
+  cmd->add_option("--seeds", args->seeds_text, "Values of the seeds axis, e.g. 1,2,3 (overrides [sweep] seeds)")
+      ->each([args](const std::string& text) { args->seeds = parse_seeds(text); });
   cmd->add_flag("--resume", args->resume, "Continue an interrupted sweep: redo only runs not yet committed");
   cmd->add_flag("--no-archive", args->no_archive, "Run without writing an archive (timing)");
   cmd->add_flag("--quiet", args->quiet, "No progress output");
