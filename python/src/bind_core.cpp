@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -13,12 +14,14 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <synergy/core/arguments.hpp>
 #include <synergy/core/chain.hpp>
 #include <synergy/core/controller.hpp>
 #include <synergy/core/distance.hpp>
 #include <synergy/core/errors.hpp>
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/options.hpp>
+#include <synergy/core/registry.hpp>
 #include <synergy/core/speed_profile.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/core/tabulated_model.hpp>
@@ -283,15 +286,17 @@ void bind_loading(py::module_& m) {
       "study source's format may name.");
   m.def(
       "load",
-      [](const std::string& path, const py::object& format, const std::string& skeleton, bool left,
+      [](const std::string& path, const std::optional<std::string>& format, const std::string& skeleton, bool left,
          const std::vector<std::string>& subjects, const std::vector<int>& tasks, const std::vector<int>& repetitions,
          const std::vector<int>& motion_ids, const std::vector<std::string>& kinds,
          const std::vector<std::string>& targets, int limit, const py::object& options) {
+        if (const std::string e = check_argument_value(argument_spec("limit"), limit, "limit"); !e.empty())
+          throw InputError(e);
         study::StudyConfig c;
         c.file = "synergy.load";
         study::MotionSource s;
         s.path = std::filesystem::absolute(path).lexically_normal().string();
-        s.format = format.is_none() ? io::motion_file_format(path) : format.cast<std::string>();
+        s.format = format ? *format : io::motion_file_format(path);
         s.skeleton = skeleton;
         s.right_arm = !left;
         s.select.subjects = subjects;
@@ -407,9 +412,9 @@ void bind_python_models(py::module_& m) {
       [](const std::string& name, py::object parameters, py::object gains, py::object phi) {
         if (!PyCallable_Check(gains.ptr()) || !PyCallable_Check(phi.ptr()))
           throw InputError("register_model: gains and phi must be callables");
-        if (name.empty()) throw InputError("register_model: empty name");
-        for (const char* builtin : {"SA", "SB", "SC", "SD"})
-          if (name == builtin) throw InputError("register_model: '" + name + "' is a built-in model");
+        // The name's characters are checked before the callbacks run; register_synergy_model
+        // refuses built-in names (SA–SD, MJ, every GAIN-TIME).
+        check_registered_name("register_model", name, false);
         auto f = std::make_shared<PythonModelFunctions>();
         f->parameters = std::move(parameters);
         f->gains = std::move(gains);

@@ -10,7 +10,9 @@
 
 #include <pybind11/stl.h>
 
+#include <synergy/core/arguments.hpp>
 #include <synergy/core/errors.hpp>
+#include <synergy/core/validation.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/archive/archive.hpp>
 #include <synergy/search/engine.hpp>
@@ -337,6 +339,38 @@ class Archive {
   std::unique_ptr<archive::ArchiveReader> reader_;
 };
 
+/// A keyword argument checked against its description (core/arguments.hpp, the [fit] settings):
+/// an int, an integral float where an integer is meant, or a finite number, within the range; the
+/// value as Python's int or float. Refuses bool and every other type with InputError.
+py::object checked_argument(const std::string& name, const py::handle& value) {
+  static const std::vector<OptionSpec> run = option_specs<RunArguments>();
+  static const std::vector<OptionSpec> fit = option_specs<study::StudyConfig>();
+  const OptionSpec* spec = find_option_spec(run, name);
+  if (!spec) spec = find_option_spec(fit, name);
+  if (!spec) throw InternalError("_check_argument: no description of '" + name + "'");
+  const bool integer = spec->type == OptionType::Integer;
+  const std::string expected = integer ? "an integer" : "a number";
+  if (py::isinstance<py::bool_>(value) || !(PyIndex_Check(value.ptr()) || PyFloat_Check(value.ptr())))
+    throw InputError(name + ": expected " + expected + ", got " + value.get_type().attr("__name__").cast<std::string>());
+  double x = 0;
+  if (PyIndex_Check(value.ptr())) {
+    const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(value.ptr()));
+    int overflow = 0;
+    const long long n = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+    if (overflow) throw InputError(name + ": " + py::str(i.ptr()).cast<std::string>() + ": must be " + spec->range.text());
+    if (const std::string e = check_argument_value(*spec, static_cast<double>(n), name); !e.empty())
+      throw InputError(e);
+    if (integer) return py::int_(n);
+    x = static_cast<double>(n);
+  } else {
+    x = value.cast<double>();
+    if (const std::string e = check_argument_value(*spec, x, name); !e.empty()) throw InputError(e);
+    if (integer && std::fabs(x) >= 9.2e18) throw InputError(name + ": " + exact_number(x) + ": must be " + spec->range.text());
+    if (integer) return py::int_(static_cast<long long>(x));
+  }
+  return py::float_(x);
+}
+
 study::SweepResult run_study_config(study::StudyConfig& study, bool resume, int threads, const py::object& progress,
                                     double interval) {
   search::StopFlag stop{false};
@@ -372,6 +406,8 @@ py::dict sweep_result_dict(const study::StudyConfig& study, const study::SweepRe
 }  // namespace
 
 void bind_study(py::module_& m) {
+  m.def("_check_argument", &checked_argument, py::arg("name"), py::arg("value"),
+        "A keyword argument checked against its description (docs/options.md); raises InputError.");
   m.def("searcher_names", &search::searcher_names, "Registered searchers (anneal, cmaes, de, xnes, pagmo_sa, …)");
 
   m.def(

@@ -72,6 +72,17 @@ def _pandas() -> Any:
     return pandas
 
 
+def _arg(name: str, value: Any) -> Any:
+    """`value` checked against the description of `name` (docs/options.md: type, range, finite):
+    InputError naming the argument otherwise."""
+    return _synergy._check_argument(name, value)
+
+
+def _override(name: str, value: Any) -> Any:
+    """An optional override where 0 means "the study's own": 0 as is, anything else checked."""
+    return value if type(value) is int and value == 0 else _arg(name, value)
+
+
 def _list(value: Any) -> list:
     if value is None:
         return []
@@ -178,10 +189,11 @@ def fit(
         theta0 = list(np.radians(np.asarray(start_deg, dtype=float)))
     d = _synergy._fit(
         files, loaded, model, ik, None if ik_options is None else dict(ik_options), searcher,
-        None if searcher_options is None else dict(searcher_options), int(seed), int(budget), int(population),
-        str(evaluation), int(threads), chain, None if targets is None else np.asarray(targets, dtype=float),
+        None if searcher_options is None else dict(searcher_options), _arg("seed", seed), _arg("budget", budget),
+        _arg("population", population), str(evaluation), _arg("threads", threads), chain,
+        None if targets is None else np.asarray(targets, dtype=float),
         None if theta0 is None else [float(x) for x in theta0], bool(left), _list(subject), _list(task),
-        _list(repetition), _list(motion_id), _list(kind), [str(x) for x in _list(to)], int(limit),
+        _list(repetition), _list(motion_id), _list(kind), [str(x) for x in _list(to)], _arg("limit", limit),
         "" if archive is None else os.fspath(archive), progress)
     history = d["history"]
     return FitResult(
@@ -230,15 +242,18 @@ def run_study(
     working folder). ``out`` overrides the archive path, ``budget`` the per-motion budget,
     ``resume`` continues an interrupted study. ``progress`` gets a dict about every
     ``progress_interval`` seconds and once at the end."""
+    threads = _arg("threads", threads)
+    budget = _override("budget", budget)
+    progress_interval = _arg("progress_interval", progress_interval)
     root = "" if data_root is None else os.fspath(data_root)
     o = "" if out is None else os.fspath(out)
     if isinstance(study, Mapping):
         name = str(study.get("study", {}).get("name", "python_study"))
         d = _synergy._run_study_text(study_toml(study), name + ".toml", os.fspath(base_dir or os.getcwd()), o, root,
-                                     bool(resume), int(threads), int(budget), progress, float(progress_interval))
+                                     bool(resume), threads, budget, progress, progress_interval)
     else:
-        d = _synergy._run_study_file(os.fspath(study), o, root, bool(resume), int(threads), int(budget), progress,
-                                     float(progress_interval))
+        d = _synergy._run_study_file(os.fspath(study), o, root, bool(resume), threads, budget, progress,
+                                     progress_interval)
     return StudyResult(archive_path=d["archive"], total=d["total"], done=d["done"], skipped=d["skipped"],
                        failed=d["failed"], seconds=d["seconds"], best_distance=d["best_distance"],
                        archive_seconds=d["archive_seconds"])

@@ -7,7 +7,7 @@ set(env
   "SYNERGY_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "SYNERGY_MOCAP_DIR=${SYNERGY_MOCAP_DIR}"
   "MPLBACKEND=Agg")
-foreach(name capture fit study python_model docs errors fuzz_api)
+foreach(name capture fit study python_model docs errors arguments fuzz_api)
   add_test(NAME python.${name}
            COMMAND ${SYNERGY_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py)
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${env}" LABELS python TIMEOUT 600)
