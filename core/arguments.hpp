@@ -28,12 +28,12 @@ template <class V, class O>
   requires std::same_as<std::remove_const_t<O>, RunArguments>
 void describe_options(V& v, O& a) {
   v.integer(a.threads, {"threads", "", "worker threads (0: all cores)", Range::closed(0, 1024), false});
-  v.integer(a.limit, {"limit", "motions", "the first N motions of every source (0: all)", Range::closed(0, 1e6), false});
+  v.integer(a.limit, {"limit", "motions", "the first N motions of every source (0: all; a study source's `limit`)", Range::closed(0, 1e6), false});
   v.real(a.progress_interval,
          {"progress_interval", "s", "seconds between progress reports", Range::open_closed(0, 86400), false});
   v.integer(a.dofs, {"dofs", "", "revolute DoFs of a chain (the synthesis arm has 7)",
                      Range::closed(1, kMaxDofs), false});
-  v.integer(a.seed, {"seed", "", "a seed, one value of the seeds axis (run id …sSEED); `seeds`: a non-empty list",
+  v.integer(a.seed, {"seed", "", "a seed, one value of the seeds axis (run id …sSEED; [sweep] seeds); `--seeds`: a non-empty list of them",
                      Range::closed(0, 9e18), false});
 }
 
