@@ -28,7 +28,7 @@ std::string must_be(const OptionSpec& spec) { return "must be " + spec.range.tex
 }  // namespace
 
 std::string check_argument_text(const OptionSpec& spec, std::string_view text, std::string_view what) {
-  const std::string where = std::string(what) + ": '" + std::string(text) + "': ";
+  const std::string where = std::string(what) + ": " + std::string(text) + ": ";
   if (text.empty()) return std::string(what) + ": empty (expected " + std::string(option_type_name(spec.type)) + ")";
   const char* first = text.data();
   const char* last = text.data() + text.size();

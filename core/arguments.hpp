@@ -44,7 +44,7 @@ const OptionSpec& argument_spec(std::string_view name);
 
 /// Checks `text` (a command-line value) against `spec`: an integer field takes a decimal integer
 /// (no fraction, no exponent, a negative value refused before any conversion), a number field a
-/// finite number, each within the range. Empty when it is valid, else "WHAT: 'TEXT': problem".
+/// finite number, each within the range. Empty when it is valid, else "WHAT: TEXT: problem" (as invalid_value writes it).
 std::string check_argument_text(const OptionSpec& spec, std::string_view text, std::string_view what);
 /// The same for a number (a Python argument): an integer field refuses a value with a fraction.
 std::string check_argument_value(const OptionSpec& spec, double value, std::string_view what);

@@ -23,8 +23,8 @@ void expect_refused(const std::string& args, const std::string& flag, const std:
 }
 
 TEST(ArgumentsCli, SweepRefusesANegativeSeedInsteadOfWrappingIt) {
-  expect_refused("sweep " + kStudy + " --dry-run --seeds -1", "--seeds", "'-1': must be in [0, 9e+18]");
-  expect_refused("sweep " + kStudy + " --dry-run --seeds 1,-1", "--seeds", "'-1'");
+  expect_refused("sweep " + kStudy + " --dry-run --seeds -1", "--seeds", "-1: must be in [0, 9e+18]");
+  expect_refused("sweep " + kStudy + " --dry-run --seeds 1,-1", "--seeds", "-1: must be in");
   expect_refused("sweep " + kStudy + " --dry-run --seeds 18446744073709551615", "--seeds", "must be in");
 }
 
@@ -51,7 +51,7 @@ TEST(ArgumentsCli, SweepChecksThreadsBudgetAndLimitAgainstTheirDescriptions) {
 TEST(ArgumentsCli, FitRefusesANegativeSeedAndWritesNoArchive) {
   const std::string archive = std::string(::testing::TempDir()) + "arguments_cli_" + std::to_string(::getpid()) + ".h5";
   expect_refused("fit --motion " + kMotion + " --budget 20 --seed -1 --archive " + archive, "--seed",
-                 "'-1': must be in [0, 9e+18]");
+                 "-1: must be in [0, 9e+18]");
   EXPECT_FALSE(std::filesystem::exists(archive));
   expect_refused("fit --motion " + kMotion + " --seed 1.5", "--seed", "not an integer");
   expect_refused("fit --motion " + kMotion + " --threads -1", "--threads", "must be in");

@@ -30,16 +30,16 @@ TEST(Arguments, EveryArgumentHasADescriptionWithARange) {
 TEST(Arguments, ATextIsCheckedBeforeConversion) {
   const OptionSpec& seed = argument_spec("seed");
   EXPECT_EQ(check_argument_text(seed, "7", "--seed"), "");
-  EXPECT_EQ(check_argument_text(seed, "-1", "--seed"), "--seed: '-1': must be in [0, 9e+18]");
-  EXPECT_EQ(check_argument_text(seed, "18446744073709551615", "--seed"), "--seed: '18446744073709551615': must be in [0, 9e+18]");
-  EXPECT_EQ(check_argument_text(seed, "1.5", "--seed"), "--seed: '1.5': not an integer");
-  EXPECT_EQ(check_argument_text(seed, "1e3", "--seed"), "--seed: '1e3': not an integer");
+  EXPECT_EQ(check_argument_text(seed, "-1", "--seed"), "--seed: -1: must be in [0, 9e+18]");
+  EXPECT_EQ(check_argument_text(seed, "18446744073709551615", "--seed"), "--seed: 18446744073709551615: must be in [0, 9e+18]");
+  EXPECT_EQ(check_argument_text(seed, "1.5", "--seed"), "--seed: 1.5: not an integer");
+  EXPECT_EQ(check_argument_text(seed, "1e3", "--seed"), "--seed: 1e3: not an integer");
   EXPECT_EQ(check_argument_text(seed, "", "--seed"), "--seed: empty (expected integer)");
   const OptionSpec& interval = argument_spec("progress_interval");
   EXPECT_EQ(check_argument_text(interval, "0.25", "i"), "");
-  EXPECT_EQ(check_argument_text(interval, "nan", "i"), "i: 'nan': not a finite number");
-  EXPECT_EQ(check_argument_text(interval, "0", "i"), "i: '0': must be in (0, 86400]");
-  EXPECT_EQ(check_argument_text(interval, "1x", "i"), "i: '1x': not a number");
+  EXPECT_EQ(check_argument_text(interval, "nan", "i"), "i: nan: not a finite number");
+  EXPECT_EQ(check_argument_text(interval, "0", "i"), "i: 0: must be in (0, 86400]");
+  EXPECT_EQ(check_argument_text(interval, "1x", "i"), "i: 1x: not a number");
 }
 
 TEST(Arguments, ANumberIsCheckedForItsTypeRangeAndFiniteness) {
