@@ -1,5 +1,7 @@
 #include <synergy/core/tabulated_model.hpp>
 
+#include <synergy/core/arguments.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -111,6 +113,7 @@ CallbackModel::CallbackModel(std::string name, ModelCallbacks callbacks)
 }
 
 const ParameterSpec& CallbackModel::spec(int n) const {
+  check_dof_count(n);  // before the callbacks size anything by n
   std::lock_guard lock(mutex_);
   auto it = specs_.find(n);
   if (it == specs_.end()) {

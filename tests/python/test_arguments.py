@@ -92,3 +92,20 @@ def test_a_python_model_name_holds_run_id_characters_only(name):
         synergy.register_model(name, [("g", -1.0, 1.0, 0.0)], ones, ones)
     assert "\n" not in str(e.value)
     assert str(e.value).startswith("register_model: ")
+
+
+def test_a_python_models_dof_count_is_checked_before_its_callbacks_run():
+    calls = []
+
+    def parameters(n):
+        calls.append(n)
+        return [("python_g", -1.0, 1.0, 0.0)]
+
+    synergy.register_model("ArgumentsPyModel", parameters, lambda p: p[0], lambda p, t: np.ones_like(t))
+    try:
+        calls.clear()
+        with pytest.raises(synergy.InputError, match=r"^dofs: -1: must be in \[1, 24\]$"):
+            synergy.model_parameters("ArgumentsPyModel", dofs=-1)
+        assert calls == []
+    finally:
+        synergy.unregister_model("ArgumentsPyModel")
