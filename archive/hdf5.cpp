@@ -622,8 +622,8 @@ Handle image_access_list() {
 }
 
 std::vector<char> read_bytes(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw Hdf5Error(path + ": cannot open: " + std::strerror(errno));
+  // Never blocks on a FIFO or device swapped in after open_read's check: regular files only.
+  const int fd = io::open_input_file(path);
   std::vector<char> bytes;
   struct stat st {};
   if (::fstat(fd, &st) == 0 && st.st_size > 0) bytes.reserve(static_cast<std::size_t>(st.st_size));

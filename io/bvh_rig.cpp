@@ -192,10 +192,11 @@ void write_rig_bvh(std::ostream& out, const Chain& chain, const RigFrames& frame
   }
 }
 
-void write_rig_bvh(const std::string& path, const Chain& chain, const RigFrames& frames, const BvhRigOptions& options) {
+void write_rig_bvh(const std::string& path, const Chain& chain, const RigFrames& frames, const BvhRigOptions& options,
+                   ExistingOutput existing) {
   std::ostringstream out;
   write_rig_bvh(out, chain, frames, options);
-  write_text_file_atomic(path, out.str());
+  write_text_file_atomic(path, out.str(), existing);
 }
 
 }  // namespace synergy::io

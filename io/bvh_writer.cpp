@@ -77,10 +77,11 @@ void write_motion_bvh(std::ostream& out, const Motion& motion, const BvhWriteOpt
   }
 }
 
-void write_motion_bvh(const std::string& path, const Motion& motion, const BvhWriteOptions& options) {
+void write_motion_bvh(const std::string& path, const Motion& motion, const BvhWriteOptions& options,
+                      ExistingOutput existing) {
   std::ostringstream out;
   write_motion_bvh(out, motion, options);
-  write_text_file_atomic(path, out.str());
+  write_text_file_atomic(path, out.str(), existing);
 }
 
 }  // namespace synergy::io

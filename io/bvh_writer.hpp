@@ -26,6 +26,7 @@
 #include <string_view>
 
 #include <synergy/core/motion.hpp>
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 
@@ -61,13 +62,14 @@ struct RigFrames {
 
 /// Writes `frames` of `chain` as a rotation rig (see the top of this header). Throws IoError.
 void write_rig_bvh(std::ostream& out, const Chain& chain, const RigFrames& frames, const BvhRigOptions& options = {});
-/// Writes atomically (temporary file and rename). Throws IoError.
+/// Writes atomically (io/text_file.hpp: write_text_file_atomic, `existing` as there). Throws IoError.
 void write_rig_bvh(const std::string& path, const Chain& chain, const RigFrames& frames,
-                   const BvhRigOptions& options = {});
+                   const BvhRigOptions& options = {}, ExistingOutput existing = ExistingOutput::kReplace);
 
 void write_motion_bvh(std::ostream& out, const Motion& motion, const BvhWriteOptions& options = {});
-/// Writes atomically (temporary file and rename). Throws IoError.
-void write_motion_bvh(const std::string& path, const Motion& motion, const BvhWriteOptions& options = {});
+/// Writes atomically (io/text_file.hpp: write_text_file_atomic, `existing` as there). Throws IoError.
+void write_motion_bvh(const std::string& path, const Motion& motion, const BvhWriteOptions& options = {},
+                      ExistingOutput existing = ExistingOutput::kReplace);
 
 /// Joint names the writer gives each point (role names); the root is "trunk".
 std::string bvh_joint_name(Role role);

@@ -153,10 +153,10 @@ void write_motion_csv(std::ostream& out, const Motion& motion) {
   }
 }
 
-void write_motion_csv(const std::string& path, const Motion& motion) {
+void write_motion_csv(const std::string& path, const Motion& motion, ExistingOutput existing) {
   std::ostringstream out;
   write_motion_csv(out, motion);
-  write_text_file_atomic(path, out.str());
+  write_text_file_atomic(path, out.str(), existing);
 }
 
 }  // namespace synergy::io

@@ -10,12 +10,13 @@
 #include <string_view>
 
 #include <synergy/core/motion.hpp>
+#include <synergy/io/text_file.hpp>
 
 namespace synergy::io {
 
 void write_motion_csv(std::ostream& out, const Motion& motion);
-/// Writes atomically (temporary file and rename). Throws IoError.
-void write_motion_csv(const std::string& path, const Motion& motion);
+/// Writes atomically (io/text_file.hpp: write_text_file_atomic, `existing` as there). Throws IoError.
+void write_motion_csv(const std::string& path, const Motion& motion, ExistingOutput existing = ExistingOutput::kReplace);
 
 /// Parses the format above; `source` names the input in errors. Throws IoError "source:line: problem"
 /// for a bad header, ragged rows, non-numeric or non-finite values, frame numbers out of order or a

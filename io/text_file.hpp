@@ -1,5 +1,8 @@
 // Reading whole text files with a size cap, and the exception every io reader throws.
 // Messages have the form "path:line: problem" (line omitted when it does not apply).
+// Writes go through a temporary file that cannot be redirected: created with O_EXCL|O_NOFOLLOW
+// under an unpredictable name in the output's folder, fsynced, then renamed into place against
+// the same folder descriptor (docs/cli.md, "Outputs").
 #pragma once
 
 #include <cstddef>
@@ -31,11 +34,35 @@ class WriteError : public IoError {
 /// Formats "path:line: message" (or "path: message" when line ≤ 0).
 std::string where(const std::string& path, long line, const std::string& message);
 
-/// Whole file as bytes. Throws IoError when it cannot be read or exceeds max_bytes.
+/// Opens an input for reading without ever blocking on it: O_RDONLY|O_NONBLOCK|O_NOCTTY, then
+/// anything but a regular file is refused ("path: is a FIFO, expected a regular file") and
+/// O_NONBLOCK cleared. Returns the descriptor (O_CLOEXEC; the caller closes it). Throws IoError.
+int open_input_file(const std::string& path);
+
+/// Whole file as bytes. Throws IoError when it is not a regular file, cannot be read or exceeds
+/// max_bytes.
 std::string read_text_file(const std::string& path, std::size_t max_bytes = std::size_t{1} << 30);
 
-/// Writes `content` to `path` through a temporary file and rename, so readers never see a
-/// half-written file. Throws IoError.
-void write_text_file_atomic(const std::string& path, const std::string& content);
+/// What a write does when its output exists by the time it is renamed into place.
+enum class ExistingOutput {
+  kReplace,  ///< replace it (a command's --force; the library's default)
+  kRefuse,   ///< keep it and throw IoError: an output that appeared meanwhile is never replaced
+};
+
+/// Writes `content` to `path` through a temporary file in the same folder and a rename, so
+/// readers never see a half-written file and no planted name (a symlink at the temporary or in
+/// its place) redirects the write. The temporary is removed on any failure, and on SIGINT/SIGTERM
+/// where the program calls remove_temporaries_in_flight from its signal thread. Throws IoError
+/// (refused) or WriteError (the write failed).
+void write_text_file_atomic(const std::string& path, const std::string& content,
+                            ExistingOutput existing = ExistingOutput::kReplace);
+
+/// Moves the regular file FROM to TO (same filesystem) with the same no-replace rule; used to put
+/// files a helper program wrote into a private folder in place. Throws IoError or WriteError.
+void move_file_into_place(const std::string& from, const std::string& to, ExistingOutput existing);
+
+/// Removes the temporary files of writes in progress. Async-signal-unsafe: call it from a thread
+/// that waits for signals (sigwait), never from a signal handler.
+void remove_temporaries_in_flight() noexcept;
 
 }  // namespace synergy::io

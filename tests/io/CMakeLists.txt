@@ -17,4 +17,5 @@ synergy_add_test(synergy_io_tests
     malformed_test.cpp
     hugmp_test.cpp
     board_test.cpp
+    text_file_test.cpp
   LIBS io)
