@@ -4,6 +4,7 @@
 synergy_library(io
   SOURCES
     text_file.cpp
+    csv_field.cpp
     text_scanner.cpp
     skeleton.cpp
     bvh.cpp

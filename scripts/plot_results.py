@@ -18,6 +18,7 @@ Debian's python3-h5py, python3-matplotlib and python3-numpy live under /usr/bin/
 interpreter (another python3 may come first on PATH). Figures whose runs are missing are skipped.
 """
 import argparse
+import csv
 import glob
 import os
 import sys
@@ -147,10 +148,10 @@ def speed_profiles(outdir, versus):
     if not os.path.exists(path):
         return {}
     sets = {}
-    with open(path) as f:
-        next(f)
-        for line in f:
-            key, target, curve, _, t, v = line.rstrip("\n").split(",")
+    with open(path, newline="") as f:
+        rows = csv.reader(f)  # RFC 4180: names with commas or quotes are quoted
+        next(rows)
+        for key, target, curve, _, t, v in rows:
             entry = sets.setdefault(key, {"target": target})
             ts, vs = entry.setdefault(curve, ([], []))
             ts.append(float(t))

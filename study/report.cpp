@@ -14,6 +14,7 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/core/validation.hpp>
+#include <synergy/io/csv_field.hpp>
 
 namespace synergy::study {
 
@@ -23,6 +24,8 @@ using Json = nlohmann::ordered_json;
 
 /// A CSV field: the shortest text that reads back to the same double; null for non-finite values.
 std::string csv_number(double x) { return std::isfinite(x) ? exact_number(x) : std::string("null"); }
+/// A name as a CSV field (RFC 4180: quoted where it holds a comma, quote or line break).
+std::string csv_text(std::string_view x) { return io::csv_field(x); }
 
 int model_rank(const std::string& m) {
   static const std::vector<std::string> paper{"SA", "SB", "SC", "SD"};
@@ -452,11 +455,11 @@ void write_report_csv(std::ostream& out, const Report& rep) {
   // Percentages are changes, as in the text report: 100·(mean(B)/mean(A) − 1), negative for a reduction.
   out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,change_percent\n";
   for (const DistanceStats& s : rep.cells)
-    out << "distance," << s.model << ',' << s.ik << ',' << s.searcher << ',' << s.runs << ',' << s.failed << ','
+    out << "distance," << csv_text(s.model) << ',' << csv_text(s.ik) << ',' << csv_text(s.searcher) << ',' << s.runs << ',' << s.failed << ','
         << csv_number(s.mean) << ',' << csv_number(s.min) << ',' << csv_number(s.max) << ",,,,,,\n";
   const auto rows = [&](const char* name, const std::vector<Reduction>& rs) {
     for (const Reduction& r : rs)
-      out << name << ",," << r.ik << ",,,,,,," << r.from << ',' << r.to << ',' << r.paired << ','
+      out << name << ",," << csv_text(r.ik) << ",,,,,,," << csv_text(r.from) << ',' << csv_text(r.to) << ',' << r.paired << ','
           << csv_number(r.mean_from) << ',' << csv_number(r.mean_to) << ',' << csv_number(-r.percent) << '\n';
   };
   rows("raw_vs_model", rep.raw_vs_model);
@@ -465,7 +468,7 @@ void write_report_csv(std::ostream& out, const Report& rep) {
     out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,change_vs_floor_percent,"
            "gain_kept_percent\n";
     for (const TransferStats& t : rep.transfers)
-      out << "transfer," << t.scheme << ',' << t.model << ',' << t.ik << ',' << t.searcher << ',' << t.paired << ','
+      out << "transfer," << csv_text(t.scheme) << ',' << csv_text(t.model) << ',' << csv_text(t.ik) << ',' << csv_text(t.searcher) << ',' << t.paired << ','
           << t.failed << ',' << csv_number(t.transfer) << ',' << csv_number(t.ceiling) << ',' << csv_number(t.floor)
           << ',' << csv_number(-t.vs_floor_percent) << ',' << csv_number(t.gain_kept_percent) << '\n';
   }
@@ -473,7 +476,7 @@ void write_report_csv(std::ostream& out, const Report& rep) {
     out << "\ntable,larger,smaller,ik,searcher,paired,cold,warm,cold_violations,warm_violations,worst_violation_m,"
            "worst_violation_percent,mean_violation_m,barely_improved\n";
     for (const NestingCheck& c : rep.nesting)
-      out << "nesting," << c.larger << ',' << c.smaller << ',' << c.ik << ',' << c.searcher << ',' << c.paired << ','
+      out << "nesting," << csv_text(c.larger) << ',' << csv_text(c.smaller) << ',' << csv_text(c.ik) << ',' << csv_text(c.searcher) << ',' << c.paired << ','
           << c.cold << ',' << c.warm << ',' << c.cold_violations << ',' << c.warm_violations << ','
           << csv_number(c.worst_violation) << ',' << csv_number(c.worst_violation_percent) << ','
           << csv_number(c.mean_violation) << ',' << c.barely_improved << '\n';
@@ -481,7 +484,7 @@ void write_report_csv(std::ostream& out, const Report& rep) {
   if (!rep.spread.empty()) {
     out << "\ntable,model,ik,searcher,seeds,sets,mean_range_m,max_range_m,mean_range_percent\n";
     for (const SeedSpread& sp : rep.spread)
-      out << "spread," << sp.model << ',' << sp.ik << ',' << sp.searcher << ',' << sp.seeds << ',' << sp.sets << ','
+      out << "spread," << csv_text(sp.model) << ',' << csv_text(sp.ik) << ',' << csv_text(sp.searcher) << ',' << sp.seeds << ',' << sp.sets << ','
           << csv_number(sp.mean_range) << ',' << csv_number(sp.max_range) << ',' << csv_number(sp.mean_range_percent)
           << '\n';
   }
@@ -633,7 +636,7 @@ void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity
   out << "model,ik,searcher,motions,peak_time_error_s,peak_time_abs_error_s,peak_speed_abs_error_m_s,correlation,"
          "speed_error_m_s,distance_m\n";
   for (const SpeedFidelity& f : rows)
-    out << f.model << ',' << f.ik << ',' << f.searcher << ',' << f.motions << ',' << csv_number(f.peak_time_error) << ','
+    out << csv_text(f.model) << ',' << csv_text(f.ik) << ',' << csv_text(f.searcher) << ',' << f.motions << ',' << csv_number(f.peak_time_error) << ','
         << csv_number(f.peak_time_abs_error) << ',' << csv_number(f.peak_speed_abs_error) << ','
         << csv_number(f.correlation) << ',' << csv_number(f.speed_error) << ',' << csv_number(f.distance) << '\n';
 }
@@ -686,7 +689,7 @@ void write_speed_table_csv(std::ostream& out, const SpeedProfiles& p) {
   out << "training_set,model,motion_id,target,correlation_with_captured,reach_peak_time_s,reach_peak_speed_m_s,"
          "captured_reach_peak_time_s,captured_reach_peak_speed_m_s\n";
   for (const auto& r : p.rows)
-    out << r.training_set << ',' << r.model << ',' << r.motion_id << ',' << r.target << ',' << csv_number(r.correlation)
+    out << csv_text(r.training_set) << ',' << csv_text(r.model) << ',' << csv_text(r.motion_id) << ',' << csv_text(r.target) << ',' << csv_number(r.correlation)
         << ',' << csv_number(r.peak.time_s) << ',' << csv_number(r.peak.speed) << ','
         << csv_number(r.captured_peak.time_s) << ',' << csv_number(r.captured_peak.speed) << '\n';
 }
@@ -697,7 +700,7 @@ void write_speed_series_csv(std::ostream& out, const SpeedProfiles& p) {
     const auto& r = p.rows[i];
     const auto curve = [&](const std::string& name, const Eigen::VectorXd& v) {
       for (Eigen::Index f = 0; f < v.size(); ++f)
-        out << r.training_set << ',' << r.target << ',' << name << ',' << f << ',' << csv_number(static_cast<double>(f) / r.rate_hz) << ','
+        out << csv_text(r.training_set) << ',' << csv_text(r.target) << ',' << csv_text(name) << ',' << f << ',' << csv_number(static_cast<double>(f) / r.rate_hz) << ','
             << csv_number(v[f]) << '\n';
     };
     if (i % 2 == 0) curve("captured", r.captured);

@@ -18,4 +18,5 @@ synergy_add_test(synergy_io_tests
     hugmp_test.cpp
     board_test.cpp
     text_file_test.cpp
+    csv_field_test.cpp
   LIBS io)
