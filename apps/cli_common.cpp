@@ -3,8 +3,17 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <csignal>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <synergy/archive/archive_commit.hpp>
+#include <synergy/archive/archive_lock.hpp>
 #include <synergy/io/text_file.hpp>
 
 namespace synergy::cli {
@@ -92,6 +101,59 @@ void OptionFlags::add(const OptionInfo& i, CLI::Option* option, bool numeric) {
 void IkArgs::add(CLI::App& app) {
   app.add_option("--ik", name, "IK optimiser: JT, NJT, SVD, DLS or a registered name")->capture_default_str();
   add_option_flags(app, options);
+}
+
+void add_force_flag(CLI::App& app, bool& force) {
+  app.add_flag("--force", force,
+               "Replace outputs that exist already (never a file this command reads, docs/cli.md \"Outputs\")");
+}
+
+void read_archive(io::OutputGuard& guard, const std::string& archive) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::string file = archive;
+  if (fs::is_directory(archive, ec)) {
+    // A runs folder named directly: the archive file beside it, if its name says which.
+    guard.input_tree(archive, "the archive's runs folder");
+    std::string name = archive;
+    while (name.size() > 1 && name.back() == '/') name.pop_back();
+    const std::string suffix = ".runs";
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return;
+    file = name.substr(0, name.size() - suffix.size());
+  } else {
+    guard.input_tree(archive::runs_folder(file), "the archive's runs folder");
+  }
+  guard.input(file, "the archive this command reads");
+  guard.input(archive::lock_file(file), "the archive's lock file");
+}
+
+void write_archive(io::OutputGuard& guard, const std::string& flag, const std::string& archive) {
+  guard.output_allowing_existing(flag, archive);
+  guard.output_allowing_existing(flag, archive::runs_folder(archive));
+  guard.output_allowing_existing(flag, archive::lock_file(archive));
+}
+
+void remove_temporaries_on_signal() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    sigset_t set;
+    sigemptyset(&set);
+    for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      int sig = 0;
+      while (sigwait(&set, &sig) != 0) {
+      }
+      io::remove_temporaries_in_flight();
+      std::signal(sig, SIG_DFL);
+      sigset_t one;
+      sigemptyset(&one);
+      sigaddset(&one, sig);
+      pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+      ::raise(sig);  // the default action: the process ends by this signal
+      ::_exit(128 + sig);
+    }).detach();
+  });
 }
 
 ShippedFile find_shipped_file(const char* env_var, const std::string& name, const std::string& from_bindir,

@@ -15,6 +15,7 @@
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
+#include <synergy/io/output_path.hpp>
 
 namespace synergy::cli {
 
@@ -102,6 +103,25 @@ struct ShippedFile {
 };
 ShippedFile find_shipped_file(const char* env_var, const std::string& name, const std::string& from_bindir,
                               const std::string& tree_dir);
+
+/// --force on every command that writes files: an existing output is replaced (never an input).
+void add_force_flag(CLI::App& app, bool& force);
+
+/// Declares an archive the command reads, as `archive` names it (the file or its runs folder):
+/// the file, ARCHIVE.runs/ with everything inside it, and ARCHIVE.lock are inputs of `guard`.
+void read_archive(io::OutputGuard& guard, const std::string& archive);
+
+/// Declares an archive the command writes through the archive writer (which itself refuses an
+/// existing archive unless resuming): the archive, its runs folder and its lock may be none of
+/// `guard`'s inputs.
+void write_archive(io::OutputGuard& guard, const std::string& flag, const std::string& archive);
+
+/// From here on SIGINT, SIGTERM and SIGHUP are taken by a thread that waits for them (sigwait):
+/// it removes the temporary files of writes in progress (io::remove_temporaries_in_flight), then
+/// ends the process by the same signal, so the exit status is the usual one. Call it first thing
+/// in a command that writes files, before any thread starts (they inherit the blocked signals);
+/// not in `sweep`, whose own handlers stop the runs (a second signal stops at once).
+void remove_temporaries_on_signal();
 
 /// Registration of each subcommand (defined in cmd_<name>.cpp).
 void add_synthesize_command(CLI::App& app);

@@ -101,6 +101,9 @@ void list(const ListArgs& a) {
 void merge(const MergeArgs& a) {
   archive::CommitOptions options;
   options.sync = !a.no_sync;
+  io::OutputGuard guard("archive merge", false);
+  for (const std::string& f : a.from) guard.input_tree(f, "a folder this command merges from");
+  write_archive(guard, "ARCHIVE", a.archive);
   const archive::ArchiveLock lock(a.archive);  // not while a sweep writes it
   const archive::MergeSummary s = archive::merge_archive(a.archive, a.from, options);
   if (a.json) {

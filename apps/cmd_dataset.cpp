@@ -17,10 +17,14 @@ namespace {
 struct GenerateArgs {
   prep::SyntheticReachingOptions options;
   std::string out = "datasets/synthetic_reaching/reaching.csv";
+  bool force = false;
 };
 
 void generate(const GenerateArgs& a) {
   if (const std::string e = a.options.validate(); !e.empty()) throw UsageError("dataset generate: " + e);
+  remove_temporaries_on_signal();
+  io::OutputGuard guard("dataset generate", a.force);
+  if (a.out != "-") guard.output("--out", a.out);
   const auto trials = prep::generate_synthetic_reaching(a.options);
   std::ostringstream out;
   prep::write_synthetic_reaching_csv(out, trials, a.options);
@@ -28,7 +32,7 @@ void generate(const GenerateArgs& a) {
     std::cout << out.str();
     return;
   }
-  io::write_text_file_atomic(a.out, out.str());
+  io::write_text_file_atomic(a.out, out.str(), guard.existing());
   long frames = 0;
   for (const auto& t : trials) frames += t.motion.frames();
   std::cerr << "wrote " << a.out << ": " << trials.size() << " SYNTHETIC trials, " << frames << " frames, "
@@ -77,6 +81,7 @@ void add_dataset_command(CLI::App& app) {
       ->capture_default_str();
   gen->add_option("--noise", g->options.noise, "Marker noise, standard deviation per coordinate (m)")
       ->capture_default_str();
+  add_force_flag(*gen, g->force);
   gen->callback([g] { generate(*g); });
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);

@@ -23,10 +23,16 @@ struct ExportArgs {
   std::string bvh_format = "rig";
   double out_unit = 1.0;
   std::string up = "y";
+  bool force = false;
 };
 
 void run(const ExportArgs& a) {
   if (a.bvh.empty() && a.csv.empty()) throw UsageError("give --bvh FILE and/or --csv FILE");
+  remove_temporaries_on_signal();
+  io::OutputGuard guard("export", a.force);
+  read_archive(guard, a.archive);
+  if (!a.bvh.empty()) guard.output("--bvh", a.bvh);
+  if (!a.csv.empty()) guard.output("--csv", a.csv);
   const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   if (!reader.has_run(a.run)) throw UsageError(a.archive + ": no run '" + a.run + "' (see: synergy archive list)");
@@ -46,7 +52,7 @@ void run(const ExportArgs& a) {
   std::string note;
   if (!a.bvh.empty() && a.bvh_format == "points") {
     if (up != io::BvhUp::Y) throw UsageError("--up z needs --bvh-format rig (the points format is Y up)");
-    io::write_motion_bvh(a.bvh, motion, io::BvhWriteOptions{a.out_unit});
+    io::write_motion_bvh(a.bvh, motion, io::BvhWriteOptions{a.out_unit}, guard.existing());
   } else if (!a.bvh.empty()) {
     const Chain chain = archive::rebuild_chain(s->chain);
     io::RigFrames frames;
@@ -69,9 +75,9 @@ void run(const ExportArgs& a) {
       frames.root = Eigen::Matrix3Xd::Zero(3, motion.frames());
       frames.angles = motion.angles;
     }
-    io::write_rig_bvh(a.bvh, chain, frames, io::BvhRigOptions{a.out_unit, *up});
+    io::write_rig_bvh(a.bvh, chain, frames, io::BvhRigOptions{a.out_unit, *up}, guard.existing());
   }
-  if (!a.csv.empty()) io::write_motion_csv(a.csv, motion);
+  if (!a.csv.empty()) io::write_motion_csv(a.csv, motion, guard.existing());
   std::cout << "exported " << (a.captured ? "captured motion " : "synthesised motion of ") << s->motion_id << " ("
             << motion.frames() << " frames at " << motion.rate_hz << " Hz)" << note << "\n";
 }
@@ -97,6 +103,7 @@ void add_export_command(CLI::App& app) {
   cmd->add_option("--csv", args->csv, "CSV file of joint positions to write");
   cmd->add_option("--motion", args->motion, "Training motion of a group fit (default: the first)");
   cmd->add_flag("--captured", args->captured, "Export the captured motion instead of the synthesised one (BVH: tracked on the run's rig)");
+  add_force_flag(*cmd, args->force);
   cmd->callback([args] { run(*args); });
 }
 

@@ -98,6 +98,16 @@ study::FitRequest fit_request(const FitArgs& a) {
 }
 
 void run(const FitArgs& a) {
+  if (!a.archive.empty()) {
+    io::OutputGuard guard("fit", false);
+    for (const std::string& m : a.motions) {
+      std::error_code ec;
+      if (fs::is_directory(m, ec)) guard.input_tree(m, "a motion folder this command reads");
+      else guard.input(m, "a motion file this command reads");
+    }
+    guard.input(a.chain.chain_file, "the chain file this command reads");
+    write_archive(guard, "--archive", a.archive);
+  }
   study::SweepOptions opt;
   opt.threads = a.threads;
   study::FitOutcome outcome;

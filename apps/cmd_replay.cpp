@@ -19,9 +19,14 @@ struct ReplayArgs {
   double tolerance = 1e-9;
   std::string out;
   bool json = false;
+  bool force = false;
 };
 
 void replay(const ReplayArgs& a) {
+  remove_temporaries_on_signal();
+  io::OutputGuard guard("replay", a.force);
+  read_archive(guard, a.archive);
+  if (!a.out.empty()) guard.output("--out", a.out);
   const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   const archive::RunRecord run = reader.run(a.run);
@@ -37,7 +42,7 @@ void replay(const ReplayArgs& a) {
     const auto it = captured.find(id);
     return it == captured.end() ? nullptr : &it->second.motion;
   });
-  if (!a.out.empty()) io::write_motion_csv(a.out, study::resynthesize(run, 0));
+  if (!a.out.empty()) io::write_motion_csv(a.out, study::resynthesize(run, 0), guard.existing());
   if (a.json) {
     Json items = Json::array();
     for (const study::SynthesisReplay& s : r.syntheses)
@@ -88,6 +93,7 @@ void add_replay_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out, "Also write the replayed motion (first synthesis) as CSV");
   cmd->add_flag("--json", args->json, "Print a JSON summary");
+  add_force_flag(*cmd, args->force);
   cmd->callback([args] { replay(*args); });
 }
 

@@ -3,11 +3,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+#include <signal.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -30,6 +35,7 @@ struct ReportArgs {
   std::string plots;
   std::string speed_csv;
   bool speed_fidelity = false;
+  bool force = false;
 };
 
 /// The figure script plot_results.py (find_shipped_file: $SYNERGY_SCRIPTS_DIR, the installed
@@ -42,9 +48,98 @@ std::string plot_script() {
                    (f.from_env ? " ($SYNERGY_SCRIPTS_DIR)" : " (set SYNERGY_SCRIPTS_DIR to its folder)"));
 }
 
+std::string speed_table(const study::SpeedProfiles& profiles) {
+  std::ostringstream text;
+  study::write_speed_table_csv(text, profiles);
+  return text.str();
+}
+
+/// Runs the figure script with `folder` as its output folder; its messages go to standard error
+/// (standard output is the report, maybe --csv), with `folder` named `shown` in them.
+void run_plot_script(const std::string& script, const ReportArgs& a, const std::string& folder,
+                     const std::string& shown) {
+  // No shell: the script and its arguments go to posix_spawn as a vector, so no archive or
+  // folder name is ever interpreted.
+  const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, folder, "--versus", a.versus, "--ik", a.ik};
+  std::vector<char*> argv;
+  for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
+  argv.push_back(nullptr);
+  std::cout.flush();
+  int out[2];
+  if (::pipe2(out, O_CLOEXEC) != 0) throw Failure("--plots: cannot make a pipe: " + std::string(std::strerror(errno)));
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, out[1], STDOUT_FILENO);
+  // The script gets the signals this process waits for (remove_temporaries_on_signal) back.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaddset(&defaults, s);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = 0;
+  const int rc = ::posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  ::close(out[1]);
+  if (rc != 0) {
+    ::close(out[0]);
+    throw Failure("--plots: cannot run /usr/bin/python3: " + std::string(std::strerror(rc)));
+  }
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(out[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(out[0]);
+  for (std::size_t at = 0; (at = text.find(folder, at)) != std::string::npos; at += shown.size())
+    text.replace(at, folder.size(), shown);
+  std::cerr << text;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw Failure("--plots: the figure script " + script + " failed (" +
+                  (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) + ")");
+}
+
+/// A private folder (mode 0700, an unpredictable name) inside the figures folder: the speed
+/// tables and the script's figures are written there and then moved into place one by one, so a
+/// name planted in the figures folder (a symbolic link) is replaced, never written through.
+class StagingFolder {
+ public:
+  explicit StagingFolder(const std::string& parent) {
+    std::string name = (std::filesystem::path(parent) / ".synergy-plots-XXXXXX").string();
+    if (!::mkdtemp(name.data())) throw io::WriteError(parent + ": cannot create a folder there: " + std::strerror(errno));
+    path_ = name;
+  }
+  ~StagingFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 void run(const ReportArgs& a) {
   if (a.csv && a.json) throw UsageError("--csv and --json exclude each other");
   if (a.speed_fidelity && a.json) throw UsageError("--speed-fidelity writes text or --csv, not --json");
+  remove_temporaries_on_signal();
+  io::OutputGuard guard("report", a.force);
+  read_archive(guard, a.archive);
+  const std::string script = a.plots.empty() ? std::string() : plot_script();
+  guard.input(script, "the figure script this command runs");
+  if (!a.speed_csv.empty()) guard.output("--speed-csv", a.speed_csv);
+  if (!a.plots.empty()) guard.output_folder("--plots", a.plots);
   const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   std::vector<archive::RunSummary> runs;
@@ -66,48 +161,36 @@ void run(const ReportArgs& a) {
       study::write_speed_fidelity_text(std::cout, rows);
     }
   }
+  std::optional<study::SpeedProfiles> profiles;
   if (!a.speed_csv.empty() || !a.plots.empty()) {
     // The speed profiles of Fig. 5, by the one definition (core/speed_profile.hpp).
-    const study::SpeedProfiles profiles = study::speed_profiles(reader, a.ik, a.versus);
-    const auto write = [](const std::string& path, const auto& writer) {
-      std::ostringstream text;
-      writer(text);
-      io::write_text_file_atomic(path, text.str());
-    };
-    if (!a.speed_csv.empty())
-      write(a.speed_csv, [&](std::ostream& o) { study::write_speed_table_csv(o, profiles); });
-    if (!a.plots.empty() && profiles.motions > 0) {
-      std::filesystem::create_directories(a.plots);
-      write((std::filesystem::path(a.plots) / "speed_profiles.csv").string(),
-            [&](std::ostream& o) { study::write_speed_table_csv(o, profiles); });
-      write((std::filesystem::path(a.plots) / "speed_series.csv").string(),
-            [&](std::ostream& o) { study::write_speed_series_csv(o, profiles); });
-    }
-    if (!a.csv && !a.json) study::write_speed_summary(std::cout, profiles);
+    profiles = study::speed_profiles(reader, a.ik, a.versus);
+    if (!a.speed_csv.empty()) io::write_text_file_atomic(a.speed_csv, speed_table(*profiles), guard.existing());
+    if (!a.csv && !a.json) study::write_speed_summary(std::cout, *profiles);
   }
   if (!a.plots.empty()) {
-    const std::string script = plot_script();
-    // No shell: the script and its arguments go to posix_spawn as a vector, so no archive or
-    // folder name is ever interpreted.
-    const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, a.plots, "--versus", a.versus, "--ik", a.ik};
-    std::vector<char*> argv;
-    for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
-    std::cout.flush();
-    // The script's messages go to standard error: standard output is the report (maybe --csv).
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-    pid_t pid = 0;
-    const int rc = ::posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw Failure("--plots: cannot run /usr/bin/python3: " + std::string(std::strerror(rc)));
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.plots, ec);
+    if (ec) throw io::WriteError("--plots " + a.plots + ": cannot create the folder: " + ec.message());
+    const StagingFolder staging(a.plots);
+    if (profiles->motions > 0) {
+      const std::filesystem::path s(staging.path());
+      io::write_text_file_atomic((s / "speed_profiles.csv").string(), speed_table(*profiles), io::ExistingOutput::kRefuse);
+      std::ostringstream series;
+      study::write_speed_series_csv(series, *profiles);
+      io::write_text_file_atomic((s / "speed_series.csv").string(), series.str(), io::ExistingOutput::kRefuse);
     }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw Failure("--plots: the figure script " + script + " failed (" +
-                    (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) + ")");
+    run_plot_script(script, a, staging.path(), a.plots);
+    // Every file the script wrote is checked like any output, then moved into place.
+    std::vector<std::pair<std::string, std::string>> moves;
+    for (const auto& entry : std::filesystem::directory_iterator(staging.path())) {
+      if (!entry.is_regular_file(ec) || entry.is_symlink(ec)) continue;
+      const std::string to = (std::filesystem::path(a.plots) / entry.path().filename()).string();
+      guard.output_allowing_existing("--plots", to);
+      moves.emplace_back(entry.path().string(), to);
+    }
+    std::sort(moves.begin(), moves.end());
+    for (const auto& [from, to] : moves) io::move_file_into_place(from, to, guard.existing());
   }
 }
 
@@ -128,6 +211,7 @@ void add_report_command(CLI::App& app) {
                 "Also the speed-profile figures of every model: peak time and speed errors, correlation with the "
                 "captured profile, mean speed error (reads every run's syntheses; text or --csv)");
   cmd->add_option("--plots", args->plots, "Also write PNG figures into this folder (needs python3-h5py, matplotlib)");
+  add_force_flag(*cmd, args->force);
   cmd->callback([args] { run(*args); });
 }
 

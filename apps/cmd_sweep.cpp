@@ -199,6 +199,20 @@ void run(const SweepArgs& a) {
   if (!a.data_root.empty()) overrides += " --data-root " + a.data_root;
   if (a.threads > 0) overrides += " --threads " + std::to_string(a.threads);
   if (!overrides.empty()) study.overrides.push_back("command-line overrides:" + overrides);
+  if (!a.no_archive && !a.dry_run) {
+    // The archive is never the study file or one of its sources (the writer refuses an existing
+    // archive unless resuming).
+    io::OutputGuard guard("sweep", false);
+    guard.input(a.study, "the study file this command reads");
+    for (const study::MotionSource& s : study.sources) {
+      if (s.motions) continue;
+      std::error_code ec;
+      if (std::filesystem::is_directory(s.path, ec)) guard.input_tree(s.path, "a source folder the study reads");
+      else guard.input(s.path, "a source file the study reads");
+      guard.input(s.skeleton, "a skeleton the study reads");
+    }
+    write_archive(guard, a.out.empty() ? "[study] output" : "--out", study.output);
+  }
   if (a.mpi) {
     if (a.no_archive || a.dry_run) throw UsageError("--mpi: not with --no-archive or --dry-run");
 #ifdef SYNERGY_HAVE_MPI

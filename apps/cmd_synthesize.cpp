@@ -24,9 +24,14 @@ struct SynthesizeArgs {
   int frames = 0;
   std::string out;
   bool json = false;
+  bool force = false;
 };
 
 void run(const SynthesizeArgs& a) {
+  remove_temporaries_on_signal();
+  io::OutputGuard guard("synthesize", a.force);
+  guard.input(a.chain.chain_file, "the chain file this command reads");
+  if (!a.out.empty()) guard.output("--out", a.out);
   const Chain chain = a.chain.build();
   const int n = chain.num_dofs();
   VectorQ theta0 = VectorQ::Zero(n);
@@ -60,7 +65,7 @@ void run(const SynthesizeArgs& a) {
                             : synthesize(chain, theta0, task, *optimiser, *model, p, a.controller, &summary);
   // A failed synthesis writes nothing (no partial CSV): the message says where it failed.
   if (summary.stop == StopReason::NumericalFailure) throw Failure(summary.message);
-  if (!a.out.empty()) io::write_motion_csv(a.out, motion);
+  if (!a.out.empty()) io::write_motion_csv(a.out, motion, guard.existing());
   else if (!a.json) io::write_motion_csv(std::cout, motion);
   if (a.json) {
     const Eigen::Vector3d ee = motion.end_effector(motion.frames() - 1);
@@ -105,6 +110,7 @@ void add_synthesize_command(CLI::App& app) {
                 "Do not clamp Θ into the joint limits");
   cmd->add_option("--out", args->out, "Write the motion as CSV here (default: standard output)");
   cmd->add_flag("--json", args->json, "Print a JSON summary on standard output");
+  add_force_flag(*cmd, args->force);
   cmd->callback([args] { run(*args); });
 }
 

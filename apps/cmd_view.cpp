@@ -3,9 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "apps/cli_common.hpp"
 #include <synergy/core/errors.hpp>
@@ -22,11 +20,12 @@ struct ViewArgs {
   std::string archive, out;
   std::vector<std::string> runs;
   study::ViewSelection select;
+  bool force = false;
 };
 
 /// The viewer bundle synergy-viewer.js (find_shipped_file: $SYNERGY_VIEWER_DIR, the installed
-/// share/synergy/viewer/, the build tree's viewer/). Throws UsageError listing every place looked
-/// and how to build it.
+/// share/synergy/viewer/, the build tree's viewer/): its path. Throws UsageError listing every
+/// place looked and how to build it.
 std::string viewer_bundle() {
   const ShippedFile f = find_shipped_file("SYNERGY_VIEWER_DIR", "synergy-viewer.js", SYNERGY_VIEWER_FROM_BINDIR,
                                           SYNERGY_BUILD_VIEWER_DIR);
@@ -34,23 +33,25 @@ std::string viewer_bundle() {
     throw UsageError("the viewer bundle synergy-viewer.js was not found (" + f.looked + ")" +
                      (f.from_env ? " ($SYNERGY_VIEWER_DIR)"
                                  : ": run scripts/setup-viewer.sh (Node.js and npm) and rebuild, or set SYNERGY_VIEWER_DIR"));
-  std::ifstream in(f.path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in.good() && !in.eof()) throw Failure("cannot read the viewer bundle " + f.path);
-  return text.str();
+  return f.path;
 }
 
 void run(ViewArgs& a) {
   const std::string ext = fs::path(a.out).extension().string();
   if (ext != ".html" && ext != ".htm") throw UsageError("--out: '" + a.out + "': expected a .html file");
-  const std::string bundle = viewer_bundle();
+  remove_temporaries_on_signal();
+  io::OutputGuard guard("view", a.force);
+  read_archive(guard, a.archive);
+  const std::string bundle_path = viewer_bundle();
+  guard.input(bundle_path, "the viewer bundle this command reads");
+  guard.output("--out", a.out);
+  const std::string bundle = io::read_text_file(bundle_path);
   const archive::ArchiveReader reader(a.archive);
   if (!reader.integrity_warning().empty()) std::cerr << reader.integrity_warning() << "\n";
   a.select.runs = a.runs;
   const std::string title = fs::path(a.archive).filename().string();
   const study::ViewPage page = study::build_view_page(reader, title, a.select, bundle);
-  io::write_text_file_atomic(a.out, page.html);
+  io::write_text_file_atomic(a.out, page.html, guard.existing());
   std::printf("wrote %s: %d runs, %d syntheses, %d captured motions, %.2f MB (data %.2f MB, viewer %.2f MB)\n",
               a.out.c_str(), page.runs, page.syntheses, page.motions, static_cast<double>(page.html.size()) / 1e6,
               static_cast<double>(page.data_bytes) / 1e6, static_cast<double>(page.bundle_bytes) / 1e6);
@@ -75,6 +76,7 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("--max-mb", args->select.max_megabytes, "Refuse a page larger than this (MB)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  add_force_flag(*cmd, args->force);
   cmd->callback([args] { run(*args); });
 }
 

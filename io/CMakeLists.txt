@@ -5,6 +5,7 @@ synergy_library(io
   SOURCES
     text_file.cpp
     csv_field.cpp
+    output_path.cpp
     text_scanner.cpp
     skeleton.cpp
     bvh.cpp

@@ -7,6 +7,7 @@ synergy_add_test(synergy_cli_tests
     archive_cli_test.cpp
     fit_cli_test.cpp
     errors_cli_test.cpp
+    outputs_cli_test.cpp
   LIBS core io archive prep nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(synergy_cli_tests PRIVATE SYNERGY_EXE="$<TARGET_FILE:synergy>")
 add_dependencies(synergy_cli_tests synergy)

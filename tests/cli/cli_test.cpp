@@ -95,6 +95,7 @@ TEST(Cli, BadChainFileNamesFileAndLine) {
 
 TEST(Cli, SynthesizeWritesACsvOfJointPositionsAndAJsonSummary) {
   const std::string out = std::string(::testing::TempDir()) + "reach.csv";
+  std::filesystem::remove(out);
   const auto r = run_synergy("synthesize --chain " + (testing::source_dir() / "datasets/example/arm.chain").string() +
                              " --start-deg 0,0,10,10,0,80,0 --target 0.45,-0.15,0.05 --ik SVD --model SC"
                              " --params 1.2,0.8,1.5,1,0.6,2,0.4,3,8 --out " + out + " --json");
@@ -115,8 +116,9 @@ TEST(Cli, SynthesizeWritesACsvOfJointPositionsAndAJsonSummary) {
   const std::string csv = io::read_text_file(out);
   EXPECT_EQ(csv.rfind("frame,time_s,clavicle_x", 0), 0u);
   EXPECT_GT(lines(csv), 50);
-  // Scoring mode: exactly the requested frame count (header + 120 rows).
-  const auto f = run_synergy("synthesize --target 0.45,-0.15,0.05 --start-deg 0,0,10,10,0,80,0 --frames 120 --out " + out);
+  // Scoring mode: exactly the requested frame count (header + 120 rows), over the first (--force).
+  const auto f =
+      run_synergy("synthesize --target 0.45,-0.15,0.05 --start-deg 0,0,10,10,0,80,0 --frames 120 --force --out " + out);
   ASSERT_EQ(f.exit_code, 0) << f.err;
   EXPECT_EQ(lines(io::read_text_file(out)), 121);
 }

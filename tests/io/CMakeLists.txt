@@ -17,6 +17,7 @@ synergy_add_test(synergy_io_tests
     malformed_test.cpp
     hugmp_test.cpp
     board_test.cpp
-    text_file_test.cpp
     csv_field_test.cpp
+    text_file_test.cpp
+    output_path_test.cpp
   LIBS io)
