@@ -58,7 +58,7 @@ with h5py.File(sys.argv[1], "r+") as f:
 EOF
 fi
 page="$out/view.html"
-"$synergy" view "$archive" --out "$page"
+"$synergy" view "$archive" --out "$page" --force  # OUT may be a reused folder
 
 /usr/bin/python3 - "$archive" "$out/expect.json" <<'EOF'
 import json, os, sys

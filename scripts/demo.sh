@@ -14,5 +14,5 @@ echo "== synergy report out/synthetic_quick.h5"
 "$BUILD_DIR"/apps/synergy report out/synthetic_quick.h5
 if [[ -f "$BUILD_DIR/viewer/synergy-viewer.js" ]]; then
   echo "== synergy view out/synthetic_quick.h5 --out out/synthetic_quick.html (open it in a browser)"
-  "$BUILD_DIR"/apps/synergy view out/synthetic_quick.h5 --out out/synthetic_quick.html
+  "$BUILD_DIR"/apps/synergy view out/synthetic_quick.h5 --out out/synthetic_quick.html --force  # a rerun replaces the page
 fi
