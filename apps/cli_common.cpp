@@ -3,12 +3,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include <pthread.h>
+#include <sys/wait.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -133,6 +135,19 @@ void write_archive(io::OutputGuard& guard, const std::string& flag, const std::s
   guard.output_allowing_existing(flag, archive::lock_file(archive));
 }
 
+namespace {
+std::atomic<int> signal_child{0};
+std::atomic<bool> signal_taken{false};
+}  // namespace
+
+SignalChild::SignalChild(int pid) { signal_child = pid; }
+SignalChild::~SignalChild() { signal_child = 0; }
+
+void end_here_if_signalled() {
+  if (!signal_taken.load()) return;
+  for (;;) ::pause();  // the signal thread ends the process
+}
+
 void remove_temporaries_on_signal() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -143,6 +158,16 @@ void remove_temporaries_on_signal() {
     std::thread([set] {
       int sig = 0;
       while (sigwait(&set, &sig) != 0) {
+      }
+      signal_taken = true;
+      if (const int child = signal_child.load(); child > 0) {
+        ::kill(child, sig);
+        // Until it has ended (WNOWAIT: the command's thread reaps it), at most 2 s.
+        for (int i = 0; i < 200; ++i) {
+          siginfo_t info{};
+          if (::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != 0) break;
+          ::usleep(10000);
+        }
       }
       io::remove_temporaries_in_flight();
       std::signal(sig, SIG_DFL);

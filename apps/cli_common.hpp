@@ -123,6 +123,21 @@ void write_archive(io::OutputGuard& guard, const std::string& flag, const std::s
 /// not in `sweep`, whose own handlers stop the runs (a second signal stops at once).
 void remove_temporaries_on_signal();
 
+/// While it lives, a signal taken by remove_temporaries_on_signal's thread is passed on to this
+/// child process first (the figure script), which is given a moment to end, so it writes nothing
+/// into a folder being removed.
+class SignalChild {
+ public:
+  explicit SignalChild(int pid);
+  ~SignalChild();
+  SignalChild(const SignalChild&) = delete;
+  SignalChild& operator=(const SignalChild&) = delete;
+};
+
+/// Where a signal was taken (remove_temporaries_on_signal), waits for its thread to end the process
+/// instead of reporting what the signal caused (a child it killed) as an error of its own.
+void end_here_if_signalled();
+
 /// Registration of each subcommand (defined in cmd_<name>.cpp).
 void add_synthesize_command(CLI::App& app);
 void add_archive_command(CLI::App& app);

@@ -85,6 +85,7 @@ void run_plot_script(const std::string& script, const ReportArgs& a, const std::
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   ::close(out[1]);
+  const SignalChild child(rc == 0 ? pid : 0);
   if (rc != 0) {
     ::close(out[0]);
     throw Failure("--plots: cannot run /usr/bin/python3: " + std::string(std::strerror(rc)));
@@ -103,32 +104,11 @@ void run_plot_script(const std::string& script, const ReportArgs& a, const std::
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  end_here_if_signalled();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw Failure("--plots: the figure script " + script + " failed (" +
                   (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) + ")");
 }
-
-/// A private folder (mode 0700, an unpredictable name) inside the figures folder: the speed
-/// tables and the script's figures are written there and then moved into place one by one, so a
-/// name planted in the figures folder (a symbolic link) is replaced, never written through.
-class StagingFolder {
- public:
-  explicit StagingFolder(const std::string& parent) {
-    std::string name = (std::filesystem::path(parent) / ".synergy-plots-XXXXXX").string();
-    if (!::mkdtemp(name.data())) throw io::WriteError(parent + ": cannot create a folder there: " + std::strerror(errno));
-    path_ = name;
-  }
-  ~StagingFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  StagingFolder(const StagingFolder&) = delete;
-  StagingFolder& operator=(const StagingFolder&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 void run(const ReportArgs& a) {
   if (a.csv && a.json) throw UsageError("--csv and --json exclude each other");
@@ -172,7 +152,10 @@ void run(const ReportArgs& a) {
     std::error_code ec;
     std::filesystem::create_directories(a.plots, ec);
     if (ec) throw io::WriteError("--plots " + a.plots + ": cannot create the folder: " + ec.message());
-    const StagingFolder staging(a.plots);
+    // The tables and the script's figures go to a private folder inside DIR first and are then
+    // moved into place one by one, so a name planted in DIR (a symbolic link) is replaced, never
+    // written through.
+    const io::TemporaryFolder staging(a.plots);
     if (profiles->motions > 0) {
       const std::filesystem::path s(staging.path());
       io::write_text_file_atomic((s / "speed_profiles.csv").string(), speed_table(*profiles), io::ExistingOutput::kRefuse);

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -59,6 +60,7 @@ const char* file_type(mode_t mode) {
 /// Temporaries of writes in progress, (folder descriptor, name), for remove_temporaries_in_flight.
 std::mutex in_flight_mutex;
 std::vector<std::pair<int, std::string>> in_flight;
+std::vector<std::string> folders_in_flight;
 
 /// A temporary registered for removal on a signal while it exists.
 class InFlight {
@@ -240,10 +242,32 @@ void move_file_into_place(const std::string& from, const std::string& to, Existi
   ::fsync(dir.get());
 }
 
+TemporaryFolder::TemporaryFolder(const std::string& parent) {
+  std::string name = (std::filesystem::path(parent) / ".synergy-tmp-XXXXXX").string();
+  if (!::mkdtemp(name.data())) throw WriteError(where(parent, 0, "cannot create a folder there: " + error_text(errno)));
+  path_ = name;
+  const std::lock_guard<std::mutex> lock(in_flight_mutex);
+  folders_in_flight.push_back(path_);
+}
+
+TemporaryFolder::~TemporaryFolder() {
+  {
+    const std::lock_guard<std::mutex> lock(in_flight_mutex);
+    std::erase(folders_in_flight, path_);
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
 void remove_temporaries_in_flight() noexcept {
   const std::lock_guard<std::mutex> lock(in_flight_mutex);
   for (const auto& [dirfd, name] : in_flight) ::unlinkat(dirfd, name.c_str(), 0);
   in_flight.clear();
+  for (const std::string& folder : folders_in_flight) {
+    std::error_code ec;
+    std::filesystem::remove_all(folder, ec);
+  }
+  folders_in_flight.clear();
 }
 
 }  // namespace synergy::io

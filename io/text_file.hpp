@@ -61,7 +61,22 @@ void write_text_file_atomic(const std::string& path, const std::string& content,
 /// files a helper program wrote into a private folder in place. Throws IoError or WriteError.
 void move_file_into_place(const std::string& from, const std::string& to, ExistingOutput existing);
 
-/// Removes the temporary files of writes in progress. Async-signal-unsafe: call it from a thread
+/// A private folder (mode 0700, an unpredictable name) inside `parent`, for files a helper program
+/// writes before they are moved into place (move_file_into_place). Removed with its content by the
+/// destructor and by remove_temporaries_in_flight. Throws WriteError when it cannot be created.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& parent);
+  ~TemporaryFolder();
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// Removes the temporary files (and TemporaryFolders) of writes in progress. Async-signal-unsafe: call it from a thread
 /// that waits for signals (sigwait), never from a signal handler.
 void remove_temporaries_in_flight() noexcept;
 

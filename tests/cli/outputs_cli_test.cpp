@@ -14,6 +14,7 @@
 #include <iterator>
 #include <string>
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -284,6 +285,43 @@ TEST_F(OutputsCli, PlotsOnAFileIsBadInput) {
     expect_refused(r, "--plots " + file + ": is a file, expected a folder", c + force);
     EXPECT_EQ(bytes(file), "not a folder");
   }
+}
+
+TEST_F(OutputsCli, ASignalRemovesTheTemporariesAndEndsTheCommandByThatSignal) {
+  // A figure script that takes its time: the command is stopped while it runs, with its private
+  // folder inside the figures folder; the script would write a figure afterwards.
+  fs::create_directories(dir_.file("scripts"));
+  std::ofstream(dir_.file("scripts/plot_results.py"))
+      << "import os, sys, time\nos.makedirs(sys.argv[2], exist_ok=True)\ntime.sleep(3)\n"
+         "open(os.path.join(sys.argv[2], 'late.png'), 'w').write('x')\n";
+  const std::string plots = dir_.file("plots");
+  const std::string scripts_dir = "SYNERGY_SCRIPTS_DIR=" + dir_.file("scripts");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::putenv(const_cast<char*>(scripts_dir.c_str()));
+    ::execl(SYNERGY_EXE, SYNERGY_EXE, "report", archive_.c_str(), "--plots", plots.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto staged = [&] {
+    std::error_code ec;
+    if (!fs::is_directory(plots, ec)) return false;
+    for (const auto& e : fs::directory_iterator(plots, ec))
+      if (e.path().filename().string().rfind(".synergy-tmp-", 0) == 0) return true;
+    return false;
+  };
+  for (int i = 0; i < 500 && !staged(); ++i) ::usleep(10000);
+  ASSERT_TRUE(staged()) << "the figure script never started";
+  ::usleep(200000);  // the script runs
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  ::sleep(4);  // past the script's sleep: it was stopped too, and wrote nothing
+  EXPECT_TRUE(fs::is_empty(plots)) << "a temporary folder or a late figure was left in " << plots;
+  expect_archive_intact();
 }
 
 }  // namespace
