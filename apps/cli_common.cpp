@@ -165,7 +165,8 @@ void remove_temporaries_on_signal() {
         // Until it has ended (WNOWAIT: the command's thread reaps it), at most 2 s.
         for (int i = 0; i < 200; ++i) {
           siginfo_t info{};
-          if (::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != 0) break;
+          if (::waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOHANG | WNOWAIT) != 0 || info.si_pid != 0)
+            break;
           ::usleep(10000);
         }
       }

@@ -60,7 +60,8 @@ void run_plot_script(const std::string& script, const ReportArgs& a, const std::
                      const std::string& shown) {
   // No shell: the script and its arguments go to posix_spawn as a vector, so no archive or
   // folder name is ever interpreted.
-  const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, folder, "--versus", a.versus, "--ik", a.ik};
+  const std::vector<std::string> args{"/usr/bin/python3", script, a.archive, folder,
+                                      "--versus", a.versus, "--ik", a.ik};
   std::vector<char*> argv;
   for (const std::string& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
   argv.push_back(nullptr);
@@ -107,7 +108,8 @@ void run_plot_script(const std::string& script, const ReportArgs& a, const std::
   end_here_if_signalled();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw Failure("--plots: the figure script " + script + " failed (" +
-                  (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) + ")");
+                  (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status)) : std::string("killed")) +
+                  ")");
 }
 
 void run(const ReportArgs& a) {
@@ -158,7 +160,8 @@ void run(const ReportArgs& a) {
     const io::TemporaryFolder staging(a.plots);
     if (profiles->motions > 0) {
       const std::filesystem::path s(staging.path());
-      io::write_text_file_atomic((s / "speed_profiles.csv").string(), speed_table(*profiles), io::ExistingOutput::kRefuse);
+      io::write_text_file_atomic((s / "speed_profiles.csv").string(), speed_table(*profiles),
+                                 io::ExistingOutput::kRefuse);
       std::ostringstream series;
       study::write_speed_series_csv(series, *profiles);
       io::write_text_file_atomic((s / "speed_series.csv").string(), series.str(), io::ExistingOutput::kRefuse);

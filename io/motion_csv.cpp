@@ -133,9 +133,10 @@ void write_motion_csv(std::ostream& out, const Motion& motion) {
   const bool angles = motion.angles.size() != 0;
   if (angles)
     for (Eigen::Index k = 0; k < motion.angles.rows(); ++k)
-      out << ',' << csv_field((static_cast<size_t>(k) < motion.dof_names.size() ? motion.dof_names[static_cast<size_t>(k)]
-                                                                                 : "dof" + std::to_string(k + 1)) +
-                              "_rad");
+      out << ','
+          << csv_field((static_cast<size_t>(k) < motion.dof_names.size() ? motion.dof_names[static_cast<size_t>(k)]
+                                                                         : "dof" + std::to_string(k + 1)) +
+                       "_rad");
   out << '\n';
   for (int f = 0; f < motion.frames(); ++f) {
     out << f << ',';

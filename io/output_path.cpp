@@ -90,7 +90,8 @@ void OutputGuard::output(const std::string& flag, const std::string& path) {
     struct stat target {};
     const bool resolves = ::stat(path.c_str(), &target) == 0;
     if (resolves && S_ISDIR(target.st_mode)) refuse(flag, path, "is a folder, expected a file");
-    if (resolves && !S_ISREG(target.st_mode)) refuse(flag, path, "exists and is not a regular file; choose another output");
+    if (resolves && !S_ISREG(target.st_mode))
+      refuse(flag, path, "exists and is not a regular file; choose another output");
     if (!replace_) refuse(flag, path, "exists already; pass --force to replace it");
   }
   outputs_.push_back(describe(path, false, flag.empty() ? std::string("OUT") : flag));

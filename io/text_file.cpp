@@ -113,8 +113,7 @@ Fd open_folder(const std::string& path) {
 
 std::string leaf(const std::string& path) {
   const std::string name = std::filesystem::path(path).filename().string();
-  if (name.empty() || name == "." || name == "..")
-    throw IoError(where(path, 0, "names a folder, expected a file"));
+  if (name.empty() || name == "." || name == "..") throw IoError(where(path, 0, "names a folder, expected a file"));
   return name;
 }
 
@@ -155,7 +154,8 @@ int open_input_file(const std::string& path) {
   }
   struct stat st {};
   if (::fstat(fd.get(), &st) != 0) throw IoError(where(path, 0, "cannot stat: " + error_text(errno)));
-  if (!S_ISREG(st.st_mode)) throw IoError(where(path, 0, std::string("is ") + file_type(st.st_mode) + ", expected a regular file"));
+  if (!S_ISREG(st.st_mode))
+    throw IoError(where(path, 0, std::string("is ") + file_type(st.st_mode) + ", expected a regular file"));
   const int flags = ::fcntl(fd.get(), F_GETFL);
   if (flags < 0 || ::fcntl(fd.get(), F_SETFL, flags & ~O_NONBLOCK) != 0)
     throw IoError(where(path, 0, "cannot clear O_NONBLOCK: " + error_text(errno)));
@@ -203,7 +203,8 @@ void write_text_file_atomic(const std::string& path, const std::string& content,
     if (::close(fd.release()) != 0) throw WriteError(where(path, 0, "close failed: " + error_text(errno)));
     if (rename_in(dir.get(), tmp, name, existing) != 0) {
       const int e = errno;
-      if (e == EEXIST) throw IoError(where(path, 0, "appeared while it was written; not replaced (choose another output)"));
+      if (e == EEXIST)
+        throw IoError(where(path, 0, "appeared while it was written; not replaced (choose another output)"));
       if (e == EISDIR || e == ENOTEMPTY) throw IoError(where(path, 0, "is a folder, expected a file"));
       throw WriteError(where(path, 0, "rename failed: " + error_text(e)));
     }
@@ -228,7 +229,8 @@ void move_file_into_place(const std::string& from, const std::string& to, Existi
   if (existing == ExistingOutput::kReplace) {
     rc = ::renameat(src.get(), from_name.c_str(), dir.get(), name.c_str());
   } else {
-    rc = static_cast<int>(::syscall(SYS_renameat2, src.get(), from_name.c_str(), dir.get(), name.c_str(), RENAME_NOREPLACE));
+    rc = static_cast<int>(
+        ::syscall(SYS_renameat2, src.get(), from_name.c_str(), dir.get(), name.c_str(), RENAME_NOREPLACE));
     if (rc != 0 && (errno == EINVAL || errno == ENOSYS)) {
       rc = ::linkat(src.get(), from_name.c_str(), dir.get(), name.c_str(), 0);
       if (rc == 0) ::unlinkat(src.get(), from_name.c_str(), 0);

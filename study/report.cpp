@@ -455,12 +455,13 @@ void write_report_csv(std::ostream& out, const Report& rep) {
   // Percentages are changes, as in the text report: 100·(mean(B)/mean(A) − 1), negative for a reduction.
   out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,change_percent\n";
   for (const DistanceStats& s : rep.cells)
-    out << "distance," << csv_text(s.model) << ',' << csv_text(s.ik) << ',' << csv_text(s.searcher) << ',' << s.runs << ',' << s.failed << ','
-        << csv_number(s.mean) << ',' << csv_number(s.min) << ',' << csv_number(s.max) << ",,,,,,\n";
+    out << "distance," << csv_text(s.model) << ',' << csv_text(s.ik) << ',' << csv_text(s.searcher) << ',' << s.runs
+        << ',' << s.failed << ',' << csv_number(s.mean) << ',' << csv_number(s.min) << ',' << csv_number(s.max)
+        << ",,,,,,\n";
   const auto rows = [&](const char* name, const std::vector<Reduction>& rs) {
     for (const Reduction& r : rs)
-      out << name << ",," << csv_text(r.ik) << ",,,,,,," << csv_text(r.from) << ',' << csv_text(r.to) << ',' << r.paired << ','
-          << csv_number(r.mean_from) << ',' << csv_number(r.mean_to) << ',' << csv_number(-r.percent) << '\n';
+      out << name << ",," << csv_text(r.ik) << ",,,,,,," << csv_text(r.from) << ',' << csv_text(r.to) << ',' << r.paired
+          << ',' << csv_number(r.mean_from) << ',' << csv_number(r.mean_to) << ',' << csv_number(-r.percent) << '\n';
   };
   rows("raw_vs_model", rep.raw_vs_model);
   rows("model_sequence", rep.model_sequence);
@@ -468,25 +469,27 @@ void write_report_csv(std::ostream& out, const Report& rep) {
     out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,change_vs_floor_percent,"
            "gain_kept_percent\n";
     for (const TransferStats& t : rep.transfers)
-      out << "transfer," << csv_text(t.scheme) << ',' << csv_text(t.model) << ',' << csv_text(t.ik) << ',' << csv_text(t.searcher) << ',' << t.paired << ','
-          << t.failed << ',' << csv_number(t.transfer) << ',' << csv_number(t.ceiling) << ',' << csv_number(t.floor)
-          << ',' << csv_number(-t.vs_floor_percent) << ',' << csv_number(t.gain_kept_percent) << '\n';
+      out << "transfer," << csv_text(t.scheme) << ',' << csv_text(t.model) << ',' << csv_text(t.ik) << ','
+          << csv_text(t.searcher) << ',' << t.paired << ',' << t.failed << ',' << csv_number(t.transfer) << ','
+          << csv_number(t.ceiling) << ',' << csv_number(t.floor) << ',' << csv_number(-t.vs_floor_percent) << ','
+          << csv_number(t.gain_kept_percent) << '\n';
   }
   if (!rep.nesting.empty()) {
     out << "\ntable,larger,smaller,ik,searcher,paired,cold,warm,cold_violations,warm_violations,worst_violation_m,"
            "worst_violation_percent,mean_violation_m,barely_improved\n";
     for (const NestingCheck& c : rep.nesting)
-      out << "nesting," << csv_text(c.larger) << ',' << csv_text(c.smaller) << ',' << csv_text(c.ik) << ',' << csv_text(c.searcher) << ',' << c.paired << ','
-          << c.cold << ',' << c.warm << ',' << c.cold_violations << ',' << c.warm_violations << ','
-          << csv_number(c.worst_violation) << ',' << csv_number(c.worst_violation_percent) << ','
-          << csv_number(c.mean_violation) << ',' << c.barely_improved << '\n';
+      out << "nesting," << csv_text(c.larger) << ',' << csv_text(c.smaller) << ',' << csv_text(c.ik) << ','
+          << csv_text(c.searcher) << ',' << c.paired << ',' << c.cold << ',' << c.warm << ',' << c.cold_violations
+          << ',' << c.warm_violations << ',' << csv_number(c.worst_violation) << ','
+          << csv_number(c.worst_violation_percent) << ',' << csv_number(c.mean_violation) << ',' << c.barely_improved
+          << '\n';
   }
   if (!rep.spread.empty()) {
     out << "\ntable,model,ik,searcher,seeds,sets,mean_range_m,max_range_m,mean_range_percent\n";
     for (const SeedSpread& sp : rep.spread)
-      out << "spread," << csv_text(sp.model) << ',' << csv_text(sp.ik) << ',' << csv_text(sp.searcher) << ',' << sp.seeds << ',' << sp.sets << ','
-          << csv_number(sp.mean_range) << ',' << csv_number(sp.max_range) << ',' << csv_number(sp.mean_range_percent)
-          << '\n';
+      out << "spread," << csv_text(sp.model) << ',' << csv_text(sp.ik) << ',' << csv_text(sp.searcher) << ','
+          << sp.seeds << ',' << sp.sets << ',' << csv_number(sp.mean_range) << ',' << csv_number(sp.max_range) << ','
+          << csv_number(sp.mean_range_percent) << '\n';
   }
 }
 
@@ -636,9 +639,10 @@ void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity
   out << "model,ik,searcher,motions,peak_time_error_s,peak_time_abs_error_s,peak_speed_abs_error_m_s,correlation,"
          "speed_error_m_s,distance_m\n";
   for (const SpeedFidelity& f : rows)
-    out << csv_text(f.model) << ',' << csv_text(f.ik) << ',' << csv_text(f.searcher) << ',' << f.motions << ',' << csv_number(f.peak_time_error) << ','
-        << csv_number(f.peak_time_abs_error) << ',' << csv_number(f.peak_speed_abs_error) << ','
-        << csv_number(f.correlation) << ',' << csv_number(f.speed_error) << ',' << csv_number(f.distance) << '\n';
+    out << csv_text(f.model) << ',' << csv_text(f.ik) << ',' << csv_text(f.searcher) << ',' << f.motions << ','
+        << csv_number(f.peak_time_error) << ',' << csv_number(f.peak_time_abs_error) << ','
+        << csv_number(f.peak_speed_abs_error) << ',' << csv_number(f.correlation) << ',' << csv_number(f.speed_error)
+        << ',' << csv_number(f.distance) << '\n';
 }
 
 SpeedProfiles speed_profiles(const archive::ArchiveReader& archive, const std::string& ik, const std::string& versus) {
@@ -689,9 +693,10 @@ void write_speed_table_csv(std::ostream& out, const SpeedProfiles& p) {
   out << "training_set,model,motion_id,target,correlation_with_captured,reach_peak_time_s,reach_peak_speed_m_s,"
          "captured_reach_peak_time_s,captured_reach_peak_speed_m_s\n";
   for (const auto& r : p.rows)
-    out << csv_text(r.training_set) << ',' << csv_text(r.model) << ',' << csv_text(r.motion_id) << ',' << csv_text(r.target) << ',' << csv_number(r.correlation)
-        << ',' << csv_number(r.peak.time_s) << ',' << csv_number(r.peak.speed) << ','
-        << csv_number(r.captured_peak.time_s) << ',' << csv_number(r.captured_peak.speed) << '\n';
+    out << csv_text(r.training_set) << ',' << csv_text(r.model) << ',' << csv_text(r.motion_id) << ','
+        << csv_text(r.target) << ',' << csv_number(r.correlation) << ',' << csv_number(r.peak.time_s) << ','
+        << csv_number(r.peak.speed) << ',' << csv_number(r.captured_peak.time_s) << ','
+        << csv_number(r.captured_peak.speed) << '\n';
 }
 
 void write_speed_series_csv(std::ostream& out, const SpeedProfiles& p) {
@@ -700,8 +705,8 @@ void write_speed_series_csv(std::ostream& out, const SpeedProfiles& p) {
     const auto& r = p.rows[i];
     const auto curve = [&](const std::string& name, const Eigen::VectorXd& v) {
       for (Eigen::Index f = 0; f < v.size(); ++f)
-        out << csv_text(r.training_set) << ',' << csv_text(r.target) << ',' << csv_text(name) << ',' << f << ',' << csv_number(static_cast<double>(f) / r.rate_hz) << ','
-            << csv_number(v[f]) << '\n';
+        out << csv_text(r.training_set) << ',' << csv_text(r.target) << ',' << csv_text(name) << ',' << f << ','
+            << csv_number(static_cast<double>(f) / r.rate_hz) << ',' << csv_number(v[f]) << '\n';
     };
     if (i % 2 == 0) curve("captured", r.captured);
     curve(r.model, r.speed);

@@ -95,9 +95,8 @@ TEST_F(OutputsCli, NoCommandWritesOverTheArchiveItReads) {
     }
   }
   const std::string c = "export " + archive_ + " " + kRun + " --csv " + archive_;
-  EXPECT_EQ(run_synergy(c).err,
-            "synergy: export: --csv " + archive_ + ": is the archive this command reads (" + archive_ +
-                "); choose another output\n");
+  EXPECT_EQ(run_synergy(c).err, "synergy: export: --csv " + archive_ + ": is the archive this command reads (" +
+                                    archive_ + "); choose another output\n");
 }
 
 TEST_F(OutputsCli, NoOutputLandsInTheRunsFolderOrOnTheLock) {
@@ -138,12 +137,12 @@ TEST_F(OutputsCli, NoOutputIsAnotherFileTheCommandReads) {
   std::ofstream(dir_.file("study.toml")) << "[study]\nname = \"o\"\nseed = 3\n[[sources]]\nformat = \"csv\"\n"
                                             "path = \"m.csv\"\n[fit]\nbudget = 20\n[sweep]\nmodels = [\"SA\"]\n";
   const std::string study_bytes = bytes(dir_.file("study.toml"));
-  for (const std::string& c :
-       {"convert " + capture + " " + capture + " --force",
-        "fit --motion " + capture + " --budget 20 --archive " + capture,
-        "synthesize --chain " + dir_.file("arm.chain") + " --target 0.45,-0.15,0.05 --force --out " + dir_.file("arm.chain"),
-        "sweep " + dir_.file("study.toml") + " --out " + dir_.file("study.toml"),
-        "sweep " + dir_.file("study.toml") + " --out " + capture}) {
+  for (const std::string& c : {"convert " + capture + " " + capture + " --force",
+                               "fit --motion " + capture + " --budget 20 --archive " + capture,
+                               "synthesize --chain " + dir_.file("arm.chain") +
+                                   " --target 0.45,-0.15,0.05 --force --out " + dir_.file("arm.chain"),
+                               "sweep " + dir_.file("study.toml") + " --out " + dir_.file("study.toml"),
+                               "sweep " + dir_.file("study.toml") + " --out " + capture}) {
     expect_refused(run_synergy(c), "reads (", c);
   }
   EXPECT_EQ(bytes(capture), capture_bytes);
@@ -151,7 +150,8 @@ TEST_F(OutputsCli, NoOutputIsAnotherFileTheCommandReads) {
   EXPECT_EQ(bytes(dir_.file("study.toml")), study_bytes);
   EXPECT_FALSE(fs::exists(capture + ".runs"));
   // One file given as two outputs.
-  const std::string c = "export " + archive_ + " " + kRun + " --bvh " + dir_.file("x.out") + " --csv " + dir_.file("x.out");
+  const std::string c =
+      "export " + archive_ + " " + kRun + " --bvh " + dir_.file("x.out") + " --csv " + dir_.file("x.out");
   expect_refused(run_synergy(c), "is also the --bvh output", c);
   EXPECT_FALSE(fs::exists(dir_.file("x.out")));
 }
@@ -204,8 +204,7 @@ TEST_F(OutputsCli, APlantedSymlinkIsNeverWrittenThrough) {
   const std::string out = dir_.file("out.csv");
   fs::create_symlink(victim, out);
   // Links at the names the temporary had (OUT.tmp.<pid>) for the next few hundred pids.
-  for (pid_t p = ::getpid(); p < ::getpid() + 400; ++p)
-    fs::create_symlink(victim, out + ".tmp." + std::to_string(p));
+  for (pid_t p = ::getpid(); p < ::getpid() + 400; ++p) fs::create_symlink(victim, out + ".tmp." + std::to_string(p));
   const std::string c = "export " + archive_ + " " + kRun + " --csv " + out;
   expect_refused(run_synergy(c), "exists already; pass --force to replace it", c);
   EXPECT_EQ(bytes(victim), "precious");
@@ -302,7 +301,8 @@ TEST_F(OutputsCli, ASignalRemovesTheTemporariesAndEndsTheCommandByThatSignal) {
     ::freopen("/dev/null", "w", stdout);
     ::freopen("/dev/null", "w", stderr);
     ::putenv(const_cast<char*>(scripts_dir.c_str()));
-    ::execl(SYNERGY_EXE, SYNERGY_EXE, "report", archive_.c_str(), "--plots", plots.c_str(), static_cast<char*>(nullptr));
+    ::execl(SYNERGY_EXE, SYNERGY_EXE, "report", archive_.c_str(), "--plots", plots.c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   const auto staged = [&] {
