@@ -771,6 +771,10 @@ std::string probe_in_child(const std::string& name, const std::vector<char>& ima
   if (pid == 0) {
     // The child: no output of its own (a sanitizer's report of a libhdf5 fault included, unless
     // SYNERGY_PROBE_STDERR is set), one message back, and _exit so nothing of the parent's runs.
+    // Signals the parent leaves to a waiting thread (apps/cli_common.hpp) reach the child again.
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::close(fds[0]);
     if (std::getenv("SYNERGY_PROBE_STDERR") == nullptr) {
       const int null = ::open("/dev/null", O_WRONLY);
