@@ -622,8 +622,8 @@ Handle image_access_list() {
 }
 
 std::vector<char> read_bytes(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw Hdf5Error(path + ": cannot open: " + std::strerror(errno));
+  // Never blocks on a FIFO or device swapped in after open_read's check: regular files only.
+  const int fd = io::open_input_file(path);
   std::vector<char> bytes;
   struct stat st {};
   if (::fstat(fd, &st) == 0 && st.st_size > 0) bytes.reserve(static_cast<std::size_t>(st.st_size));
@@ -771,6 +771,10 @@ std::string probe_in_child(const std::string& name, const std::vector<char>& ima
   if (pid == 0) {
     // The child: no output of its own (a sanitizer's report of a libhdf5 fault included, unless
     // SYNERGY_PROBE_STDERR is set), one message back, and _exit so nothing of the parent's runs.
+    // Signals the parent leaves to a waiting thread (apps/cli_common.hpp) reach the child again.
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::close(fds[0]);
     if (std::getenv("SYNERGY_PROBE_STDERR") == nullptr) {
       const int null = ::open("/dev/null", O_WRONLY);

@@ -5,6 +5,8 @@ synergy_library(io
   SOURCES
     text_file.cpp
     sha256.cpp
+    csv_field.cpp
+    output_path.cpp
     text_scanner.cpp
     skeleton.cpp
     bvh.cpp

@@ -18,4 +18,7 @@ synergy_add_test(synergy_io_tests
     hugmp_test.cpp
     board_test.cpp
     sha256_test.cpp
+    csv_field_test.cpp
+    text_file_test.cpp
+    output_path_test.cpp
   LIBS io)
