@@ -9,7 +9,7 @@ PACKAGES=(
   nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev
   assimp-utils clang libclang-rt-14-dev
-  python3-h5py python3-matplotlib python3-pandas python3-numpy
+  python3-h5py python3-matplotlib python3-pandas python3-numpy python3-scipy
   pybind11-dev python3-dev python3-pytest mypy
   libopenmpi-dev openmpi-bin
   chromium

@@ -11,6 +11,7 @@ synergy_library(study
     schedule.cpp
     generalise.cpp
     report.cpp
+    stats.cpp
     replay.cpp
     view.cpp
   PUBLIC_LIBS core io archive prep search

@@ -15,4 +15,5 @@ synergy_add_test(synergy_study_tests
     view_test.cpp
     batch_real_test.cpp
     nesting_test.cpp
+    stats_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
