@@ -52,18 +52,25 @@ std::optional<Reduction> reduce(const std::map<Key, std::map<std::string, double
   r.from = from;
   r.to = to;
   r.ik = ik;
+  r.searcher = searcher;
   double sa = 0, sb = 0;
+  std::vector<double> va, vb;
   for (const auto& [set, d] : a->second) {
     const auto it = b->second.find(set);
     if (it == b->second.end()) continue;
     sa += d;
     sb += it->second;
+    va.push_back(d);
+    vb.push_back(it->second);
     ++r.paired;
   }
   if (r.paired == 0 || sa <= 0) return std::nullopt;
   r.mean_from = sa / r.paired;
   r.mean_to = sb / r.paired;
   r.percent = 100.0 * (1.0 - r.mean_to / r.mean_from);
+  r.test = stats::wilcoxon_signed_rank(va, vb);
+  r.change = stats::bca_ratio_change(va, vb, 0.95, kBootstrapResamples, kBootstrapSeed);
+  r.p_holm = r.test.p;
   return r;
 }
 
@@ -104,6 +111,21 @@ std::string pct(double p) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%+.1f%%", -p);  // shown as the change: a reduction is negative
   return buf;
+}
+
+/// "95% CI [-60.2%, -48.9%], Wilcoxon p = 0.0012 (Holm), r = -0.91: significant" (or "not
+/// significant at 0.05"; "too few pairs for a test" under stats::kMinPairs).
+std::string significance_text(const Reduction& r) {
+  char buf[200];
+  std::string out;
+  if (std::isfinite(r.change.lo) && std::isfinite(r.change.hi)) {
+    std::snprintf(buf, sizeof buf, "95%% CI [%+.1f%%, %+.1f%%]", 100 * r.change.lo, 100 * r.change.hi);
+    out = buf;
+  }
+  if (r.test.too_few) return out + (out.empty() ? "" : ", ") + "too few pairs for a test";
+  std::snprintf(buf, sizeof buf, "%sWilcoxon p = %.2g (Holm), r = %+.2f: %s", out.empty() ? "" : ", ", r.p_holm,
+                r.test.rank_biserial, r.p_holm < kSignificance ? "significant" : "not significant at 0.05");
+  return out + buf;
 }
 
 }  // namespace
@@ -318,6 +340,19 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
       }
     }
   }
+  // Holm over each table's comparisons of one optimiser and searcher.
+  const auto correct = [](std::vector<Reduction>& table) {
+    std::map<std::pair<std::string, std::string>, std::vector<Reduction*>> families;
+    for (Reduction& r : table) families[{r.ik, r.searcher}].push_back(&r);
+    for (auto& [key, members] : families) {
+      std::vector<double> p;
+      for (const Reduction* r : members) p.push_back(r->test.p);
+      const std::vector<double> adjusted = stats::holm(p);
+      for (std::size_t i = 0; i < members.size(); ++i) members[i]->p_holm = adjusted[i];
+    }
+  };
+  correct(rep.raw_vs_model);
+  correct(rep.model_sequence);
   nesting_diagnostics(fits, rep);
   for (const auto& [tk, sets] : transfer_sets) {
     TransferStats t;
@@ -370,9 +405,9 @@ void write_report_text(std::ostream& out, const Report& rep) {
     if (rs.empty() && none.empty()) return;
     out << "\n" << title << " (paired training sets; change = mean(B)/mean(A) - 1)\n";
     for (const Reduction& r : rs) {
-      std::snprintf(line, sizeof line, "  %-40s n=%-4d %9s -> %9s cm  %s\n", r.label.c_str(), r.paired,
+      std::snprintf(line, sizeof line, "  %-40s n=%-4d %9s -> %9s cm  %s", r.label.c_str(), r.paired,
                     cm(r.mean_from).c_str(), cm(r.mean_to).c_str(), pct(r.percent).c_str());
-      out << line;
+      out << line << "  " << significance_text(r) << "\n";
     }
     // Said, not left out: a missing line would read as "not fitted" rather than "not comparable".
     for (const std::string& label : none) {
@@ -509,7 +544,14 @@ void write_report_json(std::ostream& out, const Report& rep) {
                      {"paired", r.paired},
                      {"mean_from_m", r.mean_from},
                      {"mean_to_m", r.mean_to},
-                     {"change_percent", -r.percent}});
+                     {"change_percent", -r.percent},
+                     {"change_ci95_percent", {100 * r.change.lo, 100 * r.change.hi}},
+                     {"bootstrap_resamples", r.change.resamples},
+                     {"test", r.test.too_few ? "too few pairs" : r.test.exact ? "wilcoxon exact" : "wilcoxon normal"},
+                     {"wilcoxon_p", r.test.p},
+                     {"p_holm", r.p_holm},
+                     {"rank_biserial", r.test.rank_biserial},
+                     {"significant", !r.test.too_few && r.p_holm < kSignificance}});
     return dst;
   };
   Json transfers = Json::array();

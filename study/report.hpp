@@ -6,11 +6,13 @@
 
 #include <ostream>
 #include <string>
+#include <cstdint>
 #include <vector>
 
 #include <synergy/core/speed_profile.hpp>
 #include <synergy/archive/archive.hpp>
 #include <synergy/study/axes.hpp>
+#include <synergy/study/stats.hpp>
 
 namespace synergy::study {
 
@@ -24,11 +26,26 @@ struct DistanceStats {
 struct Reduction {
   std::string label;     ///< "JT: SA -> SC", "SB vs SA (JT)"
   std::string from, to;  ///< model names
-  std::string ik;
+  std::string ik, searcher;
   int paired = 0;        ///< training sets in both
   double mean_from = 0, mean_to = 0;  ///< metres
   double percent = 0;    ///< 100·(1 − mean_to/mean_from)
+  /// Paired statistics over the training sets (each valued as the mean over its seeds; study/stats.hpp,
+  /// docs/study.md "Statistics"): the Wilcoxon signed-rank test of to − from with its
+  /// rank-biserial effect size, the BCa interval of the change mean(to)/mean(from) − 1
+  /// (kBootstrapResamples resamples, seed kBootstrapSeed), and the p-value corrected with Holm's
+  /// method over the comparisons of its table with the same optimiser and searcher.
+  stats::Wilcoxon test;
+  stats::Interval change;
+  double p_holm = 0;  ///< NaN with too few pairs
 };
+
+/// The bootstrap every report draws: 10⁴ resamples of the pairs from mt19937_64(1), the same on
+/// every machine and thread count.
+inline constexpr int kBootstrapResamples = 10000;
+inline constexpr std::uint64_t kBootstrapSeed = 1;
+/// The level at which a report calls a corrected p-value significant.
+inline constexpr double kSignificance = 0.05;
 
 /// Generalisation (study/generalise.hpp): one scheme's transfers of one model, over the held-out
 /// motions that also have per-motion fits of the model and of SA. The ceiling is each motion's own

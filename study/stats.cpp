@@ -240,7 +240,7 @@ Interval bca_ratio_change(std::span<const double> a, std::span<const double> b, 
   for (double& t : theta) {
     double sa = 0, sb = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      const auto i = static_cast<std::size_t>((static_cast<unsigned __int128>(rng()) * n) >> 64);
+      const auto i = static_cast<std::size_t>(rng() % n);  // bias below n/2^64
       sa += a[i];
       sb += b[i];
     }

@@ -2,6 +2,10 @@
 // independent implementation, scipy.stats (Debian's python3-scipy), run as a child process.
 #include <synergy/study/stats.hpp>
 
+#include <numeric>
+
+#include <synergy/study/report.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -184,3 +188,55 @@ TEST(Stats, BcaIntervalAgreesWithScipyWithinItsMonteCarloError) {
 
 }  // namespace
 }  // namespace synergy::study::stats
+
+namespace synergy::study {
+namespace {
+
+// The report pairs training sets (each the mean over its seeds), tests each model step and corrects
+// over the steps of one optimiser and searcher.
+TEST(ReportStatistics, EachStepCarriesItsTestIntervalAndHolmCorrectedP) {
+  std::vector<archive::RunSummary> runs;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(0.02, 0.08);
+  std::vector<double> sa, sb, sc;
+  for (int set = 0; set < 9; ++set) {
+    const double base = u(rng);
+    for (const auto& [model, factor] : {std::pair{"SA", 1.0}, {"SB", 0.7}, {"SC", 0.69}}) {
+      double mean = 0;
+      for (const std::uint64_t seed : {1u, 2u}) {
+        archive::RunSummary r;
+        r.cell = {model, "JT", "anneal", "set" + std::to_string(set), seed, archive::RunRole::Fit, {}, {}};
+        r.run_id = "set" + std::to_string(set) + "." + model + ".s" + std::to_string(seed);
+        r.best_distance = base * factor * (1 + 0.01 * static_cast<double>(seed)) + (std::string(model) == "SC" ? 0.002 * u(rng) - 1e-4 : 0);
+        mean += r.best_distance / 2;
+        runs.push_back(r);
+      }
+      (std::string(model) == "SA" ? sa : std::string(model) == "SB" ? sb : sc).push_back(mean);
+    }
+  }
+  const Report rep = build_report(runs, "SC");
+  ASSERT_EQ(rep.model_sequence.size(), 2u);
+  const Reduction& ab = rep.model_sequence[0];
+  const Reduction& bc = rep.model_sequence[1];
+  EXPECT_EQ(ab.paired, 9);
+  const stats::Wilcoxon wab = stats::wilcoxon_signed_rank(sa, sb), wbc = stats::wilcoxon_signed_rank(sb, sc);
+  EXPECT_EQ(ab.test.p, wab.p);
+  EXPECT_EQ(bc.test.p, wbc.p);
+  const std::vector<double> holm = stats::holm(std::vector<double>{wab.p, wbc.p});
+  EXPECT_EQ(ab.p_holm, holm[0]);
+  EXPECT_EQ(bc.p_holm, holm[1]);
+  EXPECT_NEAR(ab.change.estimate, -0.3, 1e-12);
+  EXPECT_LT(ab.change.hi, 0);  // every set improves by 30%: the interval excludes 0
+  EXPECT_EQ(ab.change.resamples, kBootstrapResamples);
+  std::ostringstream text;
+  write_report_text(text, rep);
+  EXPECT_NE(text.str().find("SA -> SB                    n=9        "), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("Wilcoxon p = 0.0078 (Holm), r = -1.00: significant"), std::string::npos) << text.str();
+  std::ostringstream json;
+  write_report_json(json, rep);
+  EXPECT_NE(json.str().find("\"p_holm\":"), std::string::npos);
+  EXPECT_NE(json.str().find("\"change_ci95_percent\":["), std::string::npos);
+}
+
+}  // namespace
+}  // namespace synergy::study
