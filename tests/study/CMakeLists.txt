@@ -17,4 +17,5 @@ synergy_add_test(synergy_study_tests
     batch_real_test.cpp
     nesting_test.cpp
     registered_names_test.cpp
+    stats_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
