@@ -130,6 +130,9 @@ void read_archive(io::OutputGuard& guard, const std::string& archive) {
   } else {
     guard.input_tree(archive::runs_folder(file), "the archive's runs folder");
   }
+  // A link to the archive: its writer keeps the runs beside the link's target.
+  if (const std::string target = archive::resolve_archive_path(file); target != file)
+    guard.input_tree(archive::runs_folder(target), "the archive's runs folder");
   guard.input(file, "the archive this command reads");
   guard.input(archive::lock_file(file), "the archive's lock file");
 }
@@ -137,6 +140,8 @@ void read_archive(io::OutputGuard& guard, const std::string& archive) {
 void write_archive(io::OutputGuard& guard, const std::string& flag, const std::string& archive) {
   guard.output_allowing_existing(flag, archive);
   guard.output_allowing_existing(flag, archive::runs_folder(archive));
+  if (const std::string target = archive::resolve_archive_path(archive); target != archive)
+    guard.output_allowing_existing(flag, archive::runs_folder(target));
   guard.output_allowing_existing(flag, archive::lock_file(archive));
 }
 

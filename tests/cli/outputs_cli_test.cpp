@@ -124,6 +124,17 @@ TEST_F(OutputsCli, NoOutputLandsInTheRunsFolderOrOnTheLock) {
   EXPECT_TRUE(fs::is_symlink(dir_.file("lock-link.csv")));
 }
 
+TEST_F(OutputsCli, AnArchiveReadThroughALinkProtectsTheRunsBesideItsTarget) {
+  const std::string alias = dir_.file("alias.h5");
+  fs::create_symlink(archive_, alias);
+  const std::string folder = archive::runs_folder(archive_);
+  const std::string fresh = folder + "/new.csv";
+  const std::string c = "export " + alias + " " + kRun + " --csv " + fresh;
+  expect_refused(run_synergy(c), "the archive's runs folder (" + folder + "); choose another output", c);
+  EXPECT_FALSE(fs::exists(fresh));
+  expect_archive_intact();
+}
+
 TEST_F(OutputsCli, NoOutputIsAnotherFileTheCommandReads) {
   // A capture, a chain and a study, each given back as the output.
   const std::string capture = dir_.file("m.csv");
