@@ -390,8 +390,11 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
     archive::Provenance provenance = study_provenance(study);
     provenance.captures = captures;
     writer = std::make_unique<archive::ArchiveWriter>(study.output, provenance, wo);
-    if (options.resume && !options.append) check_resume(study, *writer);
+    // The settings first (their refusal names the setting), then the runs themselves; only then is
+    // anything recorded, so a refused resume leaves the archive's records as they were.
+    const std::string extended = options.resume && !options.append ? check_resume(study, *writer) : std::string();
     check_fingerprints(study, jobs, captures, *writer, options);
+    if (!extended.empty()) writer->set_resolved_config(extended);
     if (writer->provenance_missing()) writer->set_resolved_config(study.resolved_toml());
     for (const std::string& id : writer->committed_runs()) committed.insert(id);
     finished = committed_results(study, jobs, committed, *writer);
@@ -471,10 +474,10 @@ std::string progress_line(const SweepProgress& p) {
   return line;
 }
 
-void check_resume(const StudyConfig& study, archive::ArchiveWriter& writer) {
+std::string check_resume(const StudyConfig& study, const archive::ArchiveWriter& writer) {
   const std::string& recorded = writer.provenance().resolved_config;
   const std::string current = study.resolved_toml();
-  if (recorded == current) return;
+  if (recorded == current) return {};
   StudyConfig previous;
   try {
     previous = parse_recorded_study(recorded, study.output + " (its recorded configuration)");
@@ -501,7 +504,7 @@ void check_resume(const StudyConfig& study, archive::ArchiveWriter& writer) {
   if (!added.empty()) note += "; cells added: " + added;
   StudyConfig extended = study;
   extended.overrides.clear();
-  writer.set_resolved_config(history + "# " + note + "\n" + extended.resolved_toml());
+  return history + "# " + note + "\n" + extended.resolved_toml();
 }
 
 archive::Provenance study_provenance(const StudyConfig& study) {

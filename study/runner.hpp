@@ -188,9 +188,11 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
                      const std::vector<SweepJob>& jobs, const SweepOptions& options, JobExecutor* executor = nullptr);
 
 /// On --resume: throws IoError naming the first setting that differs from what the archive
-/// recorded (run_settings_change), so runs made under different settings never mix; when only
-/// cells were added, records the extension in the archive's resolved configuration.
-void check_resume(const StudyConfig& study, archive::ArchiveWriter& writer);
+/// recorded (run_settings_change), so runs made under different settings never mix. When only
+/// cells were added, returns the resolved configuration that records the extension (the earlier
+/// records kept), for ArchiveWriter::set_resolved_config once every other check has passed;
+/// empty when the configuration is unchanged.
+std::string check_resume(const StudyConfig& study, const archive::ArchiveWriter& writer);
 
 /// Provenance of a sweep of this study (program, commit, host, start time, study text, config).
 archive::Provenance study_provenance(const StudyConfig& study);

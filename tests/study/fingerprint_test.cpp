@@ -176,6 +176,14 @@ TEST_F(FingerprintFixture, ARunFileOfAnotherStudyIsNotTakenAsCommitted) {
   const std::string why = refusal(s);
   EXPECT_NE(why.find(run_path(id) + ": committed under this run id, but made under other run settings"), std::string::npos)
       << why;
+  // Refused as an extension too (another seed), and the refusal records nothing.
+  StudyConfig more = s;
+  more.seeds = {1, 2};
+  const std::string again = refusal(more);
+  EXPECT_NE(again.find("made under other run settings"), std::string::npos) << again;
+  const std::string config =
+      archive::read_provenance(h5::File::open_read(archive::provenance_file(runs()))).resolved_config;
+  EXPECT_EQ(config.find("# resumed"), std::string::npos) << config;
 }
 
 TEST_F(FingerprintFixture, MovingTheDataIsNotAChange) {
