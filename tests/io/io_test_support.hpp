@@ -2,11 +2,15 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <functional>
 #include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include <unistd.h>
 
 #include <synergy/io/text_file.hpp>
 #include "test_support.hpp"
@@ -30,5 +34,30 @@ inline void expect_io_error(const std::function<void()>& f, const std::string& s
     ADD_FAILURE() << "wrong exception type: " << e.what();
   }
 }
+
+/// A fixture with a fresh, empty folder of its own (named by the test and the process), removed
+/// after the test: for tests of files written and refused.
+class ScratchFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(::testing::TempDir()) /
+           ("synergy_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name()) + "_" +
+            std::to_string(::getpid()));
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  static std::string bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  /// Entries in the folder (temporaries left behind count).
+  std::size_t entries() const {
+    return static_cast<std::size_t>(
+        std::distance(std::filesystem::directory_iterator(dir_), std::filesystem::directory_iterator()));
+  }
+  std::filesystem::path dir_;
+};
 
 }  // namespace synergy::testing

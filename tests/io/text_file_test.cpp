@@ -13,29 +13,14 @@
 
 #include <synergy/io/text_file.hpp>
 
+#include "io_test_support.hpp"
+
 namespace synergy::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TextFile : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("synergy_text_file_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  static std::string bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
-  std::size_t entries() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
-  }
-  fs::path dir_;
-};
+class TextFile : public testing::ScratchFolderTest {};
 
 TEST_F(TextFile, AnExistingOutputIsReplacedOnlyWhenAllowed) {
   const std::string out = file("out.csv");
