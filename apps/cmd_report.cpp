@@ -20,6 +20,7 @@
 #include "apps/cli_common.hpp"
 #include <synergy/core/errors.hpp>
 #include <synergy/io/text_file.hpp>
+#include <synergy/core/validation.hpp>
 #include <synergy/study/report.hpp>
 
 extern char** environ;
@@ -31,6 +32,7 @@ struct ReportArgs {
   std::string archive;
   bool csv = false, json = false;
   std::string versus = "SC";
+  double alpha = study::kSignificance;
   std::string ik = "JT";
   std::string plots;
   std::string speed_csv;
@@ -115,6 +117,7 @@ void run_plot_script(const std::string& script, const ReportArgs& a, const std::
 void run(const ReportArgs& a) {
   if (a.csv && a.json) throw UsageError("--csv and --json exclude each other");
   if (a.speed_fidelity && a.json) throw UsageError("--speed-fidelity writes text or --csv, not --json");
+  if (!(a.alpha > 0 && a.alpha <= 0.5)) throw UsageError("--alpha: " + exact_number(a.alpha) + ": expected a level in (0, 0.5]");
   remove_temporaries_on_signal();
   io::OutputGuard guard("report", a.force);
   read_archive(guard, a.archive);
@@ -127,7 +130,7 @@ void run(const ReportArgs& a) {
   std::vector<archive::RunSummary> runs;
   for (const std::string& id : reader.run_ids()) runs.push_back(reader.summary(id));
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");
-  const study::Report rep = study::build_report(runs, a.versus);
+  const study::Report rep = study::build_report(runs, a.versus, a.alpha);
   if (const std::string w = study::mixed_nodes_warning(runs); !w.empty()) std::cerr << w << "\n";
   if (a.csv || a.json)
     for (const std::string& w : rep.warnings) std::cerr << w << "\n";  // the text report prints them itself
@@ -166,6 +169,12 @@ void run(const ReportArgs& a) {
       study::write_speed_series_csv(series, *profiles);
       io::write_text_file_atomic((s / "speed_series.csv").string(), series.str(), io::ExistingOutput::kRefuse);
     }
+    if (!rep.rankings.empty()) {  // the critical-difference figure's table
+      std::ostringstream ranks;
+      study::write_report_csv(ranks, rep);
+      io::write_text_file_atomic((std::filesystem::path(staging.path()) / "report.csv").string(), ranks.str(),
+                                 io::ExistingOutput::kRefuse);
+    }
     run_plot_script(script, a, staging.path(), a.plots);
     // Every file the script wrote is checked like any output, then moved into place.
     std::vector<std::pair<std::string, std::string>> moves;
@@ -189,6 +198,10 @@ void add_report_command(CLI::App& app) {
   cmd->add_flag("--csv", args->csv, "CSV on standard output");
   cmd->add_flag("--json", args->json, "JSON on standard output");
   cmd->add_option("--versus", args->versus, "Model that raw SA is compared with (tables and figures)")
+      ->capture_default_str();
+  cmd->add_option("--alpha", args->alpha,
+                  "Level at which Holm-corrected p-values are called significant, and of the critical difference, "
+                  "in (0, 0.5] (intervals stay 95%)")
       ->capture_default_str();
   cmd->add_option("--ik", args->ik, "Optimiser of the speed profiles and the model figures")->capture_default_str();
   cmd->add_option("--speed-csv", args->speed_csv,

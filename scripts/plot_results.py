@@ -9,6 +9,8 @@ Writes PNG files into OUTDIR:
   fig5_speed.png        hand speed over time: captured, SA and the chosen model, four motions (Fig. 5)
   fig6_skeleton.png     captured and synthesised arm at a few frames, side and front views (Fig. 6)
   fig7_generalisation.png  generalisation studies only: own fit vs each transfer scheme, per model
+  fig8_critical_difference.png  three models or more: mean ranks with Nemenyi's critical difference
+                        (Demšar 2006), one row per optimiser and searcher, from OUTDIR/report.csv
 Fig. 5 plots OUTDIR/speed_series.csv, which `synergy report --plots` writes beside
 speed_profiles.csv (per motion, the correlation of each model's hand speed profile with the
 captured one and the reach's speed peak): the hand speed profile is defined once, in C++
@@ -258,6 +260,78 @@ def fig_generalisation(arc, ik, out):
     return out
 
 
+def rankings(outdir):
+    """The `rank` rows of OUTDIR/report.csv (`synergy report --plots` writes it when three models or
+    more are ranked): {(ik, searcher): (cd, [(model, mean rank)], alpha)}; the statistics are
+    computed once, in C++ (study/report.cpp)."""
+    path = os.path.join(outdir, "report.csv")
+    if not os.path.exists(path):
+        return {}
+    out = {}
+    header = None
+    with open(path, newline="") as f:
+        for row in csv.reader(f):
+            if not row:
+                header = None
+                continue
+            if row[0] == "table":
+                header = row
+                continue
+            if header is None or row[0] != "rank":
+                continue
+            r = dict(zip(header, row))
+            if r["mean_rank"] == "null":
+                continue
+            cd = float(r["critical_difference"]) if r["critical_difference"] != "null" else float("nan")
+            entry = out.setdefault((r["ik"], r["searcher"]), [cd, [], float(r["alpha"])])
+            entry[1].append((r["model"], float(r["mean_rank"])))
+    return out
+
+
+def fig_critical_difference(ranks, out):
+    """Demšar's critical-difference diagram: models on an axis of mean ranks, a bar of length CD,
+    and thick lines joining the models whose mean ranks differ by less than CD (not shown to
+    differ by the Nemenyi test)."""
+    if not ranks:
+        return None
+    keys = sorted(ranks)
+    fig, axes = plt.subplots(len(keys), 1, figsize=(6.5, 1.9 * len(keys)), squeeze=False)
+    for ax, key in zip(axes[:, 0], keys):
+        cd, models, alpha = ranks[key]
+        models = sorted(models, key=lambda m: m[1])
+        k = len(models)
+        ax.set_xlim(0.7, k + 0.3)
+        ax.set_ylim(-1.6, 1.0)
+        ax.axhline(0, color="black", lw=1)
+        for r in range(1, k + 1):
+            ax.plot([r, r], [0, 0.08], color="black", lw=1)
+            ax.text(r, 0.14, str(r), ha="center", va="bottom", fontsize=7)
+        for i, (name, rank) in enumerate(models):
+            y = -0.35 - 0.32 * (i % 3)
+            ax.plot([rank, rank], [0, y], color="#444444", lw=0.8)
+            ax.text(rank, y - 0.05, f"{name} ({rank:.2f})", ha="center", va="top", fontsize=8)
+        if np.isfinite(cd):
+            ax.plot([1, 1 + cd], [0.65, 0.65], color="#c44e52", lw=2)
+            ax.text(1 + cd + 0.05, 0.65, f"CD = {cd:.2f} (Nemenyi, alpha {alpha:g})", ha="left", va="center", fontsize=7)
+            # Maximal runs of models (in rank order) spanning less than CD.
+            cliques = []
+            for i in range(k):
+                j = i
+                while j + 1 < k and models[j + 1][1] - models[i][1] < cd:
+                    j += 1
+                if j > i and not any(a <= i and j <= b for a, b in cliques):
+                    cliques.append((i, j))
+            for n, (i, j) in enumerate(cliques):
+                y = -0.12 - 0.1 * n
+                ax.plot([models[i][1] - 0.03, models[j][1] + 0.03], [y, y], color="#4c72b0", lw=3, solid_capstyle="round")
+        ax.set_title(f"{key[0]} ({key[1]}): mean rank, 1 = smallest distance", fontsize=8, loc="left")
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("archive")
@@ -281,6 +355,9 @@ def main():
     if f:
         written.append(f)
     f = fig_generalisation(arc, a.ik, os.path.join(a.outdir, "fig7_generalisation.png"))
+    if f:
+        written.append(f)
+    f = fig_critical_difference(rankings(a.outdir), os.path.join(a.outdir, "fig8_critical_difference.png"))
     if f:
         written.append(f)
     for w in written:

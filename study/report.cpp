@@ -116,19 +116,53 @@ std::string pct(double p) {
   return buf;
 }
 
+/// A p-value as text: two significant digits, "< 1e-300" where it underflows.
+std::string p_text(double p) {
+  if (p < 1e-300) return "< 1e-300";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "= %.2g", p);
+  return buf;
+}
+
 /// "95% CI [-60.2%, -48.9%], Wilcoxon p = 0.0012 (Holm), r = -0.91: significant" (or "not
 /// significant at 0.05"; "too few pairs for a test" under stats::kMinPairs).
-std::string significance_text(const Reduction& r) {
+std::string significance_text(const stats::Interval& change, const stats::Wilcoxon& test, double p_holm,
+                              double alpha) {
   char buf[200];
   std::string out;
-  if (std::isfinite(r.change.lo) && std::isfinite(r.change.hi)) {
-    std::snprintf(buf, sizeof buf, "95%% CI [%+.1f%%, %+.1f%%]", 100 * r.change.lo, 100 * r.change.hi);
+  if (std::isfinite(change.lo) && std::isfinite(change.hi)) {
+    std::snprintf(buf, sizeof buf, "95%% CI [%+.1f%%, %+.1f%%]", 100 * change.lo, 100 * change.hi);
     out = buf;
   }
-  if (r.test.too_few) return out + (out.empty() ? "" : ", ") + "too few pairs for a test";
-  std::snprintf(buf, sizeof buf, "%sWilcoxon p = %.2g (Holm), r = %+.2f: %s", out.empty() ? "" : ", ", r.p_holm,
-                r.test.rank_biserial, r.p_holm < kSignificance ? "significant" : "not significant at 0.05");
+  if (test.too_few) return out + (out.empty() ? "" : ", ") + "too few pairs for a test";
+  std::snprintf(buf, sizeof buf, "%sWilcoxon p %s (Holm), r = %+.2f: ", out.empty() ? "" : ", ", p_text(p_holm).c_str(),
+                test.rank_biserial);
+  out += buf;
+  if (p_holm < alpha) return out + "significant";
+  std::snprintf(buf, sizeof buf, "not significant at %g", alpha);
   return out + buf;
+}
+std::string significance_text(const Reduction& r, double alpha) {
+  return significance_text(r.change, r.test, r.p_holm, alpha);
+}
+
+/// The test's name in CSV and JSON.
+const char* test_name(const stats::Wilcoxon& t) {
+  return t.too_few ? "too few pairs" : t.exact ? "wilcoxon exact" : "wilcoxon normal";
+}
+bool significant(const stats::Wilcoxon& t, double p_holm, double alpha) { return !t.too_few && p_holm < alpha; }
+
+/// Holm over each family of p-values: `members` are (family key, p-value slot) pairs.
+template <class K>
+void holm_by_family(std::vector<std::pair<K, std::pair<double, double*>>> members) {
+  std::map<K, std::vector<std::pair<double, double*>>> families;
+  for (auto& [key, slot] : members) families[key].push_back(slot);
+  for (auto& [key, slots] : families) {
+    std::vector<double> p;
+    for (const auto& slot : slots) p.push_back(slot.first);
+    const std::vector<double> adjusted = stats::holm(p);
+    for (std::size_t i = 0; i < slots.size(); ++i) *slots[i].second = adjusted[i];
+  }
 }
 
 }  // namespace
@@ -247,8 +281,92 @@ void nesting_diagnostics(const Fits& fits, Report& rep) {
   }
 }
 
-Report build_report(const std::vector<archive::RunSummary>& runs, const std::string& versus) {
+namespace {
+
+/// A warning for each model step and raw-vs-model line whose sign differs between subjects (the
+/// runs' `subject` coordinate), with each subject's change.
+void subject_sign_warnings(const std::map<Key, std::map<std::string, double>>& by_set,
+                           const std::map<std::string, std::string>& subject_of, Report& rep) {
+  std::map<std::string, std::map<Key, std::map<std::string, double>>> by_subject;
+  for (const auto& [key, sets] : by_set)
+    for (const auto& [set, d] : sets)
+      if (const auto it = subject_of.find(set); it != subject_of.end()) by_subject[it->second][key][set] = d;
+  if (by_subject.size() < 2) return;
+  for (const std::vector<Reduction>* table : {&rep.raw_vs_model, &rep.model_sequence})
+    for (const Reduction& step : *table) {
+      std::set<int> seen;
+      std::string signs;
+      for (const auto& [subject, sets] : by_subject)
+        if (const auto r = reduce(sets, step.ik, step.searcher, step.from, step.to)) {
+          seen.insert(r->percent > 0 ? 1 : (r->percent < 0 ? -1 : 0));
+          signs += (signs.empty() ? "" : ", ") + subject + " " + pct(r->percent) + " (n=" + std::to_string(r->paired) +
+                   ")";
+        }
+      if (seen.size() > 1)
+        rep.warnings.push_back("report: the sign of " + step.label + " differs between subjects (" + signs + ")");
+    }
+}
+
+/// Friedman ranks of every (ik, searcher) with three or more distance-only models, over the
+/// training sets that have all of them.
+void rankings(const std::map<Key, std::map<std::string, double>>& by_set, Report& rep) {
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> models;
+  for (const DistanceStats& s : rep.cells)
+    if (s.runs > 0 && s.model.find("+w") == std::string::npos) models[{s.ik, s.searcher}].push_back(s.model);
+  for (const auto& [where, names] : models) {
+    if (names.size() < 3) continue;
+    Ranking r;
+    std::tie(r.ik, r.searcher) = where;
+    r.models = names;
+    const std::size_t k = names.size();
+    std::vector<const std::map<std::string, double>*> columns;
+    for (const std::string& m : names) columns.push_back(&by_set.at({m, r.ik, r.searcher}));
+    std::vector<std::string> blocks;
+    for (const auto& [set, d] : *columns.front()) {
+      bool everywhere = true;
+      for (const auto* c : columns) everywhere = everywhere && c->count(set);
+      if (everywhere) blocks.push_back(set);
+    }
+    r.blocks = static_cast<int>(blocks.size());
+    r.too_few = r.blocks < stats::kMinPairs;
+    if (r.blocks >= 2) {
+      Eigen::MatrixXd values(r.blocks, static_cast<Eigen::Index>(k));
+      for (Eigen::Index i = 0; i < values.rows(); ++i)
+        for (std::size_t j = 0; j < k; ++j) values(i, static_cast<Eigen::Index>(j)) = columns[j]->at(blocks[static_cast<std::size_t>(i)]);
+      r.test = stats::friedman(values);
+      r.critical_difference = stats::nemenyi_critical_difference(static_cast<int>(k), r.blocks, rep.alpha);
+      for (std::size_t a = 0; a < k; ++a)
+        for (std::size_t b = a + 1; b < k; ++b) {
+          Ranking::Pair p;
+          p.a = names[a];
+          p.b = names[b];
+          std::vector<double> va, vb;
+          for (const std::string& set : blocks) {
+            va.push_back(columns[a]->at(set));
+            vb.push_back(columns[b]->at(set));
+          }
+          p.test = stats::wilcoxon_signed_rank(va, vb);
+          p.p_holm = p.test.p;
+          p.rank_gap = r.test.mean_ranks[b] - r.test.mean_ranks[a];
+          r.pairs.push_back(p);
+        }
+      std::vector<double> p;
+      for (const Ranking::Pair& x : r.pairs) p.push_back(x.test.p);
+      const std::vector<double> adjusted = stats::holm(p);
+      for (std::size_t i = 0; i < r.pairs.size(); ++i) r.pairs[i].p_holm = adjusted[i];
+    }
+    rep.rankings.push_back(std::move(r));
+  }
+}
+
+}  // namespace
+
+Report build_report(const std::vector<archive::RunSummary>& runs, const std::string& versus, double alpha) {
+  if (!(alpha > 0 && alpha <= 0.5))
+    throw InputError("report: the significance level must be in (0, 0.5], got " + exact_number(alpha));
   Report rep;
+  rep.alpha = alpha;
+  std::map<std::string, std::string> subject_of;  // training set → its runs' subject coordinate
   std::map<Key, std::vector<double>> values;
   std::map<Key, int> failures;
   std::map<Key, std::map<std::string, double>> by_set;  // mean over seeds per training set
@@ -291,6 +409,8 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
       continue;
     }
     values[key].push_back(r.best_distance);
+    if (const auto subject = r.cell.extra.find("subject"); subject != r.cell.extra.end())
+      subject_of[r.cell.training_set] = subject->second;
     by_set[key][r.cell.training_set] += r.best_distance;
     ++by_set_n[key][r.cell.training_set];
     fits[key][{r.cell.training_set, r.cell.seed}] = {r.best_distance, r.run_id, r.warm_start,
@@ -357,12 +477,15 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
   correct(rep.raw_vs_model);
   correct(rep.model_sequence);
   nesting_diagnostics(fits, rep);
+  subject_sign_warnings(by_set, subject_of, rep);
+  rankings(by_set, rep);
   for (const auto& [tk, sets] : transfer_sets) {
     TransferStats t;
     std::tie(t.scheme, t.model, t.ik, t.searcher) = tk;
     t.failed = transfer_failures[tk];
     const auto ceiling = by_set.find({t.model, t.ik, t.searcher}), floor = by_set.find({"SA", t.ik, t.searcher});
     double st = 0, sc = 0, sf = 0;
+    std::vector<double> vt, vc, vf;
     if (ceiling != by_set.end() && floor != by_set.end())
       for (const auto& [set, v] : sets) {
         const auto c = ceiling->second.find(set), f = floor->second.find(set);
@@ -370,8 +493,17 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
         st += v.first / v.second;
         sc += c->second;
         sf += f->second;
+        vt.push_back(v.first / v.second);
+        vc.push_back(c->second);
+        vf.push_back(f->second);
         ++t.paired;
       }
+    t.vs_floor_test = stats::wilcoxon_signed_rank(vf, vt);
+    t.vs_ceiling_test = stats::wilcoxon_signed_rank(vc, vt);
+    t.vs_floor_change = stats::bca_ratio_change(vf, vt, 0.95, kBootstrapResamples, kBootstrapSeed);
+    t.vs_ceiling_change = stats::bca_ratio_change(vc, vt, 0.95, kBootstrapResamples, kBootstrapSeed);
+    t.p_holm_floor = t.vs_floor_test.p;
+    t.p_holm_ceiling = t.vs_ceiling_test.p;
     if (t.paired > 0) {
       t.transfer = st / t.paired;
       t.ceiling = sc / t.paired;
@@ -388,8 +520,80 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
     if (a.scheme != b.scheme) return a.scheme < b.scheme;
     return model_less(a.model, b.model);
   });
+  // Each model's transfers against the previous model's, per scheme, over the held-out motions.
+  std::map<std::string, std::map<Key, std::map<std::string, double>>> transfer_by_set;  // scheme → …
+  for (const auto& [tk, sets] : transfer_sets)
+    for (const auto& [set, v] : sets)
+      transfer_by_set[std::get<0>(tk)][{std::get<1>(tk), std::get<2>(tk), std::get<3>(tk)}][set] = v.first / v.second;
+  for (const auto& [scheme, by_model] : transfer_by_set)
+    for (const auto& [ik, searcher] : ik_searchers) {
+      std::vector<std::string> models;
+      for (const auto& [key, sets] : by_model)
+        if (std::get<1>(key) == ik && std::get<2>(key) == searcher && !sets.empty()) models.push_back(std::get<0>(key));
+      std::sort(models.begin(), models.end(), model_less);
+      for (std::size_t i = 1; i < models.size(); ++i)
+        if (auto r = reduce(by_model, ik, searcher, models[i - 1], models[i])) {
+          r->scheme = scheme;
+          r->label = ik + " (" + searcher + "), " + scheme + ": " + models[i - 1] + " -> " + models[i];
+          rep.transfer_sequence.push_back(*r);
+        }
+    }
+  {
+    std::vector<std::pair<std::tuple<std::string, std::string, std::string>, std::pair<double, double*>>> family;
+    for (Reduction& r : rep.transfer_sequence) family.push_back({{r.scheme, r.ik, r.searcher}, {r.test.p, &r.p_holm}});
+    holm_by_family(std::move(family));
+  }
+  // Holm over the transfer table's comparisons of one optimiser and searcher (floor and ceiling).
+  std::vector<std::pair<std::pair<std::string, std::string>, std::pair<double, double*>>> transfer_family;
+  for (TransferStats& t : rep.transfers) {
+    transfer_family.push_back({{t.ik, t.searcher}, {t.vs_floor_test.p, &t.p_holm_floor}});
+    transfer_family.push_back({{t.ik, t.searcher}, {t.vs_ceiling_test.p, &t.p_holm_ceiling}});
+  }
+  holm_by_family(std::move(transfer_family));
   return rep;
 }
+
+namespace {
+
+/// Mean ranks per optimiser and searcher, the Friedman and Iman–Davenport tests, the critical
+/// difference and the pairs whose Holm-corrected post-hoc test is significant.
+void write_rankings_text(std::ostream& out, const Report& rep) {
+  if (rep.rankings.empty()) return;
+  char line[256];
+  out << "\nranks of the models over the training sets that have all of them (1 = smallest distance; Friedman,"
+         " Iman-Davenport F, Nemenyi CD and Holm-corrected pairwise Wilcoxon at "
+      << rep.alpha << ")\n";
+  for (const Ranking& r : rep.rankings) {
+    out << "  " << r.ik << " (" << r.searcher << "), " << r.blocks << " training sets:";
+    if (r.blocks < 2) {
+      out << " too few training sets with every model\n";
+      continue;
+    }
+    for (std::size_t i = 0; i < r.models.size(); ++i) {
+      std::snprintf(line, sizeof line, " %s %.2f", r.models[i].c_str(), r.test.mean_ranks[i]);
+      out << line;
+    }
+    if (r.too_few) {
+      out << "; too few training sets for a test\n";
+      continue;
+    }
+    std::snprintf(line, sizeof line, "\n    Friedman chi2 = %.2f, p %s; Iman-Davenport F(%g, %g) = %.2f, p %s; CD = %.2f",
+                  r.test.chi2, p_text(r.test.chi2_p).c_str(), r.test.df1, r.test.df2, r.test.f,
+                  p_text(r.test.f_p).c_str(), r.critical_difference);
+    out << line << (r.test.f_p < rep.alpha ? ": the ranks differ" : ": no difference in ranks shown") << "\n";
+    std::string differ, same;
+    for (const Ranking::Pair& p : r.pairs) {
+      const std::string pair = p.a + "-" + p.b;
+      (significant(p.test, p.p_holm, rep.alpha) ? differ : same) += (pair + " ");
+    }
+    if (!differ.empty()) differ.pop_back();
+    if (!same.empty()) same.pop_back();
+    out << "    pairs that differ (Wilcoxon, Holm): " << (differ.empty() ? "none" : differ)
+        << "; not shown to differ: " << (same.empty() ? "none" : same) << "\n";
+  }
+}
+
+}  // namespace
 
 void write_report_text(std::ostream& out, const Report& rep) {
   out << "runs: " << rep.runs << " (" << rep.failed << " failed)\n\n";
@@ -410,7 +614,7 @@ void write_report_text(std::ostream& out, const Report& rep) {
     for (const Reduction& r : rs) {
       std::snprintf(line, sizeof line, "  %-40s n=%-4d %9s -> %9s cm  %s", r.label.c_str(), r.paired,
                     cm(r.mean_from).c_str(), cm(r.mean_to).c_str(), pct(r.percent).c_str());
-      out << line << "  " << significance_text(r) << "\n";
+      out << line << "  " << significance_text(r, rep.alpha) << "\n";
     }
     // Said, not left out: a missing line would read as "not fitted" rather than "not comparable".
     for (const std::string& label : none) {
@@ -437,7 +641,28 @@ void write_report_text(std::ostream& out, const Report& rep) {
                     t.failed ? (" (" + std::to_string(t.failed) + " failed)").c_str() : "");
       out << line;
     }
+    out << "  paired changes of the transfer (held-out motions; Holm over each optimiser and searcher's lines):\n";
+    for (const TransferStats& t : rep.transfers) {
+      if (t.paired == 0) continue;
+      const std::string what = "  " + t.scheme + " " + t.model + " " + t.ik + " (" + t.searcher + ")";
+      out << what << " vs floor " << pct(t.vs_floor_percent) << ": "
+          << significance_text(t.vs_floor_change, t.vs_floor_test, t.p_holm_floor, rep.alpha) << "\n";
+      if (t.model == "SA") continue;  // SA's ceiling is the floor
+      const double vs_ceiling = t.ceiling > 0 ? 100.0 * (1.0 - t.transfer / t.ceiling) : std::nan("");
+      out << what << " vs ceiling " << pct(vs_ceiling) << ": "
+          << significance_text(t.vs_ceiling_change, t.vs_ceiling_test, t.p_holm_ceiling, rep.alpha) << "\n";
+    }
   }
+  if (!rep.transfer_sequence.empty()) {
+    out << "\nheld-out motions: each model's transfers against the previous model's (paired held-out motions;"
+           " Holm over each scheme, optimiser and searcher)\n";
+    for (const Reduction& r : rep.transfer_sequence) {
+      std::snprintf(line, sizeof line, "  %-52s n=%-4d %9s -> %9s cm  %s", r.label.c_str(), r.paired,
+                    cm(r.mean_from).c_str(), cm(r.mean_to).c_str(), pct(r.percent).c_str());
+      out << line << "  " << significance_text(r, rep.alpha) << "\n";
+    }
+  }
+  write_rankings_text(out, rep);
   if (!rep.nesting.empty()) {
     out << "\nnesting: each model against a model it contains (never worse at its optimum; worse = by more than"
            " 1e-6 of the smaller's distance)\n";
@@ -486,29 +711,90 @@ std::string mixed_nodes_warning(const std::vector<archive::RunSummary>& runs) {
          "; a rerun is bit-identical only on the same CPU model, binary and C library";
 }
 
+namespace {
+
+void write_rankings_csv(std::ostream& out, const Report& rep) {
+  if (rep.rankings.empty()) return;
+  out << "\ntable,ik,searcher,model,blocks,mean_rank,critical_difference,alpha,friedman_chi2,friedman_p,"
+         "iman_davenport_f,iman_davenport_p\n";
+  for (const Ranking& r : rep.rankings)
+    for (std::size_t i = 0; i < r.models.size(); ++i) {
+      const bool tested = r.blocks >= 2;
+      out << "rank," << csv_text(r.ik) << ',' << csv_text(r.searcher) << ',' << csv_text(r.models[i]) << ',' << r.blocks
+          << ',' << csv_number(tested ? r.test.mean_ranks[i] : std::nan("")) << ','
+          << csv_number(r.too_few ? std::nan("") : r.critical_difference) << ',' << csv_number(rep.alpha) << ','
+          << csv_number(r.too_few ? std::nan("") : r.test.chi2) << ','
+          << csv_number(r.too_few ? std::nan("") : r.test.chi2_p) << ','
+          << csv_number(r.too_few ? std::nan("") : r.test.f) << ',' << csv_number(r.too_few ? std::nan("") : r.test.f_p)
+          << '\n';
+    }
+  out << "\ntable,ik,searcher,a,b,blocks,rank_gap,test,wilcoxon_p,p_holm,rank_biserial,significant,beyond_cd\n";
+  for (const Ranking& r : rep.rankings)
+    for (const Ranking::Pair& p : r.pairs)
+      out << "rank_pair," << csv_text(r.ik) << ',' << csv_text(r.searcher) << ',' << csv_text(p.a) << ','
+          << csv_text(p.b) << ',' << r.blocks << ',' << csv_number(p.rank_gap) << ',' << test_name(p.test) << ','
+          << csv_number(p.test.p) << ',' << csv_number(p.p_holm) << ',' << csv_number(p.test.rank_biserial) << ','
+          << (significant(p.test, p.p_holm, rep.alpha) ? "yes" : "no") << ','
+          << (!r.too_few && std::abs(p.rank_gap) > r.critical_difference ? "yes" : "no") << '\n';
+}
+
+}  // namespace
+
 void write_report_csv(std::ostream& out, const Report& rep) {
   // Percentages are changes, as in the text report: 100·(mean(B)/mean(A) − 1), negative for a reduction.
-  out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,change_percent\n";
+  // Each paired comparison: the change's 95% BCa interval, the test made, its p-value before and
+  // after Holm's correction, the rank-biserial effect size and whether it is significant at alpha.
+  const auto paired = [&](const stats::Interval& change, const stats::Wilcoxon& test, double p_holm) {
+    out << ',' << csv_number(100 * change.lo) << ',' << csv_number(100 * change.hi) << ',' << test_name(test) << ','
+        << csv_number(test.p) << ',' << csv_number(p_holm) << ',' << csv_number(test.rank_biserial) << ','
+        << (significant(test, p_holm, rep.alpha) ? "yes" : "no");
+  };
+  out << "table,model,ik,searcher,runs,failed,mean_m,min_m,max_m,from,to,paired,mean_from_m,mean_to_m,change_percent,"
+         "change_ci95_lo_percent,change_ci95_hi_percent,test,wilcoxon_p,p_holm,rank_biserial,significant\n";
   for (const DistanceStats& s : rep.cells)
     out << "distance," << csv_text(s.model) << ',' << csv_text(s.ik) << ',' << csv_text(s.searcher) << ',' << s.runs
         << ',' << s.failed << ',' << csv_number(s.mean) << ',' << csv_number(s.min) << ',' << csv_number(s.max)
-        << ",,,,,,\n";
+        << ",,,,,,,,,,,,,\n";
   const auto rows = [&](const char* name, const std::vector<Reduction>& rs) {
-    for (const Reduction& r : rs)
-      out << name << ",," << csv_text(r.ik) << ",,,,,,," << csv_text(r.from) << ',' << csv_text(r.to) << ',' << r.paired
-          << ',' << csv_number(r.mean_from) << ',' << csv_number(r.mean_to) << ',' << csv_number(-r.percent) << '\n';
+    for (const Reduction& r : rs) {
+      out << name << ",," << csv_text(r.ik) << ',' << csv_text(r.searcher) << ",,,,,," << csv_text(r.from) << ','
+          << csv_text(r.to) << ',' << r.paired << ',' << csv_number(r.mean_from) << ',' << csv_number(r.mean_to) << ','
+          << csv_number(-r.percent);
+      paired(r.change, r.test, r.p_holm);
+      out << '\n';
+    }
   };
   rows("raw_vs_model", rep.raw_vs_model);
   rows("model_sequence", rep.model_sequence);
   if (!rep.transfers.empty()) {
     out << "\ntable,scheme,model,ik,searcher,paired,failed,transfer_m,ceiling_m,floor_m,change_vs_floor_percent,"
-           "gain_kept_percent\n";
-    for (const TransferStats& t : rep.transfers)
+           "gain_kept_percent,vs_floor_ci95_lo_percent,vs_floor_ci95_hi_percent,vs_floor_test,vs_floor_wilcoxon_p,"
+           "vs_floor_p_holm,vs_floor_rank_biserial,vs_floor_significant,change_vs_ceiling_percent,"
+           "vs_ceiling_ci95_lo_percent,vs_ceiling_ci95_hi_percent,vs_ceiling_test,vs_ceiling_wilcoxon_p,"
+           "vs_ceiling_p_holm,vs_ceiling_rank_biserial,vs_ceiling_significant\n";
+    for (const TransferStats& t : rep.transfers) {
       out << "transfer," << csv_text(t.scheme) << ',' << csv_text(t.model) << ',' << csv_text(t.ik) << ','
           << csv_text(t.searcher) << ',' << t.paired << ',' << t.failed << ',' << csv_number(t.transfer) << ','
           << csv_number(t.ceiling) << ',' << csv_number(t.floor) << ',' << csv_number(-t.vs_floor_percent) << ','
-          << csv_number(t.gain_kept_percent) << '\n';
+          << csv_number(t.gain_kept_percent);
+      paired(t.vs_floor_change, t.vs_floor_test, t.p_holm_floor);
+      out << ',' << csv_number(t.ceiling > 0 ? 100.0 * (t.transfer / t.ceiling - 1.0) : std::nan(""));
+      paired(t.vs_ceiling_change, t.vs_ceiling_test, t.p_holm_ceiling);
+      out << '\n';
+    }
   }
+  if (!rep.transfer_sequence.empty()) {
+    out << "\ntable,scheme,ik,searcher,from,to,paired,mean_from_m,mean_to_m,change_percent,change_ci95_lo_percent,"
+           "change_ci95_hi_percent,test,wilcoxon_p,p_holm,rank_biserial,significant\n";
+    for (const Reduction& r : rep.transfer_sequence) {
+      out << "transfer_sequence," << csv_text(r.scheme) << ',' << csv_text(r.ik) << ',' << csv_text(r.searcher) << ','
+          << csv_text(r.from) << ',' << csv_text(r.to) << ',' << r.paired << ',' << csv_number(r.mean_from) << ','
+          << csv_number(r.mean_to) << ',' << csv_number(-r.percent);
+      paired(r.change, r.test, r.p_holm);
+      out << '\n';
+    }
+  }
+  write_rankings_csv(out, rep);
   if (!rep.nesting.empty()) {
     out << "\ntable,larger,smaller,ik,searcher,paired,cold,warm,cold_violations,warm_violations,worst_violation_m,"
            "worst_violation_percent,mean_violation_m,barely_improved\n";
@@ -540,11 +826,12 @@ void write_report_json(std::ostream& out, const Report& rep) {
                      {"mean_m", s.mean},
                      {"min_m", s.min},
                      {"max_m", s.max}});
-  const auto list = [](const std::vector<Reduction>& rs) {
+  const auto list = [&rep](const std::vector<Reduction>& rs) {
     Json dst = Json::array();
     for (const Reduction& r : rs)
       dst.push_back({{"label", r.label},
                      {"ik", r.ik},
+                     {"searcher", r.searcher},
                      {"from", r.from},
                      {"to", r.to},
                      {"paired", r.paired},
@@ -553,12 +840,20 @@ void write_report_json(std::ostream& out, const Report& rep) {
                      {"change_percent", -r.percent},
                      {"change_ci95_percent", {100 * r.change.lo, 100 * r.change.hi}},
                      {"bootstrap_resamples", r.change.resamples},
-                     {"test", r.test.too_few ? "too few pairs" : r.test.exact ? "wilcoxon exact" : "wilcoxon normal"},
+                     {"test", test_name(r.test)},
                      {"wilcoxon_p", r.test.p},
                      {"p_holm", r.p_holm},
                      {"rank_biserial", r.test.rank_biserial},
-                     {"significant", !r.test.too_few && r.p_holm < kSignificance}});
+                     {"significant", significant(r.test, r.p_holm, rep.alpha)}});
     return dst;
+  };
+  const auto paired_json = [&](const stats::Interval& change, const stats::Wilcoxon& test, double p_holm) {
+    return Json{{"change_ci95_percent", {100 * change.lo, 100 * change.hi}},
+                {"test", test_name(test)},
+                {"wilcoxon_p", test.p},
+                {"p_holm", p_holm},
+                {"rank_biserial", test.rank_biserial},
+                {"significant", significant(test, p_holm, rep.alpha)}};
   };
   Json transfers = Json::array();
   for (const TransferStats& t : rep.transfers)
@@ -572,7 +867,39 @@ void write_report_json(std::ostream& out, const Report& rep) {
                          {"ceiling_m", t.ceiling},
                          {"floor_m", t.floor},
                          {"change_vs_floor_percent", -t.vs_floor_percent},
-                         {"gain_kept_percent", t.gain_kept_percent}});
+                         {"gain_kept_percent", t.gain_kept_percent},
+                         {"change_vs_ceiling_percent", t.ceiling > 0 ? 100.0 * (t.transfer / t.ceiling - 1.0) : std::nan("")},
+                         {"vs_floor", paired_json(t.vs_floor_change, t.vs_floor_test, t.p_holm_floor)},
+                         {"vs_ceiling", paired_json(t.vs_ceiling_change, t.vs_ceiling_test, t.p_holm_ceiling)}});
+  Json rankings = Json::array();
+  for (const Ranking& r : rep.rankings) {
+    Json models = Json::array(), pairs = Json::array();
+    for (std::size_t i = 0; i < r.models.size(); ++i)
+      models.push_back({{"model", r.models[i]}, {"mean_rank", r.blocks >= 2 ? r.test.mean_ranks[i] : std::nan("")}});
+    for (const Ranking::Pair& p : r.pairs)
+      pairs.push_back({{"a", p.a},
+                       {"b", p.b},
+                       {"rank_gap", p.rank_gap},
+                       {"test", test_name(p.test)},
+                       {"wilcoxon_p", p.test.p},
+                       {"p_holm", p.p_holm},
+                       {"rank_biserial", p.test.rank_biserial},
+                       {"significant", significant(p.test, p.p_holm, rep.alpha)},
+                       {"beyond_cd", !r.too_few && std::abs(p.rank_gap) > r.critical_difference}});
+    const double nan = std::nan("");
+    rankings.push_back({{"ik", r.ik},
+                        {"searcher", r.searcher},
+                        {"blocks", r.blocks},
+                        {"test", r.too_few ? "too few blocks" : "friedman"},
+                        {"models", std::move(models)},
+                        {"friedman_chi2", r.too_few ? nan : r.test.chi2},
+                        {"friedman_p", r.too_few ? nan : r.test.chi2_p},
+                        {"iman_davenport_f", r.too_few ? nan : r.test.f},
+                        {"iman_davenport_p", r.too_few ? nan : r.test.f_p},
+                        {"df", {r.test.df1, r.test.df2}},
+                        {"critical_difference", r.too_few ? nan : r.critical_difference},
+                        {"pairs", std::move(pairs)}});
+  }
   Json nesting = Json::array();
   for (const NestingCheck& c : rep.nesting)
     nesting.push_back({{"larger", c.larger},
@@ -606,6 +933,10 @@ void write_report_json(std::ostream& out, const Report& rep) {
   j["model_sequence"] = list(rep.model_sequence);
   j["fold_fits"] = rep.fold_fits;
   j["transfers"] = std::move(transfers);
+  j["transfer_sequence"] = list(rep.transfer_sequence);
+  for (std::size_t i = 0; i < rep.transfer_sequence.size(); ++i) j["transfer_sequence"][i]["scheme"] = rep.transfer_sequence[i].scheme;
+  j["rankings"] = std::move(rankings);
+  j["alpha"] = rep.alpha;
   j["nesting"] = std::move(nesting);
   j["spread"] = std::move(spread);
   j["warnings"] = rep.warnings;
@@ -617,6 +948,8 @@ void write_report_json(std::ostream& out, const Report& rep) {
 std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive) {
   std::map<Key, SpeedFidelity> rows;
   std::map<Key, int> correlations;
+  // Per training set: sums of |peak time error|, |peak speed error|/captured peak, and the count.
+  std::map<Key, std::map<std::string, std::tuple<double, double, int>>> per_set;
   for (const std::string& id : archive.run_ids()) {
     const archive::RunSummary s = archive.summary(id);
     if (s.status != archive::RunStatus::Ok || s.cell.role != archive::RunRole::Fit) continue;
@@ -635,6 +968,10 @@ std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive)
       f.peak_time_error += p.time_s - q.time_s;
       f.peak_time_abs_error += std::abs(p.time_s - q.time_s);
       f.peak_speed_abs_error += std::abs(p.speed - q.speed);
+      auto& [dt, dv, count] = per_set[key][s.cell.training_set];
+      dt += std::abs(p.time_s - q.time_s);
+      dv += q.speed > 0 ? std::abs(p.speed - q.speed) / q.speed : std::nan("");
+      ++count;
       if (const double r = speed_correlation(v, c); std::isfinite(r)) {
         f.correlation += r;
         ++correlations[key];
@@ -653,6 +990,15 @@ std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive)
     f.correlation = correlations[key] > 0 ? f.correlation / correlations[key] : std::nan("");
     f.speed_error /= n;
     f.distance /= n;
+    std::vector<double> dt, dv;
+    for (const auto& [set, sums] : per_set[key]) {
+      const auto& [t, v, count] = sums;
+      dt.push_back(t / count);
+      if (std::isfinite(v)) dv.push_back(v / count);
+    }
+    f.sets = static_cast<int>(dt.size());
+    f.median_peak_time_abs_error = stats::bootstrap_median(dt, 0.95, kBootstrapResamples, kBootstrapSeed);
+    f.median_peak_speed_rel_error = stats::bootstrap_median(dv, 0.95, kBootstrapResamples, kBootstrapSeed);
     out.push_back(f);
   }
   std::sort(out.begin(), out.end(), [](const SpeedFidelity& a, const SpeedFidelity& b) {
@@ -666,25 +1012,35 @@ std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive)
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
   out << "\nspeed profiles per model (the reach's peak against the captured one; e = mean |v_syn - v_cap|)\n";
   char line[256];
-  std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5s %10s %10s %11s %6s %9s %9s\n", "model", "ik", "searcher", "n",
-                "peak dt", "|peak dt|", "|peak dv|", "corr", "e (m/s)", "d (cm)");
+  std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5s %10s %10s %11s %6s %9s %9s  %s\n", "model", "ik", "searcher",
+                "n", "peak dt", "|peak dt|", "|peak dv|", "corr", "e (m/s)", "d (cm)",
+                "median |peak dt| [95% CI], median |peak dv|/peak [95% CI] over training sets");
   out << line;
   for (const SpeedFidelity& f : rows) {
-    std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s\n", f.model.c_str(),
-                  f.ik.c_str(), f.searcher.c_str(), f.motions, f.peak_time_error, f.peak_time_abs_error,
-                  f.peak_speed_abs_error, f.correlation, f.speed_error, cm(f.distance).c_str());
+    const stats::Interval &t = f.median_peak_time_abs_error, &v = f.median_peak_speed_rel_error;
+    std::snprintf(line, sizeof line,
+                  "  %-14s %-5s %-15s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s  %.3f s [%.3f, %.3f], %.0f%% [%.0f%%, %.0f%%]\n",
+                  f.model.c_str(), f.ik.c_str(), f.searcher.c_str(), f.motions, f.peak_time_error,
+                  f.peak_time_abs_error, f.peak_speed_abs_error, f.correlation, f.speed_error, cm(f.distance).c_str(),
+                  t.estimate, t.lo, t.hi, 100 * v.estimate, 100 * v.lo, 100 * v.hi);
     out << line;
   }
 }
 
 void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
   out << "model,ik,searcher,motions,peak_time_error_s,peak_time_abs_error_s,peak_speed_abs_error_m_s,correlation,"
-         "speed_error_m_s,distance_m\n";
-  for (const SpeedFidelity& f : rows)
+         "speed_error_m_s,distance_m,sets,median_peak_time_abs_error_s,median_peak_time_abs_error_ci95_lo_s,"
+         "median_peak_time_abs_error_ci95_hi_s,median_peak_speed_rel_error,median_peak_speed_rel_error_ci95_lo,"
+         "median_peak_speed_rel_error_ci95_hi\n";
+  for (const SpeedFidelity& f : rows) {
+    const stats::Interval &t = f.median_peak_time_abs_error, &v = f.median_peak_speed_rel_error;
     out << csv_text(f.model) << ',' << csv_text(f.ik) << ',' << csv_text(f.searcher) << ',' << f.motions << ','
         << csv_number(f.peak_time_error) << ',' << csv_number(f.peak_time_abs_error) << ','
         << csv_number(f.peak_speed_abs_error) << ',' << csv_number(f.correlation) << ',' << csv_number(f.speed_error)
-        << ',' << csv_number(f.distance) << '\n';
+        << ',' << csv_number(f.distance) << ',' << f.sets << ',' << csv_number(t.estimate) << ',' << csv_number(t.lo)
+        << ',' << csv_number(t.hi) << ',' << csv_number(v.estimate) << ',' << csv_number(v.lo) << ','
+        << csv_number(v.hi) << '\n';
+  }
 }
 
 SpeedProfiles speed_profiles(const archive::ArchiveReader& archive, const std::string& ik, const std::string& versus) {

@@ -27,7 +27,8 @@ struct Reduction {
   std::string label;     ///< "JT: SA -> SC", "SB vs SA (JT)"
   std::string from, to;  ///< model names
   std::string ik, searcher;
-  int paired = 0;        ///< training sets in both
+  std::string scheme;    ///< transfer_sequence only: the generalisation scheme
+  int paired = 0;        ///< training sets in both (held-out motions in transfer_sequence)
   double mean_from = 0, mean_to = 0;  ///< metres
   double percent = 0;    ///< 100·(1 − mean_to/mean_from)
   /// Paired statistics over the training sets (each valued as the mean over its seeds; study/stats.hpp,
@@ -44,7 +45,8 @@ struct Reduction {
 /// every machine and thread count.
 inline constexpr int kBootstrapResamples = 10000;
 inline constexpr std::uint64_t kBootstrapSeed = 1;
-/// The level at which a report calls a corrected p-value significant.
+/// The level at which a report calls a corrected p-value significant, unless told otherwise
+/// (`synergy report --alpha`).
 inline constexpr double kSignificance = 0.05;
 
 /// Generalisation (study/generalise.hpp): one scheme's transfers of one model, over the held-out
@@ -57,6 +59,32 @@ struct TransferStats {
   double transfer = 0, ceiling = 0, floor = 0;  ///< means, metres
   double vs_floor_percent = 0;  ///< 100·(1 − transfer/floor)
   double gain_kept_percent = 0; ///< 100·(floor − transfer)/(floor − ceiling); NaN when floor = ceiling
+  /// Paired statistics over the held-out motions (each valued as the mean over its seeds), as for
+  /// Reduction: the transfer against the floor and against the ceiling, Holm-corrected over the
+  /// transfer table's comparisons with the same optimiser and searcher (both kinds in one family).
+  stats::Wilcoxon vs_floor_test, vs_ceiling_test;
+  stats::Interval vs_floor_change, vs_ceiling_change;  ///< mean(transfer)/mean(floor or ceiling) − 1
+  double p_holm_floor = 0, p_holm_ceiling = 0;
+};
+
+/// Ranks of three or more models over the training sets that have all of them, per optimiser and
+/// searcher (Demšar, JMLR 7, 2006): the Friedman test with the Iman–Davenport F, mean ranks (1 =
+/// the smallest distance), Holm-corrected pairwise Wilcoxon tests as the post-hoc, and Nemenyi's
+/// critical difference at the report's level. Training sets are valued as the mean over seeds.
+struct Ranking {
+  std::string ik, searcher;
+  std::vector<std::string> models;  ///< in the report's order
+  int blocks = 0;                   ///< training sets with every model
+  bool too_few = true;              ///< fewer than stats::kMinPairs blocks: no test
+  stats::Friedman test;             ///< mean ranks are in test.mean_ranks, one per model
+  double critical_difference = 0;   ///< Nemenyi, in mean ranks
+  struct Pair {
+    std::string a, b;
+    stats::Wilcoxon test;  ///< of b − a over the blocks
+    double p_holm = 0;     ///< over the k(k − 1)/2 pairs
+    double rank_gap = 0;   ///< mean rank of b − mean rank of a
+  };
+  std::vector<Pair> pairs;
 };
 
 /// Under-fitting diagnostics: a model that contains another (SynergyModel::embed: SB ⊇ SA,
@@ -96,10 +124,17 @@ struct Report {
   /// set ("JT (anneal_adaptive): SB -> SC"): nothing to pair, so no figure (text report only).
   std::vector<std::string> raw_vs_model_unpaired, model_sequence_unpaired;
   std::vector<TransferStats> transfers;   ///< per (scheme, model, ik, searcher)
+  /// Per scheme, optimiser and searcher: each model's transfers against the previous model's, paired
+  /// over the held-out motions both have ("SVD (anneal), leave_one_target_out: SC -> SD"); Holm over
+  /// each (scheme, optimiser, searcher).
+  std::vector<Reduction> transfer_sequence;
+  std::vector<Ranking> rankings;          ///< per (ik, searcher) with three or more models
+  double alpha = kSignificance;           ///< the level of "significant" and of the critical difference
   std::vector<NestingCheck> nesting;      ///< per (larger, smaller, ik, searcher) of nesting models
   std::vector<SeedSpread> spread;         ///< per cell, when a study has several seeds
   /// Conclusions that are not stable: a model step ("JT (anneal): SC -> SD") whose sign differs
-  /// between seeds, or between searchers on the same optimiser.
+  /// between seeds, between searchers on the same optimiser, or between subjects (the runs' `subject`
+  /// coordinate).
   std::vector<std::string> warnings;
   int runs = 0, failed = 0;
   int fold_fits = 0;  ///< generalisation fold fits (not in the tables above)
@@ -108,7 +143,10 @@ struct Report {
 /// Builds the report from every run of the archive (per-motion and group fits in the distance
 /// tables; generalisation transfers in their own table; fold fits only counted); `versus` is the model raw SA is compared with.
 /// Models are ordered SA, SB, SC, SD, then the others alphabetically.
-Report build_report(const std::vector<archive::RunSummary>& runs, const std::string& versus = "SC");
+/// `alpha` (in (0, 0.5]) is the level at which corrected p-values are called significant and of the
+/// critical difference; intervals stay 95%.
+Report build_report(const std::vector<archive::RunSummary>& runs, const std::string& versus = "SC",
+                    double alpha = kSignificance);
 
 /// A warning when the runs were computed on more than one CPU model ("report: the runs were
 /// computed on 2 CPU models: … (hosts …); results are bit-identical only on identical nodes"),
@@ -155,6 +193,11 @@ struct SpeedFidelity {
   double correlation = 0;           ///< mean correlation with the captured profile (finite ones)
   double speed_error = 0;           ///< mean of mean_f |v_syn − v_cap|, m/s
   double distance = 0;              ///< mean distance of those syntheses, m
+  /// Medians over the training sets (each set valued as the mean over its syntheses) with their
+  /// 95% percentile-bootstrap intervals (stats::bootstrap_median, kBootstrapResamples, seed
+  /// kBootstrapSeed): |peak time error| in s and |peak speed error| relative to the captured peak.
+  int sets = 0;
+  stats::Interval median_peak_time_abs_error, median_peak_speed_rel_error;
 };
 std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive);
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows);

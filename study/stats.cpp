@@ -273,6 +273,40 @@ Interval bca_ratio_change(std::span<const double> a, std::span<const double> b, 
   return out;
 }
 
+namespace {
+double median_of(std::vector<double>& v) {
+  const std::size_t n = v.size(), h = n / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
+  const double upper = v[h];
+  if (n % 2 == 1) return upper;
+  return 0.5 * (*std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h)) + upper);
+}
+}  // namespace
+
+Interval bootstrap_median(std::span<const double> values, double level, int resamples, std::uint64_t seed) {
+  if (!(level > 0 && level < 1) || resamples < 1) throw std::invalid_argument("bootstrap_median: level in (0, 1), resamples >= 1");
+  Interval out;
+  out.level = level;
+  out.resamples = resamples;
+  const std::size_t n = values.size();
+  std::vector<double> v(values.begin(), values.end());
+  out.estimate = n ? median_of(v) : kNaN;
+  if (n < 2) {
+    out.lo = out.hi = kNaN;
+    return out;
+  }
+  std::mt19937_64 rng(seed);
+  std::vector<double> theta(static_cast<std::size_t>(resamples));
+  for (double& t : theta) {
+    for (std::size_t k = 0; k < n; ++k) v[k] = values[static_cast<std::size_t>(rng() % n)];
+    t = median_of(v);
+  }
+  std::sort(theta.begin(), theta.end());
+  out.lo = percentile_sorted(theta, 0.5 * (1.0 - level));
+  out.hi = percentile_sorted(theta, 0.5 * (1.0 + level));
+  return out;
+}
+
 Friedman friedman(const Eigen::MatrixXd& values) {
   const int n = static_cast<int>(values.rows()), k = static_cast<int>(values.cols());
   if (k < 2 || n < 2) throw std::invalid_argument("friedman: needs 2 or more treatments and blocks");

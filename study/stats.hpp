@@ -70,6 +70,13 @@ struct Interval {
 Interval bca_ratio_change(std::span<const double> a, std::span<const double> b, double level = 0.95,
                           int resamples = 10000, std::uint64_t seed = 1);
 
+/// The median of `values` (the mean of the middle two for an even count) with its percentile
+/// bootstrap interval: `resamples` resamples of the values drawn from mt19937_64(seed), ends at
+/// linearly interpolated order statistics of the resampled medians (as
+/// scipy.stats.bootstrap(method="percentile")). Needs 2 values or more (NaN ends otherwise).
+Interval bootstrap_median(std::span<const double> values, double level = 0.95, int resamples = 10000,
+                          std::uint64_t seed = 1);
+
 /// The Friedman test of k treatments over N blocks (rows: blocks; columns: treatments; smaller is
 /// better, ranked 1 within its block, ties at their mean rank): χ²_F with the tie correction
 /// (as scipy.stats.friedmanchisquare), its χ²(k − 1) p-value, and the Iman–Davenport

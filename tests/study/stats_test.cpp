@@ -4,6 +4,7 @@
 
 #include <numeric>
 
+#include <synergy/core/errors.hpp>
 #include <synergy/study/report.hpp>
 
 #include <cmath>
@@ -186,6 +187,30 @@ TEST(Stats, BcaIntervalAgreesWithScipyWithinItsMonteCarloError) {
   EXPECT_NEAR(ours.hi, expected[1], 0.05 * width);
 }
 
+TEST(Stats, MedianIntervalAgreesWithScipyWithinItsMonteCarloError) {
+  EXPECT_EQ(bootstrap_median(std::vector<double>{3, 1, 2}).estimate, 2.0);
+  EXPECT_EQ(bootstrap_median(std::vector<double>{4, 1, 3, 2}).estimate, 2.5);
+  EXPECT_TRUE(std::isnan(bootstrap_median(std::vector<double>{1}).lo));
+  std::mt19937 rng(4);
+  std::exponential_distribution<double> d(5.0);
+  std::vector<double> v(60);
+  for (double& x : v) x = d(rng);
+  const Interval ours = bootstrap_median(v, 0.95, 10000, 3);
+  EXPECT_EQ(ours.lo, bootstrap_median(v, 0.95, 10000, 3).lo);  // seeded
+  EXPECT_LE(ours.lo, ours.estimate);
+  EXPECT_GE(ours.hi, ours.estimate);
+  const std::vector<double> expected = scipy(
+      "import numpy as np, scipy.stats as s\nv = np.array(" + list(v) +
+      ")\nr = s.bootstrap((v,), np.median, n_resamples=100000, method=\"percentile\", random_state=1)\n"
+      "print(repr(float(np.median(v))))\nprint(repr(float(r.confidence_interval.low)))\n"
+      "print(repr(float(r.confidence_interval.high)))\n");
+  REQUIRE_SCIPY(expected, 3u);
+  EXPECT_NEAR(ours.estimate, expected[0], 1e-15);
+  const double width = expected[2] - expected[1];
+  EXPECT_NEAR(ours.lo, expected[1], 0.06 * width);
+  EXPECT_NEAR(ours.hi, expected[2], 0.06 * width);
+}
+
 }  // namespace
 }  // namespace synergy::study::stats
 
@@ -236,6 +261,93 @@ TEST(ReportStatistics, EachStepCarriesItsTestIntervalAndHolmCorrectedP) {
   write_report_json(json, rep);
   EXPECT_NE(json.str().find("\"p_holm\":"), std::string::npos);
   EXPECT_NE(json.str().find("\"change_ci95_percent\":["), std::string::npos);
+}
+
+/// Runs of `models` on `sets` training sets, one seed: the distance of model m on set i is
+/// distance(m, i).
+template <class F>
+std::vector<archive::RunSummary> runs_of(const std::vector<std::string>& models, int sets, F distance,
+                                         const std::vector<std::string>& subjects = {}) {
+  std::vector<archive::RunSummary> runs;
+  for (int set = 0; set < sets; ++set)
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      archive::RunSummary r;
+      r.cell = {models[m], "JT", "anneal", "set" + std::to_string(set), 1, archive::RunRole::Fit, {}, {}};
+      if (!subjects.empty()) r.cell.extra["subject"] = subjects[static_cast<std::size_t>(set) % subjects.size()];
+      r.run_id = r.cell.training_set + "." + models[m];
+      r.best_distance = distance(m, set);
+      runs.push_back(r);
+    }
+  return runs;
+}
+
+// Three or more models are ranked per optimiser and searcher: the Friedman test over the training
+// sets, Nemenyi's critical difference at the report's level and Holm-corrected pairwise Wilcoxon tests.
+TEST(ReportStatistics, ThreeModelsOrMoreAreRankedWithFriedmanAndNemenyi) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  const std::vector<std::string> models{"SA", "SB", "SC", "SD"};
+  Eigen::MatrixXd v(12, 4);
+  for (int i = 0; i < 12; ++i)
+    for (int j = 0; j < 4; ++j) v(i, j) = 0.05 - 0.006 * j + noise(rng);
+  const Report rep = build_report(runs_of(models, 12, [&](std::size_t m, int set) { return v(set, static_cast<Eigen::Index>(m)); }));
+  ASSERT_EQ(rep.rankings.size(), 1u);
+  const Ranking& r = rep.rankings[0];
+  EXPECT_EQ(r.models, models);
+  EXPECT_EQ(r.blocks, 12);
+  EXPECT_FALSE(r.too_few);
+  const stats::Friedman f = stats::friedman(v);
+  EXPECT_EQ(r.test.chi2, f.chi2);
+  EXPECT_EQ(r.test.mean_ranks, f.mean_ranks);
+  EXPECT_EQ(r.critical_difference, stats::nemenyi_critical_difference(4, 12, 0.05));
+  ASSERT_EQ(r.pairs.size(), 6u);
+  std::vector<double> p;
+  for (const Ranking::Pair& x : r.pairs) p.push_back(x.test.p);
+  const std::vector<double> adjusted = stats::holm(p);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(r.pairs[i].p_holm, adjusted[i]);
+  EXPECT_EQ(r.pairs[0].a, "SA");
+  EXPECT_EQ(r.pairs[0].b, "SB");
+  EXPECT_EQ(r.pairs[0].rank_gap, f.mean_ranks[1] - f.mean_ranks[0]);
+  // A stricter level: a larger critical difference.
+  const Report strict = build_report(runs_of(models, 12, [&](std::size_t m, int set) { return v(set, static_cast<Eigen::Index>(m)); }),
+                                     "SC", 0.01);
+  EXPECT_GT(strict.rankings[0].critical_difference, r.critical_difference);
+  EXPECT_EQ(strict.alpha, 0.01);
+  std::ostringstream text, csv, json;
+  write_report_text(text, strict);
+  write_report_csv(csv, strict);
+  write_report_json(json, strict);
+  EXPECT_NE(text.str().find("JT (anneal), 12 training sets: SA "), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("Nemenyi CD and Holm-corrected pairwise Wilcoxon at 0.01"), std::string::npos);
+  EXPECT_NE(csv.str().find("\nrank,JT,anneal,SA,12,"), std::string::npos) << csv.str();
+  EXPECT_NE(csv.str().find("\nrank_pair,JT,anneal,SA,SB,12,"), std::string::npos) << csv.str();
+  EXPECT_NE(json.str().find("\"rankings\":[{\"ik\":\"JT\",\"searcher\":\"anneal\",\"blocks\":12,\"test\":\"friedman\""),
+            std::string::npos) << json.str();
+  EXPECT_THROW(build_report(runs_of(models, 12, [](std::size_t, int) { return 0.05; }), "SC", 0.0), InputError);
+  EXPECT_THROW(build_report(runs_of(models, 12, [](std::size_t, int) { return 0.05; }), "SC", 0.7), InputError);
+  // Two models only, or fewer than six shared training sets: no test.
+  EXPECT_TRUE(build_report(runs_of({"SA", "SC"}, 12, [](std::size_t m, int) { return m == 0 ? 0.05 : 0.04; })).rankings.empty());
+  const Report few = build_report(runs_of(models, 5, [&](std::size_t m, int set) { return v(set, static_cast<Eigen::Index>(m)); }));
+  ASSERT_EQ(few.rankings.size(), 1u);
+  EXPECT_TRUE(few.rankings[0].too_few);
+  std::ostringstream few_text;
+  write_report_text(few_text, few);
+  EXPECT_NE(few_text.str().find("too few training sets for a test"), std::string::npos) << few_text.str();
+}
+
+// A step whose sign differs between subjects is a warning naming each subject's change.
+TEST(ReportStatistics, AStepWhoseSignFlipsBetweenSubjectsIsWarned) {
+  // SB better than SA on S01's sets, worse on S02's.
+  const auto distance = [](std::size_t m, int set) { return m == 0 ? 0.05 : (set % 2 == 0 ? 0.04 : 0.06); };
+  const Report rep = build_report(runs_of({"SA", "SB"}, 12, distance, {"S01", "S02"}), "SB");
+  std::string all;
+  for (const std::string& w : rep.warnings) all += w + "\n";
+  EXPECT_NE(all.find("report: the sign of JT (anneal): SA -> SB differs between subjects (S01 -20.0% (n=6), S02 +20.0% (n=6))"),
+            std::string::npos) << all;
+  // The same sign for both subjects: no warning.
+  const Report same = build_report(runs_of({"SA", "SB"}, 12, [](std::size_t m, int set) { return m == 0 ? 0.05 : 0.04 + 0.001 * set; },
+                                           {"S01", "S02"}), "SB");
+  for (const std::string& w : same.warnings) EXPECT_EQ(w.find("between subjects"), std::string::npos) << w;
 }
 
 }  // namespace

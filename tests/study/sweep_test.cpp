@@ -383,7 +383,7 @@ TEST(Report, AStepWithNoCommonTrainingSetSaysSo) {
         << text.str();
   EXPECT_NE(text.str().find(line("JT (anneal_adaptive): SA -> SB", "n=1")), std::string::npos) << text.str();
   EXPECT_EQ(csv.str().find("raw_vs_model"), std::string::npos) << csv.str();
-  EXPECT_NE(csv.str().find("model_sequence,,JT,,,,,,,SA,SB,1,"), std::string::npos) << csv.str();
+  EXPECT_NE(csv.str().find("model_sequence,,JT,anneal_adaptive,,,,,,SA,SB,1,"), std::string::npos) << csv.str();
   EXPECT_EQ(csv.str().find(",SB,SC,"), std::string::npos) << csv.str();
   const nlohmann::json j = nlohmann::json::parse(json.str());
   EXPECT_TRUE(j.at("raw_vs_model").empty());
