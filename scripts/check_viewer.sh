@@ -61,23 +61,43 @@ page="$out/view.html"
 "$synergy" view "$archive" --out "$page" --force  # OUT may be a reused folder
 
 /usr/bin/python3 - "$archive" "$out/expect.json" <<'EOF'
-import json, os, sys
+import json, math, os, sys
 import h5py
+import numpy as np
 path, expect = sys.argv[1], sys.argv[2]
+text = lambda v: v.decode() if isinstance(v, bytes) else str(v)
+finite = lambda v: float(v) if math.isfinite(float(v)) else None
 with h5py.File(path, "r") as f:
     runs = sorted(f["runs"].keys())
     run = runs[-1]  # SC: GROUP.SC.… sorts after the hostile id ("<…") or GROUP.SA.…
     s = f["runs"][run]["syntheses"]["0"]
-    motion = s.attrs["motion_id"]
-    motion = motion.decode() if isinstance(motion, bytes) else motion
+    motion = text(s.attrs["motion_id"])
     # Another run of the same motion to compare with.
-    same = [r for r in runs[:-1] if any((lambda m: (m.decode() if isinstance(m, bytes) else m) == motion)(g.attrs["motion_id"])
-                                       for g in f["runs"][r]["syntheses"].values())]
-    roles = [r.decode() if isinstance(r, bytes) else r for r in s["motion"]["roles"][()]]
+    same = [r for r in runs[:-1] if any(text(g.attrs["motion_id"]) == motion for g in f["runs"][r]["syntheses"].values())]
+    roles = [text(r) for r in s["motion"]["roles"][()]]
     pos = s["motion"]["positions"][()]
     hand = pos[-1, roles.index("end_effector"), :].tolist()
+    # Where the page must open: the first motion id, the run with the lowest distance on it, the
+    # frame of the captured hand's peak speed (central differences, as core::end_effector_speed).
+    syntheses = [(r, text(g.attrs["motion_id"]), finite(g.attrs["distance_m"])) for r in runs
+                 for g in f["runs"][r]["syntheses"].values()]
+    first = sorted({m for _, m, _ in syntheses})[0]
+    on_first = [(r, d) for r, m, d in syntheses if m == first]
+    best = min((d for _, d in on_first if d is not None), default=None)
+    best_runs = [r for r, d in on_first if d == best] if best is not None else [on_first[0][0]]
+    captured = f["motions"][first]
+    p = captured["positions"][()][:, [text(r) for r in captured["roles"][()]].index("end_effector"), :]
+    n = len(p)
+    a, b = np.maximum(np.arange(n) - 1, 0), np.minimum(np.arange(n) + 1, n - 1)
+    speed = np.linalg.norm(p[b] - p[a], axis=1) * float(captured.attrs["rate_hz"]) / np.maximum(b - a, 1)
+    # The lowest point the page draws (captured and synthesised): the floor grid must lie below it.
+    lows = [float(f["motions"][m]["positions"][()][..., 2].min()) for m in f["motions"]]
+    lows += [float(g["motion"]["positions"][()][..., 2].min()) for r in runs for g in f["runs"][r]["syntheses"].values()]
     json.dump({"title": os.path.basename(path), "runs": runs, "run": run, "last_frame": pos.shape[0] - 1,
-               "hand": hand, "compare": same[0] if same else None}, open(expect, "w"))
+               "hand": hand, "compare": same[0] if same else None,
+               "distances": {r: finite(f["runs"][r].attrs["best_distance_m"]) for r in runs},
+               "initial": {"motion": first, "runs": best_runs, "frame": int(np.argmax(speed))},
+               "min_z": min(lows)}, open(expect, "w"))
 EOF
 
 CHROMIUM="$chromium" node "$root/viewer/test/page_test.mjs" "$page" "$out/expect.json" "$out"

@@ -8,16 +8,21 @@ import {
   AmbientLight,
   BufferAttribute,
   BufferGeometry,
+  CanvasTexture,
   Color,
   DirectionalLight,
   GridHelper,
   Line,
   LineBasicMaterial,
+  LineSegments,
   Mesh,
   MeshStandardMaterial,
   PerspectiveCamera,
   Scene,
   SphereGeometry,
+  Sprite,
+  SpriteMaterial,
+  SRGBColorSpace,
   Vector3,
   WebGLRenderer,
 } from 'three';
@@ -92,20 +97,158 @@ class ArmView {
   }
 }
 
-/** A scene of one run's synthesis beside its captured motion. */
+// The trunk frame the positions are in (README "Frames and the trunk frame", io/hugmp.hpp,
+// io/arm_extraction.hpp): metres, origin at the sterno-clavicular joint of the synthesised arm,
+// x forward, y the subject's left, z up. The scene marks it with three labelled axes from the
+// origin, a ruler along each (a tick every 10 cm) and a floor grid of 10 cm squares.
+const AXES = [
+  { name: 'forward', text: 'forward (+x)', dir: [1, 0, 0] },
+  { name: 'left', text: "subject's left (+y)", dir: [0, 1, 0] },
+  { name: 'up', text: 'up (+z)', dir: [0, 0, 1] },
+];
+const AXIS_LENGTH_M = 0.3;
+const TICK_M = 0.1;
+const GRID_CELL_M = 0.1;
+
+/** Trunk-frame box [min xyz, max xyz] around every position of the page (captured and synthesised). */
+function boundsOf(doc) {
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  const add = (m) => {
+    for (let i = 0; i < m.positions.length; i += 3)
+      for (let c = 0; c < 3; ++c) {
+        const v = m.positions[i + c];
+        if (Number.isFinite(v)) [lo[c], hi[c]] = [Math.min(lo[c], v), Math.max(hi[c], v)];
+      }
+  };
+  for (const m of doc.motions.values()) add(m);
+  for (const r of doc.runs) for (const s of r.syntheses) add(s);
+  for (let c = 0; c < 3; ++c) if (!(lo[c] <= hi[c])) [lo[c], hi[c]] = [-0.5, 0.5];
+  // The origin (where the axes start) is always inside.
+  return [lo.map((v) => Math.min(v, 0)), hi.map((v) => Math.max(v, 0))];
+}
+
+/**
+ * The floor grid under the motions: 10 cm squares, lines on whole multiples of 10 cm in x and y,
+ * a margin of at least 10 cm around the motions, the floor at the next 10 cm below the lowest point.
+ */
+function gridFor(bounds) {
+  const [lo, hi] = bounds;
+  const cells = (v) => Math.round(v / GRID_CELL_M);
+  const x0 = cells(Math.floor((lo[0] - GRID_CELL_M) / GRID_CELL_M) * GRID_CELL_M), x1 = cells(Math.ceil((hi[0] + GRID_CELL_M) / GRID_CELL_M) * GRID_CELL_M);
+  const y0 = cells(Math.floor((lo[1] - GRID_CELL_M) / GRID_CELL_M) * GRID_CELL_M), y1 = cells(Math.ceil((hi[1] + GRID_CELL_M) / GRID_CELL_M) * GRID_CELL_M);
+  let n = Math.max(x1 - x0, y1 - y0);
+  n += n % 2;  // an even count puts the centre, and so every line, on a multiple of 10 cm
+  const centre = [Math.round((x0 + x1) / 2), Math.round((y0 + y1) / 2)].map((c) => c * GRID_CELL_M);
+  const z = Math.floor((lo[2] - 0.02) / GRID_CELL_M) * GRID_CELL_M;
+  return { size_m: n * GRID_CELL_M, divisions: n, centre, z_m: z };
+}
+
+function frameCaption(grid) {
+  return "Trunk frame, metres: origin at the sterno-clavicular joint; x forward, y the subject's left, z up. " +
+    `Ruler ticks every ${TICK_M * 100} cm; floor grid in ${GRID_CELL_M * 100} cm squares, ` +
+    `${(-grid.z_m).toFixed(2)} m below the origin.`;
+}
+
+/** A text label that stays facing the camera, `height` metres tall in the scene. */
+function textSprite(text, height, color) {
+  const canvas = document.createElement('canvas');
+  const px = 64;
+  const font = `${px}px system-ui, sans-serif`;
+  let g = canvas.getContext('2d');
+  g.font = font;
+  canvas.width = Math.ceil(g.measureText(text).width) + 16;
+  canvas.height = Math.round(px * 1.3);
+  g = canvas.getContext('2d');
+  g.font = font;
+  g.textBaseline = 'middle';
+  g.fillStyle = 'rgba(255,255,255,0.8)';
+  g.fillRect(0, 0, canvas.width, canvas.height);
+  g.fillStyle = color;
+  g.fillText(text, 8, canvas.height / 2);
+  const texture = new CanvasTexture(canvas);
+  texture.colorSpace = SRGBColorSpace;
+  const sprite = new Sprite(new SpriteMaterial({ map: texture, depthTest: false, transparent: true }));
+  sprite.scale.set((height * canvas.width) / canvas.height, height, 1);
+  sprite.renderOrder = 10;
+  sprite.userData.text = text;
+  return sprite;
+}
+
+/** A scene of one run's synthesis beside its captured motion, in the trunk frame's axes. */
 class RunScene {
-  constructor() {
+  constructor(grid) {
     this.scene = new Scene();
     this.scene.background = new Color('#ffffff');
     this.scene.add(new AmbientLight('#ffffff', 1.2));
     const sun = new DirectionalLight('#ffffff', 1.6);
     sun.position.set(1, 2, 1.5);
     this.scene.add(sun);
-    const grid = new GridHelper(1.6, 16, '#bbbbbb', '#e4e4e4');
-    grid.position.y = -0.75;
-    this.scene.add(grid);
+    this.grid = new GridHelper(grid.size_m, grid.divisions, '#bbbbbb', '#e4e4e4');
+    this.grid.position.set(...toScene(grid.centre[0], grid.centre[1], grid.z_m));
+    this.scene.add(this.grid);
+    this.addAxes(grid);
     this.views = [];
     this.targets = [];
+  }
+
+  addAxes(grid) {
+    const segments = [];
+    const push = (a, b) => segments.push(...toScene(...a), ...toScene(...b));
+    const half = 0.012;
+    this.axisLabels = [];
+    this.tickLabels = [];
+    for (const axis of AXES) {
+      const at = (d) => axis.dir.map((c) => c * d);
+      push([0, 0, 0], at(AXIS_LENGTH_M));
+      // Ticks across the axis, in the plane of the next axis.
+      const across = [axis.dir[2], axis.dir[0], axis.dir[1]];
+      for (let d = TICK_M; d <= AXIS_LENGTH_M + 1e-9; d += TICK_M) {
+        const p = at(d);
+        push(p.map((c, i) => c - across[i] * half), p.map((c, i) => c + across[i] * half));
+      }
+      const label = textSprite(axis.text, 0.05, '#222');
+      label.position.set(...toScene(...at(AXIS_LENGTH_M + 0.065)));
+      label.userData.axis = axis.name;
+      this.scene.add(label);
+      this.axisLabels.push(label);
+    }
+    // The ruler's numbers, along the up axis (upright on the screen from any camera on the orbit).
+    for (let d = TICK_M; d <= AXIS_LENGTH_M + 1e-9; d += TICK_M) {
+      const label = textSprite(`${Math.round(d * 100)} cm`, 0.04, '#555');
+      label.position.set(...toScene(-0.05, 0, d));
+      label.userData.metres = d;
+      this.scene.add(label);
+      this.tickLabels.push(label);
+    }
+    const corner = textSprite(`floor grid: ${GRID_CELL_M * 100} cm squares`, 0.045, '#666');
+    corner.position.set(...toScene(grid.centre[0] + 0.1, grid.centre[1] + grid.size_m / 2 - 0.05, grid.z_m + 0.03));
+    this.scene.add(corner);
+    const g = new BufferGeometry();
+    g.setAttribute('position', new BufferAttribute(new Float32Array(segments), 3));
+    this.axes = new LineSegments(g, new LineBasicMaterial({ color: '#444444' }));
+    this.scene.add(this.axes);
+  }
+
+  /** The drawn frame markers, read back from the scene objects in trunk coordinates. */
+  markers() {
+    const trunk = (o) => toTrunk(o.position.x, o.position.y, o.position.z);
+    const p = this.axes.geometry.attributes.position.array;
+    const ends = AXES.map((_, k) => {
+      // Each axis is its line then its ticks: the line is the first segment of its block.
+      const per = 2 + 2 * Math.round(AXIS_LENGTH_M / TICK_M);
+      const i = k * per * 3;
+      return { from: toTrunk(p[i], p[i + 1], p[i + 2]), to: toTrunk(p[i + 3], p[i + 4], p[i + 5]) };
+    });
+    // Grid line spacing from the grid's own vertices (lines parallel to scene z sit at fixed x).
+    const gv = this.grid.geometry.attributes.position.array;
+    const xs = [...new Set(Array.from({ length: gv.length / 3 }, (_, i) => gv[i * 3].toFixed(6)))].map(Number).sort((a, b) => a - b);
+    const steps = xs.slice(1).map((x, i) => x - xs[i]);
+    return {
+      axes: this.axisLabels.map((l, k) => ({ name: l.userData.axis, text: l.userData.text, label: trunk(l), ...ends[k] })),
+      ticks: this.tickLabels.map((l) => ({ text: l.userData.text, at: trunk(l) })),
+      grid: { cell_m: Math.min(...steps), max_cell_m: Math.max(...steps), z_m: trunk(this.grid)[2],
+        lines_x_m: xs.map((x) => x + this.grid.position.x) },
+    };
   }
 
   show(captured, synthesis, color) {
@@ -146,6 +289,52 @@ function formatCm(m) {
   return Number.isFinite(m) ? (m * 100).toFixed(2) : '—';
 }
 
+/**
+ * A run id short enough for its column: the model, IK, searcher and seed that end most ids have
+ * columns of their own, so they are cut to "…", and a long rest keeps its head and tail. The full
+ * id is the cell's tooltip.
+ */
+function abbreviateId(run, max = 15) {
+  let id = String(run.id);
+  const tail = `.${run.model}.${run.ik}.${run.searcher}.s${run.seed}`;
+  let cut = '';
+  if (id.length > max && id.endsWith(tail) && id.length > tail.length) {
+    id = id.slice(0, id.length - tail.length);
+    cut = '.…';
+  }
+  return middleCut(id, max - cut.length) + cut;
+}
+
+/** Text cut to `max` characters in the middle ("S01_t4…m19+20"), for ids whose head and tail both matter. */
+function middleCut(text, max) {
+  const t = String(text);
+  if (t.length <= max) return t;
+  const keep = max - 1;
+  return `${t.slice(0, Math.ceil(keep / 2))}…${t.slice(t.length - Math.floor(keep / 2))}`;
+}
+
+function motionsText(r, max = Infinity) {
+  const motions = r.syntheses.map((s) => s.motion);
+  if (motions.length === 0) return '(none)';
+  const more = motions.length > 1 ? ` +${motions.length - 1}` : '';
+  return middleCut(motions[0], max - more.length) + more;
+}
+
+// The run table's columns: what a cell shows (text), what it sorts by (value), its tooltip (hover).
+const COLUMNS = [
+  { key: 'id', label: 'run', title: 'run id, abbreviated: hover over a cell for the whole id', value: (r) => r.id,
+    text: (r) => abbreviateId(r), hover: (r) => String(r.id) },
+  { key: 'model', label: 'model', title: 'synergy model', value: (r) => r.model },
+  { key: 'ik', label: 'IK', title: 'inverse-kinematics optimiser', value: (r) => r.ik },
+  { key: 'searcher', label: 'search', title: 'parameter searcher', value: (r) => r.searcher },
+  { key: 'seed', label: 'seed', title: 'random seed', numeric: true, value: (r) => r.seed },
+  { key: 'motion', label: 'motions', title: 'the motions the run was fitted on (hover for its training set)',
+    value: (r) => motionsText(r), text: (r) => motionsText(r, 15),
+    hover: (r) => `${r.syntheses.map((x) => x.motion).join(', ')} (training set ${r.training_set})` },
+  { key: 'distance', label: 'distance (cm)', numeric: true, value: (r) => r.distance_m, text: (r) => formatCm(r.distance_m),
+    title: 'd, the distance to the captured arm: mean over frames and arm points, averaged over the training motions' },
+];
+
 function start() {
   const style = document.createElement('style');
   style.textContent = CSS;
@@ -165,8 +354,11 @@ function start() {
   const stage = el('div', { id: 'stage' });
   const labelA = el('div', { class: 'label', style: 'left:4px' });
   const labelB = el('div', { class: 'label', style: 'left:50%' });
+  const bounds = boundsOf(doc);
+  const grid = gridFor(bounds);
+  const caption = el('div', { class: 'caption', id: 'frame-caption' }, frameCaption(grid));
   stage.append(labelA, labelB);
-  leftCol.append(stage);
+  leftCol.append(stage, caption);
   const controls = el('div', { id: 'controls' });
   const play = el('button', { id: 'play', type: 'button' }, 'Play');
   const scrub = el('input', { id: 'timeline', type: 'range', min: '0', max: '0', value: '0', step: '1' });
@@ -186,7 +378,7 @@ function start() {
   speedPanel.append(el('h2', {}, 'Hand speed'), speedCanvas);
   const distPanel = el('div', { class: 'panel' });
   const distCanvas = el('canvas', { class: 'chart', id: 'distance-chart' });
-  distPanel.append(el('h2', {}, 'Distance to the captured motion, per frame'), distCanvas);
+  distPanel.append(el('h2', {}, 'Distance to the captured arm, per frame (mean over the arm points)'), distCanvas);
   leftCol.append(speedPanel, distPanel);
 
   const pick = el('div', { class: 'panel' });
@@ -200,42 +392,107 @@ function start() {
   const runsPanel = el('div', { class: 'panel' });
   const runsWrap = el('div', { id: 'runs-wrap' });
   const table = el('table', { id: 'runs' });
+  const colgroup = el('colgroup');
   const head = el('tr');
-  for (const h of ['run', 'model', 'ik', 'searcher', 'seed', 'training set', 'motion', 'distance (cm)']) head.append(el('th', {}, h));
+  for (const c of COLUMNS) {
+    colgroup.append(el('col', { class: `col-${c.key}` }));
+    const th = el('th', { 'data-key': c.key, title: c.title, 'aria-sort': 'none', class: c.numeric ? 'num' : '' });
+    th.append(el('span', {}, c.label), el('span', { class: 'arrow' }, ''));
+    th.addEventListener('click', () => api.sortBy(c.key));
+    head.append(th);
+  }
   const thead = el('thead');
   thead.append(head);
   const tbody = el('tbody');
-  table.append(thead, tbody);
+  table.append(colgroup, thead, tbody);
   runsWrap.append(table);
-  runsPanel.append(el('h2', {}, 'Runs (click to show; the compare list offers runs of the same motion)'), runsWrap);
+  runsPanel.append(el('h2', {}, 'Runs (click a row to show it, a heading to sort; the compare list offers runs of the same motion)'),
+    runsWrap);
   rightCol.append(runsPanel);
 
   doc.runs.forEach((r, i) => {
     const tr = el('tr', { class: 'run', 'data-index': String(i) });
-    const motions = r.syntheses.map((s) => s.motion);
-    const motionText = motions.length === 0 ? '(none)' : motions[0] + (motions.length > 1 ? ` +${motions.length - 1}` : '');
-    for (const [v, cls] of [[r.id], [r.model], [r.ik], [r.searcher], [r.seed, 'num'], [r.training_set, 'clip'], [motionText, 'clip'],
-      [formatCm(r.distance_m), 'num']]) {
-      tr.append(el('td', cls ? { class: cls, title: String(v) } : {}, v));
+    for (const c of COLUMNS) {
+      const v = c.value(r);
+      const text = c.text ? c.text(r) : v;
+      const cls = [c.numeric ? 'num' : '', c.key === 'id' || c.key === 'motion' ? c.key : ''].filter(Boolean).join(' ');
+      tr.append(el('td', { class: cls, title: c.hover ? c.hover(r) : String(text) }, text));
     }
     tr.addEventListener('click', () => api.select(i));
     tbody.append(tr);
   });
+  const sort = { key: null, dir: 1 };
+
+  function sortRows(key, dir) {
+    const c = COLUMNS.find((x) => x.key === key);
+    if (!c) throw new Error(`no column '${key}'`);
+    sort.key = key;
+    sort.dir = dir;
+    const rows = [...tbody.children];
+    const value = (tr) => c.value(doc.runs[Number(tr.getAttribute('data-index'))]);
+    const index = (tr) => Number(tr.getAttribute('data-index'));
+    rows.sort((x, y) => {
+      const a = value(x), b = value(y);
+      let d;
+      if (c.numeric) {
+        // Runs without a value (a failed run has no distance) stay last in either direction.
+        const fa = Number.isFinite(a), fb = Number.isFinite(b);
+        if (!fa || !fb) return fa === fb ? index(x) - index(y) : fa ? -1 : 1;
+        d = a - b;
+      } else {
+        d = String(a) < String(b) ? -1 : String(a) > String(b) ? 1 : 0;
+      }
+      return d * dir || index(x) - index(y);
+    });
+    tbody.append(...rows);
+    for (const th of head.children) {
+      const on = th.getAttribute('data-key') === key;
+      th.setAttribute('aria-sort', on ? (dir > 0 ? 'ascending' : 'descending') : 'none');
+      th.lastChild.textContent = on ? (dir > 0 ? ' ▲' : ' ▼') : '';
+    }
+  }
 
   // three.js: one renderer, one camera, one or two scenes side by side.
   const renderer = new WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   stage.append(renderer.domElement);
   const webgl = !!renderer.getContext();
-  const camera = new PerspectiveCamera(40, 1, 0.01, 20);
-  camera.position.set(-0.9, 0.35, 1.5);
+  // Looking at the motions' box (with the axes' labels and the floor) from in front of the subject,
+  // to its right and a little above, as close as keeps the box's corners inside the view.
+  const camera = new PerspectiveCamera(35, 1, 0.01, 50);
   const orbit = new OrbitControls(camera, renderer.domElement);
-  orbit.target.set(-0.1, -0.2, 0.25);
-  orbit.update();
-  const sceneA = new RunScene();
-  const sceneB = new RunScene();
-  const speedChart = new Chart(speedCanvas, 'm/s');
-  const distChart = new Chart(distCanvas, 'cm');
+  const framed = [bounds[0].map((v, c) => Math.min(v, c === 2 ? grid.z_m : v)), bounds[1].map((v) => Math.max(v, AXIS_LENGTH_M + 0.09))];
+  const corners = [];
+  for (let k = 0; k < 8; ++k) corners.push(new Vector3(...toScene(...[0, 1, 2].map((c) => framed[(k >> c) & 1][c]))));
+  function frameCamera(aspect) {
+    const view = new Vector3(...toScene(0.75, -1.3, 0.45)).normalize();
+    const target = new Vector3(...toScene(...[0, 1, 2].map((c) => (framed[0][c] + framed[1][c]) / 2)));
+    let distance = 2;
+    camera.aspect = aspect;
+    camera.updateProjectionMatrix();
+    for (let pass = 0; pass < 6; ++pass) {
+      camera.position.copy(target).addScaledVector(view, distance);
+      camera.lookAt(target);
+      camera.updateMatrixWorld();
+      const ndc = corners.map((c) => c.clone().project(camera));
+      const lo = [Math.min(...ndc.map((q) => q.x)), Math.min(...ndc.map((q) => q.y))];
+      const hi = [Math.max(...ndc.map((q) => q.x)), Math.max(...ndc.map((q) => q.y))];
+      // Re-centre on the box's image, then move in or out until it fills 92% of the view.
+      const halfH = distance * Math.tan(((camera.fov / 2) * Math.PI) / 180), halfW = halfH * aspect;
+      const right = new Vector3().setFromMatrixColumn(camera.matrixWorld, 0), up = new Vector3().setFromMatrixColumn(camera.matrixWorld, 1);
+      target.addScaledVector(right, ((lo[0] + hi[0]) / 2) * halfW).addScaledVector(up, ((lo[1] + hi[1]) / 2) * halfH);
+      distance *= Math.max((hi[0] - lo[0]) / 2, (hi[1] - lo[1]) / 2) / 0.92;
+    }
+    camera.position.copy(target).addScaledVector(view, distance);
+    orbit.target.copy(target);
+    orbit.update();
+  }
+  // Framed again when one view becomes two side by side, or back (each half is narrower).
+  let framedFor = null;
+  const sceneA = new RunScene(grid);
+  const sceneB = new RunScene(grid);
+  const speedChart = new Chart(speedCanvas, 'hand speed (m/s)');
+  const distChart = new Chart(distCanvas, 'distance (cm)');
 
   const state = { a: -1, synthesis: 0, b: -1, frame: 0, frames: 1, rate: 100, playing: false, lastTime: 0, clock: 0 };
 
@@ -250,6 +507,10 @@ function start() {
     const size = renderer.getSize(new Vector3());
     if (size.x !== w || size.y !== h) renderer.setSize(w, h, false);
     const split = state.b >= 0;
+    if (framedFor !== split) {
+      framedFor = split;  // first: frameCamera's orbit.update() renders again
+      frameCamera(Math.max(0.3, (split ? w / 2 : w) / Math.max(1, h)));
+    }
     renderer.setScissorTest(true);
     const halves = split ? [[sceneA, 0, w / 2], [sceneB, w / 2, w / 2]] : [[sceneA, 0, w]];
     for (const [s, x, width] of halves) {
@@ -282,22 +543,47 @@ function start() {
     const runA = doc.runs[state.a], runB = state.b >= 0 ? doc.runs[state.b] : null;
     const speeds = [];
     if (captured && captured.speed) speeds.push({ label: 'captured', color: COLOR.captured, values: captured.speed, dt: 1 / captured.rate, scale: 1 });
-    if (a.speed) speeds.push({ label: `${runA.model}/${runA.ik}`, color: COLOR.a, values: a.speed, dt: 1 / a.rate, scale: 1 });
-    if (b && b.speed) speeds.push({ label: `${runB.model}/${runB.ik} (compared)`, color: COLOR.b, values: b.speed, dt: 1 / b.rate, scale: 1 });
+    if (a.speed) speeds.push({ label: `synthesised (${runA.model}/${runA.ik})`, color: COLOR.a, values: a.speed, dt: 1 / a.rate, scale: 1 });
+    if (b && b.speed) speeds.push({ label: `compared (${runB.model}/${runB.ik})`, color: COLOR.b, values: b.speed, dt: 1 / b.rate, scale: 1 });
     speedChart.setSeries(speeds);
     const dists = [];
-    if (a.frameDistance) dists.push({ label: `${runA.model}/${runA.ik}`, color: COLOR.a, values: a.frameDistance, dt: 1 / a.rate, scale: 100 });
-    if (b && b.frameDistance) dists.push({ label: `${runB.model}/${runB.ik} (compared)`, color: COLOR.b, values: b.frameDistance, dt: 1 / b.rate, scale: 100 });
+    if (a.frameDistance) dists.push({ label: `synthesised (${runA.model}/${runA.ik})`, color: COLOR.a, values: a.frameDistance, dt: 1 / a.rate, scale: 100 });
+    if (b && b.frameDistance) dists.push({ label: `compared (${runB.model}/${runB.ik})`, color: COLOR.b, values: b.frameDistance, dt: 1 / b.rate, scale: 100 });
     distChart.setSeries(dists);
   }
 
+  /** The selected run in plain words: what it is, how far from the captured arm, how it ended. */
   function describe(run, s) {
-    const lines = [`${run.id}: ${run.model} · ${run.ik} · ${run.searcher} · seed ${run.seed} · ${run.status}`,
-      `distance ${formatCm(s ? s.distance_m : run.distance_m)} cm on ${s ? s.motion : '(no synthesis)'}` +
-        (s ? ` · stop ${s.stop_reason}${s.held_from_frame >= 0 ? `, held from frame ${s.held_from_frame}` : ''}` : ''),
-      run.parameters.map(([n, v]) => `${n}=${Number(v).toPrecision(4)}`).join(' ')];
-    if (run.message) lines.push(run.message);
+    const lines = [`${run.model} model · ${run.ik} inverse kinematics · ${run.searcher} search · seed ${run.seed}` +
+      (run.status === 'ok' ? '' : ` · the run failed`)];
+    lines.push(`run ${run.id}`);
+    if (s) {
+      lines.push(`${formatCm(s.distance_m)} cm from the captured arm on ${s.motion} (mean over its frames and arm points)`);
+      if (run.syntheses.length > 1)
+        lines.push(`${formatCm(run.distance_m)} cm over the run's ${run.syntheses.length} training motions`);
+      lines.push(stopWords(s));
+    } else {
+      lines.push('no synthesised motion stored');
+    }
+    if (run.parameters.length)
+      lines.push(`parameters: ${run.parameters.map(([n, v]) => `${n} = ${Number(v).toPrecision(4)}`).join(', ')}`);
+    if (run.message) lines.push(`note: ${run.message}`);
     return lines.join('\n');
+  }
+
+  /** Why a synthesis ended (core::StopReason), and whether the arm was held on the last target. */
+  function stopWords(s) {
+    const words = {
+      frames_complete: `all ${s.frames} frames synthesised`,
+      reached: `stopped at frame ${s.frames - 1}: the last target was reached`,
+      stalled: `stopped at frame ${s.frames - 1}: the hand had stalled`,
+      frame_limit: `stopped at the frame limit (${s.frames} frames)`,
+      numerical_failure: `stopped at frame ${s.frames - 1}: the update became non-finite (numerical failure)`,
+    }[s.stop_reason] || `stopped at frame ${s.frames - 1} (${s.stop_reason})`;
+    const held = s.held_from_frame >= 0
+      ? `; the arm held still from frame ${s.held_from_frame} (${(s.held_from_frame / s.rate).toFixed(2)} s), once the last target was reached`
+      : '';
+    return words + held;
   }
 
   function refresh() {
@@ -323,12 +609,14 @@ function start() {
     state.rate = a.rate;
     state.frames = Math.max(a.frames, captured ? captured.frames : 0, b ? b.frames : 0);
     scrub.max = String(state.frames - 1);
-    labelA.textContent = `${runA.model} / ${runA.ik} / ${runA.searcher}: ${formatCm(a.distance_m)} cm`;
-    if (b) labelB.textContent = `${doc.runs[state.b].model} / ${doc.runs[state.b].ik} / ${doc.runs[state.b].searcher}: ${formatCm(b.distance_m)} cm`;
+    const stageLabel = (r, x) => `${r.model} · ${r.ik} · ${r.searcher}: ${formatCm(x.distance_m)} cm from the captured arm`;
+    labelA.textContent = stageLabel(runA, a);
+    if (b) labelB.textContent = stageLabel(doc.runs[state.b], b);
     params.textContent = describe(runA, a) + (b ? `\n\ncompared: ${describe(doc.runs[state.b], b)}` : '');
     legend.replaceChildren();
-    for (const [name, color] of [['captured', COLOR.captured], [`synthesised (${runA.id})`, COLOR.a],
-      ...(b ? [[`compared (${doc.runs[state.b].id})`, COLOR.b]] : []), ['targets', COLOR.target]]) {
+    const short = (r) => `${r.model} · ${r.ik} · ${r.searcher}, seed ${r.seed}`;
+    for (const [name, color] of [[`captured (${a.motion})`, COLOR.captured], [`synthesised (${short(runA)})`, COLOR.a],
+      ...(b ? [[`compared (${short(doc.runs[state.b])})`, COLOR.b]] : []), ['targets', COLOR.target]]) {
       const item = el('span');
       item.append(el('span', { class: 'swatch', style: `background:${color}` }), document.createTextNode(name));
       legend.append(item);
@@ -399,6 +687,28 @@ function start() {
     requestAnimationFrame(tick);
   }
 
+  /**
+   * Where the page opens: the first motion (in motion-id order), the run closest to it (lowest
+   * distance on that motion; the first such run in table order on a tie), at the frame of the
+   * captured hand's peak speed, where the arms differ most visibly (frame 0 starts them together).
+   */
+  function initialView() {
+    const ids = [...new Set(doc.runs.flatMap((r) => r.syntheses.map((s) => s.motion)))].sort();
+    if (ids.length === 0) return { run: Math.max(0, doc.runs.findIndex((r) => r.syntheses.length > 0)), synthesis: 0, frame: 0, motion: null };
+    const motion = ids[0];
+    let run = -1, synthesis = 0, best = Infinity;
+    doc.runs.forEach((r, i) => r.syntheses.forEach((s, k) => {
+      if (s.motion !== motion) return;
+      const d = Number.isFinite(s.distance_m) ? s.distance_m : Infinity;
+      if (run < 0 || d < best) [run, synthesis, best] = [i, k, d];
+    }));
+    const captured = doc.motions.get(motion);
+    const speedOf = captured && captured.speed ? captured.speed : doc.runs[run].syntheses[synthesis].speed;
+    let frame = 0;
+    if (speedOf) for (let f = 1; f < speedOf.length; ++f) if (speedOf[f] > speedOf[frame]) frame = f;
+    return { run, synthesis, frame, motion };
+  }
+
   const api = {
     ready: false,
     webgl,
@@ -420,7 +730,27 @@ function start() {
       compareSelect.value = String(state.b);
       refresh();
     },
-    selected: () => ({ a: state.a, b: state.b, synthesis: state.synthesis }),
+    selected: () => ({ a: state.a, b: state.b, synthesis: state.synthesis,
+      motion: (synthesisOf(state.a) || {}).motion || null }),
+    /** Sorts the run table by a column ('id', 'model', 'ik', 'searcher', 'seed', 'motion', 'distance'):
+     * ascending, or the other way when it is already sorted by it (as a click on its heading does). */
+    sortBy(key, dir = undefined) {
+      sortRows(key, dir !== undefined ? dir : sort.key === key ? -sort.dir : 1);
+    },
+    sorted: () => ({ key: sort.key, dir: sort.dir }),
+    /** The frame markers as drawn (axes, ruler ticks, grid), in trunk coordinates. */
+    markers: () => sceneA.markers(),
+    /** Canvas pixel (device pixels) where a trunk-frame point is drawn in the left view. */
+    screenOfTrunk(p) {
+      const w = renderer.domElement.width, h = renderer.domElement.height;
+      const vw = state.b >= 0 ? w / 2 : w;
+      camera.aspect = vw / h;
+      camera.updateProjectionMatrix();
+      const q = new Vector3(...toScene(...p)).project(camera);
+      return [((q.x + 1) / 2) * vw, ((1 - q.y) / 2) * h];
+    },
+    /** Where each chart draws its curves and its legend (CSS pixels in the canvas). */
+    chartLayout: () => ({ speed: speedChart.layout, distance: distChart.layout }),
     setFrame,
     frame: () => state.frame,
     frames: () => state.frames,
@@ -449,9 +779,11 @@ function start() {
     },
   };
   window.synergyViewer = api;
+  const initial = initialView();
+  api.initial = initial;
   if (doc.runs.length > 0) {
-    const first = doc.runs.findIndex((r) => r.syntheses.length > 0);
-    api.select(first >= 0 ? first : 0);
+    api.select(initial.run, initial.synthesis);
+    setFrame(initial.frame);
   }
   api.ready = true;
 }
