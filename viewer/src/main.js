@@ -300,7 +300,7 @@ function abbreviateId(run, max = 15) {
   let cut = '';
   if (id.length > max && id.endsWith(tail) && id.length > tail.length) {
     id = id.slice(0, id.length - tail.length);
-    cut = '.…';
+    cut = max >= 12 ? '.…' : '';
   }
   return middleCut(id, max - cut.length) + cut;
 }
@@ -323,13 +323,13 @@ function motionsText(r, max = Infinity) {
 // The run table's columns: what a cell shows (text), what it sorts by (value), its tooltip (hover).
 const COLUMNS = [
   { key: 'id', label: 'run', title: 'run id, abbreviated: hover over a cell for the whole id', value: (r) => r.id,
-    text: (r) => abbreviateId(r), hover: (r) => String(r.id) },
+    text: (r, max) => abbreviateId(r, max), fit: true, hover: (r) => String(r.id) },
   { key: 'model', label: 'model', title: 'synergy model', value: (r) => r.model },
   { key: 'ik', label: 'IK', title: 'inverse-kinematics optimiser', value: (r) => r.ik },
   { key: 'searcher', label: 'search', title: 'parameter searcher', value: (r) => r.searcher },
   { key: 'seed', label: 'seed', title: 'random seed', numeric: true, value: (r) => r.seed },
   { key: 'motion', label: 'motions', title: 'the motions the run was fitted on (hover for its training set)',
-    value: (r) => motionsText(r), text: (r) => motionsText(r, 15),
+    value: (r) => motionsText(r), text: (r, max) => motionsText(r, max), fit: true,
     hover: (r) => `${r.syntheses.map((x) => x.motion).join(', ')} (training set ${r.training_set})` },
   { key: 'distance', label: 'distance (cm)', numeric: true, value: (r) => r.distance_m, text: (r) => formatCm(r.distance_m),
     title: 'd, the distance to the captured arm: mean over frames and arm points, averaged over the training motions' },
@@ -398,7 +398,14 @@ function start() {
     colgroup.append(el('col', { class: `col-${c.key}` }));
     const th = el('th', { 'data-key': c.key, title: c.title, 'aria-sort': 'none', class: c.numeric ? 'num' : '' });
     th.append(el('span', {}, c.label), el('span', { class: 'arrow' }, ''));
+    th.setAttribute('tabindex', '0');
     th.addEventListener('click', () => api.sortBy(c.key));
+    th.addEventListener('keydown', (e) => {
+      if (e.key === 'Enter' || e.key === ' ') {
+        e.preventDefault();
+        api.sortBy(c.key);
+      }
+    });
     head.append(th);
   }
   const thead = el('thead');
@@ -422,6 +429,24 @@ function start() {
     tbody.append(tr);
   });
   const sort = { key: null, dir: 1 };
+
+  // Ids and motion names shortened to as many characters as their column shows (monospace), so
+  // that nothing is cut by the column's edge; again when the window is resized.
+  function fitColumns() {
+    const first = tbody.firstElementChild;
+    if (!first) return;
+    COLUMNS.forEach((c, k) => {
+      if (!c.fit) return;
+      const cell = first.children[k];
+      const style = getComputedStyle(cell);
+      const g = document.createElement('canvas').getContext('2d');
+      g.font = `${style.fontSize} ${style.fontFamily}`;
+      const room = cell.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+      const max = Math.max(3, Math.floor(room / g.measureText('0').width));
+      for (const tr of tbody.children) tr.children[k].textContent = c.text(doc.runs[Number(tr.getAttribute('data-index'))], max);
+    });
+  }
+  fitColumns();
 
   function sortRows(key, dir) {
     const c = COLUMNS.find((x) => x.key === key);
@@ -667,6 +692,7 @@ function start() {
   });
   orbit.addEventListener('change', render);
   window.addEventListener('resize', () => {
+    fitColumns();
     render();
     speedChart.draw();
     distChart.draw();

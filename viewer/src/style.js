@@ -6,6 +6,8 @@ header { padding: 6px 12px; background: #263238; color: #eee; display: flex; gap
 header h1 { font-size: 15px; margin: 0; font-weight: 600; }
 header .title { font-family: monospace; overflow: hidden; text-overflow: ellipsis; white-space: nowrap; }
 #layout { display: grid; grid-template-columns: minmax(420px, 3fr) minmax(320px, 2fr); gap: 8px; padding: 8px; }
+@media (max-width: 1250px) { #layout { grid-template-columns: minmax(0, 1fr) minmax(0, 1fr); } }
+@media (max-width: 860px) { #layout { grid-template-columns: minmax(0, 1fr); } }
 #stage { position: relative; background: #fff; border: 1px solid #ccc; height: 460px; }
 #stage canvas { display: block; width: 100%; height: 100%; }
 .label { position: absolute; top: 4px; padding: 1px 6px; background: rgba(255,255,255,.85); font-size: 12px; pointer-events: none; }

@@ -134,19 +134,22 @@ try {
     `the chart legends sit above the curves (${Object.entries(charts).map(([k, c]) => `${k}: legend to y ${c.legend?.[3]}, curves from ${c.plot[1]}`).join('; ')})`);
 
   // The run table fits its panel at this width: no sideways scrolling, the distance column whole.
-  const fit = await page.evaluate(() => {
-    const wrap = document.getElementById('runs-wrap'), wr = wrap.getBoundingClientRect();
-    const th = document.querySelector('#runs th[data-key="distance"]'), tr = th.getBoundingClientRect();
-    const last = [...document.querySelectorAll('#runs tbody tr')].map((r) => r.lastChild);
-    const ids = [...document.querySelectorAll('#runs tbody td.id')];
-    return { scroll: wrap.scrollWidth, client: wrap.clientWidth, right: tr.right, wrapRight: wr.right, viewport: window.innerWidth,
-      clipped: [th, ...last].filter((e) => e.scrollWidth > e.clientWidth).length,
-      ids: ids.map((e) => ({ text: e.textContent, title: e.getAttribute('title'), clipped: e.scrollWidth > e.clientWidth })) };
-  });
-  check(fit.scroll <= fit.client && fit.right <= fit.wrapRight + 0.5 && fit.right <= fit.viewport && fit.clipped === 0,
-    `at ${fit.viewport} px the run table fits (${fit.scroll} of ${fit.client} px wide) and its distance column is whole (right edge ${fit.right.toFixed(0)} px)`);
-  check(fit.ids.every((c) => !c.clipped && (c.text === c.title || (c.text.includes('…') && c.text.length < c.title.length))),
-    `run ids are abbreviated to fit, the whole id on hover (${fit.ids.map((c) => c.text).slice(0, 3).join(', ')}${fit.ids.length > 3 ? ', …' : ''})`);
+  const tableFit = async (what) => {
+    const fit = await page.evaluate(() => {
+      const wrap = document.getElementById('runs-wrap'), wr = wrap.getBoundingClientRect();
+      const th = document.querySelector('#runs th[data-key="distance"]'), tr = th.getBoundingClientRect();
+      const last = [...document.querySelectorAll('#runs tbody tr')].map((r) => r.lastChild);
+      const ids = [...document.querySelectorAll('#runs tbody td.id')];
+      return { scroll: wrap.scrollWidth, client: wrap.clientWidth, right: tr.right, wrapRight: wr.right, viewport: window.innerWidth,
+        clipped: [th, ...last].filter((e) => e.scrollWidth > e.clientWidth).length,
+        ids: ids.map((e) => ({ text: e.textContent, title: e.getAttribute('title'), clipped: e.scrollWidth > e.clientWidth })) };
+    });
+    check(fit.scroll <= fit.client && fit.right <= fit.wrapRight + 0.5 && fit.right <= fit.viewport && fit.clipped === 0,
+      `${what}: at ${fit.viewport} px the run table fits (${fit.scroll} of ${fit.client} px wide) and its distance column is whole (right edge ${fit.right.toFixed(0)} px)`);
+    check(fit.ids.every((c) => !c.clipped && (c.text === c.title || (c.text.includes('…') && c.text.length < c.title.length))),
+      `${what}: run ids are abbreviated to fit, the whole id on hover (${fit.ids.map((c) => c.text).slice(0, 3).join(', ')}${fit.ids.length > 3 ? ', …' : ''})`);
+  };
+  await tableFit('as it opens');
 
   // The title: shown as text, never as markup.
   const title = await page.evaluate(() => ({ doc: document.title, shown: document.getElementById('archive-title').textContent,
@@ -244,6 +247,11 @@ try {
   check(JSON.stringify(down) === JSON.stringify(byDistance(-1)) && (await sortState('distance')) === 'descending' && !headClipped,
     `a second click sorts it descending (${cmList(down)}), the heading with its arrow unclipped`);
   await page.screenshot({ path: join(outDir, 'view_sorted.png') });
+  // Narrower windows: the columns shrink, the ids shorten further, the distance stays whole.
+  await page.setViewport({ width: 1000, height: 1000 });
+  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+  await tableFit('sorted, in a narrower window');
+  await page.setViewport({ width: 1400, height: 1000 });
   await heading('model');
   const models = await page.$$eval('#runs tbody tr', (trs) => trs.map((tr) => tr.children[1].textContent));
   check(models.every((m, i) => i === 0 || models[i - 1] <= m) && (await sortState('distance')) === 'none',
