@@ -100,7 +100,7 @@ class ArmView {
 // The trunk frame the positions are in (README "Frames and the trunk frame", io/hugmp.hpp,
 // io/arm_extraction.hpp): metres, origin at the sterno-clavicular joint of the synthesised arm,
 // x forward, y the subject's left, z up. The scene marks it with three labelled axes from the
-// origin, a ruler along each (a tick every 10 cm) and a floor grid of 10 cm squares.
+// origin, a tick every 10 cm on each (numbered on the up axis) and a floor grid of 10 cm squares.
 const AXES = [
   { name: 'forward', text: 'forward (+x)', dir: [1, 0, 0] },
   { name: 'left', text: "subject's left (+y)", dir: [0, 1, 0] },
@@ -129,7 +129,8 @@ function boundsOf(doc) {
 
 /**
  * The floor grid under the motions: 10 cm squares, lines on whole multiples of 10 cm in x and y,
- * a margin of at least 10 cm around the motions, the floor at the next 10 cm below the lowest point.
+ * a margin of at least 10 cm around the motions, the floor on the first multiple of 10 cm at least
+ * 2 cm below the lowest point.
  */
 function gridFor(bounds) {
   const [lo, hi] = bounds;
@@ -216,7 +217,6 @@ class RunScene {
     for (let d = TICK_M; d <= AXIS_LENGTH_M + 1e-9; d += TICK_M) {
       const label = textSprite(`${Math.round(d * 100)} cm`, 0.04, '#555');
       label.position.set(...toScene(-0.05, 0, d));
-      label.userData.metres = d;
       this.scene.add(label);
       this.tickLabels.push(label);
     }
