@@ -632,6 +632,13 @@ void write_report_text(std::ostream& out, const Report& rep) {
                   "searcher", "n", "transfer", "ceiling", "floor", "vs floor", "kept");
     out << line;
     for (const TransferStats& t : rep.transfers) {
+      if (t.paired == 0) {  // no per-motion fit of the model or of SA on its held-out motions
+        std::snprintf(line, sizeof line, "  %-22s %-8s %-5s %-8s %5d  no held-out motion with its own fit of %s and of SA%s\n",
+                      t.scheme.c_str(), t.model.c_str(), t.ik.c_str(), t.searcher.c_str(), t.paired, t.model.c_str(),
+                      t.failed ? (" (" + std::to_string(t.failed) + " failed)").c_str() : "");
+        out << line;
+        continue;
+      }
       char kept[32];
       if (std::isfinite(t.gain_kept_percent)) std::snprintf(kept, sizeof kept, "%.0f%%", t.gain_kept_percent);
       else std::snprintf(kept, sizeof kept, "-");
