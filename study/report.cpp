@@ -953,15 +953,20 @@ void write_report_json(std::ostream& out, const Report& rep) {
 
 
 std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive) {
-  std::map<Key, SpeedFidelity> rows;
-  std::map<Key, int> correlations;
+  using FKey = std::tuple<std::string, std::string, std::string, std::string>;  // reaches, model, ik, searcher
+  std::map<FKey, SpeedFidelity> rows;
+  std::map<FKey, int> correlations;
   // Per training set: sums of |peak time error|, |peak speed error|/captured peak, and the count.
-  std::map<Key, std::map<std::string, std::tuple<double, double, int>>> per_set;
+  std::map<FKey, std::map<std::string, std::tuple<double, double, int>>> per_set;
   for (const std::string& id : archive.run_ids()) {
     const archive::RunSummary s = archive.summary(id);
-    if (s.status != archive::RunStatus::Ok || s.cell.role != archive::RunRole::Fit) continue;
+    if (s.status != archive::RunStatus::Ok) continue;
+    if (s.cell.role != archive::RunRole::Fit && s.cell.role != archive::RunRole::Transfer) continue;
     const archive::RunRecord run = archive.run(id);
-    const Key key{model_label(s), s.cell.ik, s.cell.searcher};
+    const std::string reaches = s.cell.role == archive::RunRole::Fit
+                                    ? std::string("fitted")
+                                    : (s.cell.transfer.scheme.empty() ? std::string("?") : s.cell.transfer.scheme);
+    const FKey key{reaches, model_label(s), s.cell.ik, s.cell.searcher};
     for (const archive::SynthesisRecord& syn : run.syntheses) {
       if (!archive.has_motion(syn.motion_id) || !std::isfinite(syn.distance)) continue;
       const Motion captured = archive.motion(syn.motion_id).motion;
@@ -989,7 +994,7 @@ std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive)
   }
   std::vector<SpeedFidelity> out;
   for (auto& [key, f] : rows) {
-    std::tie(f.model, f.ik, f.searcher) = key;
+    std::tie(f.reaches, f.model, f.ik, f.searcher) = key;
     const double n = f.motions;
     f.peak_time_error /= n;
     f.peak_time_abs_error /= n;
@@ -1009,44 +1014,65 @@ std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive)
     out.push_back(f);
   }
   std::sort(out.begin(), out.end(), [](const SpeedFidelity& a, const SpeedFidelity& b) {
+    if ((a.reaches == "fitted") != (b.reaches == "fitted")) return a.reaches == "fitted";
+    if (a.reaches != b.reaches) return a.reaches < b.reaches;
     if (a.searcher != b.searcher) return a.searcher < b.searcher;
     if (a.ik != b.ik) return a.ik < b.ik;
     return model_less(a.model, b.model);
   });
+  for (SpeedFidelity& f : out) {
+    const double d = f.distance, t = f.median_peak_time_abs_error.estimate;
+    f.pareto = std::isfinite(t);
+    for (const SpeedFidelity& g : out) {
+      if (&g == &f || g.reaches != f.reaches || g.ik != f.ik || g.searcher != f.searcher) continue;
+      const double gd = g.distance, gt = g.median_peak_time_abs_error.estimate;
+      if (gd <= d && gt <= t && (gd < d || gt < t)) f.pareto = false;
+    }
+  }
   return out;
 }
 
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
   out << "\nspeed profiles per model (the reach's peak against the captured one; e = mean |v_syn - v_cap|)\n";
   char line[256];
-  std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5s %10s %10s %11s %6s %9s %9s  %s\n", "model", "ik", "searcher",
-                "n", "peak dt", "|peak dt|", "|peak dv|", "corr", "e (m/s)", "d (cm)",
-                "median |peak dt| [95% CI], median |peak dv|/peak [95% CI] over training sets");
-  out << line;
+  out << "  medians over training sets with 95% bootstrap intervals; * = on the Pareto front of d and median |peak dt|"
+         " among the rows of the same reaches, optimiser and searcher\n";
+  std::string reaches;
   for (const SpeedFidelity& f : rows) {
+    if (f.reaches != reaches) {
+      reaches = f.reaches;
+      out << "  " << (reaches == "fitted" ? std::string("fitted reaches") : "held-out reaches (" + reaches + " transfers)")
+          << ":\n";
+      std::snprintf(line, sizeof line, "  %-14s %-5s %-15s %5s %10s %10s %11s %6s %9s %9s  %-26s %s\n", "model", "ik",
+                    "searcher", "n", "peak dt", "|peak dt|", "|peak dv|", "corr", "e (m/s)", "d (cm)",
+                    "median |peak dt|", "median |peak dv|/peak");
+      out << line;
+    }
     const stats::Interval &t = f.median_peak_time_abs_error, &v = f.median_peak_speed_rel_error;
+    char median[64];
+    std::snprintf(median, sizeof median, "%.3f s [%.3f, %.3f]", t.estimate, t.lo, t.hi);
     std::snprintf(line, sizeof line,
-                  "  %-14s %-5s %-15s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s  %.3f s [%.3f, %.3f], %.0f%% [%.0f%%, %.0f%%]\n",
+                  "  %-14s %-5s %-15s %5d %+9.3fs %9.3fs %7.3f m/s %6.3f %9.4f %9s  %-26s %.0f%% [%.0f%%, %.0f%%]%s\n",
                   f.model.c_str(), f.ik.c_str(), f.searcher.c_str(), f.motions, f.peak_time_error,
                   f.peak_time_abs_error, f.peak_speed_abs_error, f.correlation, f.speed_error, cm(f.distance).c_str(),
-                  t.estimate, t.lo, t.hi, 100 * v.estimate, 100 * v.lo, 100 * v.hi);
+                  median, 100 * v.estimate, 100 * v.lo, 100 * v.hi, f.pareto ? " *" : "");
     out << line;
   }
 }
 
 void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows) {
-  out << "model,ik,searcher,motions,peak_time_error_s,peak_time_abs_error_s,peak_speed_abs_error_m_s,correlation,"
+  out << "reaches,model,ik,searcher,motions,peak_time_error_s,peak_time_abs_error_s,peak_speed_abs_error_m_s,correlation,"
          "speed_error_m_s,distance_m,sets,median_peak_time_abs_error_s,median_peak_time_abs_error_ci95_lo_s,"
          "median_peak_time_abs_error_ci95_hi_s,median_peak_speed_rel_error,median_peak_speed_rel_error_ci95_lo,"
-         "median_peak_speed_rel_error_ci95_hi\n";
+         "median_peak_speed_rel_error_ci95_hi,pareto\n";
   for (const SpeedFidelity& f : rows) {
     const stats::Interval &t = f.median_peak_time_abs_error, &v = f.median_peak_speed_rel_error;
-    out << csv_text(f.model) << ',' << csv_text(f.ik) << ',' << csv_text(f.searcher) << ',' << f.motions << ','
-        << csv_number(f.peak_time_error) << ',' << csv_number(f.peak_time_abs_error) << ','
+    out << csv_text(f.reaches) << ',' << csv_text(f.model) << ',' << csv_text(f.ik) << ',' << csv_text(f.searcher) << ','
+        << f.motions << ',' << csv_number(f.peak_time_error) << ',' << csv_number(f.peak_time_abs_error) << ','
         << csv_number(f.peak_speed_abs_error) << ',' << csv_number(f.correlation) << ',' << csv_number(f.speed_error)
         << ',' << csv_number(f.distance) << ',' << f.sets << ',' << csv_number(t.estimate) << ',' << csv_number(t.lo)
         << ',' << csv_number(t.hi) << ',' << csv_number(v.estimate) << ',' << csv_number(v.lo) << ','
-        << csv_number(v.hi) << '\n';
+        << csv_number(v.hi) << ',' << (f.pareto ? "yes" : "no") << '\n';
   }
 }
 

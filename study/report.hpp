@@ -186,6 +186,9 @@ void write_speed_summary(std::ostream& out, const SpeedProfiles& profiles);
 /// A fit with a speed weight w is its own row, model "MODEL+wW" (as in every report table).
 struct SpeedFidelity {
   std::string model, ik, searcher;
+  /// Whose syntheses: "fitted" (the fits' own motions) or a generalisation scheme
+  /// ("leave_one_target_out": the transfers, i.e. held-out motions).
+  std::string reaches = "fitted";
   int motions = 0;                  ///< syntheses measured
   double peak_time_error = 0;       ///< mean of (synthesised − captured) peak time, s
   double peak_time_abs_error = 0;   ///< mean |…|, s
@@ -198,7 +201,11 @@ struct SpeedFidelity {
   /// kBootstrapSeed): |peak time error| in s and |peak speed error| relative to the captured peak.
   int sets = 0;
   stats::Interval median_peak_time_abs_error, median_peak_speed_rel_error;
+  /// On the Pareto front of (distance, median |peak time error|) among the rows of the same
+  /// reaches, optimiser and searcher: no other row is at least as good in both and better in one.
+  bool pareto = false;
 };
+/// Rows for the fits (reaches "fitted") and, in a generalisation study, for each scheme's transfers.
 std::vector<SpeedFidelity> speed_fidelity(const archive::ArchiveReader& archive);
 void write_speed_fidelity_text(std::ostream& out, const std::vector<SpeedFidelity>& rows);
 void write_speed_fidelity_csv(std::ostream& out, const std::vector<SpeedFidelity>& rows);
