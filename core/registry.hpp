@@ -2,6 +2,7 @@
 // searcher registries (register_*, *_names, make_*), so that users add their own by name.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <set>
@@ -45,11 +46,29 @@ inline void check_registered_name(const char* what, std::string_view name, bool 
   if (builtin) fail("a built-in name");
 }
 
+/// While one is alive, FactoryRegistry::add refuses a name that is already registered instead of
+/// replacing it: the tool holds one while it loads plug-ins (apps/plugins.cpp), so two plug-ins
+/// cannot take each other's names.
+class RefuseReplacedNames {
+ public:
+  RefuseReplacedNames() { ++depth(); }
+  ~RefuseReplacedNames() { --depth(); }
+  RefuseReplacedNames(const RefuseReplacedNames&) = delete;
+  RefuseReplacedNames& operator=(const RefuseReplacedNames&) = delete;
+  static bool active() { return depth() > 0; }
+
+ private:
+  static std::atomic<int>& depth() {
+    static std::atomic<int> d{0};
+    return d;
+  }
+};
+
 template <typename Factory>
 class FactoryRegistry {
  public:
-  /// Adds a user's `name`, or replaces a user's: the name follows check_registered_name and is no
-  /// built-in's. `what` names the registering function in errors.
+  /// Adds a user's `name`, or replaces a user's (refused under RefuseReplacedNames): the name
+  /// follows check_registered_name and is no built-in's. `what` names the registering function in errors.
   void add(const std::string& name, Factory factory, const char* what) {
     bool builtin = false;
     {
@@ -60,6 +79,8 @@ class FactoryRegistry {
     if constexpr (std::is_constructible_v<bool, const Factory&>)
       if (!factory) throw InputError(std::string(what) + ": '" + name + "': empty factory");
     std::lock_guard lock(mutex_);
+    if (RefuseReplacedNames::active() && factories_.count(name))
+      throw InputError(std::string(what) + ": '" + printable_name(name) + "': already registered (by another plug-in?)");
     factories_[name] = std::move(factory);
   }
 
