@@ -3,12 +3,15 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <vector>
 
 #include <synergy/build_info.hpp>
 
 #include "apps/cli_common.hpp"
+#include "apps/plugins.hpp"
 #include <synergy/core/errors.hpp>
 
 /// Parses and runs the command; returns its exit code (docs/cli.md).
@@ -39,11 +42,29 @@ int checked_exit(int code) {
 int main(int argc, char** argv) {
   // A reader that closes the pipe ends the output quietly (EPIPE noted), not with a signal.
   std::signal(SIGPIPE, on_sigpipe);
+  // Plug-ins first (apps/plugins.hpp), so what they register is there when the commands are built.
+  std::vector<char*> args(argv, argv + argc);
+  try {
+    for (const synergy::cli::PluginRequest& p : synergy::cli::take_plugin_requests(args, std::getenv("SYNERGY_PLUGINS")))
+      synergy::cli::load_plugin(p);
+  } catch (const std::exception& e) {
+    std::cerr << "synergy: " << synergy::cli::error_line(e) << "\n";
+    return synergy::exit_code(synergy::error_kind(e));
+  }
   CLI::App app{"synergy: learn how people coordinate their arm joints, and reproduce it"};
   app.set_version_flag("--version", std::string("synergy ") + synergy::build_info::kVersion + " (" +
                                         synergy::build_info::kGitCommit +
                                         (synergy::build_info::kGitDirty ? ", modified" : "") + ")");
   app.require_subcommand(1);
+  // Shown in --help; the leading ones are taken (and loaded) before parsing, so one seen here is misplaced.
+  app.add_option_function<std::vector<std::string>>(
+         "--plugin",
+         [](const std::vector<std::string>&) {
+           throw CLI::ValidationError("--plugin", "goes before everything else on the command line (synergy --plugin LIB.so COMMAND …)");
+         },
+         "Load a plug-in LIB.so that registers models, IK optimisers, searchers or formats (docs/extending.md); "
+         "repeatable, first on the command line; also SYNERGY_PLUGINS=LIB.so:LIB.so")
+      ->type_name("LIB");
   synergy::cli::add_synthesize_command(app);
   synergy::cli::add_archive_command(app);
   synergy::cli::add_replay_command(app);
@@ -57,7 +78,7 @@ int main(int argc, char** argv) {
   synergy::cli::add_view_command(app);
   synergy::cli::add_options_command(app);
   // Exit codes (docs/cli.md): 0 success; 1 the command ran and failed; 2 bad input; 3 internal error.
-  return checked_exit(run_command(app, argc, argv));
+  return checked_exit(run_command(app, static_cast<int>(args.size()), args.data()));
 }
 
 static int run_command(CLI::App& app, int argc, char** argv) {
