@@ -1,7 +1,8 @@
 # Install rules and the CMake package: `cmake --install BUILD --prefix P` gives
-#   P/lib/libsynergy_{core,io,prep,search,study}.a, the public headers P/include/synergy/<layer>/*.hpp
-#   and P/include/synergy/build_info.hpp, P/lib/cmake/synergy/ (find_package(synergy): the imported
-#   targets synergy::core … synergy::study), P/bin/synergy, P/share/synergy/scripts/plot_results.py
+#   P/lib/libsynergy_{core,io,archive,prep,search,study}.a, the public headers
+#   P/include/synergy/<layer>/*.hpp and P/include/synergy/build_info.hpp, P/lib/cmake/synergy/
+#   (find_package(synergy [COMPONENTS …]): the imported targets synergy::core … synergy::study and
+#   synergy::plugin, one export file per layer), P/bin/synergy, P/share/synergy/scripts/plot_results.py
 #   and P/share/doc/synergy/ (README, LICENSE, docs/).
 # Public headers: every <layer>/*.hpp except the internal ones listed in cmake/internal_headers.txt,
 # which are not installed (docs/extending.md, "Public and internal headers"). An explicit list of
@@ -17,9 +18,18 @@ include(CMakePackageConfigHelpers)
 set(SYNERGY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/synergy)
 set(_layers core io archive prep search study)
 
-install(TARGETS ${_layers} EXPORT synergyTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# One export file per layer (synergy_<layer>Targets.cmake), so that synergyConfig.cmake loads, and
+# finds the packages of, only the layers a project asks for (its components) and those below them:
+# a C++-only project on synergy::core needs Eigen, not HDF5 and the C compiler. synergy::plugin,
+# what a plug-in of the tool compiles against (apps/CMakeLists.txt), is a component too.
+foreach(layer ${_layers})
+  install(TARGETS ${layer} EXPORT synergy_${layer}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT synergy_${layer}Targets NAMESPACE synergy:: DESTINATION ${SYNERGY_INSTALL_CMAKEDIR})
+endforeach()
+install(TARGETS synergy_plugin EXPORT synergy_pluginTargets)
+install(EXPORT synergy_pluginTargets NAMESPACE synergy:: DESTINATION ${SYNERGY_INSTALL_CMAKEDIR})
 # The sources are flat (core/chain.hpp) and included as <synergy/core/chain.hpp> through the build
 # tree's links (cmake/SynergyIncludeTree.cmake), internal headers included; installed, the public
 # headers are that tree for real. The layer folders are globbed at install time, so a header added
@@ -50,7 +60,6 @@ foreach(layer ${_layers})
 endforeach()
 install(FILES ${SYNERGY_GENERATED_DIR}/synergy/build_info.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/synergy)
 
-install(EXPORT synergyTargets NAMESPACE synergy:: DESTINATION ${SYNERGY_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/synergyConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/synergyConfig.cmake INSTALL_DESTINATION ${SYNERGY_INSTALL_CMAKEDIR})
 # Before 1.0 a minor release may change the API (headers, options, archive fields), so only the
