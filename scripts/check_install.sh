@@ -4,7 +4,9 @@
 # none of the internal ones (cmake/internal_headers.txt) is there, the CMake package carries no
 # build-tree paths,
 # examples/downstream builds against it with find_package(synergy) and runs a sweep of its own
-# model and searcher on the bundled synthetic set, and the installed `synergy` finds the
+# model and searcher on the bundled synthetic set, the installed `synergy` replays, reports and
+# views that sweep with the plug-in examples/downstream builds (bit for bit), a C++-only project
+# (project(NAME CXX)) builds and runs on synergy::core alone, and the installed `synergy` finds the
 # installed figure script for `report --plots` and the installed viewer bundle for `view` from
 # another folder.
 #   scripts/check_install.sh [BUILD_DIR]     (default $SYNERGY_BUILD_DIR or build/)
@@ -38,7 +40,7 @@ for f in bin/synergy include/synergy/build_info.hpp include/synergy/core/chain.h
   share/doc/synergy/docs/extending.md; do
   [[ -e "$prefix/$f" ]] || fail "missing $prefix/$f"
 done
-for f in synergyConfig.cmake synergyConfigVersion.cmake synergyTargets.cmake; do
+for f in synergyConfig.cmake synergyConfigVersion.cmake synergy_{core,io,archive,prep,search,study,plugin}Targets.cmake; do
   [[ -f "$package_dir/$f" ]] || fail "missing $package_dir/$f"
 done
 for layer in core io archive prep search study; do
@@ -90,10 +92,94 @@ for id in P01_trial1_target1.DownstreamRamp.JT.random_local.s1 P01_trial12_targe
 done
 grep -q "^downstream: 8 runs, 0 problems" "$work/downstream.txt" || fail "examples/downstream reported problems"
 
+echo "== the installed synergy with examples/downstream's plug-in"
+# The runs of the downstream model and searcher, recomputed by the stock tool with the plug-in: the
+# same motions bit for bit as downstream_sweep stored, the same distances to the last bit.
+installed=$prefix/bin/synergy
+plugin=$work/downstream/libdownstream_plugin.so
+[[ -f "$plugin" ]] || fail "examples/downstream built no plug-in $plugin"
+rc=0
+"$installed" replay "$work/downstream.h5" P01_trial1_target1.DownstreamRamp.JT.random_local.s1 >/dev/null 2>"$work/noplugin.txt" || rc=$?
+[[ $rc == 2 ]] && grep -q "unknown synergy model 'DownstreamRamp'" "$work/noplugin.txt" ||
+  { cat "$work/noplugin.txt"; fail "without the plug-in, replay of a DownstreamRamp run did not fail as expected (exit $rc)"; }
+replayed=0
+for id in $(awk '$1 ~ /^P01_/ {print $1}' "$work/downstream.txt"); do
+  "$installed" --plugin "$plugin" replay "$work/downstream.h5" "$id" --json >"$work/replay.json" 2>"$work/replay.err" ||
+    { cat "$work/replay.err"; fail "the installed synergy with the plug-in did not replay $id"; }
+  /usr/bin/python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))
+ok = r["bit_identical"] and r["syntheses"] and all(s["distance_m"] == s["stored_distance_m"] for s in r["syntheses"])
+sys.exit(0 if ok else 1)' "$work/replay.json" || { cat "$work/replay.json"; fail "replay of $id with the plug-in differs"; }
+  replayed=$((replayed + 1))
+done
+[[ $replayed == 8 ]] || fail "replayed $replayed downstream runs with the plug-in, expected 8"
+SYNERGY_PLUGINS=$plugin "$installed" report "$work/downstream.h5" >"$work/downstream_report.txt" 2>&1 ||
+  { cat "$work/downstream_report.txt"; fail "the installed synergy did not report the downstream archive with the plug-in"; }
+grep -q DownstreamRamp "$work/downstream_report.txt" || fail "the downstream report names no DownstreamRamp run"
+if [[ -f "$prefix/share/synergy/viewer/synergy-viewer.js" ]]; then
+  SYNERGY_PLUGINS=$plugin "$installed" view "$work/downstream.h5" --out "$work/downstream.html" >"$work/downstream_view.txt" 2>&1 ||
+    { cat "$work/downstream_view.txt"; fail "the installed synergy did not view the downstream archive with the plug-in"; }
+  grep -q DownstreamRamp "$work/downstream.html" || fail "the downstream page shows no DownstreamRamp run"
+fi
+echo "check_install: the installed synergy replayed $replayed downstream runs bit for bit with $plugin, reported them"
+
+echo "== a C++-only project on synergy::core"
+# project(NAME CXX): no C compiler, hence no HDF5. With no components asked, the package loads the
+# layers that do not need HDF5 and says so; with COMPONENTS core, only core; asking for study fails
+# with the message that names C.
+mkdir -p "$work/cxx_only_src"
+cat >"$work/cxx_only_src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.22)
+project(cxx_only LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(DEFINED ASK)
+  find_package(synergy 0.1 REQUIRED COMPONENTS ${ASK})
+else()
+  find_package(synergy 0.1 REQUIRED)
+endif()
+foreach(t synergy::archive synergy::study)
+  if(TARGET ${t})
+    message(FATAL_ERROR "${t} was loaded into a C++-only project")
+  endif()
+endforeach()
+if(HDF5_FOUND OR TARGET HDF5::HDF5)
+  message(FATAL_ERROR "HDF5 was looked for in a C++-only project")
+endif()
+add_executable(cxx_only main.cpp)
+target_link_libraries(cxx_only PRIVATE synergy::core)
+CMAKE
+cat >"$work/cxx_only_src/main.cpp" <<'CPP'
+#include <cstdio>
+#include <synergy/core/chain.hpp>
+#include <synergy/core/synergy_model.hpp>
+int main() {
+  const synergy::Chain arm = synergy::default_arm_chain();
+  const auto model = synergy::make_synergy_model("SC");
+  std::printf("cxx_only: %s, %d DoFs, SC has %d parameters\n", arm.name().c_str(), arm.num_dofs(),
+              model->parameter_count(arm.num_dofs()));
+  return arm.num_dofs() > 0 && model->parameter_count(arm.num_dofs()) > 0 ? 0 : 1;
+}
+CPP
+for ask in "" core; do
+  dir=$work/cxx_only${ask:+_$ask}
+  cmake -S "$work/cxx_only_src" -B "$dir" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
+    ${ask:+-DASK=$ask} >"$dir.log" 2>&1 || { cat "$dir.log"; fail "the C++-only project does not configure (components: ${ask:-none})"; }
+  [[ -n "$ask" ]] || grep -q "synergy: C is not enabled" "$dir.log" || { cat "$dir.log"; fail "no note that archive and study were left out"; }
+  cmake --build "$dir" >"$dir.build.log" 2>&1 || { cat "$dir.build.log"; fail "the C++-only project does not build"; }
+  "$dir/cxx_only" || fail "the C++-only project's program failed"
+  ! ldd "$dir/cxx_only" | grep -q hdf5 || fail "the C++-only program links HDF5"
+done
+rc=0
+cmake -S "$work/cxx_only_src" -B "$work/cxx_only_study" -DCMAKE_PREFIX_PATH="$prefix" -DASK=study \
+  -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$work/cxx_only_study.log" 2>&1 || rc=$?
+[[ $rc != 0 ]] && grep -q "enable C as well as CXX" "$work/cxx_only_study.log" ||
+  { cat "$work/cxx_only_study.log"; fail "COMPONENTS study in a C++-only project did not fail with the message naming C"; }
+
 echo "== the installed synergy finds the installed figure script"
 # A tiny archive made by the installed tool, then report --plots from a folder that is neither
 # the checkout nor the prefix, without SYNERGY_SCRIPTS_DIR.
-installed=$prefix/bin/synergy
 script=$prefix/share/synergy/scripts/plot_results.py
 mkdir -p "$work/elsewhere"
 cd "$work/elsewhere"
