@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   // Plug-ins first (apps/plugins.hpp), so what they register is there when the commands are built.
   std::vector<char*> args(argv, argv + argc);
   try {
-    for (const synergy::cli::PluginRequest& p : synergy::cli::take_plugin_requests(args, std::getenv("SYNERGY_PLUGINS")))
+    for (const synergy::cli::PluginRequest& p :
+         synergy::cli::take_plugin_requests(args, std::getenv("SYNERGY_PLUGINS")))
       synergy::cli::load_plugin(p);
   } catch (const std::exception& e) {
     std::cerr << "synergy: " << synergy::cli::error_line(e) << "\n";
@@ -60,7 +61,8 @@ int main(int argc, char** argv) {
   app.add_option_function<std::vector<std::string>>(
          "--plugin",
          [](const std::vector<std::string>&) {
-           throw CLI::ValidationError("--plugin", "goes before everything else on the command line (synergy --plugin LIB.so COMMAND …)");
+           throw CLI::ValidationError("--plugin", "goes before everything else on the command line "
+                                                  "(synergy --plugin LIB.so COMMAND …)");
          },
          "Load a plug-in LIB.so that registers models, IK optimisers, searchers or formats (docs/extending.md); "
          "repeatable, first on the command line; also SYNERGY_PLUGINS=LIB.so:LIB.so")
