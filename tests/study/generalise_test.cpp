@@ -269,6 +269,33 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
     if (t.model == "SA") {
       EXPECT_TRUE(std::isnan(t.gain_kept_percent));
     }
+    EXPECT_EQ(t.vs_floor_test.pairs, 6);  // paired statistics over the held-out motions
+    EXPECT_FALSE(t.vs_floor_test.too_few);
+    EXPECT_NEAR(t.vs_floor_change.estimate, -t.vs_floor_percent / 100.0, 1e-12);
+  }
+  // Each model's transfers against the previous model's, per scheme: 3 schemes, SA -> SC.
+  ASSERT_EQ(rep.transfer_sequence.size(), 3u);
+  for (const Reduction& step : rep.transfer_sequence) {
+    EXPECT_EQ(step.paired, 6) << step.label;
+    EXPECT_EQ(step.from, "SA");
+    EXPECT_EQ(step.to, "SC");
+  }
+  // Speed fidelity: the fitted reaches, then each scheme's held-out reaches, each with its Pareto front.
+  const std::vector<SpeedFidelity> speed = speed_fidelity(reader);
+  std::map<std::string, int> rows;
+  for (const SpeedFidelity& f : speed) {
+    ++rows[f.reaches];
+    EXPECT_EQ(f.motions, 6) << f.reaches << " " << f.model;
+    EXPECT_EQ(f.sets, 6) << f.reaches << " " << f.model;
+    EXPECT_TRUE(std::isfinite(f.median_peak_time_abs_error.estimate));
+  }
+  EXPECT_EQ(speed.front().reaches, "fitted");
+  EXPECT_EQ(rows.size(), 4u);  // fitted + 3 schemes
+  for (const auto& [reaches, n] : rows) EXPECT_EQ(n, 2) << reaches;
+  for (const auto& [reaches, n] : rows) {
+    int front = 0;
+    for (const SpeedFidelity& f : speed) front += f.reaches == reaches && f.pareto;
+    EXPECT_GE(front, 1) << reaches;
   }
 }
 
