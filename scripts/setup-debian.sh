@@ -11,6 +11,7 @@ PACKAGES=(
   assimp-utils clang libclang-rt-14-dev
   python3-h5py python3-matplotlib python3-pandas python3-numpy python3-scipy
   pybind11-dev python3-dev python3-pytest python3-hypothesis mypy
+  python3-venv python3-wheel python3-build python3-setuptools python3-pybind11
   libopenmpi-dev openmpi-bin
   chromium
 )

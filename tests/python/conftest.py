@@ -1,4 +1,9 @@
-"""Fixtures of the Python package's tests (run by CTest: tests/python/CMakeLists.txt).
+"""Fixtures of the Python package's tests.
+
+They test whichever `synergy` the interpreter imports: CTest (tests/python/CMakeLists.txt) puts the
+build tree's package first (PYTHONPATH=build/python); scripts/check_pip.sh runs them from another
+folder against the package pip installed, with SYNERGY_EXPECT_INSTALLED=1, under which a package
+imported from the source tree (a stray PYTHONPATH) fails the session.
 
 Tests that need the shared captures (../shared/mocap) skip cleanly without them, except under CI
 (CI=true), where a skip for a missing dataset or tool is a failure."""
@@ -15,6 +20,14 @@ SOURCE_DIR = Path(os.environ.get("SYNERGY_SOURCE_DIR", Path(__file__).resolve().
 BINARY = os.environ.get("SYNERGY_BINARY", "")
 MOCAP = Path(os.environ.get("SYNERGY_MOCAP_DIR", SOURCE_DIR.parent / "shared" / "mocap"))
 SYNTHETIC = SOURCE_DIR / "datasets" / "synthetic_reaching" / "reaching.csv"
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    import synergy
+
+    where = Path(synergy.__file__).resolve()
+    if os.environ.get("SYNERGY_EXPECT_INSTALLED") == "1" and SOURCE_DIR.resolve() in where.parents:
+        raise pytest.UsageError(f"SYNERGY_EXPECT_INSTALLED=1, but synergy was imported from the source tree: {where}")
 
 
 def require(path: Path) -> Path:
