@@ -494,6 +494,7 @@ RunSummary read_run_summary(const h5::Group& runs, const std::string& id) {
   s.wall_time_s = g.attr_double("wall_time_s");
   s.evaluations = g.attr_int("evaluations");
   s.best_parameters = to_eigen(g.read_doubles("best_parameters").data);
+  s.parameter_names = g.read_strings("parameter_names");
   if (g.has_attr("host")) s.host = g.attr_string("host");
   if (g.has_attr("cpu")) s.cpu = g.attr_string("cpu");
   if (g.has_attr("rank")) s.rank = to_int(g.attr_int("rank"), g, "rank");

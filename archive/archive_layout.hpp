@@ -38,6 +38,7 @@ struct RunSummary {
   double wall_time_s = 0.0;
   std::int64_t evaluations = 0;
   Eigen::VectorXd best_parameters;
+  std::vector<std::string> parameter_names;  ///< the model's name of each best_parameters entry
   std::string host, cpu;  ///< where it was computed (empty in format 1)
   int rank = -1;          ///< MPI rank, −1 outside MPI
   std::string evaluation = "scalar";  ///< how the search evaluated ("scalar", "batched")

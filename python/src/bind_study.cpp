@@ -2,9 +2,11 @@
 // reader, with the GIL released while C++ works and Ctrl-C honoured.
 #include "common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -163,82 +165,6 @@ py::dict run_dict(const archive::RunRecord& r) {
   return d;
 }
 
-template <class T>
-py::list strings(const std::vector<T>& v) {
-  py::list out;
-  for (const T& x : v) out.append(x);
-  return out;
-}
-
-py::dict report_dict(const study::Report& rep) {
-  py::dict out;
-  {
-    py::dict t;
-    std::vector<std::string> model, ik, searcher;
-    std::vector<int> runs, failed;
-    std::vector<double> mean, min, max;
-    for (const study::DistanceStats& s : rep.cells) {
-      model.push_back(s.model), ik.push_back(s.ik), searcher.push_back(s.searcher);
-      runs.push_back(s.runs), failed.push_back(s.failed);
-      mean.push_back(s.mean), min.push_back(s.min), max.push_back(s.max);
-    }
-    t["model"] = model, t["ik"] = ik, t["searcher"] = searcher, t["runs"] = runs, t["failed"] = failed;
-    t["mean_m"] = mean, t["min_m"] = min, t["max_m"] = max;
-    out["distance"] = t;
-  }
-  const auto reductions = [](const std::vector<study::Reduction>& rs) {
-    py::dict t;
-    std::vector<std::string> ik, from, to;
-    std::vector<int> paired;
-    std::vector<double> mean_from, mean_to, change;
-    for (const study::Reduction& r : rs) {
-      ik.push_back(r.ik), from.push_back(r.from), to.push_back(r.to), paired.push_back(r.paired);
-      mean_from.push_back(r.mean_from), mean_to.push_back(r.mean_to), change.push_back(-r.percent);
-    }
-    t["ik"] = ik, t["from"] = from, t["to"] = to, t["paired"] = paired;
-    t["mean_from_m"] = mean_from, t["mean_to_m"] = mean_to, t["change_percent"] = change;
-    return t;
-  };
-  out["raw_vs_model"] = reductions(rep.raw_vs_model);
-  out["model_sequence"] = reductions(rep.model_sequence);
-  {
-    py::dict t;
-    std::vector<std::string> scheme, model, ik, searcher;
-    std::vector<int> paired, failed;
-    std::vector<double> transfer, ceiling, floor, change, kept;
-    for (const study::TransferStats& s : rep.transfers) {
-      scheme.push_back(s.scheme), model.push_back(s.model), ik.push_back(s.ik), searcher.push_back(s.searcher);
-      paired.push_back(s.paired), failed.push_back(s.failed);
-      transfer.push_back(s.transfer), ceiling.push_back(s.ceiling), floor.push_back(s.floor);
-      change.push_back(-s.vs_floor_percent), kept.push_back(s.gain_kept_percent);
-    }
-    t["scheme"] = scheme, t["model"] = model, t["ik"] = ik, t["searcher"] = searcher, t["paired"] = paired;
-    t["failed"] = failed, t["transfer_m"] = transfer, t["ceiling_m"] = ceiling, t["floor_m"] = floor;
-    t["change_vs_floor_percent"] = change, t["gain_kept_percent"] = kept;
-    out["transfer"] = t;
-  }
-  {
-    py::dict t;
-    std::vector<std::string> larger, smaller, ik, searcher;
-    std::vector<int> paired, cold, warm, cold_violations, warm_violations, barely;
-    std::vector<double> worst, worst_pct, mean;
-    for (const study::NestingCheck& c : rep.nesting) {
-      larger.push_back(c.larger), smaller.push_back(c.smaller), ik.push_back(c.ik), searcher.push_back(c.searcher);
-      paired.push_back(c.paired), cold.push_back(c.cold), warm.push_back(c.warm);
-      cold_violations.push_back(c.cold_violations), warm_violations.push_back(c.warm_violations);
-      worst.push_back(c.worst_violation), worst_pct.push_back(c.worst_violation_percent);
-      mean.push_back(c.mean_violation), barely.push_back(c.barely_improved);
-    }
-    t["larger"] = larger, t["smaller"] = smaller, t["ik"] = ik, t["searcher"] = searcher, t["paired"] = paired;
-    t["cold"] = cold, t["warm"] = warm, t["cold_violations"] = cold_violations, t["warm_violations"] = warm_violations;
-    t["worst_violation_m"] = worst, t["worst_violation_percent"] = worst_pct, t["mean_violation_m"] = mean;
-    t["barely_improved"] = barely;
-    out["nesting"] = t;
-  }
-  out["warnings"] = rep.warnings;
-  return out;
-}
-
 /// The archive, read through archive::ArchiveReader (one reader per object; not shared across threads).
 class Archive {
  public:
@@ -246,19 +172,29 @@ class Archive {
   const std::string& path() const { return path_; }
   std::vector<std::string> run_ids() const { return reader_->run_ids(); }
   std::vector<std::string> motion_ids() const { return reader_->motion_ids(); }
+  /// One column per field of `synergy archive list --json` (its cell flattened, with the cell's
+  /// other coordinates as text), the sweep axes, where each run was computed, and params_<name> per model parameter (NaN where a run's model
+  /// has no such parameter), in order of first appearance.
   py::dict summaries() const {
-    std::vector<std::string> id, training_set, role, status, stop, message, warm;
+    std::vector<std::string> id, training_set, role, status, stop, message, warm, evaluation, host, cpu, source;
     std::vector<double> dist, seconds;
     std::vector<std::int64_t> evaluations;
+    std::vector<int> rank;
     const auto& axes = study::sweep_axes();
     std::vector<py::list> axis_columns(axes.size());  // one column per sweep axis, typed by its kind
-    for (const std::string& r : reader_->run_ids()) {
-      const archive::RunSummary s = reader_->summary(r);
+    std::vector<std::string> param_names;              // every parameter name, first appearance first
+    std::vector<std::vector<double>> param_columns;
+    std::vector<std::string> extra_names;              // the cell's other coordinates (subject, target, …)
+    std::vector<py::list> extra_columns;               // their text, None where a run has none
+    const std::vector<std::string> ids = reader_->run_ids();
+    for (std::size_t row = 0; row < ids.size(); ++row) {
+      const archive::RunSummary s = reader_->summary(ids[row]);
       id.push_back(s.run_id), training_set.push_back(s.cell.training_set);
       role.emplace_back(archive::run_role_name(s.cell.role)), status.emplace_back(archive::run_status_name(s.status));
       stop.push_back(s.stop_reason), message.push_back(s.message);
       dist.push_back(s.best_distance), seconds.push_back(s.wall_time_s), evaluations.push_back(s.evaluations);
-      warm.push_back(s.warm_start);
+      warm.push_back(s.warm_start), evaluation.push_back(s.evaluation), source.push_back(s.source);
+      host.push_back(s.host), cpu.push_back(s.cpu), rank.push_back(s.rank);
       for (size_t a = 0; a < axes.size(); ++a) {
         const std::string v = study::archived_value(axes[a], s);
         switch (axes[a].kind) {
@@ -267,13 +203,42 @@ class Archive {
           case study::AxisKind::Reals: axis_columns[a].append(std::stod(v)); break;
         }
       }
+      for (const auto& [key, value] : s.cell.extra) {
+        if (std::any_of(axes.begin(), axes.end(), [&](const study::SweepAxis& a) { return a.attribute == key; }))
+          continue;  // a sweep axis: its typed column above
+        const auto at = std::find(extra_names.begin(), extra_names.end(), key);
+        if (at == extra_names.end()) {
+          extra_names.push_back(key);
+          extra_columns.emplace_back();
+          for (std::size_t r = 0; r < row; ++r) extra_columns.back().append(py::none());
+        }
+        extra_columns[static_cast<std::size_t>(std::find(extra_names.begin(), extra_names.end(), key) -
+                                               extra_names.begin())]
+            .append(value);
+      }
+      for (py::list& c : extra_columns)
+        if (c.size() == row) c.append(py::none());
+      const auto n = std::min(s.parameter_names.size(), static_cast<std::size_t>(s.best_parameters.size()));
+      for (std::size_t k = 0; k < n; ++k) {
+        const auto at = std::find(param_names.begin(), param_names.end(), s.parameter_names[k]);
+        std::size_t c = static_cast<std::size_t>(at - param_names.begin());
+        if (at == param_names.end()) {
+          param_names.push_back(s.parameter_names[k]);
+          param_columns.emplace_back(ids.size(), std::nan(""));
+        }
+        param_columns[c][row] = s.best_parameters[static_cast<Eigen::Index>(k)];
+      }
     }
     py::dict d;
     d["run_id"] = id;
     for (size_t a = 0; a < axes.size(); ++a) d[py::str(axes[a].attribute)] = axis_columns[a];
-    d["training_set"] = training_set, d["role"] = role, d["status"] = status, d["distance"] = dist;
-    d["evaluations"] = evaluations, d["seconds"] = seconds, d["stop_reason"] = stop, d["message"] = message;
-    d["warm_start"] = warm;
+    d["training_set"] = training_set, d["role"] = role, d["status"] = status, d["best_distance_m"] = dist;
+    d["evaluations"] = evaluations, d["wall_time_s"] = seconds, d["stop_reason"] = stop, d["message"] = message;
+    d["warm_start"] = warm, d["evaluation"] = evaluation, d["host"] = host, d["cpu"] = cpu, d["rank"] = rank;
+    d["source"] = source;
+    for (std::size_t c = 0; c < extra_names.size(); ++c)
+      if (!d.contains(extra_names[c])) d[py::str(extra_names[c])] = extra_columns[c];
+    for (std::size_t c = 0; c < param_names.size(); ++c) d[py::str("params_" + param_names[c])] = param_columns[c];
     return d;
   }
   py::dict run(const std::string& id) const { return run_dict(reader_->run(id)); }
@@ -292,6 +257,22 @@ class Archive {
     d["study_file"] = p.study_file;
     d["resolved_config"] = p.resolved_config;
     d["master_seed"] = p.master_seed;
+    d["ranks"] = p.ranks;
+    d["hosts"] = p.hosts;
+    std::vector<std::string> cpus;  // every CPU model a run records, sorted
+    for (const std::string& id : reader_->run_ids()) {
+      const std::string c = reader_->summary(id).cpu;
+      if (!c.empty() && std::find(cpus.begin(), cpus.end(), c) == cpus.end()) cpus.push_back(c);
+    }
+    std::sort(cpus.begin(), cpus.end());
+    d["cpus"] = cpus;
+    py::list captures;
+    for (const io::FileDigest& f : p.captures) {
+      py::dict c;
+      c["path"] = f.path, c["sha256"] = f.sha256, c["bytes"] = f.bytes;
+      captures.append(c);
+    }
+    d["captures"] = captures;
     return d;
   }
   py::dict replay(const std::string& id) const {
@@ -328,11 +309,15 @@ class Archive {
     d["syntheses"] = ss;
     return d;
   }
-  py::dict report(const std::string& versus) const {
+  /// `synergy report --json`'s text (study::write_report_json), which Python turns into tables.
+  std::string report_json(const std::string& versus) const {
     std::vector<archive::RunSummary> runs;
     for (const std::string& id : reader_->run_ids()) runs.push_back(reader_->summary(id));
-    return report_dict(study::build_report(runs, versus));
+    std::ostringstream out;
+    study::write_report_json(out, study::build_report(runs, versus));
+    return out.str();
   }
+
 
  private:
   std::string path_;
@@ -369,6 +354,21 @@ py::object checked_argument(const std::string& name, const py::handle& value) {
     if (integer) return py::int_(static_cast<long long>(x));
   }
   return py::float_(x);
+}
+
+/// run_study's overrides, as synergy sweep's --out, --budget and --limit apply them (0: the study's own).
+void apply_overrides(study::StudyConfig& study, const std::string& out, std::int64_t budget, int limit) {
+  if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
+  std::string overrides;
+  if (budget > 0) {
+    study.budget = budget;
+    overrides += " budget " + std::to_string(budget);
+  }
+  if (limit > 0) {
+    for (study::MotionSource& s : study.sources) s.select.limit = limit;
+    overrides += " limit " + std::to_string(limit);
+  }
+  if (!overrides.empty()) study.overrides.push_back("Python overrides:" + overrides);
 }
 
 study::SweepResult run_study_config(study::StudyConfig& study, bool resume, int threads, const py::object& progress,
@@ -493,36 +493,28 @@ void bind_study(py::module_& m) {
   m.def(
       "_run_study_file",
       [](const std::string& path, const std::string& out, const std::string& data_root, bool resume, int threads,
-         std::int64_t budget, const py::object& progress, double interval) {
+         std::int64_t budget, int limit, const py::object& progress, double interval) {
         study::StudyConfig study = study::read_study(path, data_root);
-        if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
-        if (budget > 0) {
-          study.budget = budget;
-          study.overrides.push_back("Python overrides: budget " + std::to_string(budget));
-        }
+        apply_overrides(study, out, budget, limit);
         const study::SweepResult r = run_study_config(study, resume, threads, progress, interval);
         return sweep_result_dict(study, r);
       },
       py::arg("path"), py::arg("out"), py::arg("data_root"), py::arg("resume"), py::arg("threads"), py::arg("budget"),
-      py::arg("progress"), py::arg("interval"), "The compiled study runner behind synergy.run_study (use that).");
+      py::arg("limit"), py::arg("progress"), py::arg("interval"), "The compiled study runner behind synergy.run_study (use that).");
   m.def(
       "_run_study_text",
       [](const std::string& text, const std::string& name, const std::string& base_dir, const std::string& out,
-         const std::string& data_root, bool resume, int threads, std::int64_t budget, const py::object& progress,
-         double interval) {
+         const std::string& data_root, bool resume, int threads, std::int64_t budget, int limit,
+         const py::object& progress, double interval) {
         // parse_study resolves relative paths against the study file's folder: name it there.
         const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
         study::StudyConfig study = study::parse_study(text, file, data_root);
-        if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
-        if (budget > 0) {
-          study.budget = budget;
-          study.overrides.push_back("Python overrides: budget " + std::to_string(budget));
-        }
+        apply_overrides(study, out, budget, limit);
         const study::SweepResult r = run_study_config(study, resume, threads, progress, interval);
         return sweep_result_dict(study, r);
       },
       py::arg("text"), py::arg("name"), py::arg("base_dir"), py::arg("out"), py::arg("data_root"), py::arg("resume"),
-      py::arg("threads"), py::arg("budget"), py::arg("progress"), py::arg("interval"),
+      py::arg("threads"), py::arg("budget"), py::arg("limit"), py::arg("progress"), py::arg("interval"),
       "The compiled study runner for a study given as TOML text (use synergy.run_study).");
   m.def(
       "_plan_study_text",
@@ -544,7 +536,7 @@ void bind_study(py::module_& m) {
       .def("motion", &Archive::motion, py::arg("motion_id"))
       .def("provenance", &Archive::provenance)
       .def("replay", &Archive::replay, py::arg("run_id"))
-      .def("report", &Archive::report, py::arg("versus") = "SC");
+      .def("report_json", &Archive::report_json, py::arg("versus") = "SC");
 }
 
 }  // namespace synergy::python

@@ -19,6 +19,7 @@ Ctrl-C during a fit or study raises ``KeyboardInterrupt`` within a second. See d
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Callable, Iterable, Mapping, Optional, Sequence, Union
 
@@ -60,6 +61,12 @@ __all__ = [
     "study_toml", "synthesize", "unregister_model",
 ]
 
+
+def __dir__() -> list:
+    """The public API alone (not numpy, os or typing names imported here)."""
+    return sorted([*__all__, "__version__"])
+
+
 PathLike = Union[str, "os.PathLike[str]"]
 Progress = Callable[[dict], None]
 
@@ -81,6 +88,34 @@ def _arg(name: str, value: Any) -> Any:
 def _override(name: str, value: Any) -> Any:
     """An optional override where 0 means "the study's own": 0 as is, anything else checked."""
     return value if type(value) is int and value == 0 else _arg(name, value)
+
+
+#: fit's keywords of earlier releases, and the study file's names that replace them.
+_FIT_RENAMED = {"subject": "subjects", "task": "tasks", "repetition": "repetitions", "motion_id": "motion_ids",
+                "kind": "kinds", "to": "targets"}
+
+
+def _deprecated(old: str, new: str, what: str = "") -> None:
+    warnings.warn(f"fit({old}=...) {what + ' ' if what else ''}is deprecated: use {new}=..., the study file's name "
+                  "(docs/python.md); the old keyword goes in the next release", DeprecationWarning, stacklevel=3)
+
+
+def _are_positions(value: Any) -> bool:
+    """Whether `targets` holds positions (rows of x, y, z numbers) rather than end-posture codes."""
+    if isinstance(value, (str, int)):
+        return False
+    a = np.asarray(value, dtype=object)
+    return a.ndim == 2 or (a.ndim == 1 and a.size > 0 and isinstance(a[0], (list, tuple, np.ndarray)))
+
+
+def _integers(name: str, value: Any) -> list:
+    """A selection of integers (one or a list), each checked: 4.5 or "4" is an InputError naming `name`."""
+    out = []
+    for x in _list(value):
+        if isinstance(x, bool) or not isinstance(x, (int, np.integer)):
+            raise InputError(f"{name}: expected integers, got {x!r}")
+        out.append(int(x))
+    return out
 
 
 def _list(value: Any) -> list:
@@ -157,29 +192,49 @@ def fit(
     searcher_options: Optional[Mapping[str, Any]] = None,
     ik_options: Optional[Mapping[str, Any]] = None,
     chain: Optional[Chain] = None,
-    targets: Optional[Any] = None,
+    target_positions: Optional[Any] = None,
     theta0: Optional[Sequence[float]] = None,
     start_deg: Optional[Sequence[float]] = None,
     left: bool = False,
-    subject: Union[str, Sequence[str], None] = None,
-    task: Union[int, Sequence[int], None] = None,
-    repetition: Union[int, Sequence[int], None] = None,
-    motion_id: Union[int, Sequence[int], None] = None,
-    kind: Union[str, Sequence[str], None] = None,
-    to: Union[str, Sequence[str], None] = None,
+    subjects: Union[str, Sequence[str], None] = None,
+    tasks: Union[int, Sequence[int], None] = None,
+    repetitions: Union[int, Sequence[int], None] = None,
+    motion_ids: Union[int, Sequence[int], None] = None,
+    kinds: Union[str, Sequence[str], None] = None,
+    targets: Union[str, int, Sequence[Union[str, int]], None] = None,
     limit: int = 0,
     archive: Optional[PathLike] = None,
     progress: Optional[Progress] = None,
+    **deprecated: Any,
 ) -> FitResult:
     """Learn a synergy model's parameters from one or more motions, fitted together.
 
     The same one-cell study as ``synergy fit``: ``motions`` are files (any format ``synergy fit``
-    reads, with the HuG-MP selection ``subject``, ``task``, ``repetition``, ``motion_id``, ``kind``,
-    ``to``, ``limit``) and/or loaded :class:`Motion` objects. ``budget`` is in evaluations per
-    training motion; ``threads=0`` uses every core; ``archive`` also stores the run there.
-    ``evaluation="batched"`` scores several parameter vectors per SIMD batch where the model and
-    optimiser allow (the same values up to rounding); ``"scalar"`` one at a time.
-    ``progress`` is called about twice a second with a dict (done, total, seconds, …)."""
+    reads, selected with a study source's keys, as :func:`load` selects: ``subjects``, ``tasks``,
+    ``repetitions``, ``motion_ids``, ``kinds``, ``targets`` (end-posture codes), ``limit``) and/or
+    loaded :class:`Motion` objects. ``target_positions`` (k × 3, m) replaces every motion's own
+    targets (its task) with this sequence. ``budget`` is in evaluations per training motion;
+    ``threads=0`` uses every core; ``archive`` also stores the run there. ``evaluation="batched"``
+    scores several parameter vectors per SIMD batch where the model and optimiser allow (the same
+    values up to rounding); ``"scalar"`` one at a time. ``progress`` is called about twice a second
+    with a dict (done, total, seconds, …). The keywords of earlier releases (``subject``, ``task``,
+    ``repetition``, ``motion_id``, ``kind``, ``to``, and ``targets`` given as positions) still work
+    for this release, with a DeprecationWarning."""
+    selection = {"subjects": subjects, "tasks": tasks, "repetitions": repetitions, "motion_ids": motion_ids,
+                 "kinds": kinds, "targets": targets}
+    if targets is not None and _are_positions(targets):
+        if target_positions is not None:
+            raise InputError("targets, target_positions: give the positions once, as target_positions")
+        _deprecated("targets", "target_positions", "(k x 3 positions)")
+        target_positions, selection["targets"] = targets, None
+    for old, value in deprecated.items():
+        new = _FIT_RENAMED.get(old)
+        if new is None:
+            raise TypeError(f"fit() got an unexpected keyword argument '{old}'")
+        if selection[new] is not None:
+            raise InputError(f"{old}, {new}: give one of them ({old} is the old name of {new})")
+        _deprecated(old, new)
+        selection[new] = value
     items = [motions] if isinstance(motions, (str, os.PathLike, Motion)) else list(motions)
     files = [os.fspath(m) for m in items if not isinstance(m, Motion)]
     loaded = [m for m in items if isinstance(m, Motion)]
@@ -191,9 +246,11 @@ def fit(
         files, loaded, model, ik, None if ik_options is None else dict(ik_options), searcher,
         None if searcher_options is None else dict(searcher_options), _arg("seed", seed), _arg("budget", budget),
         _arg("population", population), str(evaluation), _arg("threads", threads), chain,
-        None if targets is None else np.asarray(targets, dtype=float),
-        None if theta0 is None else [float(x) for x in theta0], bool(left), _list(subject), _list(task),
-        _list(repetition), _list(motion_id), _list(kind), [str(x) for x in _list(to)], _arg("limit", limit),
+        None if target_positions is None else np.asarray(target_positions, dtype=float),
+        None if theta0 is None else [float(x) for x in theta0], bool(left), _list(selection["subjects"]),
+        _integers("tasks", selection["tasks"]), _integers("repetitions", selection["repetitions"]),
+        _integers("motion_ids", selection["motion_ids"]), _list(selection["kinds"]),
+        [str(x) for x in _list(selection["targets"])], _arg("limit", limit),
         "" if archive is None else os.fspath(archive), progress)
     history = d["history"]
     return FitResult(
@@ -233,6 +290,7 @@ def run_study(
     resume: bool = False,
     threads: int = 0,
     budget: int = 0,
+    limit: int = 0,
     base_dir: Optional[PathLike] = None,
     progress: Optional[Progress] = None,
     progress_interval: float = 0.5,
@@ -240,19 +298,22 @@ def run_study(
     """Run a study: a study file (``synergy sweep STUDY``) or a study built in Python as a dict of
     its tables (see :func:`study_toml`; relative paths are taken from ``base_dir``, default the
     working folder). ``out`` overrides the archive path, ``budget`` the per-motion budget,
+    ``limit`` every source's ``limit`` (the first N selected motions; ``synergy sweep --limit``),
     ``resume`` continues an interrupted study. ``progress`` gets a dict about every
     ``progress_interval`` seconds and once at the end."""
     threads = _arg("threads", threads)
     budget = _override("budget", budget)
+    limit = _arg("limit", limit)
     progress_interval = _arg("progress_interval", progress_interval)
     root = "" if data_root is None else os.fspath(data_root)
     o = "" if out is None else os.fspath(out)
     if isinstance(study, Mapping):
         name = str(study.get("study", {}).get("name", "python_study"))
         d = _synergy._run_study_text(study_toml(study), name + ".toml", os.fspath(base_dir or os.getcwd()), o, root,
-                                     bool(resume), threads, budget, progress, progress_interval)
+                                     bool(resume), threads, budget, limit, progress,
+                                     progress_interval)
     else:
-        d = _synergy._run_study_file(os.fspath(study), o, root, bool(resume), threads, budget, progress,
+        d = _synergy._run_study_file(os.fspath(study), o, root, bool(resume), threads, budget, limit, progress,
                                      progress_interval)
     return StudyResult(archive_path=d["archive"], total=d["total"], done=d["done"], skipped=d["skipped"],
                        failed=d["failed"], seconds=d["seconds"], best_distance=d["best_distance"],
@@ -280,10 +341,21 @@ class Archive:
         return self._a.motion_ids()
 
     def provenance(self) -> dict:
+        """The archive's root attributes (docs/archive.md): program_version, git_commit, host,
+        start_time, end_time, master_seed, study_file, …, with ``ranks`` and ``hosts`` (an MPI
+        sweep's rank count and every host it ran on; 0 and [] otherwise), ``cpus`` (every CPU model
+        its runs record) and ``captures`` (path, sha256, bytes of every capture file it read). The
+        keys of ``synergy archive list --json``'s provenance have the same names and values."""
         return self._a.provenance()
 
     def runs(self) -> "pandas.DataFrame":
-        """One row per run: run_id, model, ik, searcher, seed, training_set, role, status, distance, …"""
+        """One row per run, with the names and values of ``synergy archive list --json`` (its
+        ``cell`` flattened): run_id, model, ik, searcher, seed, training_set, status, message,
+        stop_reason, best_distance_m, wall_time_s, evaluations, evaluation, source, and the cell's
+        other coordinates as text (subject, target, group, …; None where a run has none); the sweep
+        axes (speed_weight, …), role, warm_start, host, cpu, rank (0 in a local study); then
+        ``params_<name>`` for each model parameter (NaN where a run's model lacks it), as
+        Optuna's ``trials_dataframe()`` has ``params_*``. docs/python.md lists every column."""
         return _pandas().DataFrame(self._a.summaries())
 
     def run(self, run_id: str) -> dict:
@@ -354,10 +426,46 @@ class Archive:
         return self._a.replay(run_id)
 
     def report(self, versus: str = "SC") -> dict:
-        """The tables of ``synergy report`` as DataFrames: distance, raw_vs_model, model_sequence,
-        transfer (change_percent negative for a reduction, as in the CSV), nesting (each model
-        against a model it contains: violations of the order, warm starts barely improved); and
-        warnings, a list of lines (model steps whose sign is not stable across seeds or searchers)."""
-        pd = _pandas()
-        return {name: (list(t) if name == "warnings" else pd.DataFrame(t))
-                for name, t in self._a.report(versus).items()}
+        """The tables of ``synergy report --json`` as DataFrames, with its names and values
+        (docs/python.md lists the columns): ``distance`` (its ``distances``), ``raw_vs_model``,
+        ``model_sequence`` (paired statistics: change and its 95 % interval, Wilcoxon and Holm
+        p-values), ``transfer`` (its ``transfers``), ``nesting``, ``spread`` (seed spread), and
+        ``warnings``, one ``warning`` per row (model steps whose sign is not stable across seeds or
+        searchers). A JSON null (a mean over no runs) is NaN; an interval ``[lo, hi]`` is two
+        columns, ``NAME_lo_UNIT`` and ``NAME_hi_UNIT`` (``change_ci95_lo_percent``)."""
+        import json
+
+        return _report_tables(json.loads(self._a.report_json(versus)))
+
+
+#: report --json's tables, each with its Python name (the package's names before it followed the
+#: JSON); a table the JSON gains appears under its own name.
+_REPORT_TABLES = {"distances": "distance", "raw_vs_model": "raw_vs_model", "model_sequence": "model_sequence",
+                 "transfers": "transfer", "nesting": "nesting", "spread": "spread"}
+
+
+def _interval_columns(name: str) -> tuple:
+    """Columns of an interval field: change_ci95_percent -> change_ci95_lo_percent, change_ci95_hi_percent."""
+    stem, _, unit = name.rpartition("_")
+    return (f"{stem}_lo_{unit}", f"{stem}_hi_{unit}") if stem else (f"{name}_lo", f"{name}_hi")
+
+
+def _report_tables(j: Mapping[str, Any]) -> dict:
+    pd = _pandas()
+    out = {}
+    keys = list(_REPORT_TABLES) + [k for k, v in j.items() if k not in _REPORT_TABLES and isinstance(v, list)
+                                   and v and all(isinstance(r, Mapping) for r in v)]
+    for key in keys:
+        name, rows = _REPORT_TABLES.get(key, key), j.get(key, [])
+        columns: dict = {}
+        for row in rows:
+            for k, v in row.items():
+                if isinstance(v, list) and len(v) == 2:
+                    lo, hi = _interval_columns(k)
+                    columns.setdefault(lo, []).append(np.nan if v[0] is None else v[0])
+                    columns.setdefault(hi, []).append(np.nan if v[1] is None else v[1])
+                else:
+                    columns.setdefault(k, []).append(np.nan if v is None else v)
+        out[name] = pd.DataFrame(columns)
+    out["warnings"] = pd.DataFrame({"warning": pd.Series(list(j.get("warnings", [])), dtype=object)})
+    return out

@@ -33,6 +33,8 @@ def test_a_dof_count_outside_the_chain_limit_is_refused(model, dofs):
     ({"threads": -5}, "threads: -5: must be in [0, 1024]"),  # before: accepted
     ({"threads": True}, "threads: expected an integer, got bool"),
     ({"threads": "2"}, "threads: expected an integer, got str"),
+    ({"limit": 2.5}, "limit: 2.5: not an integer"),
+    ({"limit": -1}, "limit: -1: must be in [0, 1e+06]"),
 ])
 def test_run_study_checks_its_arguments_before_any_work(tmp_path, kwargs, message):
     out = tmp_path / "a.h5"
@@ -66,6 +68,9 @@ def motion():
     ({"population": math.inf}, "population: inf: not a finite number"),  # before: OverflowError
     ({"limit": -1}, "limit: -1: must be in [0, 1e+06]"),
     ({"budget": 0}, "budget: 0: must be in [1, 1e+09]"),
+    ({"budget": 100.7}, "budget: 100.7: not an integer"),
+    ({"tasks": [1.5]}, "tasks: expected integers, got 1.5"),
+    ({"motion_ids": "19"}, "motion_ids: expected integers, got '19'"),
 ])
 def test_fit_checks_its_arguments(motion, kwargs, message):
     with pytest.raises(synergy.InputError) as e:

@@ -43,7 +43,7 @@ def test_a_failed_write_is_a_failure_not_bad_input(tmp_path):
         "signal.signal(signal.SIGXFSZ, signal.SIG_IGN)\n"
         "resource.setrlimit(resource.RLIMIT_FSIZE, (0, resource.RLIM_INFINITY))\n"
         "try:\n"
-        f"    synergy.fit({str(SYNTHETIC)!r}, subject='P01', limit=1, budget=10, threads=1,\n"
+        f"    synergy.fit({str(SYNTHETIC)!r}, subjects='P01', limit=1, budget=10, threads=1,\n"
         f"                archive={str(tmp_path / 'fit.h5')!r})\n"
         "except synergy.Failure as e:\n"
         "    print('Failure', isinstance(e, RuntimeError), isinstance(e, ValueError), e)\n"

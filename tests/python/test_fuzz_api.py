@@ -104,9 +104,9 @@ def test_load(limit, tasks, targets, fmt):
        limit=arg(0, 1))
 def test_fit(motion, budget, seed, threads, population, model, theta0, targets, limit):
     run_forked(lambda: synergy.fit(motion, budget=budget, seed=seed, threads=threads, population=population,
-                                   model=model, theta0=theta0, targets=targets, limit=limit),
+                                   model=model, theta0=theta0, target_positions=targets, limit=limit),
                f"fit(budget={budget!r}, seed={seed!r}, threads={threads!r}, population={population!r}, "
-               f"model={model!r}, theta0={theta0!r}, targets={targets!r}, limit={limit!r})")
+               f"model={model!r}, theta0={theta0!r}, target_positions={targets!r}, limit={limit!r})")
 
 
 def tiny_study(seeds, speed_weight, limit):

@@ -56,7 +56,7 @@ def test_it_synthesises_what_the_builtin_sc_does():
 def test_a_fit_scores_as_the_builtin_sc_and_calls_python_once_per_evaluation(tmp_path):
     before = calls["phi"]
     out = tmp_path / "py.h5"
-    mine = synergy.fit(SYNTHETIC, subject="P01", to="12", model="PySC", budget=400, archive=out)
+    mine = synergy.fit(SYNTHETIC, subjects="P01", targets="12", model="PySC", budget=400, archive=out)
     phi_calls = calls["phi"] - before
     # One call per evaluation, plus the stored synthesis and its tables (never one per frame).
     assert mine.evaluations <= phi_calls <= mine.evaluations + 4
@@ -71,7 +71,7 @@ def test_a_fit_scores_as_the_builtin_sc_and_calls_python_once_per_evaluation(tmp
 
 def test_the_cli_replays_a_python_model_run_from_its_tables(tmp_path):
     out = tmp_path / "py.h5"
-    r = synergy.fit(SYNTHETIC, subject="P01", to="12", model="PySC", budget=200, archive=out)
+    r = synergy.fit(SYNTHETIC, subjects="P01", targets="12", model="PySC", budget=200, archive=out)
     stored = synergy.Archive(out).run(r.run_id)["syntheses"][0]["model_tables"]
     assert stored["gains"].shape == (7, 1) and stored["phi"].shape == (r.captured[0].frames, 1)
     replay = cli("replay", str(out), r.run_id)  # a separate process: PySC is not registered there
@@ -98,6 +98,6 @@ def test_a_python_error_inside_the_model_fails_the_fit_with_its_message():
     synergy.register_model("Broken", sc_parameters, sc_gains, broken)
     try:
         with pytest.raises(synergy.Failure, match="the model broke"):
-            synergy.fit(SYNTHETIC, subject="P01", to="1", model="Broken", budget=50)
+            synergy.fit(SYNTHETIC, subjects="P01", targets="1", model="Broken", budget=50)
     finally:
         synergy.unregister_model("Broken")

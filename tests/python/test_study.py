@@ -43,7 +43,7 @@ def test_the_same_study_as_a_dict_gives_the_same_runs(quick, tmp_path):
     synergy.run_study(quick_dict(), out=other, budget=150)
     a, b = synergy.Archive(out).runs(), synergy.Archive(other).runs()
     assert list(a["run_id"]) == list(b["run_id"])
-    assert list(a["distance"]) == list(b["distance"])
+    assert list(a["best_distance_m"]) == list(b["best_distance_m"])
 
 
 def test_resume_skips_committed_runs_and_refuses_other_settings(quick):
@@ -65,7 +65,7 @@ def test_runs_and_report_match_the_cli_report(quick):
     assert list(table["mean_m"]) == [float(r["mean_m"]) for r in distance]
     # The runs table gives the same means, computed independently with pandas.
     runs = archive.runs()
-    means = runs[runs["role"] == "fit"].groupby("model")["distance"].mean()
+    means = runs[runs["role"] == "fit"].groupby("model")["best_distance_m"].mean()
     for r in distance:
         assert means[r["model"]] == pytest.approx(float(r["mean_m"]), rel=1e-12)
     seq = [r for r in rows if r["table"] == "model_sequence"]
@@ -76,11 +76,11 @@ def test_runs_and_report_match_the_cli_report(quick):
     assert [(r["larger"], r["smaller"]) for r in nesting] == [("SB", "SA")]
     assert list(report["nesting"]["warm"]) == [int(nesting[0]["warm"])] == [4]
     assert list(report["nesting"]["warm_violations"]) == [0]
-    assert report["warnings"] == []
+    assert report["warnings"].empty and list(report["warnings"].columns) == ["warning"]
     sb = runs[runs["model"] == "SB"]
     sa_ids = {(r.training_set): r.run_id for r in runs[runs["model"] == "SA"].itertuples()}
     assert [w for w in sb["warm_start"]] == [sa_ids[t] for t in sb["training_set"]]
-    assert (sb["distance"].to_numpy() <= np.array([float(runs[runs["run_id"] == sa_ids[t]]["distance"].iloc[0])
+    assert (sb["best_distance_m"].to_numpy() <= np.array([float(runs[runs["run_id"] == sa_ids[t]]["best_distance_m"].iloc[0])
                                                    for t in sb["training_set"]])).all()
 
 
