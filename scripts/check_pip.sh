@@ -7,8 +7,8 @@
 # source tree), and `python3 -m build --wheel --no-isolation`, whose wheel must hold the module.
 #   scripts/check_pip.sh [BUILD_DIR]     (default $SYNERGY_BUILD_DIR or build/: its CLI, apps/synergy,
 #                                         is the one the tests compare the package with)
-# Warm (ccache and build-pip/ from an earlier run) about 4 min on 2 busy cores, most of it the
-# Python tests.
+# Measured on 2 shared cores: 72 s warm (build-pip/ and ccache from an earlier run: the 91 Python
+# tests 27 s, the rest pip and the wheel relinking), about 11 min cold (nothing in ccache).
 # A missing tool (venv, pip, setuptools, wheel, build, pybind11, pytest) skips it, except under
 # CI=true, where it is a failure. SYNERGY_KEEP_PIP=1 keeps the temporary folder.
 set -euo pipefail
