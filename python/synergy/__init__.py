@@ -450,22 +450,53 @@ def _interval_columns(name: str) -> tuple:
     return (f"{stem}_lo_{unit}", f"{stem}_hi_{unit}") if stem else (f"{name}_lo", f"{name}_hi")
 
 
+def _flat_row(row: Mapping[str, Any], prefix: str = "") -> dict:
+    """One JSON row as flat columns: an interval [lo, hi] as two columns (_interval_columns), a
+    nested object (a transfer's vs_floor) as prefixed columns, null as NaN."""
+    out: dict = {}
+    for k, v in row.items():
+        if isinstance(v, Mapping):
+            out.update(_flat_row(v, f"{prefix}{k}_"))
+        elif isinstance(v, list) and len(v) == 2 and all(x is None or isinstance(x, (int, float)) for x in v):
+            for column, x in zip(_interval_columns(f"{prefix}{k}"), v):
+                out[column] = np.nan if x is None else x
+        else:
+            out[f"{prefix}{k}"] = np.nan if v is None else v
+    return out
+
+
+def _ranking_rows(rankings: Sequence[Mapping[str, Any]]) -> tuple:
+    """report --json's rankings as two flat tables, as report --csv has them: one row per ranked
+    model (rank) and one per pair of models (rank_pair), each with its ranking's fields."""
+    ranks, pairs = [], []
+    for r in rankings:
+        common = {k: v for k, v in r.items() if k not in ("models", "pairs", "df")}
+        common["df1"], common["df2"] = r.get("df", [None, None])
+        for m in r.get("models", []):
+            ranks.append({**common, **m})
+        for p in r.get("pairs", []):
+            pairs.append({"ik": r["ik"], "searcher": r["searcher"], "blocks": r["blocks"], **p})
+    return ranks, pairs
+
+
 def _report_tables(j: Mapping[str, Any]) -> dict:
     pd = _pandas()
     out = {}
-    keys = list(_REPORT_TABLES) + [k for k, v in j.items() if k not in _REPORT_TABLES and isinstance(v, list)
-                                   and v and all(isinstance(r, Mapping) for r in v)]
-    for key in keys:
-        name, rows = _REPORT_TABLES.get(key, key), j.get(key, [])
+    tables = {_REPORT_TABLES.get(k, k): rows for k, rows in j.items()
+              if k != "rankings" and (k in _REPORT_TABLES or (isinstance(rows, list) and rows
+                                                                and all(isinstance(r, Mapping) for r in rows)))}
+    for name in _REPORT_TABLES.values():
+        tables.setdefault(name, [])
+    tables["rank"], tables["rank_pair"] = _ranking_rows(j.get("rankings", []))
+    for name, rows in tables.items():
+        flat = [_flat_row(r) for r in rows]
         columns: dict = {}
-        for row in rows:
-            for k, v in row.items():
-                if isinstance(v, list) and len(v) == 2:
-                    lo, hi = _interval_columns(k)
-                    columns.setdefault(lo, []).append(np.nan if v[0] is None else v[0])
-                    columns.setdefault(hi, []).append(np.nan if v[1] is None else v[1])
-                else:
-                    columns.setdefault(k, []).append(np.nan if v is None else v)
+        for row in flat:
+            for k in row:
+                columns.setdefault(k, [])
+        for row in flat:
+            for k in columns:
+                columns[k].append(row.get(k, np.nan))
         out[name] = pd.DataFrame(columns)
     out["warnings"] = pd.DataFrame({"warning": pd.Series(list(j.get("warnings", [])), dtype=object)})
     return out

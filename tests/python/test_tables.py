@@ -47,30 +47,52 @@ def cell_values(df, i):
     return {c: (v.item() if isinstance(v, np.generic) else v) for c, v in df.iloc[i].items()}
 
 
+def flat(row, prefix=""):
+    """The test's own flattening of a JSON row: [lo, hi] -> NAME_lo_UNIT, NAME_hi_UNIT; an object ->
+    prefixed columns (a transfer's vs_floor_wilcoxon_p)."""
+    out = {}
+    for k, v in row.items():
+        if isinstance(v, dict):
+            out.update(flat(v, f"{prefix}{k}_"))
+        elif isinstance(v, list):
+            lo, hi = synergy._interval_columns(prefix + k)
+            out[lo], out[hi] = v
+        else:
+            out[prefix + k] = v
+    return out
+
+
+def check_table(name, df, rows):
+    assert rows, f"the test archive should give rows in report --json's {name}"
+    expected = list(flat(rows[0]))
+    assert list(df.columns) == expected, name
+    assert len(df) == len(rows), name
+    for i, row in enumerate(rows):
+        got = cell_values(df, i)
+        for k, v in flat(row).items():
+            assert same(got[k], v), (name, i, k, got[k], v)
+
+
 def test_every_report_table_has_the_names_and_values_of_report_json(archive):
     j = cli_json("report", archive.path, "--json")
     tables = archive.report()
-    json_tables = [k for k, v in j.items() if isinstance(v, list) and v and isinstance(v[0], dict)]
+    json_tables = [k for k, v in j.items() if isinstance(v, list) and v and isinstance(v[0], dict) and k != "rankings"]
     assert set(synergy._REPORT_TABLES) <= set(j)  # the tables Python names are the CLI's
-    # Every table the CLI prints is a DataFrame here, under its Python name or its own.
+    # Every table the CLI prints is a DataFrame here, under its Python name or its own; the
+    # rankings as two flat tables, one row per ranked model and one per pair.
     names = {k: synergy._REPORT_TABLES.get(k, k) for k in set(json_tables) | set(synergy._REPORT_TABLES)}
-    assert set(tables) == set(names.values()) | {"warnings"}
+    assert set(tables) == set(names.values()) | {"warnings", "rank", "rank_pair"}
     for key, name in names.items():
-        rows, df = j[key], tables[name]
-        assert rows, f"the test archive should give rows in report --json's {key}"
-        expected = []
-        for k, v in rows[0].items():
-            expected += list(synergy._interval_columns(k)) if isinstance(v, list) else [k]
-        assert list(df.columns) == expected, name
-        assert len(df) == len(rows), name
-        for i, row in enumerate(rows):
-            got = cell_values(df, i)
-            for k, v in row.items():
-                if isinstance(v, list):
-                    lo, hi = synergy._interval_columns(k)
-                    assert same(got[lo], v[0]) and same(got[hi], v[1]), (name, i, k, got[lo], got[hi], v)
-                else:
-                    assert same(got[k], v), (name, i, k, got[k], v)
+        check_table(name, tables[name], j[key])
+    assert j["rankings"], "the test archive should rank three models or more"
+    ranks, pairs = [], []
+    for r in j["rankings"]:
+        common = {k: v for k, v in r.items() if k not in ("models", "pairs", "df")}
+        common["df1"], common["df2"] = r["df"]
+        ranks += [{**common, **m} for m in r["models"]]
+        pairs += [{"ik": r["ik"], "searcher": r["searcher"], "blocks": r["blocks"], **p} for p in r["pairs"]]
+    check_table("rank", tables["rank"], ranks)
+    check_table("rank_pair", tables["rank_pair"], pairs)
     assert list(tables["warnings"].columns) == ["warning"]
     assert list(tables["warnings"]["warning"]) == j["warnings"]
 
