@@ -198,7 +198,9 @@ void run(const SweepArgs& a) {
 #endif
   if (!a.runs_dir.empty() && !a.mpi) throw UsageError("--runs-dir: only with --mpi (each rank's local folder)");
   install_stop_handlers();
-  study::StudyConfig study = study::read_study(a.study, a.data_root);
+  const io::DataRoot root = io::data_root_override(a.data_root);
+  if (!root.warning.empty() && !a.quiet) std::cerr << "sweep: warning: " << root.warning << "\n";
+  study::StudyConfig study = study::read_study(a.study, root);
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
   if (!a.evaluation.empty())
@@ -240,6 +242,7 @@ void run(const SweepArgs& a) {
     return;
   }
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
+  if (!a.quiet) std::cerr << "sweep: data root " << study.data_root << " (" << study.data_root_origin << ")\n";
   const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;
   std::set<std::string> warnings;  // once each, in order
@@ -299,7 +302,8 @@ void add_sweep_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("sweep", "Run a study's sweep (models x optimisers x searchers x motions x seeds)");
   cmd->add_option("study", args->study, "Study file (TOML, see docs/study.md)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Archive to write (default: the study's [study] output)");
-  cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to (overrides [data] root)");
+  cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to; first given wins: --data-root, SYNERGY_DATA, SYNERGY_MOCAP_DIR, "
+                  "the study's [data] root, the study's folder (docs/study.md)");
   const std::vector<OptionSpec> fit = option_specs<study::StudyConfig>();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(described_argument("threads"));
   cmd->add_option("--budget", args->budget, "Evaluations per fit (overrides [fit] budget)")

@@ -89,6 +89,10 @@ void write_provenance(const h5::Group& root, const Provenance& p) {
     for (const std::string& h : p.hosts) hosts += (hosts.empty() ? "" : ",") + h;
     root.set_attr("mpi_hosts", hosts);
   }
+  if (!p.data_root.empty()) {
+    root.set_attr("data_root", p.data_root);
+    root.set_attr("data_root_origin", p.data_root_origin);
+  }
   if (!p.captures.empty()) {
     const h5::Group g = root.create_group("captures");
     std::vector<std::string> paths, digests;
@@ -125,6 +129,10 @@ Provenance read_provenance(const h5::Group& root) {
     std::stringstream hosts(root.attr_string("mpi_hosts"));
     for (std::string h; std::getline(hosts, h, ',');)
       if (!h.empty()) p.hosts.push_back(h);
+  }
+  if (root.has_attr("data_root")) {
+    p.data_root = root.attr_string("data_root");
+    if (root.has_attr("data_root_origin")) p.data_root_origin = root.attr_string("data_root_origin");
   }
   if (root.has_group("captures")) {
     const h5::Group g = root.open_group("captures");

@@ -35,6 +35,11 @@ struct Provenance {
   /// root (absolute when outside it), the SHA-256 of its bytes and its size (group /captures,
   /// docs/archive.md "Fingerprints"). Empty for archives written before fingerprints.
   std::vector<io::FileDigest> captures;
+  /// The folder the study's source paths were resolved from and the step of io/data_root.hpp's
+  /// order that chose it ("--data-root", "SYNERGY_DATA", "[data] root", …); empty in archives
+  /// written before they were recorded, and for a fit (whose files are given one by one).
+  std::string data_root;
+  std::string data_root_origin;
 };
 
 /// Provenance of this build and host, start_time = now.

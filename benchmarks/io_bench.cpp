@@ -8,15 +8,16 @@
 
 #include <synergy/io/asf_amc.hpp>
 #include <synergy/io/bvh.hpp>
+#include <synergy/io/data_root.hpp>
 #include <synergy/io/text_file.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path mocap() {
-  if (const char* env = std::getenv("SYNERGY_MOCAP_DIR")) return env;
-  return SYNERGY_MOCAP_DIR;
+fs::path mocap() {  // io/data_root.hpp's order: SYNERGY_DATA, SYNERGY_MOCAP_DIR, else ../shared/mocap
+  const synergy::io::DataRoot root = synergy::io::data_root_override();
+  return root.path.empty() ? fs::path(SYNERGY_MOCAP_DIR) : fs::path(root.path);
 }
 
 struct Text {
@@ -36,7 +37,7 @@ std::vector<Text> load_all(const fs::path& dir, const std::string& ext) {
 void BM_ParseBvh(benchmark::State& state) {
   static const std::vector<Text> files = load_all(mocap() / "bvh", ".bvh");
   if (files.empty()) {
-    state.SkipWithError("shared BVH files not found (set SYNERGY_MOCAP_DIR)");
+    state.SkipWithError("shared BVH files not found (set SYNERGY_DATA)");
     return;
   }
   std::size_t bytes = 0;
@@ -55,7 +56,7 @@ void BM_ParseAmc(benchmark::State& state) {
   const fs::path dir = mocap() / "hdm05_grabHighR";
   static const std::vector<Text> files = load_all(dir / "amc", ".amc");
   if (files.empty()) {
-    state.SkipWithError("shared HDM05 AMC files not found (set SYNERGY_MOCAP_DIR)");
+    state.SkipWithError("shared HDM05 AMC files not found (set SYNERGY_DATA)");
     return;
   }
   std::vector<synergy::io::AsfSkeleton> asf;

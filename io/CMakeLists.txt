@@ -16,6 +16,7 @@ synergy_library(io
     bvh_rig.cpp
     load_motion.cpp
     capture_format.cpp
+    empty_selection.cpp
     motion_csv.cpp
     hugmp.cpp
     synthetic_csv.cpp

@@ -148,7 +148,7 @@ timeout 120 "${mpi[@]}" -np 2 "$synergy" sweep "$work/missing.toml" --mpi --quie
 
 if [[ $hugmp -eq 1 ]]; then
   echo "== 8. a small HuG-MP study, 2 ranks"
-  mocap=${SYNERGY_MOCAP_DIR:-$root/../shared/mocap}
+  mocap=${SYNERGY_DATA:-${SYNERGY_MOCAP_DIR:-$root/../shared/mocap}}  # io/data_root.hpp's order
   if [[ ! -d "$mocap/hug_mp" ]]; then
     [[ "${CI:-}" == true ]] && fail "CI needs $mocap/hug_mp"
     echo "check_mpi: skipped the HuG-MP study: $mocap/hug_mp not found"

@@ -352,15 +352,24 @@ void read_study_table(Table& top, StudyConfig& c) {
   c.output = resolve_path(c.base_dir, c.output.empty() ? c.name + ".h5" : c.output);
 }
 
-/// [data] root, which source paths are relative to, unless the caller gives one (--data-root).
-void read_data_root(Table& top, StudyConfig& c, const std::string& data_root) {
+/// [data] root, which source paths are relative to, unless the caller gives one (steps 1–3 of
+/// io/data_root.hpp's order; this is steps 4 and 5).
+void read_data_root(Table& top, StudyConfig& c, const io::DataRoot& given) {
   std::string root_dir = c.base_dir;
+  c.data_root_origin = "study folder";
   if (const toml::table* t = top.table("data")) {
     Table d(*t, c.file, "data");
-    if (auto v = d.string("root")) root_dir = resolve_path(c.base_dir, *v);
+    if (auto v = d.string("root")) {
+      root_dir = resolve_path(c.base_dir, *v);
+      c.data_root_origin = "[data] root";
+    }
     d.finish();
   }
-  c.data_root = data_root.empty() ? root_dir : fs::absolute(data_root).lexically_normal().string();
+  c.data_root = root_dir;
+  if (!given.path.empty()) {
+    c.data_root = fs::absolute(given.path).lexically_normal().string();
+    c.data_root_origin = given.origin.empty() ? "--data-root" : given.origin;
+  }
 }
 
 void read_sources(Table& top, StudyConfig& c) {
@@ -526,6 +535,10 @@ void finish_study(Table& top, const StudyConfig& c) {
 }  // namespace
 
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
+  return parse_study(text, file, io::DataRoot{data_root, "--data-root", {}});
+}
+
+StudyConfig parse_study(const std::string& text, const std::string& file, const io::DataRoot& data_root) {
   StudyConfig c;
   c.file = file;
   c.text = text;
@@ -546,6 +559,10 @@ StudyConfig parse_study(const std::string& text, const std::string& file, const 
 
 StudyConfig read_study(const std::string& path, const std::string& data_root) {
   return parse_study(io::read_text_file(path, 1u << 20), path, data_root);
+}
+
+StudyConfig read_study(const std::string& path, const io::DataRoot& root) {
+  return parse_study(io::read_text_file(path, 1u << 20), path, root);
 }
 
 StudyConfig parse_recorded_study(const std::string& text, const std::string& file) {

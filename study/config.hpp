@@ -18,6 +18,7 @@
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/motion.hpp>
 #include <synergy/core/options.hpp>
+#include <synergy/io/data_root.hpp>
 #include <synergy/io/capture_format.hpp>
 #include <synergy/prep/retarget.hpp>
 #include <synergy/search/objective.hpp>
@@ -76,6 +77,9 @@ struct StudyConfig {
   std::string text;      ///< the study file verbatim
   std::string base_dir;  ///< folder of the study file
   std::string data_root; ///< where source paths are resolved
+  /// Which step of io/data_root.hpp's order chose data_root: "--data-root" (or the caller's name for
+  /// it), "SYNERGY_DATA", "SYNERGY_MOCAP_DIR", "[data] root" or "study folder".
+  std::string data_root_origin;
   std::uint64_t seed = 1;
   std::string output;    ///< resolved archive path
   std::vector<MotionSource> sources;
@@ -173,6 +177,10 @@ void describe_options(V& v, O& c) {
 /// empty) replaces the file's [data] root. Throws IoError "file:line: key: problem".
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root = "");
 StudyConfig read_study(const std::string& path, const std::string& data_root = "");
+/// The same with a data root chosen by io::data_root_override (empty path: the study's own), whose
+/// origin is recorded in data_root_origin: what `synergy sweep` and the Python package read.
+StudyConfig parse_study(const std::string& text, const std::string& file, const io::DataRoot& root);
+StudyConfig read_study(const std::string& path, const io::DataRoot& root);
 /// A configuration an archive recorded (its resolved_toml()): parse_study, except that a key the
 /// program that wrote it did not have yet takes the value that program used, not today's default
 /// ([fit] evaluation: archives written before it existed were evaluated by the scalar path).

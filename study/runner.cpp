@@ -512,6 +512,10 @@ archive::Provenance study_provenance(const StudyConfig& study) {
   p.study_file = study.text;
   p.resolved_config = study.resolved_toml();
   p.master_seed = study.seed;
+  if (!study.data_root_origin.empty()) {  // a fit has none: its files are given one by one
+    p.data_root = study.data_root;
+    p.data_root_origin = study.data_root_origin;
+  }
   return p;
 }
 

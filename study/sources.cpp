@@ -1,5 +1,7 @@
 #include <synergy/study/sources.hpp>
 
+#include <synergy/io/empty_selection.hpp>
+
 #include <synergy/core/errors.hpp>
 
 #include <algorithm>
@@ -41,15 +43,21 @@ struct Loaded {
   throw io::IoError(io::where(study.file, s.line, "source '" + s.path + "': " + what));
 }
 
-/// A source in a registered format (io/capture_format.hpp): its motions, selected, each with
-/// the task its format records or, failing that, the one its tags or hand speed give.
-std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s) {
+/// What a source asks of its format.
+io::SourceRequest source_request(const MotionSource& s) {
   io::SourceRequest request;
   request.path = s.path;
   request.options.skeleton = s.skeleton;
   request.options.arm.side = s.right_arm ? io::Side::Right : io::Side::Left;
   request.options.format_options = s.format_options;
   request.select = s.select;
+  return request;
+}
+
+/// A source in a registered format (io/capture_format.hpp): its motions, selected, each with
+/// the task its format records or, failing that, the one its tags or hand speed give.
+std::vector<Loaded> load_format(const StudyConfig& study, const MotionSource& s) {
+  const io::SourceRequest request = source_request(s);
   const io::CaptureFormat format = io::capture_format(s.format);
   std::vector<io::SourceMotion> motions;
   const io::FileDigestLog log;  // every file the format reads for this source, for the fingerprints
@@ -201,11 +209,21 @@ std::vector<Loaded> load_selected(const StudyConfig& study, const MotionSource& 
   if (s.motions) {
     got = load_memory(study, s);
   } else {
-    if (!fs::exists(s.path)) source_fail(study, s, "not found (set [data] root or --data-root)");
+    if (!fs::exists(s.path)) {
+      // scripts/check_reports.sh skips on the parenthesis's words: keep them.
+      source_fail(study, s, "not found (set [data] root or --data-root), or set SYNERGY_DATA=DIR; data root " +
+                                study.data_root + (study.data_root_origin.empty() ? "" : " (" + study.data_root_origin + ")") +
+                                "; datasets/README.md says how to download the datasets");
+    }
     got = load_format(study, s);
   }
   if (s.select.limit > 0 && static_cast<int>(got.size()) > s.select.limit) got.resize(static_cast<size_t>(s.select.limit));
-  if (got.empty()) source_fail(study, s, "the selection matches no motion");
+  if (got.empty()) {
+    std::optional<io::EmptySelection> why;
+    if (!s.motions) why = io::explain_empty_selection(s.format, source_request(s));
+    source_fail(study, s, "the selection matches no motion" +
+                              (why ? "; " + io::empty_selection_message(*why, io::study_spelling(*why)) : std::string()));
+  }
   return got;
 }
 

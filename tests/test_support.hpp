@@ -7,12 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <synergy/io/data_root.hpp>
+
 namespace synergy::testing {
 
-/// ../shared/mocap (overridable with the SYNERGY_MOCAP_DIR environment variable).
+/// The shared captures: the data root of io/data_root.hpp's order (SYNERGY_DATA, then
+/// SYNERGY_MOCAP_DIR), else ../shared/mocap (the build's SYNERGY_MOCAP_DIR).
 inline std::filesystem::path mocap_dir() {
-  if (const char* env = std::getenv("SYNERGY_MOCAP_DIR")) return env;
-  return SYNERGY_MOCAP_DIR;
+  const io::DataRoot root = io::data_root_override();
+  return root.path.empty() ? std::filesystem::path(SYNERGY_MOCAP_DIR) : std::filesystem::path(root.path);
 }
 
 inline std::filesystem::path source_dir() { return SYNERGY_SOURCE_DIR; }
@@ -28,6 +31,6 @@ inline std::filesystem::path source_dir() { return SYNERGY_SOURCE_DIR; }
       if (ci_ && std::string(ci_) == "true")                                                   \
         GTEST_FAIL() << "CI needs the shared mocap data: " << (::synergy::testing::mocap_dir() / (relative)); \
       GTEST_SKIP() << "shared mocap data not found: " << (::synergy::testing::mocap_dir() / (relative)) \
-                   << " (set SYNERGY_MOCAP_DIR)";                                              \
+                   << " (set SYNERGY_DATA)";                                                  \
     }                                                                                          \
   } while (0)

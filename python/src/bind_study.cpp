@@ -494,7 +494,7 @@ void bind_study(py::module_& m) {
       "_run_study_file",
       [](const std::string& path, const std::string& out, const std::string& data_root, bool resume, int threads,
          std::int64_t budget, const py::object& progress, double interval) {
-        study::StudyConfig study = study::read_study(path, data_root);
+        study::StudyConfig study = study::read_study(path, io::data_root_override(data_root, "data_root="));
         if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
         if (budget > 0) {
           study.budget = budget;
@@ -512,7 +512,7 @@ void bind_study(py::module_& m) {
          double interval) {
         // parse_study resolves relative paths against the study file's folder: name it there.
         const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
-        study::StudyConfig study = study::parse_study(text, file, data_root);
+        study::StudyConfig study = study::parse_study(text, file, io::data_root_override(data_root, "data_root="));
         if (!out.empty()) study.output = fs::absolute(out).lexically_normal().string();
         if (budget > 0) {
           study.budget = budget;
@@ -528,7 +528,7 @@ void bind_study(py::module_& m) {
       "_plan_study_text",
       [](const std::string& text, const std::string& name, const std::string& base_dir, const std::string& data_root) {
         const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
-        const study::StudyConfig study = study::parse_study(text, file, data_root);
+        const study::StudyConfig study = study::parse_study(text, file, io::data_root_override(data_root, "data_root="));
         return study.resolved_toml();
       },
       py::arg("text"), py::arg("name"), py::arg("base_dir"), py::arg("data_root"),

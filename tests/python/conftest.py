@@ -13,7 +13,8 @@ import pytest
 
 SOURCE_DIR = Path(os.environ.get("SYNERGY_SOURCE_DIR", Path(__file__).resolve().parents[2]))
 BINARY = os.environ.get("SYNERGY_BINARY", "")
-MOCAP = Path(os.environ.get("SYNERGY_MOCAP_DIR", SOURCE_DIR.parent / "shared" / "mocap"))
+# The data-root order of io/data_root.hpp: SYNERGY_DATA, then SYNERGY_MOCAP_DIR.
+MOCAP = Path(os.environ.get("SYNERGY_DATA") or os.environ.get("SYNERGY_MOCAP_DIR") or SOURCE_DIR.parent / "shared" / "mocap")
 SYNTHETIC = SOURCE_DIR / "datasets" / "synthetic_reaching" / "reaching.csv"
 
 

@@ -18,4 +18,5 @@ synergy_add_test(synergy_study_tests
     nesting_test.cpp
     registered_names_test.cpp
     stats_test.cpp
+    data_root_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
