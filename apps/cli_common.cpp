@@ -2,10 +2,12 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <atomic>
 #include <csignal>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -216,6 +218,19 @@ ShippedFile find_shipped_file(const char* env_var, const std::string& name, cons
     out.looked += (out.looked.empty() ? "" : ", ") + c.string();
   }
   return out;
+}
+
+std::function<void(const study::SweepProgress&)> progress_printer(bool tty, const std::string& label) {
+  auto last_plain = std::make_shared<double>(-1e9);
+  return [tty, last_plain, label](const study::SweepProgress& p) {
+    if (tty) {
+      std::fprintf(stderr, "\r\033[K%s: %s", label.c_str(), study::progress_line(p).c_str());
+      std::fflush(stderr);
+    } else if (p.seconds - *last_plain >= 10.0 || p.done + p.skipped == p.total) {
+      *last_plain = p.seconds;
+      std::fprintf(stderr, "%s: %s\n", label.c_str(), study::progress_line(p).c_str());
+    }
+  };
 }
 
 }  // namespace synergy::cli

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <map>
 #include <span>
 
@@ -17,6 +18,7 @@
 #include <synergy/core/options.hpp>
 #include <synergy/core/types.hpp>
 #include <synergy/io/output_path.hpp>
+#include <synergy/study/runner.hpp>
 
 namespace synergy::cli {
 
@@ -144,6 +146,11 @@ class SignalChild {
 /// Where a signal was taken (remove_temporaries_on_signal), waits for its thread to end the process
 /// instead of reporting what the signal caused (a child it killed) as an error of its own.
 void end_here_if_signalled();
+
+/// The progress of a sweep's runs on standard error, one format for `sweep` (local or MPI) and
+/// `fit` (study::progress_line, each line "LABEL: …"): rewritten in place on a terminal (`tty`),
+/// otherwise a line every 10 s and one at the end.
+std::function<void(const study::SweepProgress&)> progress_printer(bool tty, const std::string& label);
 
 /// Registration of each subcommand (defined in cmd_<name>.cpp).
 void add_synthesize_command(CLI::App& app);

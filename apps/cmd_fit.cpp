@@ -21,7 +21,10 @@
 #include <synergy/archive/archive.hpp>
 #include <synergy/io/load_motion.hpp>
 #include <synergy/search/searcher.hpp>
+#include <synergy/study/bounds.hpp>
 #include <synergy/study/fit.hpp>
+
+#include <unistd.h>
 
 namespace synergy::cli {
 namespace {
@@ -49,6 +52,14 @@ struct FitArgs {
   std::string archive;
   std::string command;  // the command line, for provenance
 };
+
+/// "a, b, c" for up to `shown` names, else the first `shown` and "… (N in all)".
+std::string abbreviated_list(const std::vector<std::string>& names, std::size_t shown) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size() && i < shown; ++i) out += (i ? ", " : "") + names[i];
+  if (names.size() > shown) out += ", … (" + std::to_string(names.size()) + " in all)";
+  return out;
+}
 
 /// The fit request of the command line (the library checks the rest, naming the field).
 study::FitRequest fit_request(const FitArgs& a) {
@@ -110,10 +121,18 @@ void run(const FitArgs& a) {
   }
   study::SweepOptions opt;
   opt.threads = a.threads;
+  // sweep's progress line, on a terminal only: a fit's output is its summary.
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (tty) {
+    opt.progress_interval = 0.5;
+    opt.progress = progress_printer(true, "fit");
+  }
   study::FitOutcome outcome;
   try {
     outcome = study::run_fit(fit_request(a), opt);
+    if (tty) std::fprintf(stderr, "\n");
   } catch (const InputError& e) {
+    if (tty) std::fprintf(stderr, "\n");
     // The one library check that names a flag the CLI spells differently.
     const std::string m = e.what();
     if (m.rfind("theta0: ", 0) == 0) throw UsageError("--start-deg: " + m.substr(8));
@@ -128,6 +147,15 @@ void run(const FitArgs& a) {
   const long long pagmo_seed = pagmo == r.cell.extra.end() ? -1 : std::stoll(pagmo->second);
   const std::vector<double> params(r.best_parameters.data(), r.best_parameters.data() + r.best_parameters.size());
   const int threads = search::Engine(a.threads).threads();
+  std::vector<std::string> names;
+  for (const study::TrainingMotion& m : group.motions) names.push_back(m.id);
+  std::vector<std::string> warnings;
+  {
+    const auto model = make_synergy_model(r.model);
+    Eigen::VectorXd lower, upper;
+    model->bounds(group.chain->num_dofs(), lower, upper);
+    warnings = study::bound_warnings(r.parameter_names, r.best_parameters, lower, upper);
+  }
 
   if (a.json) {
     Json j;
@@ -136,6 +164,8 @@ void run(const FitArgs& a) {
     j["ik"] = r.ik;
     j["chain"] = group.chain->name();
     j["motions"] = n;
+    j["motion_ids"] = names;
+    j["warnings"] = warnings;
     j["distance_m"] = r.best_distance;
     j["score_m"] = r.best_distance * static_cast<double>(n);
     j["parameters"] = params;
@@ -168,6 +198,7 @@ void run(const FitArgs& a) {
               r.best_distance * 100.0, n, static_cast<long long>(r.evaluations),
               static_cast<long long>(a.budget * static_cast<std::int64_t>(n)), generations, r.wall_time_s,
               r.stop_reason.c_str());
+  std::printf("motions: %s\n", abbreviated_list(names, 10).c_str());
   if (r.evaluation == "batched")
     std::printf("evaluated in batches of %d (%s); the search's own best %.4f cm\n", r.batch_lanes, r.simd_isa.c_str(),
                 r.search_distance * 100.0);
@@ -176,6 +207,7 @@ void run(const FitArgs& a) {
   std::printf("parameters:");
   for (size_t i = 0; i < params.size(); ++i) std::printf(" %s=%.6g", r.parameter_names[i].c_str(), params[i]);
   std::printf("\n");
+  for (const std::string& w : warnings) std::printf("warning: %s\n", w.c_str());
 }
 
 }  // namespace

@@ -107,21 +107,6 @@ void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
               budgeted, done, study.output.c_str(), todo);
 }
 
-/// Progress on standard error, the same lines for a sweep in one process and over MPI: rewritten
-/// in place on a terminal, otherwise a line every 10 s and one at the end.
-std::function<void(const study::SweepProgress&)> progress_printer(bool tty) {
-  auto last_plain = std::make_shared<double>(-1e9);
-  return [tty, last_plain](const study::SweepProgress& p) {
-    if (tty) {
-      std::fprintf(stderr, "\r\033[Ksweep: %s", study::progress_line(p).c_str());
-      std::fflush(stderr);
-    } else if (p.seconds - *last_plain >= 10.0 || p.done + p.skipped == p.total) {
-      *last_plain = p.seconds;
-      std::fprintf(stderr, "sweep: %s\n", study::progress_line(p).c_str());
-    }
-  };
-}
-
 /// A stop (SIGTERM, SIGINT) as the one line the sweep ends with, exit 1.
 Failure stopped_by_signal(const search::Stopped& e) {
   std::string what = e.what();
@@ -140,7 +125,8 @@ void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
     o.sweep.stop = &stop_signal;
     const bool tty = ::isatty(STDERR_FILENO);
     if (session.rank() == 0 && !a.quiet) {
-      o.sweep.progress = progress_printer(tty);
+      std::cerr << "sweep: data root " << study.data_root << " (" << study.data_root_origin << ")\n";
+      o.sweep.progress = progress_printer(tty, "sweep");
       o.sweep.progress_interval = tty ? 1.0 : 10.0;
     }
     o.runs_dir = a.runs_dir;
@@ -274,7 +260,7 @@ void run(const SweepArgs& a) {
   const bool tty = ::isatty(STDERR_FILENO);
   if (!a.quiet) {
     opt.progress_interval = tty ? 0.5 : 1.0;
-    opt.progress = progress_printer(tty);
+    opt.progress = progress_printer(tty, "sweep");
   }
   opt.stop = &stop_signal;
   study::SweepResult r;

@@ -13,6 +13,7 @@ synergy_library(study
     generalise.cpp
     report.cpp
     stats.cpp
+    bounds.cpp
     replay.cpp
     view.cpp
   PUBLIC_LIBS core io archive prep search

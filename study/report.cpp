@@ -1,5 +1,7 @@
 #include <synergy/study/report.hpp>
 
+#include <synergy/study/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -388,6 +390,7 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
     if (a.scheme != b.scheme) return a.scheme < b.scheme;
     return model_less(a.model, b.model);
   });
+  for (std::string& w : run_bound_warnings(runs)) rep.warnings.push_back(std::move(w));
   return rep;
 }
 

@@ -1,5 +1,6 @@
 // Real data one flag away, as a user meets it: a study run from a folder outside the project with
-// its data root from SYNERGY_DATA; `inspect`'s motion list and its message for an empty selection.
+// its data root from SYNERGY_DATA; `inspect`'s motion list and its message for an empty selection;
+// `fit`'s motion names, bound warnings and progress line (only on a terminal).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -123,6 +124,81 @@ TEST(InspectHugMp, AMisspelledKindListsTheKindsPresent) {
   EXPECT_EQ(rech.exit_code, 2);
   EXPECT_NE(rech.err.find("synergy: --kind rech: no motion has this kind; kinds present: "), std::string::npos) << rech.err;
   EXPECT_NE(rech.err.find("reach, return"), std::string::npos) << rech.err;
+}
+
+class FitOutput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("fit_output_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    // A motion whose gains g5, g6, g7 are 9, beyond SC's bounds [-5, 5]: the fit's optimum presses
+    // against the upper bound.
+    csv_ = (dir_ / "beyond.csv").string();
+    const CommandResult s = run_synergy(
+        "synthesize --target 0.35,-0.2,-0.1 --start-deg 0,0,11.5,8.6,0,28.6,0 --model SC "
+        "--params 1.5,3.5,2.5,2,9,9,9,1.5,5 --frames 101 --out " + csv_);
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+  std::string csv_;
+};
+
+TEST_F(FitOutput, NamesTheMotionsAndWarnsOfParametersOnABound) {
+  const std::string fit = "fit --motion " + csv_ + " --target 0.35,-0.2,-0.1 --model SC --searcher cmaes --seed 4 "
+                          "--threads 2 --budget 4000";
+  const CommandResult text = run_synergy(fit);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("motions: beyond\n"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("warning: g5 = g6 = 5: on the upper bound of [-5, 5]\n"), std::string::npos) << text.out;
+  // Not a terminal: no progress line.
+  EXPECT_EQ(text.err.find("fit: runs"), std::string::npos) << text.err;
+  const CommandResult json = run_synergy(fit + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j.at("motion_ids"), nlohmann::json::array({"beyond"}));
+  ASSERT_EQ(j.at("warnings").size(), 1u) << json.out;
+  EXPECT_EQ(j.at("warnings")[0], "g5 = g6 = 5: on the upper bound of [-5, 5]");
+  // A fit well inside the bounds warns of none.
+  const std::string inside = (dir_ / "inside.csv").string();
+  ASSERT_EQ(run_synergy("synthesize --target 0.35,-0.2,-0.1 --start-deg 0,0,11.5,8.6,0,28.6,0 --model SC "
+                        "--params 1.5,3.5,2.5,2,2,1,1,1.5,5 --frames 101 --out " + inside).exit_code, 0);
+  const CommandResult calm = run_synergy("fit --motion " + inside + " --target 0.35,-0.2,-0.1 --model SC --searcher cmaes "
+                                         "--seed 4 --threads 2 --budget 4000 --json");
+  ASSERT_EQ(calm.exit_code, 0) << calm.err;
+  EXPECT_TRUE(nlohmann::json::parse(calm.out).at("warnings").empty()) << calm.out;
+  // The archive's report lists the same warning for the run.
+  const std::string archive = (dir_ / "fits.h5").string();
+  ASSERT_EQ(run_synergy(fit + " --archive " + archive).exit_code, 0);
+  const CommandResult report = run_synergy("report " + archive);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  EXPECT_NE((report.out + report.err).find(": g5 = g6 = 5: on the upper bound of [-5, 5]"), std::string::npos)
+      << report.out << report.err;
+}
+
+TEST_F(FitOutput, OnATerminalTheProgressLineIsSweeps) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) {
+    const char* ci = std::getenv("CI");
+    if (ci && std::string(ci) == "true") GTEST_FAIL() << "CI needs util-linux's script (a pseudo-terminal)";
+    GTEST_SKIP() << "no `script` (util-linux) to run the fit on a pseudo-terminal";
+  }
+  const std::string out = (dir_ / "tty.txt").string();
+  const std::string cmd = "script -qec \"" + std::string(SYNERGY_EXE) + " fit --motion " + csv_ +
+                          " --target 0.35,-0.2,-0.1 --model SC --budget 400 --threads 1\" /dev/null > " + out;
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out);
+  const std::string tty((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // sweep's line (study::progress_line), rewritten in place.
+  EXPECT_NE(tty.find("\r\033[Kfit: runs 1/1, "), std::string::npos) << tty;
+  EXPECT_NE(tty.find("work 100%, ETA 0s, best "), std::string::npos) << tty;
+}
+
+TEST_F(FitOutput, AnEmptySelectionNamesItsKey) {
+  const std::string synthetic = (source_dir() / "datasets" / "synthetic_reaching" / "reaching.csv").string();
+  const CommandResult r = run_synergy("fit --motion " + synthetic + " --to 13 --model SA --budget 10");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("targets = [\"13\"]: no motion has this target; targets present: 1, 2, 3"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

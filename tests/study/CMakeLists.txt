@@ -19,4 +19,5 @@ synergy_add_test(synergy_study_tests
     registered_names_test.cpp
     stats_test.cpp
     data_root_test.cpp
+    bounds_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
