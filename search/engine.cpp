@@ -23,12 +23,13 @@ Engine::Engine(int threads, const StopFlag* stop, int callers) : stop_(stop ? st
   arena_ = std::make_unique<oneapi::tbb::task_arena>(threads_, static_cast<unsigned>(reserved));
 }
 
-Evaluator::Evaluator(const Objective& objective, const StopFlag* stop)
-    : objective_(&objective), stop_(stop), workspaces_([&objective] { return Objective::Workspace(objective); }) {}
+Evaluator::Evaluator(const Objective& objective, const StopFlag* stop, std::atomic<std::int64_t>* counter)
+    : objective_(&objective), stop_(stop), counter_(counter), workspaces_([&objective] { return Objective::Workspace(objective); }) {}
 
 double Evaluator::score(const Params& p, double* per_reference) {
   if (stop_ && stop_->load(std::memory_order_relaxed)) throw Stopped();
   const int refs = objective_->num_references();
+  if (counter_) counter_->fetch_add(refs, std::memory_order_relaxed);
   if (refs == 1) {
     per_reference[0] = objective_->evaluate(local(), p, 0);
   } else {
@@ -44,6 +45,7 @@ void Evaluator::score_batch(const Eigen::Ref<const Eigen::MatrixXd>& p, double* 
   const int refs = objective_->num_references();
   const int count = static_cast<int>(p.cols());
   if (count == 0) return;
+  if (counter_) counter_->fetch_add(static_cast<std::int64_t>(count) * refs, std::memory_order_relaxed);
   if (objective_->evaluation() == Evaluation::Batched) {
     const int lanes = objective_->batch_lanes();
     const int chunks = (count + lanes - 1) / lanes;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -54,6 +55,10 @@ class Engine {
   bool stop_requested() const { return stop_->load(std::memory_order_relaxed); }
   /// Sets the engine's own flag (no effect on an external one).
   void request_stop() { own_stop_.store(true, std::memory_order_relaxed); }
+  /// Evaluations (one motion synthesised and scored) begun by the Evaluators built with
+  /// evaluation_counter(), for progress within a run; read from any thread.
+  std::int64_t evaluations() const { return evaluations_.load(std::memory_order_relaxed); }
+  std::atomic<std::int64_t>* evaluation_counter() { return &evaluations_; }
   template <class F>
   decltype(auto) execute(F&& f) {
     return arena_->execute(std::forward<F>(f));
@@ -63,6 +68,7 @@ class Engine {
   int threads_;
   StopFlag own_stop_{false};
   const StopFlag* stop_;
+  std::atomic<std::int64_t> evaluations_{0};
   std::unique_ptr<oneapi::tbb::global_control> limit_;
   std::unique_ptr<oneapi::tbb::task_arena> arena_;
 };
@@ -70,8 +76,11 @@ class Engine {
 /// Scores parameter vectors against one objective, one workspace per thread.
 class Evaluator {
  public:
-  /// With `stop` (Engine::stop_flag()), score() throws Stopped once the flag is set.
-  explicit Evaluator(const Objective& objective, const StopFlag* stop = nullptr);
+  /// With `stop` (Engine::stop_flag()), score() throws Stopped once the flag is set. With
+  /// `counter` (Engine::evaluation_counter()), every evaluation begun is counted there (one
+  /// relaxed atomic add per score() or score_batch() call).
+  explicit Evaluator(const Objective& objective, const StopFlag* stop = nullptr,
+                     std::atomic<std::int64_t>* counter = nullptr);
   const Objective& objective() const { return *objective_; }
   /// Σ_r d_r: the training motions run as parallel tasks, d_r goes to per_reference[r] (size
   /// num_references()) and the sum is taken in reference order, so it is bit-identical for any
@@ -90,6 +99,7 @@ class Evaluator {
  private:
   const Objective* objective_;
   const StopFlag* stop_;
+  std::atomic<std::int64_t>* counter_;
   oneapi::tbb::enumerable_thread_specific<Objective::Workspace> workspaces_;
 };
 

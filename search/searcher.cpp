@@ -100,7 +100,7 @@ FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searc
   if (const std::string e = settings.validate(); !e.empty()) throw InputError("search settings: " + e);
   auto s = make_searcher(searcher);
   const Objective objective(problem);
-  Evaluator evaluator(objective, engine.stop_flag());
+  Evaluator evaluator(objective, engine.stop_flag(), engine.evaluation_counter());
   return s->fit(engine, evaluator, settings);
 }
 

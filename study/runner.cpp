@@ -48,6 +48,8 @@ class Board final : public JobBoard {
   }
 
   const std::vector<SweepJob>& jobs() const override { return jobs_; }
+  /// Progress also counts the evaluations of running jobs begun in `engine` (local runs only).
+  void count_evaluations(const search::Engine* engine) { engine_ = engine; }
 
   std::optional<Assignment> next() override {
     std::lock_guard lock(mutex_);
@@ -55,6 +57,7 @@ class Board final : public JobBoard {
     const std::optional<std::size_t> job = queue_.next();
     if (!job) return std::nullopt;
     ++handed_;
+    running_.insert(*job);
     return Assignment{*job, needed_runs(jobs_[*job])};
   }
 
@@ -64,6 +67,8 @@ class Board final : public JobBoard {
                                                     std::to_string(jobs_.size()))));
       return false;
     }
+    // What the run evaluated, for the progress of the runs still going (snapshot).
+    const double evaluations = r.record ? static_cast<double>(r.record->evaluations) : jobs_[r.index].evaluations;
     // The commit runs outside the board's lock: the writer's queue may make it wait.
     bool committed = false;
     if (!r.stopped && r.error.empty()) {
@@ -86,6 +91,8 @@ class Board final : public JobBoard {
     }
     std::lock_guard lock(mutex_);
     queue_.finish(r.index);
+    running_.erase(r.index);
+    credited_ += evaluations;
     const std::size_t rank = static_cast<std::size_t>(std::clamp(r.rank, 0, static_cast<int>(runs_per_rank_.size()) - 1));
     busy_per_rank_[rank] += r.busy_seconds;
     if (!r.error.empty() && !error_)
@@ -124,6 +131,16 @@ class Board final : public JobBoard {
     std::lock_guard lock(mutex_);
     SweepProgress p = progress_;
     p.seconds = seconds_since(start_);
+    if (engine_) {
+      // The runs going here: the evaluations they began, at their cost per evaluation, so the
+      // work and ETA move within a long run (a fit is one run).
+      double evaluations = 0, cost = 0;
+      for (const std::size_t i : running_) evaluations += jobs_[i].evaluations, cost += jobs_[i].cost;
+      if (evaluations > 0) {
+        const double begun = static_cast<double>(engine_->evaluations()) - credited_;
+        p.work_done = std::min(p.work_todo, p.work_done + std::clamp(begun, 0.0, evaluations) * cost / evaluations);
+      }
+    }
     if (runs_per_rank_.size() > 1) p.runs_per_rank = runs_per_rank_;
     return p;
   }
@@ -175,6 +192,9 @@ class Board final : public JobBoard {
   std::vector<double> busy_per_rank_;
   std::int64_t handed_ = 0;
   std::exception_ptr error_;
+  const search::Engine* engine_ = nullptr;  // the local engine whose evaluations progress counts
+  std::set<std::size_t> running_;           // jobs handed out and not yet complete
+  double credited_ = 0;                     // evaluations of the completed ones
 };
 
 /// Reports progress from a thread of its own while the executor runs.
@@ -403,6 +423,7 @@ SweepResult run_jobs(const StudyConfig& study, const std::vector<const TrainingG
   }
 
   Board board(jobs, committed, std::move(finished), writer.get(), options);
+  board.count_evaluations(engine.get());
   {
     Monitor monitor(options, board);
     try {

@@ -203,7 +203,7 @@ archive::RunRecord run_cell(search::Engine& engine, const StudyConfig& study, co
     std::vector<std::string> ids;
     for (const TrainingMotion& m : cell.group->motions) ids.push_back(m.id);
     const search::Objective objective(problem);
-    search::Evaluator evaluator(objective, engine.stop_flag());
+    search::Evaluator evaluator(objective, engine.stop_flag(), engine.evaluation_counter());
     auto searcher = make_study_searcher(cell.point.searcher, study.searcher_options);
     search::SearchSettings settings = cell.settings;
     std::string sources;

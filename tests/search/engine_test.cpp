@@ -105,5 +105,29 @@ TEST(Engine, CellsRunSideBySideAndMatchLoneRuns) {
   EXPECT_NE(results[4].error.find("no_such_optimiser"), std::string::npos) << results[4].error;
 }
 
+TEST(Engine, CountsTheEvaluationsItsFitsBegin) {
+  // What the runner's progress credits a running fit with (study/runner.cpp).
+  const FitProblem problem = synthetic_problem(3, 41);
+  for (const char* searcher : {"anneal", "anneal_adaptive", "cmaes"}) {
+    SCOPED_TRACE(searcher);
+    SearchSettings settings;
+    settings.budget = 3 * 16 * 12;
+    settings.seed = 42;
+    settings.population = 16;
+    Engine engine(2);
+    EXPECT_EQ(engine.evaluations(), 0);
+    const FitSummary s = fit(engine, problem, searcher, settings);
+    EXPECT_GT(s.evaluations, 0);
+    EXPECT_EQ(engine.evaluations(), s.evaluations);
+  }
+  // An evaluator built without the counter counts nothing.
+  const Objective objective(problem);
+  Engine engine(1);
+  Evaluator evaluator(objective, engine.stop_flag());
+  std::vector<double> per(3);
+  engine.execute([&] { return evaluator.score(Params(objective.lower()), per.data()); });
+  EXPECT_EQ(engine.evaluations(), 0);
+}
+
 }  // namespace
 }  // namespace synergy::search

@@ -20,4 +20,5 @@ synergy_add_test(synergy_study_tests
     stats_test.cpp
     data_root_test.cpp
     bounds_test.cpp
+    fit_progress_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
