@@ -366,7 +366,10 @@ void read_data_root(Table& top, StudyConfig& c, const io::DataRoot& given) {
     d.finish();
   }
   c.data_root = root_dir;
-  if (!given.path.empty()) {
+  // A variable stands in only for a [data] root that is not there (io/data_root.hpp).
+  std::error_code ec;
+  const bool stand_in = given.from_environment && c.data_root_origin == "[data] root" && !fs::is_directory(root_dir, ec);
+  if (!given.path.empty() && (!given.from_environment || stand_in)) {
     c.data_root = fs::absolute(given.path).lexically_normal().string();
     c.data_root_origin = given.origin.empty() ? "--data-root" : given.origin;
   }
@@ -535,7 +538,7 @@ void finish_study(Table& top, const StudyConfig& c) {
 }  // namespace
 
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root) {
-  return parse_study(text, file, io::DataRoot{data_root, "--data-root", {}});
+  return parse_study(text, file, io::DataRoot{data_root, "--data-root", {}, false});
 }
 
 StudyConfig parse_study(const std::string& text, const std::string& file, const io::DataRoot& data_root) {

@@ -178,7 +178,8 @@ void describe_options(V& v, O& c) {
 StudyConfig parse_study(const std::string& text, const std::string& file, const std::string& data_root = "");
 StudyConfig read_study(const std::string& path, const std::string& data_root = "");
 /// The same with a data root chosen by io::data_root_override (empty path: the study's own), whose
-/// origin is recorded in data_root_origin: what `synergy sweep` and the Python package read.
+/// origin is recorded in data_root_origin: what `synergy sweep` and the Python package read. A
+/// root from the environment replaces only a [data] root whose folder does not exist.
 StudyConfig parse_study(const std::string& text, const std::string& file, const io::DataRoot& root);
 StudyConfig read_study(const std::string& path, const io::DataRoot& root);
 /// A configuration an archive recorded (its resolved_toml()): parse_study, except that a key the

@@ -75,7 +75,8 @@ TEST_F(DataCli, SynergyDataPointsAStudyRunFromAnotherFolderAtItsData) {
       << both.err;
   // An empty selection in a study names its key and the values present.
   std::ofstream(dir_ / "studies" / "empty.toml")
-      << "[study]\nname = \"e\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\ntargets = [13]\n";
+      << "[study]\nname = \"e\"\n[data]\nroot = \"missing\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
+         "targets = [13]\n";
   const CommandResult empty = run_in(dir_ / "work", "sweep " + (dir_ / "studies" / "empty.toml").string() + " --no-archive",
                                      "SYNERGY_DATA=" + mocap);
   EXPECT_EQ(empty.exit_code, 2);

@@ -55,10 +55,11 @@ class DataRootStudy : public ::testing::Test {
     prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::string study(const std::string& extra = "") {
+  /// A study of data/reaching.csv whose [data] root is `root` (relative to the study's folder).
+  std::string study(const std::string& extra = "", const std::string& root = "../data") {
     const fs::path p = dir_ / "study" / "s.toml";
-    std::ofstream(p) << "[study]\nname = \"s\"\n[data]\nroot = \"../data\"\n[[sources]]\nformat = \"synthetic\"\n"
-                        "path = \"reaching.csv\"\n"
+    std::ofstream(p) << "[study]\nname = \"s\"\n[data]\nroot = \"" << root
+                     << "\"\n[[sources]]\nformat = \"synthetic\"\npath = \"reaching.csv\"\n"
                      << extra;
     return p.string();
   }
@@ -75,23 +76,31 @@ TEST_F(DataRootStudy, TheFirstGivenWinsFlagThenSynergyDataThenMocapDirThenTheStu
   EXPECT_EQ(c.data_root_origin, "[data] root");
   EXPECT_EQ(c.sources.at(0).path, abs(dir_ / "data" / "reaching.csv"));
   {
+    // A variable stands in for a [data] root that is not there ...
     EnvVar mocap("SYNERGY_MOCAP_DIR", (dir_ / "elsewhere").string());
-    c = read_study(study(), io::data_root_override());
+    c = read_study(study("", "../missing"), io::data_root_override());
     EXPECT_EQ(c.data_root, abs(dir_ / "elsewhere"));
     EXPECT_EQ(c.data_root_origin, "SYNERGY_MOCAP_DIR");
+    // ... and never moves a study whose [data] root exists (the bundled synthetic set's).
+    c = read_study(study(), io::data_root_override());
+    EXPECT_EQ(c.data_root, abs(dir_ / "data"));
+    EXPECT_EQ(c.data_root_origin, "[data] root");
     EnvVar data("SYNERGY_DATA", (dir_ / "data").string());
     const io::DataRoot both = io::data_root_override();
     EXPECT_EQ(both.path, abs(dir_ / "data"));
     EXPECT_EQ(both.origin, "SYNERGY_DATA");
     EXPECT_NE(both.warning.find("SYNERGY_DATA wins"), std::string::npos) << both.warning;
-    c = read_study(study(), both);
+    c = read_study(study("", "../missing"), both);
     EXPECT_EQ(c.data_root_origin, "SYNERGY_DATA");
     EXPECT_EQ(c.sources.at(0).path, abs(dir_ / "data" / "reaching.csv"));
-    // The flag beats both, and keeps the warning about them.
+    // The flag beats both, and keeps the warning about them; it replaces an existing [data] root.
     const io::DataRoot flag = io::data_root_override((dir_ / "elsewhere").string());
     EXPECT_EQ(flag.path, abs(dir_ / "elsewhere"));
     EXPECT_EQ(flag.origin, "--data-root");
     EXPECT_FALSE(flag.warning.empty());
+    c = read_study(study(), flag);
+    EXPECT_EQ(c.data_root, abs(dir_ / "elsewhere"));
+    EXPECT_EQ(c.data_root_origin, "--data-root");
     EXPECT_EQ(io::data_root_override("x", "data_root=").origin, "data_root=");
   }
   {
@@ -100,17 +109,19 @@ TEST_F(DataRootStudy, TheFirstGivenWinsFlagThenSynergyDataThenMocapDirThenTheStu
     EnvVar data("SYNERGY_DATA", (dir_ / "data" / ".").string());
     EXPECT_EQ(io::data_root_override().warning, "");
   }
-  // No [data] root: the study file's folder.
+  // No [data] root: the study file's folder, also with a variable set.
   const fs::path bare = dir_ / "study" / "bare.toml";
   std::ofstream(bare) << "[study]\nname = \"b\"\n[[sources]]\nformat = \"synthetic\"\npath = \"r.csv\"\n";
   c = read_study(bare.string(), io::data_root_override());
   EXPECT_EQ(c.data_root, abs(dir_ / "study"));
   EXPECT_EQ(c.data_root_origin, "study folder");
+  EnvVar data("SYNERGY_DATA", (dir_ / "elsewhere").string());
+  EXPECT_EQ(read_study(bare.string(), io::data_root_override()).data_root_origin, "study folder");
 }
 
 TEST_F(DataRootStudy, AMissingSourceNamesTheRootTheVariableAndTheDownloadSteps) {
   EnvVar data("SYNERGY_DATA", (dir_ / "elsewhere").string());
-  const StudyConfig c = read_study(study(), io::data_root_override());
+  const StudyConfig c = read_study(study("", "../missing"), io::data_root_override());
   try {
     resolve_training_groups(c);
     FAIL() << "a missing source was read";
