@@ -107,21 +107,6 @@ void print_plan(const study::StudyConfig& study, const study::StudyPlan& plan) {
               budgeted, done, study.output.c_str(), todo);
 }
 
-/// Progress on standard error, the same lines for a sweep in one process and over MPI: rewritten
-/// in place on a terminal, otherwise a line every 10 s and one at the end.
-std::function<void(const study::SweepProgress&)> progress_printer(bool tty) {
-  auto last_plain = std::make_shared<double>(-1e9);
-  return [tty, last_plain](const study::SweepProgress& p) {
-    if (tty) {
-      std::fprintf(stderr, "\r\033[Ksweep: %s", study::progress_line(p).c_str());
-      std::fflush(stderr);
-    } else if (p.seconds - *last_plain >= 10.0 || p.done + p.skipped == p.total) {
-      *last_plain = p.seconds;
-      std::fprintf(stderr, "sweep: %s\n", study::progress_line(p).c_str());
-    }
-  };
-}
-
 /// A stop (SIGTERM, SIGINT) as the one line the sweep ends with, exit 1.
 Failure stopped_by_signal(const search::Stopped& e) {
   std::string what = e.what();
@@ -140,7 +125,8 @@ void run_mpi(const SweepArgs& a, const study::StudyConfig& study) {
     o.sweep.stop = &stop_signal;
     const bool tty = ::isatty(STDERR_FILENO);
     if (session.rank() == 0 && !a.quiet) {
-      o.sweep.progress = progress_printer(tty);
+      std::cerr << "sweep: data root " << study.data_root << " (" << study.data_root_origin << ")\n";
+      o.sweep.progress = progress_printer(tty, "sweep");
       o.sweep.progress_interval = tty ? 1.0 : 10.0;
     }
     o.runs_dir = a.runs_dir;
@@ -198,7 +184,9 @@ void run(const SweepArgs& a) {
 #endif
   if (!a.runs_dir.empty() && !a.mpi) throw UsageError("--runs-dir: only with --mpi (each rank's local folder)");
   install_stop_handlers();
-  study::StudyConfig study = study::read_study(a.study, a.data_root);
+  const io::DataRoot root = io::data_root_override(a.data_root);
+  if (!root.warning.empty() && !a.quiet) std::cerr << "sweep: warning: " << root.warning << "\n";
+  study::StudyConfig study = study::read_study(a.study, root);
   if (!a.out.empty()) study.output = a.out;
   if (a.budget > 0) study.budget = a.budget;
   if (!a.evaluation.empty())
@@ -240,6 +228,7 @@ void run(const SweepArgs& a) {
     return;
   }
   std::cerr << "sweep: study '" << study.name << "' from " << a.study << "\n";
+  if (!a.quiet) std::cerr << "sweep: data root " << study.data_root << " (" << study.data_root_origin << ")\n";
   const auto groups = study::resolve_training_groups(study);
   size_t motions = 0;
   std::set<std::string> warnings;  // once each, in order
@@ -271,7 +260,7 @@ void run(const SweepArgs& a) {
   const bool tty = ::isatty(STDERR_FILENO);
   if (!a.quiet) {
     opt.progress_interval = tty ? 0.5 : 1.0;
-    opt.progress = progress_printer(tty);
+    opt.progress = progress_printer(tty, "sweep");
   }
   opt.stop = &stop_signal;
   study::SweepResult r;
@@ -299,7 +288,8 @@ void add_sweep_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("sweep", "Run a study's sweep (models x optimisers x searchers x motions x seeds)");
   cmd->add_option("study", args->study, "Study file (TOML, see docs/study.md)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "Archive to write (default: the study's [study] output)");
-  cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to (overrides [data] root)");
+  cmd->add_option("--data-root", args->data_root, "Folder that source paths are relative to; first given wins: --data-root, SYNERGY_DATA, SYNERGY_MOCAP_DIR, "
+                  "the study's [data] root, the study's folder (docs/study.md)");
   const std::vector<OptionSpec> fit = option_specs<study::StudyConfig>();
   cmd->add_option("--threads", args->threads, "Worker threads (0 = all cores)")->check(described_argument("threads"));
   cmd->add_option("--budget", args->budget, "Evaluations per fit (overrides [fit] budget)")

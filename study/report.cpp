@@ -1,5 +1,7 @@
 #include <synergy/study/report.hpp>
 
+#include <synergy/study/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -550,6 +552,7 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
     transfer_family.push_back({{t.ik, t.searcher}, {t.vs_ceiling_test.p, &t.p_holm_ceiling}});
   }
   holm_by_family(std::move(transfer_family));
+  for (std::string& w : run_bound_warnings(runs)) rep.warnings.push_back(std::move(w));
   return rep;
 }
 

@@ -17,6 +17,7 @@
 #include <synergy/core/validation.hpp>
 #include <synergy/core/synergy_model.hpp>
 #include <synergy/archive/archive.hpp>
+#include <synergy/io/data_root.hpp>
 #include <synergy/search/engine.hpp>
 #include <synergy/search/searcher.hpp>
 #include <synergy/study/config.hpp>
@@ -494,7 +495,7 @@ void bind_study(py::module_& m) {
       "_run_study_file",
       [](const std::string& path, const std::string& out, const std::string& data_root, bool resume, int threads,
          std::int64_t budget, int limit, const py::object& progress, double interval) {
-        study::StudyConfig study = study::read_study(path, data_root);
+        study::StudyConfig study = study::read_study(path, io::data_root_override(data_root, "data_root="));
         apply_overrides(study, out, budget, limit);
         const study::SweepResult r = run_study_config(study, resume, threads, progress, interval);
         return sweep_result_dict(study, r);
@@ -508,7 +509,7 @@ void bind_study(py::module_& m) {
          const py::object& progress, double interval) {
         // parse_study resolves relative paths against the study file's folder: name it there.
         const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
-        study::StudyConfig study = study::parse_study(text, file, data_root);
+        study::StudyConfig study = study::parse_study(text, file, io::data_root_override(data_root, "data_root="));
         apply_overrides(study, out, budget, limit);
         const study::SweepResult r = run_study_config(study, resume, threads, progress, interval);
         return sweep_result_dict(study, r);
@@ -520,7 +521,7 @@ void bind_study(py::module_& m) {
       "_plan_study_text",
       [](const std::string& text, const std::string& name, const std::string& base_dir, const std::string& data_root) {
         const std::string file = (fs::absolute(base_dir) / name).lexically_normal().string();
-        const study::StudyConfig study = study::parse_study(text, file, data_root);
+        const study::StudyConfig study = study::parse_study(text, file, io::data_root_override(data_root, "data_root="));
         return study.resolved_toml();
       },
       py::arg("text"), py::arg("name"), py::arg("base_dir"), py::arg("data_root"),

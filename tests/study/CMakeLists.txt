@@ -18,6 +18,9 @@ synergy_add_test(synergy_study_tests
     nesting_test.cpp
     registered_names_test.cpp
     stats_test.cpp
+    data_root_test.cpp
+    bounds_test.cpp
+    fit_progress_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
 
 # The report's statistics recomputed with scipy.stats from the archive's per-run distances read with
