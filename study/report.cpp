@@ -167,6 +167,13 @@ void holm_by_family(std::vector<std::pair<K, std::pair<double, double*>>> member
   }
 }
 
+/// Holm over a table's comparisons of one (scheme,) optimiser and searcher.
+void holm_by_table_family(std::vector<Reduction>& table) {
+  std::vector<std::pair<std::tuple<std::string, std::string, std::string>, std::pair<double, double*>>> family;
+  for (Reduction& r : table) family.push_back({{r.scheme, r.ik, r.searcher}, {r.test.p, &r.p_holm}});
+  holm_by_family(std::move(family));
+}
+
 }  // namespace
 
 template <class Fits>
@@ -466,18 +473,8 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
     }
   }
   // Holm over each table's comparisons of one optimiser and searcher.
-  const auto correct = [](std::vector<Reduction>& table) {
-    std::map<std::pair<std::string, std::string>, std::vector<Reduction*>> families;
-    for (Reduction& r : table) families[{r.ik, r.searcher}].push_back(&r);
-    for (auto& [key, members] : families) {
-      std::vector<double> p;
-      for (const Reduction* r : members) p.push_back(r->test.p);
-      const std::vector<double> adjusted = stats::holm(p);
-      for (std::size_t i = 0; i < members.size(); ++i) members[i]->p_holm = adjusted[i];
-    }
-  };
-  correct(rep.raw_vs_model);
-  correct(rep.model_sequence);
+  holm_by_table_family(rep.raw_vs_model);
+  holm_by_table_family(rep.model_sequence);
   nesting_diagnostics(fits, rep);
   subject_sign_warnings(by_set, subject_of, rep);
   rankings(by_set, rep);
@@ -540,11 +537,7 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
           rep.transfer_sequence.push_back(*r);
         }
     }
-  {
-    std::vector<std::pair<std::tuple<std::string, std::string, std::string>, std::pair<double, double*>>> family;
-    for (Reduction& r : rep.transfer_sequence) family.push_back({{r.scheme, r.ik, r.searcher}, {r.test.p, &r.p_holm}});
-    holm_by_family(std::move(family));
-  }
+  holm_by_table_family(rep.transfer_sequence);
   // Holm over the transfer table's comparisons of one optimiser and searcher (floor and ceiling).
   std::vector<std::pair<std::pair<std::string, std::string>, std::pair<double, double*>>> transfer_family;
   for (TransferStats& t : rep.transfers) {
@@ -836,34 +829,27 @@ void write_report_json(std::ostream& out, const Report& rep) {
                      {"mean_m", s.mean},
                      {"min_m", s.min},
                      {"max_m", s.max}});
-  const auto list = [&rep](const std::vector<Reduction>& rs) {
-    Json dst = Json::array();
-    for (const Reduction& r : rs)
-      dst.push_back({{"label", r.label},
-                     {"ik", r.ik},
-                     {"searcher", r.searcher},
-                     {"from", r.from},
-                     {"to", r.to},
-                     {"paired", r.paired},
-                     {"mean_from_m", r.mean_from},
-                     {"mean_to_m", r.mean_to},
-                     {"change_percent", -r.percent},
-                     {"change_ci95_percent", {100 * r.change.lo, 100 * r.change.hi}},
-                     {"bootstrap_resamples", r.change.resamples},
-                     {"test", test_name(r.test)},
-                     {"wilcoxon_p", r.test.p},
-                     {"p_holm", r.p_holm},
-                     {"rank_biserial", r.test.rank_biserial},
-                     {"significant", significant(r.test, r.p_holm, rep.alpha)}});
-    return dst;
-  };
+  // A paired comparison's statistics, the same fields wherever they appear.
   const auto paired_json = [&](const stats::Interval& change, const stats::Wilcoxon& test, double p_holm) {
     return Json{{"change_ci95_percent", {100 * change.lo, 100 * change.hi}},
+                {"bootstrap_resamples", change.resamples},
                 {"test", test_name(test)},
                 {"wilcoxon_p", test.p},
                 {"p_holm", p_holm},
                 {"rank_biserial", test.rank_biserial},
                 {"significant", significant(test, p_holm, rep.alpha)}};
+  };
+  const auto list = [&](const std::vector<Reduction>& rs) {
+    Json dst = Json::array();
+    for (const Reduction& r : rs) {
+      Json e = {{"label", r.label},   {"ik", r.ik},       {"searcher", r.searcher},        {"from", r.from},
+                {"to", r.to},         {"paired", r.paired}, {"mean_from_m", r.mean_from}, {"mean_to_m", r.mean_to},
+                {"change_percent", -r.percent}};
+      e.update(paired_json(r.change, r.test, r.p_holm));
+      if (!r.scheme.empty()) e["scheme"] = r.scheme;  // transfer_sequence
+      dst.push_back(std::move(e));
+    }
+    return dst;
   };
   Json transfers = Json::array();
   for (const TransferStats& t : rep.transfers)
@@ -944,7 +930,6 @@ void write_report_json(std::ostream& out, const Report& rep) {
   j["fold_fits"] = rep.fold_fits;
   j["transfers"] = std::move(transfers);
   j["transfer_sequence"] = list(rep.transfer_sequence);
-  for (std::size_t i = 0; i < rep.transfer_sequence.size(); ++i) j["transfer_sequence"][i]["scheme"] = rep.transfer_sequence[i].scheme;
   j["rankings"] = std::move(rankings);
   j["alpha"] = rep.alpha;
   j["nesting"] = std::move(nesting);
