@@ -18,6 +18,7 @@
 #include <synergy/study/replay.hpp>
 #include <synergy/study/report.hpp>
 #include <synergy/study/sweep.hpp>
+#include "tests/study/synthetic_folder.hpp"
 #include "tests/test_support.hpp"
 
 namespace synergy::study {
@@ -83,17 +84,7 @@ class GridSearcher final : public search::Searcher {
   GridOptions options_;
 };
 
-/// A fresh folder holding one synthetic subject's reaches as reaching.csv (a study source).
-fs::path synthetic_folder(const std::string& tag) {
-  const fs::path dir = fs::path(::testing::TempDir()) / (tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  prep::SyntheticReachingOptions o;
-  o.subjects = 1;
-  std::ofstream out(dir / "reaching.csv");
-  prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
-  return dir;
-}
+using testing::synthetic_folder;
 
 TEST(Extension, AUserModelAndSearcherRunThroughAStudyFromUserCodeOnly) {
   register_synergy_model("UserOnset", [] { return std::make_unique<OnsetModel>(); });

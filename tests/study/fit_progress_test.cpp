@@ -10,6 +10,7 @@
 
 #include <synergy/prep/synthetic_reaching.hpp>
 #include <synergy/study/fit.hpp>
+#include "tests/study/synthetic_folder.hpp"
 
 namespace synergy::study {
 namespace {
@@ -17,15 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(FitProgress, WorkMovesWithinTheOneRunOfAFit) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("fit_progress_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  prep::SyntheticReachingOptions o;
-  o.subjects = 1;
-  {
-    std::ofstream out(dir / "reaching.csv");
-    prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
-  }
+  const fs::path dir = testing::synthetic_folder("fit_progress");
   FitRequest r;
   r.motions = {(dir / "reaching.csv").string()};
   r.select.targets = {"1", "4", "9", "12"};

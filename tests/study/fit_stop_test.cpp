@@ -13,6 +13,7 @@
 #include <synergy/study/replay.hpp>
 #include <synergy/study/report.hpp>
 #include <synergy/study/sweep.hpp>
+#include "tests/study/synthetic_folder.hpp"
 #include "tests/test_support.hpp"
 
 namespace synergy::study {
@@ -20,16 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  prep::SyntheticReachingOptions o;
-  o.subjects = 1;
-  std::ofstream out(dir / "reaching.csv");
-  prep::write_synthetic_reaching_csv(out, prep::generate_synthetic_reaching(o), o);
-  return dir;
-}
+fs::path fresh_dir(const std::string& name) { return testing::synthetic_folder(name); }
 
 TEST(Fit, LoadedMotionsFitLikeTheirFile) {
   const fs::path dir = fresh_dir("fit_loaded");
