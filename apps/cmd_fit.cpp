@@ -42,7 +42,7 @@ struct FitArgs {
   std::vector<std::string> targets;
   std::string start;
   std::string model = "SC";
-  std::string searcher = "anneal_adaptive";
+  std::string searcher = search::kDefaultSearcher;
   std::uint64_t seed = 1;
   int threads = 0;
   std::int64_t budget = 20000;

@@ -24,6 +24,11 @@
 
 namespace synergy::search {
 
+/// The default searcher of studies, `synergy fit` and `synergy.fit`; the recovery benchmark
+/// (study/recovery.hpp, docs/results.md) measures it against the others.
+inline constexpr const char* kDefaultSearcher = "anneal_adaptive";
+
+
 class Searcher {
  public:
   virtual ~Searcher() = default;

@@ -89,7 +89,7 @@ SweepAxis searchers_axis() {
   a.attribute = "searcher";
   a.help = "searchers (search/searcher.hpp), each with its [searcher.NAME] options";
   a.check = [](const std::string& name) { return unknown_name(name, search::searcher_names(), "searcher"); };
-  a.defaults = {"anneal_adaptive"};
+  a.defaults = {search::kDefaultSearcher};
   a.labels_model = false;
   a.apply = [](const AxisValue& v, SweepPoint& p) { p.searcher = v.text; };
   a.record = [](const AxisValue& v, archive::CellCoordinates& c) { c.searcher = v.text; };

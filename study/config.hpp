@@ -17,6 +17,7 @@
 #include <synergy/core/controller.hpp>
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/motion.hpp>
+#include <synergy/search/searcher.hpp>
 #include <synergy/core/options.hpp>
 #include <synergy/io/data_root.hpp>
 #include <synergy/io/capture_format.hpp>
@@ -86,7 +87,7 @@ struct StudyConfig {
   Grouping grouping = Grouping::Motion;
   std::vector<std::string> models{"SA", "SC"};
   std::vector<std::string> iks{"JT"};
-  std::vector<std::string> searchers{"anneal_adaptive"};
+  std::vector<std::string> searchers{search::kDefaultSearcher};
   std::vector<std::uint64_t> seeds{1};
   std::int64_t budget = 3000;  ///< evaluations per fit
   int population = 0;          ///< 0 = the searcher's default

@@ -39,7 +39,7 @@ struct FitRequest {
   std::string model = "SC";
   std::string ik = "JT";
   IkOptions ik_options;
-  std::string searcher = "anneal_adaptive";
+  std::string searcher = search::kDefaultSearcher;
   SearcherOptionMap searcher_options;  ///< [searcher.NAME] values
   std::uint64_t seed = 1;
   std::int64_t budget = 20000;  ///< evaluations per training motion
