@@ -6,6 +6,8 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include <synergy/core/errors.hpp>
 #include <synergy/core/validation.hpp>
 #include <synergy/search/annealer.hpp>
@@ -22,6 +24,9 @@ Rng member_stream(std::uint64_t seed, std::uint64_t cell, int member, int genera
                         kStreamSalt));
 }
 
+/// Salts the polish's streams apart from the annealing's.
+constexpr std::uint64_t kPolishSalt = 0x9071'5B0C'3A1E'5EEDull;
+
 }  // namespace
 
 std::string AdaptiveAnnealerOptions::validate() const {
@@ -31,6 +36,129 @@ std::string AdaptiveAnnealerOptions::validate() const {
   if (max_step < initial_step) return invalid_value("max_step", max_step, "must be in [initial_step, 1]");
   return {};
 }
+
+namespace {
+
+/// The local polish (AdaptiveAnnealerOptions::polish_fraction): CMA-ES (Hansen's tutorial,
+/// arXiv:1604.00772, its default parameters) in coordinates scaled to the bound widths, started at
+/// the best point with step polish_step, for the evaluations the annealing left. Candidates are
+/// clamped into the bounds and the clamped points enter the update (repair); each generation's λ
+/// candidates are one score_batch. Stops on the budget, the generation limit, or a step below
+/// 1e-12 of the widths (Converged). Every array is allocated before the first generation.
+void polish(Engine& engine, Evaluator& evaluator, const AdaptiveAnnealerOptions& options, std::uint64_t seed,
+            std::uint64_t cell, Params& best, double& best_score, FitSummary& summary) {
+  const Objective& objective = evaluator.objective();
+  const int n = objective.dimension();
+  const int R = objective.num_references();
+  const Eigen::VectorXd& lo = objective.lower();
+  const Eigen::VectorXd width = objective.upper() - lo;
+  const int lambda = 4 + static_cast<int>(std::floor(3.0 * std::log(static_cast<double>(n))));
+  const int mu = lambda / 2;
+  Eigen::VectorXd w(mu);
+  for (int i = 0; i < mu; ++i) w[i] = std::log(mu + 0.5) - std::log(i + 1.0);
+  w /= w.sum();
+  const double mueff = 1.0 / w.squaredNorm();
+  const double dn = n;
+  const double cc = (4 + mueff / dn) / (dn + 4 + 2 * mueff / dn);
+  const double cs = (mueff + 2) / (dn + mueff + 5);
+  const double c1 = 2 / ((dn + 1.3) * (dn + 1.3) + mueff);
+  const double cmu = std::min(1 - c1, 2 * (mueff - 2 + 1 / mueff) / ((dn + 2) * (dn + 2) + mueff));
+  const double damps = 1 + 2 * std::max(0.0, std::sqrt((mueff - 1) / (dn + 1)) - 1) + cs;
+  const double chin = std::sqrt(dn) * (1 - 1 / (4 * dn) + 1 / (21 * dn * dn));
+  const std::int64_t per_generation = static_cast<std::int64_t>(lambda) * R;
+
+  Eigen::VectorXd mean = (best - lo).cwiseQuotient(width), ps = Eigen::VectorXd::Zero(n), pc = ps, ymean(n), tmp(n);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n), B = C, y(n, lambda), z(n, lambda), x(n, lambda);
+  Eigen::VectorXd D = Eigen::VectorXd::Ones(n);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(n);
+  std::vector<double> score(static_cast<size_t>(lambda)), per_ref(static_cast<size_t>(lambda) * static_cast<size_t>(R));
+  std::vector<int> order(static_cast<size_t>(lambda));
+  double sigma = options.polish_step;
+  for (int g = 1;; ++g) {
+    if (summary.generations >= options.max_generations) {
+      summary.stop = FitStop::MaxGenerations;
+      return;
+    }
+    if (summary.evaluations + per_generation > options.max_evaluations) {
+      summary.stop = FitStop::Budget;
+      return;
+    }
+    if (sigma * D.maxCoeff() < 1e-12) {
+      summary.stop = FitStop::Converged;
+      return;
+    }
+    for (int k = 0; k < lambda; ++k) {
+      Rng rng(splitmix64(stream_key(seed, cell, static_cast<std::uint64_t>(k), static_cast<std::uint64_t>(g)) ^
+                         kPolishSalt));
+      for (int j = 0; j < n; ++j) z(j, k) = rng.normal();
+      tmp.noalias() = B * D.cwiseProduct(z.col(k));
+      for (int j = 0; j < n; ++j) {
+        const double u = std::clamp(mean[j] + sigma * tmp[j], 0.0, 1.0);
+        y(j, k) = (u - mean[j]) / sigma;
+        x(j, k) = lo[j] + width[j] * u;
+      }
+    }
+    engine.execute([&] { evaluator.score_batch(x, score.data(), per_ref.data()); });
+    summary.evaluations += per_generation;
+    ++summary.generations;
+    for (int k = 0; k < lambda; ++k) order[static_cast<size_t>(k)] = k;
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      const double sa = score[static_cast<size_t>(a)], sb = score[static_cast<size_t>(b)];
+      return sa < sb || (sa == sb && a < b);
+    });
+    GenerationRecord rec;
+    rec.worst = -std::numeric_limits<double>::infinity();
+    double sum = 0;
+    int improved = 0;
+    for (int k = 0; k < lambda; ++k) {
+      const double s = score[static_cast<size_t>(k)];
+      sum += s;
+      rec.worst = std::max(rec.worst, s);
+      if (s < best_score) {
+        best_score = s;
+        best = x.col(k);
+        ++improved;
+      }
+    }
+    ymean.setZero();
+    for (int i = 0; i < mu; ++i) ymean += w[i] * y.col(order[static_cast<size_t>(i)]);
+    mean += sigma * ymean;
+    // C^(−1/2)·ȳ = B·D⁻¹·Bᵀ·ȳ
+    tmp.noalias() = B.transpose() * ymean;
+    tmp = tmp.cwiseQuotient(D);
+    ps = (1 - cs) * ps + std::sqrt(cs * (2 - cs) * mueff) * (B * tmp);
+    const double hsig_norm = ps.norm() / std::sqrt(1 - std::pow(1 - cs, 2.0 * g)) / chin;
+    const double hsig = hsig_norm < 1.4 + 2 / (dn + 1) ? 1.0 : 0.0;
+    pc = (1 - cc) * pc + hsig * std::sqrt(cc * (2 - cc) * mueff) * ymean;
+    C *= 1 - c1 - cmu + c1 * (1 - hsig) * cc * (2 - cc);
+    C.noalias() += c1 * (pc * pc.transpose());
+    for (int i = 0; i < mu; ++i) {
+      const auto yi = y.col(order[static_cast<size_t>(i)]);
+      C.noalias() += cmu * w[i] * (yi * yi.transpose());
+    }
+    sigma *= std::exp((cs / damps) * (ps.norm() / chin - 1));
+    sigma = std::min(sigma, 1.0);
+    eigen.compute(C);
+    if (eigen.info() != Eigen::Success || !(eigen.eigenvalues().minCoeff() > 0)) {  // a broken C: start it again
+      C.setIdentity();
+      B.setIdentity();
+      D.setOnes();
+      ps.setZero();
+      pc.setZero();
+    } else {
+      B = eigen.eigenvectors();
+      D = eigen.eigenvalues().cwiseSqrt();
+    }
+    rec.best = best_score;
+    rec.mean = sum / lambda;
+    rec.acceptance = static_cast<double>(improved) / lambda;
+    rec.step = sigma * D.mean();
+    rec.evaluations = summary.evaluations;
+    summary.history.push_back(rec);
+  }
+}
+
+}  // namespace
 
 FitSummary anneal_adaptive(Engine& engine, Evaluator& evaluator, const AdaptiveAnnealerOptions& options,
                            std::uint64_t seed, std::uint64_t cell, const std::vector<Eigen::VectorXd>& initial) {
@@ -64,6 +192,11 @@ FitSummary anneal_adaptive(Engine& engine, Evaluator& evaluator, const AdaptiveA
   FitSummary summary;
   summary.searcher = "anneal_adaptive";
   summary.seed = seed;
+  // The annealing gets the budget less the polish's share; the polish gets whatever is left.
+  const std::int64_t anneal_budget = std::max<std::int64_t>(
+      per_generation, options.max_evaluations -
+                          static_cast<std::int64_t>(std::floor(options.polish_fraction *
+                                                               static_cast<double>(options.max_evaluations))));
   const std::int64_t planned = std::min<std::int64_t>(options.max_generations,
                                                       options.max_evaluations / per_generation - 1);
   summary.history.reserve(static_cast<size_t>(planned + 1));
@@ -109,7 +242,7 @@ FitSummary anneal_adaptive(Engine& engine, Evaluator& evaluator, const AdaptiveA
       summary.stop = FitStop::MaxGenerations;
       break;
     }
-    if (summary.evaluations + per_generation > options.max_evaluations) {
+    if (summary.evaluations + per_generation > anneal_budget) {
       summary.stop = FitStop::Budget;
       break;
     }
@@ -183,6 +316,8 @@ FitSummary anneal_adaptive(Engine& engine, Evaluator& evaluator, const AdaptiveA
       break;
     }
   }
+  if (options.polish_fraction > 0 && summary.stop != FitStop::MaxGenerations)
+    polish(engine, evaluator, options, seed, cell, best, best_score, summary);
   summary.best_params = best;
   summary.best_score = best_score;
   summary.best_distance = best_score / R;

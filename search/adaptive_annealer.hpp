@@ -19,6 +19,10 @@
 // mean (the stability rule of search/annealer.hpp), and returns the best evaluation it made. A
 // generation's trials are scored in one Evaluator::score_batch; streams are keyed by (seed, cell,
 // member, generation) with a salt of their own, so results never depend on the thread count.
+// Opt-in polish (polish_fraction > 0): the annealing stops that share of the budget early, and a
+// local CMA-ES (search/adaptive_annealer.cpp, polish()) starts at its best point with step
+// polish_step and spends the rest. On the recovery benchmark's tuning draws it halves SC's median
+// but does not help SD (docs/results.md), so it is off by default.
 // Defaults were tuned on 4 synthetic SC and SD reaches at 6,000 evaluations per motion
 // (tests/search/adaptive_annealer_test.cpp) and on the 14 model-selection motions at 12,000
 // (datasets/studies/hugmp_searchers.toml, docs/results.md): a population of 4 recovers synthetic SD
@@ -53,6 +57,8 @@ struct AdaptiveAnnealerOptions {
   double restart_fraction = 0.25;        ///< share of the population restarted from the best member
   int stable_window = 50;                ///< W: generations over which the mean must be stable
   double stable_tolerance = 1e-9;        ///< |mean_{g−W} − mean_g| ≤ tol·mean_{g−W} stops the fit
+  double polish_fraction = 0.0;          ///< share of the budget kept for a local CMA-ES polish at the end (0 = none; opt-in)
+  double polish_step = 0.02;             ///< the polish's initial step, a fraction of each bound's width
 
   /// Empty when valid, otherwise "field: value: reason".
   std::string validate() const;
@@ -94,6 +100,11 @@ void describe_options(V& v, O& o) {
   v.real(o.stable_tolerance,
          {"stable_tolerance", "1", "|mean_{g−W} − mean_g| ≤ tol·mean_{g−W} stops the fit", Range::non_negative()});
   v.integer(o.max_generations, {"max_generations", "generations", "generation limit", Range::at_least(0)});
+  v.real(o.polish_fraction, {"polish_fraction", "1",
+                             "share of the budget kept for a local CMA-ES polish from the best point (0 = none)",
+                             Range::closed(0, 0.9)});
+  v.real(o.polish_step, {"polish_step", "1", "the polish's initial step as a fraction of each bound's width",
+                         Range::open_closed(0, 1)});
 }
 
 /// Runs the adaptive annealer; throws InputError for invalid options (the validate()

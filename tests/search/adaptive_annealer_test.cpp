@@ -207,6 +207,42 @@ TEST(AdaptiveAnnealer, AWarmStartAtTheTruthIsKept) {
   EXPECT_THROW(fit(engine, problem, "anneal_adaptive", settings), InputError);
 }
 
+// The opt-in polish (polish_fraction): a local CMA-ES from the best point for the budget's last
+// share. Started near the truth it converges to it, never exceeds the budget, keeps the best, and
+// is deterministic over thread counts.
+TEST(AdaptiveAnnealer, ThePolishConvergesLocallyWithinTheBudget) {
+  FitProblem problem = synthetic_problem(2, 61);
+  problem.evaluation = Evaluation::Batched;
+  const Objective objective(problem);
+  Objective::Workspace ws(objective);
+  Params near = synergy::testing::true_sc_parameters();
+  near.array() += 0.05;  // 1% of a gain's width, 0.25% of o's
+  const double start = objective.score(ws, near);
+  ASSERT_GT(start / 2, 1e-4);
+  AdaptiveAnnealerOptions o;
+  o.population = 4;
+  o.max_evaluations = 4 * 2 * 10 + 3000;
+  o.polish_fraction = 0.9;
+  o.polish_step = 0.01;
+  Evaluator one_eval(objective), two_eval(objective);
+  Engine one(1), two(2);
+  const FitSummary s = anneal_adaptive(one, one_eval, o, 3, 0, {near});
+  EXPECT_LE(s.evaluations, o.max_evaluations);
+  EXPECT_GT(s.evaluations, o.max_evaluations - 2 * 13) << "the polish spends what the annealing left";
+  EXPECT_LT(s.best_score, start / 5) << "from " << start / 2 << " m";
+  std::printf("[polish] %.3g m from %.3g m\n", s.best_distance, start / 2);
+  for (size_t g = 1; g < s.history.size(); ++g) EXPECT_LE(s.history[g].best, s.history[g - 1].best);
+  EXPECT_EQ(s.best_score, s.history.back().best);
+  const FitSummary t = anneal_adaptive(two, two_eval, o, 3, 0, {near});
+  EXPECT_EQ(s.history, t.history);
+  EXPECT_EQ(s.best_params, t.best_params);
+  o.polish_fraction = 0.0;
+  const FitSummary plain = anneal_adaptive(one, one_eval, o, 3, 0, {near});
+  EXPECT_GT(plain.best_score, s.best_score) << "the annealing alone, same budget";
+  o.polish_fraction = 0.95;
+  EXPECT_NE(o.validate().find("polish_fraction"), std::string::npos);
+}
+
 // Recovery at 6,000 evaluations per training motion against the SA floor. SC: within 5% (the
 // paper's anneal reaches 15-25%; seeds 1-3 of the adaptive variant 0.05-0.8%). SD (21 parameters,
 // basins of wrong-signed gains): the 5% target is not reached (seeds 1-3: 9.5-10.4%, and 7.5-17%
