@@ -21,6 +21,7 @@
 #include <synergy/core/errors.hpp>
 #include <synergy/io/text_file.hpp>
 #include <synergy/core/validation.hpp>
+#include <synergy/study/recovery.hpp>
 #include <synergy/study/report.hpp>
 
 extern char** environ;
@@ -130,7 +131,8 @@ void run(const ReportArgs& a) {
   std::vector<archive::RunSummary> runs;
   for (const std::string& id : reader.run_ids()) runs.push_back(reader.summary(id));
   if (runs.empty()) throw UsageError(a.archive + ": the archive holds no runs");
-  const study::Report rep = study::build_report(runs, a.versus, a.alpha);
+  study::Report rep = study::build_report(runs, a.versus, a.alpha);
+  for (std::string& w : study::recorded_budget_warnings(reader, runs)) rep.warnings.push_back(std::move(w));
   if (const std::string w = study::mixed_nodes_warning(runs); !w.empty()) std::cerr << w << "\n";
   if (a.csv || a.json)
     for (const std::string& w : rep.warnings) std::cerr << w << "\n";  // the text report prints them itself

@@ -14,6 +14,7 @@ synergy_library(study
     report.cpp
     stats.cpp
     bounds.cpp
+    recovery.cpp
     replay.cpp
     view.cpp
   PUBLIC_LIBS core io archive prep search

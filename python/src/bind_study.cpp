@@ -23,6 +23,7 @@
 #include <synergy/study/config.hpp>
 #include <synergy/study/fit.hpp>
 #include <synergy/study/replay.hpp>
+#include <synergy/study/recovery.hpp>
 #include <synergy/study/report.hpp>
 #include <synergy/study/sweep.hpp>
 
@@ -315,7 +316,9 @@ class Archive {
     std::vector<archive::RunSummary> runs;
     for (const std::string& id : reader_->run_ids()) runs.push_back(reader_->summary(id));
     std::ostringstream out;
-    study::write_report_json(out, study::build_report(runs, versus));
+    study::Report rep = study::build_report(runs, versus);
+    for (std::string& w : study::recorded_budget_warnings(*reader_, runs)) rep.warnings.push_back(std::move(w));
+    study::write_report_json(out, rep);
     return out.str();
   }
 

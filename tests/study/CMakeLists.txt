@@ -21,6 +21,7 @@ synergy_add_test(synergy_study_tests
     data_root_test.cpp
     bounds_test.cpp
     fit_progress_test.cpp
+    recovery_test.cpp
   LIBS study nlohmann_json::nlohmann_json)
 
 # The report's statistics recomputed with scipy.stats from the archive's per-run distances read with
