@@ -146,6 +146,45 @@ int main(int argc, char** argv) {
                       model.c_str(), searchers[s].c_str(), sum.n, 100 * sum.median.estimate, 100 * sum.median.lo,
                       100 * sum.median.hi, 100 * sum.p90, 100 * sum.worst);
         }
+
+    // Each searcher against the default on the same cases: the Wilcoxon signed-rank test of the
+    // paired recoveries (other − default), Holm-corrected per budget and model; r > 0: the other
+    // searcher recovers worse than the default.
+    const auto def = std::find(searchers.begin(), searchers.end(), std::string(search::kDefaultSearcher));
+    if (def != searchers.end() && searchers.size() > 1) {
+      const size_t d = static_cast<size_t>(def - searchers.begin());
+      std::printf("\n| budget | model | searcher | vs %s: Wilcoxon p (Holm) | rank-biserial r | other worse on |\n",
+                  search::kDefaultSearcher);
+      std::printf("| --- | --- | --- | --- | --- | --- |\n");
+      for (size_t b = 0; b < budgets.size(); ++b)
+        for (const std::string& model : options.models) {
+          auto values = [&](size_t s) {
+            std::vector<double> v;
+            for (size_t i = 0; i < tasks.size(); ++i)
+              if (tasks[i].b == b && tasks[i].s == s && cases[tasks[i].c].model == model) v.push_back(results[i].recovery);
+            return v;
+          };
+          const std::vector<double> base = values(d);
+          std::vector<size_t> others;
+          std::vector<study::stats::Wilcoxon> tests;
+          std::vector<double> p;
+          std::vector<int> worse;
+          for (size_t s = 0; s < searchers.size(); ++s) {
+            if (s == d) continue;
+            const std::vector<double> v = values(s);
+            others.push_back(s);
+            tests.push_back(study::stats::wilcoxon_signed_rank(base, v));
+            p.push_back(tests.back().p);
+            int w = 0;
+            for (size_t k = 0; k < v.size(); ++k) w += v[k] > base[k] ? 1 : 0;
+            worse.push_back(w);
+          }
+          const std::vector<double> adjusted = study::stats::holm(p);
+          for (size_t k = 0; k < others.size(); ++k)
+            std::printf("| %lld | %s | %s | %.2g | %+.2f | %d of %zu |\n", static_cast<long long>(budgets[b]), model.c_str(),
+                        searchers[others[k]].c_str(), adjusted[k], tests[k].rank_biserial, worse[k], base.size());
+        }
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "synergy_recovery: %s\n", e.what());

@@ -168,6 +168,28 @@ TEST(FitCliReport, FitsOfDifferentMotionsPairOnlyOnTheSameMotion) {
   EXPECT_NE(line.find("n=1 "), std::string::npos) << line;
   EXPECT_NE(line.find(cm_text(sb_a) + " -> "), std::string::npos) << line;
   EXPECT_NE(line.find(" " + cm_text(sc_a) + " cm"), std::string::npos) << line;
+  EXPECT_EQ(report.out.find("may be under-fitted"), std::string::npos) << "no SD-sized model was fitted";
+  std::filesystem::remove(archive);
+  std::filesystem::remove_all(archive + ".runs");
+}
+
+// An SD fit of the default searcher at a budget below the point where its SD recovery reaches 5%
+// (study/recovery.hpp, kDefaultSearcherSdBudget): the report warns, in text and JSON.
+TEST(FitCliReport, ASmallBudgetForSdIsWarnedOf) {
+  const std::string data = (testing::source_dir() / "datasets/synthetic_reaching/reaching.csv").string();
+  const std::string archive = std::string(::testing::TempDir()) + "fit_cli_budget_" + std::to_string(::getpid()) + ".h5";
+  std::filesystem::remove(archive);
+  std::filesystem::remove_all(archive + ".runs");
+  const CommandResult r = run_synergy("fit --motion " + data + " --subject P01 --to 1 --model SD --budget 160 --threads 2 "
+                                      "--json --archive " + archive);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CommandResult text = run_synergy("report " + archive);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("[fit] budget 160 evaluations per motion is below"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("its SD fits (21 parameters or more) may be under-fitted"), std::string::npos) << text.out;
+  const CommandResult json = run_synergy("report --json " + archive);
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_NE(json.out.find("may be under-fitted"), std::string::npos) << json.out;
   std::filesystem::remove(archive);
   std::filesystem::remove_all(archive + ".runs");
 }

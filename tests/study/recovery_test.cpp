@@ -155,5 +155,30 @@ TEST(Recovery, SummariesUseNumpysPercentile) {
   EXPECT_GE(s.median.hi, 5.5);
 }
 
+archive::RunSummary fit_run(const std::string& model, const std::string& searcher, int parameters) {
+  archive::RunSummary r;
+  r.run_id = model + "." + searcher;
+  r.cell.model = model;
+  r.cell.searcher = searcher;
+  r.parameter_names.assign(static_cast<size_t>(parameters), "p");
+  return r;
+}
+
+TEST(Recovery, TheReportWarnsOfABudgetBelowTheDefaultSearchersSdPoint) {
+  const std::vector<archive::RunSummary> runs{fit_run("SC", search::kDefaultSearcher, 9),
+                                              fit_run("SD", search::kDefaultSearcher, 21),
+                                              fit_run("MB-phiC", "cmaes", 21)};
+  const auto w = budget_warnings(runs, kDefaultSearcherSdBudget - 1);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w.front().find("budget " + std::to_string(kDefaultSearcherSdBudget - 1)), std::string::npos) << w.front();
+  EXPECT_NE(w.front().find("its SD fits"), std::string::npos) << w.front();
+  EXPECT_EQ(w.front().find("MB-phiC"), std::string::npos) << "another searcher's fits are not the default's";
+  EXPECT_TRUE(budget_warnings(runs, kDefaultSearcherSdBudget).empty());
+  EXPECT_TRUE(budget_warnings({runs[0], runs[2]}, 100).empty()) << "no default-searcher fit of 21 parameters";
+  std::vector<archive::RunSummary> failed{runs[1]};
+  failed[0].status = archive::RunStatus::Failed;
+  EXPECT_TRUE(budget_warnings(failed, 100).empty());
+}
+
 }  // namespace
 }  // namespace synergy::study
