@@ -277,33 +277,44 @@ RecoverySummary summarise_recovery(std::vector<double> values) {
   return s;
 }
 
-std::vector<std::string> budget_warnings(const std::vector<archive::RunSummary>& runs, std::int64_t budget_per_motion) {
-  if (budget_per_motion >= kDefaultSearcherSdBudget) return {};
-  std::vector<std::string> models;
-  for (const archive::RunSummary& r : runs)
-    if (r.status == archive::RunStatus::Ok && r.cell.role == archive::RunRole::Fit &&
-        r.cell.searcher == search::kDefaultSearcher && r.parameter_names.size() >= 21 &&
-        std::find(models.begin(), models.end(), r.cell.model) == models.end())
-      models.push_back(r.cell.model);
-  if (models.empty()) return {};
-  std::string list;
-  for (const std::string& m : models) list += (list.empty() ? "" : ", ") + m;
-  return {"report: [fit] budget " + std::to_string(budget_per_motion) + " evaluations per motion is below " +
-          std::to_string(kDefaultSearcherSdBudget) + ", where " + search::kDefaultSearcher +
-          "'s median SD recovery reaches 5% of SA's distance on the recovery benchmark (docs/results.md); its " +
-          list + " fits (21 parameters or more) may be under-fitted"};
+std::vector<std::string> budget_warnings(const std::vector<archive::RunSummary>& runs, std::int64_t budget_per_motion,
+                                         std::int64_t fold_budget_per_motion) {
+  if (fold_budget_per_motion <= 0) fold_budget_per_motion = budget_per_motion;
+  std::vector<std::string> out;
+  const std::pair<archive::RunRole, std::int64_t> roles[] = {{archive::RunRole::Fit, budget_per_motion},
+                                                             {archive::RunRole::Fold, fold_budget_per_motion}};
+  for (const auto& [role, budget] : roles) {
+    if (budget >= kDefaultSearcherSdBudget) continue;
+    std::vector<std::string> models;
+    for (const archive::RunSummary& r : runs)
+      if (r.status == archive::RunStatus::Ok && r.cell.role == role && r.cell.searcher == search::kDefaultSearcher &&
+          r.parameter_names.size() >= 21 && std::find(models.begin(), models.end(), r.cell.model) == models.end())
+        models.push_back(r.cell.model);
+    if (models.empty()) continue;
+    std::string list;
+    for (const std::string& m : models) list += (list.empty() ? "" : ", ") + m;
+    const bool fold = role == archive::RunRole::Fold;
+    out.push_back(std::string("report: ") + (fold ? "[generalise] fold budget " : "[fit] budget ") +
+                  std::to_string(budget) + " evaluations per motion is below " +
+                  std::to_string(kDefaultSearcherSdBudget) + ", where " + search::kDefaultSearcher +
+                  "'s median SD recovery reaches 5% of SA's distance on the recovery benchmark (docs/results.md); its " +
+                  list + (fold ? " fold fits" : " fits") + " (21 parameters or more) may be under-fitted");
+  }
+  return out;
 }
 
 std::vector<std::string> recorded_budget_warnings(const archive::ArchiveReader& reader,
                                                   const std::vector<archive::RunSummary>& runs) {
   if (!reader.has_provenance() || reader.provenance().resolved_config.empty()) return {};
-  std::int64_t budget = 0;
+  std::int64_t budget = 0, fold_budget = 0;
   try {
-    budget = parse_recorded_study(reader.provenance().resolved_config, "the archive's recorded configuration").budget;
+    const StudyConfig study = parse_recorded_study(reader.provenance().resolved_config, "the archive's recorded configuration");
+    budget = study.budget;
+    fold_budget = study.fold_budget_per_motion;
   } catch (const Error&) {
     return {};  // e.g. a model of a plug-in not loaded: the other tables still report
   }
-  return budget_warnings(runs, budget);
+  return budget_warnings(runs, budget, fold_budget);
 }
 
 }  // namespace synergy::study

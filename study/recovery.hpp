@@ -129,13 +129,15 @@ RecoverySummary summarise_recovery(std::vector<double> recoveries);
 /// The budget per training motion (evaluations) from which the default searcher's median SD
 /// recovery is within 5% of SA's distance on the recovery benchmark's documented fresh draw
 /// (docs/results.md, "Budget curves"; measured with synergy_recovery --budgets).
-inline constexpr std::int64_t kDefaultSearcherSdBudget = 2000;
+inline constexpr std::int64_t kDefaultSearcherSdBudget = 4000;
 
-/// A report warning when a study's [fit] budget (per training motion) is below
+/// Report warnings when a study's [fit] budget (per training motion) is below
 /// kDefaultSearcherSdBudget and its archive holds fits of the default searcher on a model with as
-/// many parameters as SD (21) or more; empty otherwise. `runs` as the report reads them.
-std::vector<std::string> budget_warnings(const std::vector<archive::RunSummary>& runs, std::int64_t budget_per_motion);
-/// budget_warnings with the budget of the study `reader`'s archive recorded (none when it recorded
+/// many parameters as SD (21) or more; the same for its generalisation folds' budget per motion
+/// (`fold_budget_per_motion`, 0: the [fit] budget) and fold fits. Empty when neither applies.
+std::vector<std::string> budget_warnings(const std::vector<archive::RunSummary>& runs, std::int64_t budget_per_motion,
+                                         std::int64_t fold_budget_per_motion = 0);
+/// budget_warnings with the budgets of the study `reader`'s archive recorded (none when it recorded
 /// no configuration, or one this program cannot read: a report never fails for this warning).
 std::vector<std::string> recorded_budget_warnings(const archive::ArchiveReader& reader,
                                                   const std::vector<archive::RunSummary>& runs);

@@ -123,7 +123,7 @@ struct RunOutcome {
 struct JobResult {
   std::size_t index = 0;
   bool stopped = false;  ///< the stop flag ended it: nothing to commit, --resume redoes it
-  int rank = 0;
+  int rank = -1;  ///< the MPI rank that ran it, −1 outside MPI
   double busy_seconds = 0.0;
   std::optional<archive::RunRecord> record;
   RunOutcome outcome;
@@ -172,7 +172,8 @@ class JobExecutor {
 /// evaluations nest inside it, so a last long job takes the threads the others left).
 class LocalExecutor : public JobExecutor {
  public:
-  explicit LocalExecutor(search::Engine& engine, int rank = 0) : engine_(&engine), rank_(rank) {}
+  /// `rank`: what its runs record (−1: no MPI rank, a local sweep).
+  explicit LocalExecutor(search::Engine& engine, int rank = -1) : engine_(&engine), rank_(rank) {}
   void execute(JobBoard& board) override;
 
  private:

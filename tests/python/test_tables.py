@@ -140,7 +140,7 @@ def test_provenance_has_ranks_hosts_cpus_and_the_cli_provenance(archive):
     assert p["ranks"] == 0 and p["hosts"] == []  # a local study, not MPI
     runs = archive.runs()
     assert p["cpus"] == sorted(set(runs["cpu"]) - {""}) and p["cpus"]
-    assert set(runs["rank"]) <= {-1, 0}  # one process: no MPI rank above 0
+    assert set(runs["rank"]) == {-1}  # a local study: no MPI rank (docs/archive.md)
     assert [c["path"] for c in p["captures"]] and all(len(c["sha256"]) == 64 and c["bytes"] > 0 for c in p["captures"])
 
 

@@ -175,6 +175,15 @@ TEST(Recovery, TheReportWarnsOfABudgetBelowTheDefaultSearchersSdPoint) {
   EXPECT_EQ(w.front().find("MB-phiC"), std::string::npos) << "another searcher's fits are not the default's";
   EXPECT_TRUE(budget_warnings(runs, kDefaultSearcherSdBudget).empty());
   EXPECT_TRUE(budget_warnings({runs[0], runs[2]}, 100).empty()) << "no default-searcher fit of 21 parameters";
+  // Fold fits are judged by the folds' own budget per motion.
+  archive::RunSummary fold = fit_run("SD", search::kDefaultSearcher, 21);
+  fold.cell.role = archive::RunRole::Fold;
+  const auto f = budget_warnings({runs[0], fold}, kDefaultSearcherSdBudget, 1500);
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_NE(f.front().find("[generalise] fold budget 1500"), std::string::npos) << f.front();
+  EXPECT_NE(f.front().find("its SD fold fits"), std::string::npos) << f.front();
+  EXPECT_TRUE(budget_warnings({fold}, 100, kDefaultSearcherSdBudget).empty());
+  EXPECT_EQ(budget_warnings({fold}, 100).size(), 1u) << "no fold budget: the [fit] budget";
   std::vector<archive::RunSummary> failed{runs[1]};
   failed[0].status = archive::RunStatus::Failed;
   EXPECT_TRUE(budget_warnings(failed, 100).empty());
