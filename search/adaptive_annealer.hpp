@@ -27,6 +27,9 @@
 // (tests/search/adaptive_annealer_test.cpp) and on the 14 model-selection motions at 12,000
 // (datasets/studies/hugmp_searchers.toml, docs/results.md): a population of 4 recovers synthetic SD
 // better (mean 7.6% of SA's distance against 10.5%), 16 fits the real SC and SD better.
+// On cases nobody tuned on (the recovery benchmark, study/recovery.hpp; docs/results.md) its
+// median recovery at 6,000 evaluations is 0.25% of SA's distance for SC and 1.3% for SD (6.0% when
+// every sigmoid is active during the reach).
 #pragma once
 
 #include <cstdint>
