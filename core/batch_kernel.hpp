@@ -12,7 +12,7 @@ inline constexpr int kMaxDofs = 24, kMaxJoints = 8, kRoleCount = 5;
 
 enum class Ik { JT, NJT, SVD, DLS };
 enum class Gain { Shared, PerDof, Full };
-enum class Time { Constant, SharedSigmoid, PerDofSigmoid, MinJerk };
+enum class Time { Constant, SharedSigmoid, PerDofSigmoid, MinJerk, Bell, PerDofBell };
 
 /// The scalar PseudoInverse on one lane: J (3×n, column-major), ΔX, into v; false on a failure.
 using SvdLane = bool (*)(const double* jacobian, const double* dx, double* v, int n, double gain,
@@ -49,7 +49,8 @@ struct Setup {
   Ik ik = Ik::JT;
   double gain = 1.0, extra = 0.0;  ///< JT λ | NJT ω | SVD λ, σ_min | DLS λ, μ
   SvdLane svd_lane = nullptr;
-  // The model: parameters gains, then offsets, then slopes (core/synergy_model.hpp).
+  // The model: parameters gains, then offsets, then slopes (bells: onsets, then durations;
+  // core/synergy_model.hpp).
   Gain gain_kind = Gain::Shared;
   Time time_kind = Time::Constant;
 };

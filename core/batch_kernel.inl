@@ -70,6 +70,7 @@ inline V vmin(const V& a, const V& b) { return sel(b < a, b, a); }
 inline Mask lt(const V& a, const V& b) { return a < b; }
 inline Mask le(const V& a, const V& b) { return a <= b; }
 inline Mask gt(const V& a, const V& b) { return a > b; }
+inline Mask ge(const V& a, const V& b) { return a >= b; }
 inline Mask eq(const V& a, const V& b) { return a == b; }
 /// Finite: x − x is 0 for a finite x and NaN for ±inf and NaN.
 inline Mask finite(const V& a) { return (a - a) == bc(0.0); }
@@ -169,6 +170,13 @@ inline V vexp_nonpositive(const V& a) {
 inline V vsigmoid(const V& x) {
   const V e = vexp_nonpositive(-vabs(x));
   return sel(gt(x, bc(0.0)), e, bc(1.0)) / (bc(1.0) + e);
+}
+
+/// core::min_jerk_bell in its order of operations: 16·τ²·(1 − τ)² for 0 ≤ τ < 1, else 0 (NaN
+/// compares false, so it gives 0 as there).
+inline V bell(const V& tau) {
+  const V u = bc(1.0) - tau;
+  return sel(ge(tau, bc(0.0)) & lt(tau, bc(1.0)), bc(16.0) * (tau * tau) * (u * u), bc(0.0));
 }
 
 /// Solves (G)y = d for a symmetric 3×3 G (g00, g01, g02, g11, g12, g22) by Cholesky, as Eigen's LLT
@@ -431,11 +439,13 @@ void run(const Setup& s, const double* lane_params, double* out) {
         const V phi = vsigmoid(-param(g + 1) * t + param(g));
         for (int d = 0; d < n; ++d) upd[d] = upd[d] * phi;
       } else if (s.time_kind == Time::MinJerk) {
-        // core min_jerk_bell, in its order of operations: 16·τ²·(1 − τ)² for τ < 1, else 0.
-        const V tau = t / param(g);
-        const V u = bc(1.0) - tau;
-        const V phi = sel(lt(tau, bc(1.0)), bc(16.0) * (tau * tau) * (u * u), bc(0.0));
+        const V phi = bell(t / param(g));
         for (int d = 0; d < n; ++d) upd[d] = upd[d] * phi;
+      } else if (s.time_kind == Time::Bell) {
+        const V phi = bell((t - param(g)) / param(g + 1));
+        for (int d = 0; d < n; ++d) upd[d] = upd[d] * phi;
+      } else if (s.time_kind == Time::PerDofBell) {
+        for (int d = 0; d < n; ++d) upd[d] = upd[d] * bell((t - param(g + d)) / param(g + n + d));
       } else {
         for (int d = 0; d < n; ++d) upd[d] = upd[d] * vsigmoid(-param(g + n + d) * t + param(g + d));
       }

@@ -180,6 +180,8 @@ BatchScorer::BatchScorer(const Chain& chain, const Motion& captured, const Vecto
     case TimeKind::SharedSigmoid: s.time_kind = batch_detail::Time::SharedSigmoid; break;
     case TimeKind::PerDofSigmoid: s.time_kind = batch_detail::Time::PerDofSigmoid; break;
     case TimeKind::MinJerk: s.time_kind = batch_detail::Time::MinJerk; break;
+    case TimeKind::Bell: s.time_kind = batch_detail::Time::Bell; break;
+    case TimeKind::PerDofBell: s.time_kind = batch_detail::Time::PerDofBell; break;
   }
   parameter_count_ = model.parameter_count(n);
   lane_params_.assign(static_cast<size_t>(parameter_count_) * static_cast<size_t>(lanes_), 0.0);

@@ -13,11 +13,11 @@
 // batch, for any batch size, thread count and instruction set (generic, AVX2 or AVX-512 builds of
 // the same kernel; tests/core/batch_scorer_test.cpp checks all of it).
 //
-// Coverage. Every ComposedModel ("GAIN-TIME": MA/MB/MF × phiA/phiB/phiC/phiMJ, so SA–SD) and the four
-// built-in optimisers (IkOptimiser::batch_form). SVD lanes close to a singularity, where the scalar
-// optimiser truncates singular values, are computed by the scalar PseudoInverse itself, lane by
-// lane. Other models and optimisers (Python, tabulated, user-registered) keep the scalar path:
-// BatchScorer::supports says which.
+// Coverage. Every ComposedModel ("GAIN-TIME": MA/MB/MF × phiA/phiB/phiC/phiMJ/phiBell/phiBellC,
+// so SA–SD) and the four built-in optimisers (IkOptimiser::batch_form). SVD lanes close to a
+// singularity, where the scalar optimiser truncates singular values, are computed by the scalar
+// PseudoInverse itself, lane by lane. Other models and optimisers (Python, tabulated,
+// user-registered) keep the scalar path: BatchScorer::supports says which.
 #pragma once
 
 #include <memory>

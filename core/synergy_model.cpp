@@ -29,6 +29,8 @@ std::optional<TimeKind> parse_time(std::string_view s) {
   if (s == "phiB") return TimeKind::SharedSigmoid;
   if (s == "phiC") return TimeKind::PerDofSigmoid;
   if (s == "phiMJ") return TimeKind::MinJerk;
+  if (s == "phiBell") return TimeKind::Bell;
+  if (s == "phiBellC") return TimeKind::PerDofBell;
   return std::nullopt;
 }
 
@@ -46,7 +48,8 @@ double paper_sigmoid(double x) {
 ComposedModel::ComposedModel(std::string name, GainKind gain, TimeKind time, ModelBounds bounds)
     : name_(std::move(name)), gain_(gain), time_(time), bounds_(bounds) {
   if (!(bounds_.gain_min <= bounds_.gain_max) || !(bounds_.offset_min <= bounds_.offset_max) ||
-      !(bounds_.slope_min <= bounds_.slope_max))
+      !(bounds_.slope_min <= bounds_.slope_max) || !(bounds_.duration_min <= bounds_.duration_max) ||
+      !(bounds_.onset_min <= bounds_.onset_max))
     throw InputError("model '" + name_ + "': bounds must be ordered");
 }
 
@@ -65,6 +68,8 @@ int ComposedModel::time_count(int n) const {
     case TimeKind::SharedSigmoid: return 2;
     case TimeKind::PerDofSigmoid: return 2 * n;
     case TimeKind::MinJerk: return 1;
+    case TimeKind::Bell: return 2;
+    case TimeKind::PerDofBell: return 2 * n;
   }
   return 0;
 }
@@ -86,15 +91,17 @@ void ComposedModel::bounds(int n, Eigen::VectorXd& lower, Eigen::VectorXd& upper
     upper[g] = bounds_.duration_max;
     return;
   }
+  // Sigmoids: offsets o, then slopes s; bells: onsets t0, then durations T.
+  const bool bell = time_ == TimeKind::Bell || time_ == TimeKind::PerDofBell;
   const int g = gain_count(n), h = time_count(n) / 2;
   lower.resize(g + 2 * h);
   upper.resize(g + 2 * h);
   lower.head(g).setConstant(bounds_.gain_min);
   upper.head(g).setConstant(bounds_.gain_max);
-  lower.segment(g, h).setConstant(bounds_.offset_min);
-  upper.segment(g, h).setConstant(bounds_.offset_max);
-  lower.tail(h).setConstant(bounds_.slope_min);
-  upper.tail(h).setConstant(bounds_.slope_max);
+  lower.segment(g, h).setConstant(bell ? bounds_.onset_min : bounds_.offset_min);
+  upper.segment(g, h).setConstant(bell ? bounds_.onset_max : bounds_.offset_max);
+  lower.tail(h).setConstant(bell ? bounds_.duration_min : bounds_.slope_min);
+  upper.tail(h).setConstant(bell ? bounds_.duration_max : bounds_.slope_max);
 }
 
 std::vector<std::string> ComposedModel::parameter_names(int n) const {
@@ -118,6 +125,12 @@ std::vector<std::string> ComposedModel::parameter_names(int n) const {
   } else if (time_ == TimeKind::PerDofSigmoid) {
     for (int i = 1; i <= n; ++i) names.push_back("o" + std::to_string(i));
     for (int i = 1; i <= n; ++i) names.push_back("s" + std::to_string(i));
+  } else if (time_ == TimeKind::Bell) {
+    names.push_back("t0");
+    names.push_back("T");
+  } else if (time_ == TimeKind::PerDofBell) {
+    for (int i = 1; i <= n; ++i) names.push_back("t0_" + std::to_string(i));
+    for (int i = 1; i <= n; ++i) names.push_back("T" + std::to_string(i));
   }
   return names;
 }
@@ -135,6 +148,12 @@ Params ComposedModel::neutral(int n) const {
   if (time_ == TimeKind::MinJerk) {
     p.conservativeResize(g + 1);
     p[g] = std::clamp(1.0, bounds_.duration_min, bounds_.duration_max);  // a one-second bell
+    return p;
+  }
+  if (time_ == TimeKind::Bell || time_ == TimeKind::PerDofBell) {
+    // phiMJ's neutral bell: from the sub-movement's start, one second long.
+    p.segment(g, h).setConstant(std::clamp(0.0, bounds_.onset_min, bounds_.onset_max));
+    p.tail(h).setConstant(std::clamp(1.0, bounds_.duration_min, bounds_.duration_max));
     return p;
   }
   // The sigmoid closest to φ = 1: smallest offset, steepest slope (φ(0) = ½, φ(0.5 s) ≈ 0.99).
@@ -165,6 +184,11 @@ void ComposedModel::apply(double t, const VectorQ& /*theta*/, const VectorQ& dth
       for (Eigen::Index i = 0; i < n; ++i) out[i] *= paper_sigmoid(-p[g + n + i] * t + p[g + i]);
       break;
     case TimeKind::MinJerk: out *= min_jerk_bell(t / p[g]); break;
+    // With t0 = 0, (t − 0)/T is t/T exactly, so phiBell reproduces phiMJ bit for bit.
+    case TimeKind::Bell: out *= min_jerk_bell((t - p[g]) / p[g + 1]); break;
+    case TimeKind::PerDofBell:
+      for (Eigen::Index i = 0; i < n; ++i) out[i] *= min_jerk_bell((t - p[g + i]) / p[g + n + i]);
+      break;
   }
 }
 
@@ -211,7 +235,11 @@ std::optional<Params> ComposedModel::embed(const SynergyModel& smaller, const Pa
   const auto& b = other->bounds_;
   if (!(a == b)) return std::nullopt;
   if (static_cast<int>(other->gain_) > static_cast<int>(gain_)) return std::nullopt;
-  const bool time_ok = other->time_ == time_ || (other->time_ == TimeKind::SharedSigmoid && time_ == TimeKind::PerDofSigmoid);
+  const bool onset_zero = a.onset_min <= 0.0 && 0.0 <= a.onset_max;  // phiMJ is a bell with t0 = 0
+  const bool time_ok =
+      other->time_ == time_ || (other->time_ == TimeKind::SharedSigmoid && time_ == TimeKind::PerDofSigmoid) ||
+      (other->time_ == TimeKind::Bell && time_ == TimeKind::PerDofBell) ||
+      (other->time_ == TimeKind::MinJerk && (time_ == TimeKind::Bell || time_ == TimeKind::PerDofBell) && onset_zero);
   if (!time_ok) return std::nullopt;
   if (p.size() != other->parameter_count(n)) return std::nullopt;
   Params out = Params::Zero(parameter_count(n));
@@ -229,9 +257,15 @@ std::optional<Params> ComposedModel::embed(const SynergyModel& smaller, const Pa
       if (gain_ == GainKind::Full) out[i * n + j] = v;
       else if (i == j) out[gain_ == GainKind::Shared ? 0 : i] = v;
     }
-  // Time: the shared sigmoid (o, s) becomes (o, …, o, s, …, s); equal kinds copy.
+  // Time: the shared sigmoid (o, s) becomes (o, …, o, s, …, s), the shared bell (t0, T) likewise,
+  // phiMJ's T the bell (0, T) on every DoF; equal kinds copy.
   const int g_out = gain_count(n), h_in = other->time_count(n) / 2, h_out = time_count(n) / 2;
   if (time_ == TimeKind::MinJerk) out[g_out] = p[g_in];
+  if (other->time_ == TimeKind::MinJerk && time_ != TimeKind::MinJerk) {
+    out.segment(g_out, h_out).setZero();
+    out.tail(h_out).setConstant(p[g_in]);
+    return out;
+  }
   for (int i = 0; i < h_out; ++i) {
     out[g_out + i] = p[g_in + (h_in == 1 ? 0 : i)];
     out[g_out + h_out + i] = p[g_in + h_in + (h_in == 1 ? 0 : i)];
@@ -294,7 +328,7 @@ std::unique_ptr<SynergyModel> make_synergy_model(std::string_view name) {
   }
   throw InputError("unknown synergy model '" + s +
                               "' (SA, SB, SC, SD, MJ, a registered model, or GAIN-TIME with GAIN in "
-                              "MA|MB|MF and TIME in phiA|phiB|phiC|phiMJ, e.g. MA-phiB)");
+                              "MA|MB|MF and TIME in phiA|phiB|phiC|phiMJ|phiBell|phiBellC, e.g. MA-phiB)");
 }
 
 void check_parameters(const SynergyModel& model, int n, const Params& p) {

@@ -10,11 +10,14 @@
 //                     φ = 16·τ²·(1 − τ)² for τ = t/T < 1 and φ = 0 after the bell ends (t ≥ T: the
 //                     sub-movement is over and the posture stays until the next target begins),
 //                     one duration T ∈ [0.1, 5] s
+//               phiBell  the same bell with its own onset t0 ∈ [0, 1] s (beyond the paper):
+//                     φ = 16·τ²·(1 − τ)² for τ = (t − t0)/T in [0, 1), 0 before t0 and from t0 + T on
+//               phiBellC a bell per DoF, φ_i with τ_i = (t − t0_i)/T_i
 // with the paper's sig(x) = 1/(1 + eˣ), so φ = 1/(1 + e^(o − s·t)) rises from near 0 to 1 and
 // crosses ½ at t = o/s. The paper's models: SA = MA×phiA, SB = MB×phiA, SC = MB×phiB,
 // SD = MB×phiC; any "GAIN-TIME" pair (e.g. "MA-phiB") is also a model. Bounds: g ∈ [−5, 5],
 // o ∈ [0, 20], s ∈ [1, 10]. Parameters are ordered gains, then offsets o, then slopes s (phiMJ:
-// gains, then T).
+// gains, then T; phiBell: gains, t0, T; phiBellC: gains, t0_1..t0_n, T1..Tn).
 //
 // The minimum-jerk baseline "MJ" (MinJerkTarget, beyond the paper; Flash & Hogan 1985) shapes the
 // target instead of the update: within each sub-movement the controller tracks
@@ -106,14 +109,16 @@ class MinJerkTarget final : public SynergyModel {
 };
 
 enum class GainKind { Shared, PerDof, Full };  // MA, MB, MF
-enum class TimeKind { Constant, SharedSigmoid, PerDofSigmoid, MinJerk };  // phiA, phiB, phiC, phiMJ
+// phiA, phiB, phiC, phiMJ, phiBell, phiBellC
+enum class TimeKind { Constant, SharedSigmoid, PerDofSigmoid, MinJerk, Bell, PerDofBell };
 
 /// Bounds of the paper.
 struct ModelBounds {
   double gain_min = -5.0, gain_max = 5.0;
   double offset_min = 0.0, offset_max = 20.0;
   double slope_min = 1.0, slope_max = 10.0;
-  double duration_min = 0.1, duration_max = 5.0;  ///< phiMJ's T, seconds
+  double duration_min = 0.1, duration_max = 5.0;  ///< phiMJ's and phiBell's T, seconds
+  double onset_min = 0.0, onset_max = 1.0;        ///< phiBell's t0, seconds
   bool operator==(const ModelBounds&) const = default;
 };
 
@@ -131,7 +136,8 @@ class ComposedModel final : public SynergyModel {
   /// Contains every composed model with the same bounds whose gain kind is no richer
   /// (MA ⊂ MB ⊂ MF: equal gains, a diagonal matrix) and whose time kind is no richer
   /// (phiB ⊂ phiC: the same sigmoid on every DoF; phiA only in phiA, since a sigmoid with o ≥ 0 is
-  /// never 1 at t = 0). So SB ⊇ SA, SD ⊇ SC, MF-phiX ⊇ MB-phiX ⊇ MA-phiX, MB-phiC ⊇ MA-phiB.
+  /// never 1 at t = 0; phiMJ ⊂ phiBell ⊂ phiBellC: onset 0, the same bell on every DoF). So
+  /// SB ⊇ SA, SD ⊇ SC, MF-phiX ⊇ MB-phiX ⊇ MA-phiX, MB-phiC ⊇ MA-phiB, MB-phiBellC ⊇ MB-phiBell ⊇ MB-phiMJ.
   std::optional<Params> embed(const SynergyModel& smaller, const Params& p, int n) const override;
 
   GainKind gain_kind() const { return gain_; }

@@ -7,8 +7,8 @@ Recomputes every synthesis of the named runs (all runs by default) with a separa
 implementation of the chain, the IK optimisers, the synergy models and the controller's
 scoring mode, and prints the largest difference to the stored motion. Exit status 1 when any
 exceeds 1e-9 m. Needs h5py and numpy (Debian: python3-h5py). Models: the built-in GAIN-TIME
-kinds (phiMJ included), SA-SD and the minimum-jerk target MJ; optimisers: JT, NJT, SVD, DLS. Runs
-in free mode (frames <= 0) are skipped.
+kinds (phiMJ, phiBell, phiBellC included), SA-SD and the minimum-jerk target MJ; optimisers: JT,
+NJT, SVD, DLS. Runs in free mode (frames <= 0) are skipped.
 """
 import sys
 
@@ -91,6 +91,11 @@ def sig(x):
     return 1.0 / (1.0 + np.exp(x)) if x <= 0 else np.exp(-x) / (1.0 + np.exp(-x))
 
 
+def bell(tau):
+    """The minimum-jerk speed bell 16 tau^2 (1 - tau)^2 on [0, 1), 0 outside."""
+    return 16.0 * tau * tau * (1.0 - tau) ** 2 if 0.0 <= tau < 1.0 else 0.0
+
+
 def min_jerk_target(t, start, goal, p):
     """MJ: the minimum-jerk path from the hand's start, tau = min(t / T, 1)."""
     tau = min(max(t / p[1], 0.0), 1.0)
@@ -113,6 +118,10 @@ def model(name, p, n):
         elif time == "phiMJ":
             tau = t / p[g]
             out = out * (16.0 * tau * tau * (1.0 - tau) ** 2 if 0.0 <= tau < 1.0 else 0.0)
+        elif time == "phiBell":
+            out = out * bell((t - p[g]) / p[g + 1])
+        elif time == "phiBellC":
+            out = out * np.array([bell((t - p[g + i]) / p[g + n + i]) for i in range(n)])
         return out
     return apply
 

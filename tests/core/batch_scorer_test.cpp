@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -21,8 +22,9 @@
 namespace synergy {
 namespace {
 
-const std::vector<std::string> kModels = {"SA",      "SB",      "SC",      "SD",       "MA-phiB",  "MA-phiC",
-                                          "MF-phiA", "MF-phiB", "MB-phiC", "MB-phiMJ", "MA-phiMJ"};
+const std::vector<std::string> kModels = {"SA",       "SB",       "SC",          "SD",          "MA-phiB",
+                                          "MA-phiC",  "MF-phiA",  "MF-phiB",     "MB-phiC",     "MB-phiMJ",
+                                          "MA-phiMJ", "MB-phiBell", "MA-phiBell", "MB-phiBellC", "MF-phiBellC"};
 const std::vector<std::string> kOptimisers = {"JT", "NJT", "SVD", "DLS"};
 
 VectorQ start_posture() {
@@ -103,13 +105,16 @@ TEST(BatchScorer, EveryModelAndOptimiserMatchesTheScalarPathNearAGoodVector) {
 
 TEST(BatchScorer, UniformVectorsMatchTheScalarPathAlmostEverywhere) {
   // Vectors drawn uniformly from the bounds bounce off joint limits and cross the reach test, where
-  // rounding differences can grow; the test bounds the median and the share beyond 1e-9 m.
+  // rounding differences can grow; the test bounds the median and the share beyond 1e-9 m. JT and
+  // NJT differ from the scalar path only by sin and cos (and e^x for the sigmoids), which stays
+  // below 1e-12 m on every vector; the closed-form 3×3 solves of SVD and DLS round differently from
+  // Eigen's, which a few chaotic vectors amplify (SD/DLS: 3 of 64, MB-phiBellC/DLS: 4).
   const Chain chain = default_arm_chain();
   const Task task{{SubMovement{Eigen::Vector3d(0.4, -0.15, 0.05), -1}}};
   const Motion captured = captured_motion(chain, task);
   ControllerOptions o;
   o.rate_hz = captured.rate_hz;
-  for (const char* name : {"SC", "SD"})
+  for (const char* name : {"SC", "SD", "MB-phiBell", "MB-phiBellC"})
     for (const std::string& ik : kOptimisers) {
       const auto model = make_synergy_model(name);
       auto optimiser = make_ik_optimiser(ik);
@@ -127,7 +132,41 @@ TEST(BatchScorer, UniformVectorsMatchTheScalarPathAlmostEverywhere) {
       }
       std::sort(diff.begin(), diff.end());
       EXPECT_LT(diff[diff.size() / 2], 1e-12) << name << "/" << ik;
-      EXPECT_LE(beyond, 3) << name << "/" << ik << ": largest difference " << diff.back() << " m";
+      if (ik == "JT" || ik == "NJT")
+        EXPECT_LT(diff.back(), 1e-12) << name << "/" << ik;
+      else
+        EXPECT_LE(beyond, 4) << name << "/" << ik << ": largest difference " << diff.back() << " m";
+    }
+}
+
+TEST(BatchScorer, BellsWithAnOnsetMatchTheScalarPath) {
+  // The neutral bells start at t0 = 0, which ±1% leaves at 0: here onsets within the motion, so
+  // frames before t0 (φ = 0), inside the bell and after t0 + T all occur, over two sub-movements.
+  const Chain chain = default_arm_chain();
+  const Task task{{SubMovement{Eigen::Vector3d(0.35, -0.2, -0.1), -1}, SubMovement{Eigen::Vector3d(0.3, -0.3, 0.05), 70}}};
+  const Motion captured = captured_motion(chain, task);
+  ControllerOptions o;
+  o.rate_hz = captured.rate_hz;
+  for (const char* name : {"MB-phiBell", "MB-phiBellC", "MA-phiBell"})
+    for (const std::string& ik : kOptimisers) {
+      const auto model = make_synergy_model(name);
+      Params centre = model->neutral(7);
+      const int durations = std::string(name).ends_with("C") ? 7 : 1;
+      const Eigen::Index first_onset = centre.size() - 2 * durations;
+      for (int i = 0; i < durations; ++i) {
+        centre[first_onset + i] = 0.1 + 0.05 * i;          // t0: 0.1 .. 0.4 s
+        centre[first_onset + durations + i] = 0.3 + 0.1 * i;  // T: 0.3 .. 0.9 s
+      }
+      auto optimiser = make_ik_optimiser(ik);
+      BatchScorer scorer(chain, captured, start_posture(), task, *optimiser, *model, o);
+      const Eigen::MatrixXd p = nearby_vectors(*model, 7, centre, 9, 17);
+      std::vector<double> batched(static_cast<size_t>(p.cols()));
+      scorer.score(p, batched.data());
+      for (Eigen::Index c = 0; c < p.cols(); ++c) {
+        const double scalar = scalar_score(chain, captured, start_posture(), task, ik, *model, p.col(c), o);
+        EXPECT_TRUE(std::isfinite(scalar)) << name << "/" << ik;
+        EXPECT_NEAR(batched[static_cast<size_t>(c)], scalar, 1e-9) << name << "/" << ik << " vector " << c;
+      }
     }
 }
 
@@ -297,15 +336,17 @@ namespace {
 // Nested warm starts rest on this: a composed model's embedding of a smaller model's parameters
 // gives the same update, so the same synthesis, bit for bit, on the scalar path and on the batched
 // path of every instruction set.
-TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
+/// Every ordered pair of `names`: model_contains agrees with `time_ok` (on the time kinds, after
+/// "Mx-") and MA < MB < MF, and each embedding synthesises the smaller model's motion bit for bit,
+/// scalar and batched. Returns the number of nesting pairs.
+int check_nesting(const std::vector<std::string>& names,
+                  const std::function<bool(const std::string&, const std::string&)>& time_ok) {
   const Chain chain = default_arm_chain();
   const int n = chain.num_dofs();
   Task task;
   task.targets.push_back({Eigen::Vector3d(0.35, -0.2, -0.1), -1});
   task.targets.push_back({Eigen::Vector3d(0.3, -0.3, 0.05), 70});
   const Motion captured = captured_motion(chain, task);
-  const std::vector<std::string> names = {"MA-phiA", "MB-phiA", "MF-phiA", "MA-phiB", "MB-phiB",
-                                          "MF-phiB", "MA-phiC", "MB-phiC", "MF-phiC"};
   int pairs = 0;
   for (const std::string& big : names)
     for (const std::string& small : names) {
@@ -313,9 +354,7 @@ TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
       const auto smaller = make_synergy_model(small);
       const bool contains = model_contains(*larger, *smaller, n);
       const bool gain_ok = big.substr(0, 2) >= small.substr(0, 2);  // MA < MB < MF
-      const std::string bt = big.substr(3), st = small.substr(3);
-      const bool time_ok = bt == st || (st == "phiB" && bt == "phiC");
-      EXPECT_EQ(contains, big != small && gain_ok && time_ok) << big << " ⊇ " << small;
+      EXPECT_EQ(contains, big != small && gain_ok && time_ok(big.substr(3), small.substr(3))) << big << " ⊇ " << small;
       if (!contains) {
         EXPECT_FALSE(larger->embed(*smaller, smaller->neutral(n), n).has_value() && big != small) << big << small;
         continue;
@@ -325,7 +364,8 @@ TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
       Eigen::MatrixXd pl(larger->parameter_count(n), ps.cols());
       for (Eigen::Index c = 0; c < ps.cols(); ++c) {
         const std::optional<Params> e = larger->embed(*smaller, ps.col(c), n);
-        ASSERT_TRUE(e.has_value());
+        EXPECT_TRUE(e.has_value()) << big << " ⊇ " << small;
+        if (!e) return pairs;
         Eigen::VectorXd lo, hi;
         larger->bounds(n, lo, hi);
         EXPECT_TRUE((e->array() >= lo.array()).all() && (e->array() <= hi.array()).all()) << big << " ⊇ " << small;
@@ -334,7 +374,8 @@ TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
           auto optimiser = make_ik_optimiser(ik);
           const Motion a = synthesize_frames(chain, start_posture(), task, *optimiser, *smaller, ps.col(c), {}, 150);
           const Motion b = synthesize_frames(chain, start_posture(), task, *optimiser, *larger, *e, {}, 150);
-          ASSERT_EQ(a.frames(), b.frames());
+          EXPECT_EQ(a.frames(), b.frames());
+          if (a.frames() != b.frames()) continue;
           EXPECT_TRUE(a.positions.cwiseEqual(b.positions).all()) << big << " ⊇ " << small << " with " << ik;
         }
       }
@@ -350,6 +391,16 @@ TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
               << big << " ⊇ " << small << " on " << simd_isa_name(isa) << ": " << ds[c] << " vs " << dl[c];
       }
     }
+  return pairs;
+}
+
+TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
+  const int n = default_arm_chain().num_dofs();
+  const int pairs = check_nesting({"MA-phiA", "MB-phiA", "MF-phiA", "MA-phiB", "MB-phiB", "MF-phiB", "MA-phiC",
+                                   "MB-phiC", "MF-phiC"},
+                                  [](const std::string& bt, const std::string& st) {
+                                    return bt == st || (st == "phiB" && bt == "phiC");
+                                  });
   EXPECT_EQ(pairs, 15);  // 3 gain orders × (phiA, phiB, phiC chains) less the 12 equal or unordered pairs
   // The paper's pairs by name, and pairs that do not nest.
   EXPECT_TRUE(model_contains(*make_synergy_model("SB"), *make_synergy_model("SA"), n));
@@ -359,6 +410,27 @@ TEST(ModelNesting, EmbeddedParametersSynthesiseTheSameMotionBitForBit) {
   // Other bounds do not nest: the embedding would leave the larger model's box.
   const ComposedModel narrow("narrow-SB", GainKind::PerDof, TimeKind::Constant, ModelBounds{-1, 1, 0, 20, 1, 10});
   EXPECT_FALSE(model_contains(narrow, *make_synergy_model("SA"), n));
+}
+
+TEST(ModelNesting, BellsNestAsPhiMJInPhiBellInPhiBellCBitForBit) {
+  const int n = default_arm_chain().num_dofs();
+  const auto rank = [](const std::string& t) { return t == "phiMJ" ? 0 : t == "phiBell" ? 1 : t == "phiBellC" ? 2 : -1; };
+  const int pairs = check_nesting({"MA-phiMJ", "MB-phiMJ", "MF-phiMJ", "MA-phiBell", "MB-phiBell", "MF-phiBell",
+                                   "MA-phiBellC", "MB-phiBellC", "MF-phiBellC"},
+                                  [&](const std::string& bt, const std::string& st) { return rank(bt) >= rank(st); });
+  EXPECT_EQ(pairs, 27);  // 6 ordered gain pairs × 6 ordered time pairs, less the 9 equal models
+  // Neither bells nor sigmoids contain the other, nor phiA (a bell is 0 at t0).
+  for (const char* bell : {"MB-phiMJ", "MB-phiBell", "MB-phiBellC"})
+    for (const char* other : {"SB", "SC", "SD"}) {
+      EXPECT_FALSE(model_contains(*make_synergy_model(bell), *make_synergy_model(other), n)) << bell << " ⊇ " << other;
+      EXPECT_FALSE(model_contains(*make_synergy_model(other), *make_synergy_model(bell), n)) << other << " ⊇ " << bell;
+    }
+  // Onset bounds without 0 cannot hold phiMJ (its bell starts at t = 0).
+  ModelBounds late;
+  late.onset_min = 0.2;
+  const ComposedModel late_bell("late-MB-phiBell", GainKind::PerDof, TimeKind::Bell, late);
+  const ComposedModel mj_same_bounds("late-MB-phiMJ", GainKind::PerDof, TimeKind::MinJerk, late);
+  EXPECT_FALSE(model_contains(late_bell, mj_same_bounds, n));
 }
 
 }  // namespace

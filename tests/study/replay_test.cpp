@@ -91,7 +91,7 @@ TEST(Replay, IndependentPythonImplementationAgrees) {
   const std::string folder = runs_folder(archive);
   commit_provenance(folder, current_provenance(), synergy::testing::no_sync());
   int i = 0;
-  for (const char* model_name : {"SD", "MF-phiB"})
+  for (const char* model_name : {"SD", "MF-phiB", "MB-phiBellC"})
     for (const char* ik : {"JT", "NJT", "SVD", "DLS"}) {
       RunRecord r = synergy::testing::real_run("py" + std::to_string(i), i % 3, 100, 2);
       const auto model = make_synergy_model(model_name);
@@ -103,6 +103,9 @@ TEST(Replay, IndependentPythonImplementationAgrees) {
         r.best_parameters[k] *= 0.9 + 0.05 * static_cast<double>((k + i) % 4);
       if (r.model == "MF-phiB") r.best_parameters[1] = 0.2;  // couple two DoFs
       r.parameter_names = model->parameter_names(n);
+      for (size_t k = 0; k < r.parameter_names.size(); ++k)  // bells that begin late, on DoFs of their own
+        if (r.parameter_names[k].starts_with("t0"))
+          r.best_parameters[static_cast<Eigen::Index>(k)] = 0.05 + 0.1 * static_cast<double>(k % 3);
       model->bounds(n, r.parameter_lower, r.parameter_upper);
       r.controller.clamp_limits = i % 2 == 0;
       if (i % 3 == 0) r.syntheses[0].task.targets[1].begin_frame = -1;  // switch on reach
