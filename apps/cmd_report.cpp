@@ -139,13 +139,14 @@ void run(const ReportArgs& a) {
   if (a.csv) study::write_report_csv(std::cout, rep);
   else if (a.json) study::write_report_json(std::cout, rep);
   else study::write_report_text(std::cout, rep);
+  std::vector<study::SpeedFidelity> fidelity;
   if (a.speed_fidelity) {
-    const std::vector<study::SpeedFidelity> rows = study::speed_fidelity(reader);
+    fidelity = study::speed_fidelity(reader);
     if (a.csv) {
       std::cout << "\n";
-      study::write_speed_fidelity_csv(std::cout, rows);
+      study::write_speed_fidelity_csv(std::cout, fidelity);
     } else if (!a.json) {
-      study::write_speed_fidelity_text(std::cout, rows);
+      study::write_speed_fidelity_text(std::cout, fidelity);
     }
   }
   std::optional<study::SpeedProfiles> profiles;
@@ -170,6 +171,12 @@ void run(const ReportArgs& a) {
       std::ostringstream series;
       study::write_speed_series_csv(series, *profiles);
       io::write_text_file_atomic((s / "speed_series.csv").string(), series.str(), io::ExistingOutput::kRefuse);
+    }
+    if (!fidelity.empty()) {  // the speed Pareto figure's table (only with --speed-fidelity: it reads every synthesis)
+      std::ostringstream table;
+      study::write_speed_fidelity_csv(table, fidelity);
+      io::write_text_file_atomic((std::filesystem::path(staging.path()) / "speed_fidelity.csv").string(), table.str(),
+                                 io::ExistingOutput::kRefuse);
     }
     if (!rep.rankings.empty()) {  // the critical-difference figure's table
       std::ostringstream ranks;
@@ -210,7 +217,8 @@ void add_report_command(CLI::App& app) {
                   "Write the hand speed profile table (correlation with the captured profile, reach peaks) as CSV");
   cmd->add_flag("--speed-fidelity", args->speed_fidelity,
                 "Also the speed-profile figures of every model: peak time and speed errors, correlation with the "
-                "captured profile, mean speed error (reads every run's syntheses; text or --csv)");
+                "captured profile, mean speed error (reads every run's syntheses; text or --csv); with --plots also "
+                "speed_fidelity.csv and the Pareto figure fig9_speed_pareto.png");
   cmd->add_option("--plots", args->plots, "Also write PNG figures into this folder (needs python3-h5py, matplotlib)");
   add_force_flag(*cmd, args->force);
   cmd->callback([args] { run(*args); });

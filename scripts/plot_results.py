@@ -11,6 +11,10 @@ Writes PNG files into OUTDIR:
   fig7_generalisation.png  generalisation studies only: own fit vs each transfer scheme, per model
   fig8_critical_difference.png  three models or more: mean ranks with Nemenyi's critical difference
                         (Demšar 2006), one row per optimiser and searcher, from OUTDIR/report.csv
+  fig9_speed_pareto.png  with --speed-fidelity: distance against the median |reach peak time error|
+                        with its 95% interval per model, held-out reaches where the study has them,
+                        one panel per optimiser and searcher, the Pareto front joined, from
+                        OUTDIR/speed_fidelity.csv
 Fig. 5 plots OUTDIR/speed_series.csv, which `synergy report --plots` writes beside
 speed_profiles.csv (per motion, the correlation of each model's hand speed profile with the
 captured one and the reach's speed peak): the hand speed profile is defined once, in C++
@@ -332,6 +336,71 @@ def fig_critical_difference(ranks, out):
     return out
 
 
+def speed_fidelity(outdir):
+    """The rows of OUTDIR/speed_fidelity.csv (`synergy report --speed-fidelity --plots` writes it)
+    for the held-out reaches of the first generalisation scheme, or the fitted reaches when the
+    study has no transfers: (reaches, {(ik, searcher): [row, ...]}). The medians, intervals and
+    Pareto flags are computed once, in C++ (study/report.cpp)."""
+    path = os.path.join(outdir, "speed_fidelity.csv")
+    if not os.path.exists(path):
+        return None, {}
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    schemes = sorted({r["reaches"] for r in rows if r["reaches"] != "fitted"})
+    reaches = schemes[0] if schemes else "fitted"
+    panels = {}
+    for r in rows:
+        if r["reaches"] != reaches or "null" in (r["median_peak_time_abs_error_s"], r["distance_m"]):
+            continue
+        panels.setdefault((r["ik"], r["searcher"]), []).append(r)
+    return reaches, panels
+
+
+def fig_speed_pareto(fidelity, out):
+    """Distance against the median |peak time error| per model, 95% intervals as error bars; the
+    models on the Pareto front filled and joined; the issue's targets (0.1 s; SC's distance + 5%)
+    dashed."""
+    reaches, panels = fidelity
+    if not panels:
+        return None
+    keys = sorted(panels)
+    # One colour per model in every panel.
+    models = sorted({r["model"] for rows in panels.values() for r in rows}, key=model_key)
+    colours = {m: plt.cm.tab10(i % 10) for i, m in enumerate(models)}
+    fig, axes = plt.subplots(1, len(keys), figsize=(4.2 * len(keys), 3.6), squeeze=False)
+    for ax, key in zip(axes[0], keys):
+        rows = sorted(panels[key], key=lambda r: float(r["distance_m"]))
+        for r in rows:
+            d = 100 * float(r["distance_m"])
+            t = float(r["median_peak_time_abs_error_s"])
+            # An interval the report could not form ("null": too few sets) is drawn as none.
+            lo, hi = (float(r[c]) if r[c] != "null" else t
+                      for c in ("median_peak_time_abs_error_ci95_lo_s", "median_peak_time_abs_error_ci95_hi_s"))
+            front = r["pareto"] == "yes"
+            colour = colours[r["model"]]
+            ax.errorbar([d], [t], yerr=[[t - lo], [hi - t]], fmt="o", color=colour, capsize=3,
+                        markerfacecolor=colour if front else "white", label=r["model"] + (" *" if front else ""))
+        front = [r for r in rows if r["pareto"] == "yes"]
+        if len(front) > 1:
+            ax.plot([100 * float(r["distance_m"]) for r in front], [float(r["median_peak_time_abs_error_s"]) for r in front],
+                    color="#888888", lw=0.8, zorder=0)
+        ax.axhline(0.1, color="#c44e52", ls="--", lw=0.8)
+        sc = [r for r in rows if r["model"] == "SC"]
+        if sc:
+            ax.axvline(105 * float(sc[0]["distance_m"]), color="#c44e52", ls=":", lw=0.8)
+        ax.set_xlabel("mean distance d (cm)")
+        ax.set_ylabel("median |peak time error| (s), 95% CI")
+        ax.set_ylim(bottom=0)
+        ax.set_title(f"{key[0]} ({key[1]})", fontsize=9)
+        ax.legend(fontsize=7, frameon=False)
+    where = "fitted reaches" if reaches == "fitted" else f"held-out reaches ({reaches})"
+    fig.suptitle(f"Speed fidelity on {where}: * = Pareto front; dashed: 0.1 s, dotted: SC + 5%", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("archive")
@@ -358,6 +427,9 @@ def main():
     if f:
         written.append(f)
     f = fig_critical_difference(rankings(a.outdir), os.path.join(a.outdir, "fig8_critical_difference.png"))
+    if f:
+        written.append(f)
+    f = fig_speed_pareto(speed_fidelity(a.outdir), os.path.join(a.outdir, "fig9_speed_pareto.png"))
     if f:
         written.append(f)
     for w in written:

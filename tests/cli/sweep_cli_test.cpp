@@ -218,6 +218,34 @@ TEST_F(SweepCli, FiguresRunWithoutAShellAndFollowVersus) {
   EXPECT_NE(r.out.find("speed profiles: SB closer"), std::string::npos) << r.out;  // the figures use --versus
 }
 
+TEST_F(SweepCli, SpeedFidelityWithPlotsWritesItsTableAndTheParetoFigure) {
+  if (std::system("/usr/bin/python3 -c 'import h5py, matplotlib' 2>/dev/null") != 0) {
+    if (const char* ci = std::getenv("CI"); ci && std::string(ci) == "true")
+      FAIL() << "CI needs /usr/bin/python3 with h5py and matplotlib (scripts/setup-debian.sh)";
+    GTEST_SKIP() << "/usr/bin/python3 with h5py and matplotlib not available";
+  }
+  const fs::path with = dir_ / "pareto_plots", without = dir_ / "plain_plots";
+  fs::remove_all(with);
+  fs::remove_all(without);
+  const auto r = run_synergy("report " + (dir_ / "full.h5").string() + " --speed-fidelity --plots " + with.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(with / "fig9_speed_pareto.png")) << r.out;
+  EXPECT_GT(fs::file_size(with / "fig9_speed_pareto.png"), 1000u);
+  // The table the figure reads is the one --speed-fidelity --csv prints: one row per model.
+  std::ifstream table(with / "speed_fidelity.csv");
+  std::string header, line;
+  std::getline(table, header);
+  EXPECT_EQ(header.rfind("reaches,model,ik,searcher,", 0), 0u) << header;
+  int rows = 0;
+  while (std::getline(table, line)) rows += line.rfind("fitted,", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(rows, 3);  // SA, SB, SC with JT
+  // Without --speed-fidelity neither the table (it reads every synthesis) nor the figure.
+  const auto plain = run_synergy("report " + (dir_ / "full.h5").string() + " --plots " + without.string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(fs::exists(without / "speed_fidelity.csv"));
+  EXPECT_FALSE(fs::exists(without / "fig9_speed_pareto.png"));
+}
+
 TEST_F(SweepCli, PlotsLookForTheFigureScriptOnlyInSynergyScriptsDirWhenItIsSet) {
   // An explicit folder never falls back to the installed or the source tree's copy.
   const auto r = run_synergy("report " + (dir_ / "full.h5").string() + " --plots " + (dir_ / "no_script").string(),
