@@ -516,10 +516,6 @@ void read_generalise(Table& top, StudyConfig& c) {
   if (c.grouping != Grouping::Motion)
     throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
                         "generalise: needs [fit] grouping = \"motion\" (the per-motion fits are the ceiling)"));
-  if (c.speed_weights != std::vector<double>{0.0})
-    throw io::IoError(io::where(file, static_cast<long>(t->source().begin.line),
-                        "generalise: speed weights are not supported in a generalisation study (transfers are "
-                        "scored by the distance); fit them in a plain sweep"));
 }
 
 /// [ik], [controller] and [arm]: option tables as core/options.hpp describes them.

@@ -219,6 +219,8 @@ archive::RunRecord run_transfer(const StudyConfig& study, const TransferJob& job
     s.evaluations = static_cast<std::int64_t>(problem.references.size());
     r = make_run_record(job.run_id, job.coordinates, problem, s, {g.motions.front().id});
     r.best_distance = syntheses_mean_distance(r);
+    // A speed-weighted fit's parameters: J = d + w·e on the held-out motion (nothing was searched).
+    if (r.speed_weight > 0) r.objective = r.best_distance + r.speed_weight * r.speed_error;
     r.stop_reason = "transfer";
     r.message = job.sources.size() > 1
                     ? "weighted mean of the parameters of " + std::to_string(job.sources.size()) + " runs (nearest " +

@@ -398,7 +398,8 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
       continue;
     }
     if (r.cell.role == archive::RunRole::Transfer) {
-      const TKey tk{r.cell.transfer.scheme.empty() ? "?" : r.cell.transfer.scheme, r.cell.model, r.cell.ik,
+      // By model label: the transfers of a speed-weighted fit ("SC+w0.1") are its own row.
+      const TKey tk{r.cell.transfer.scheme.empty() ? "?" : r.cell.transfer.scheme, std::get<0>(key), r.cell.ik,
                     r.cell.searcher};
       if (r.status != archive::RunStatus::Ok || !std::isfinite(r.best_distance)) {
         ++transfer_failures[tk];
@@ -527,8 +528,10 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
   for (const auto& [scheme, by_model] : transfer_by_set)
     for (const auto& [ik, searcher] : ik_searchers) {
       std::vector<std::string> models;
-      for (const auto& [key, sets] : by_model)
-        if (std::get<1>(key) == ik && std::get<2>(key) == searcher && !sets.empty()) models.push_back(std::get<0>(key));
+      for (const auto& [key, sets] : by_model)  // speed-weighted fits are compared in the speed table, as above
+        if (std::get<1>(key) == ik && std::get<2>(key) == searcher && !sets.empty() &&
+            std::get<0>(key).find("+w") == std::string::npos)
+          models.push_back(std::get<0>(key));
       std::sort(models.begin(), models.end(), model_less);
       for (std::size_t i = 1; i < models.size(); ++i)
         if (auto r = reduce(by_model, ik, searcher, models[i - 1], models[i])) {

@@ -186,8 +186,11 @@ TEST(StudyFile, SpeedWeightsAndWarmStartsAreCheckedAndNameTheirRuns) {
                "sweep.speed_weights: [fit] speed_weight is set too");
   expect_error(base + "[fit]\nspeed_weight = -1\n", "bad.toml:9: fit.speed_weight: -1: must be in [0, 1000]");
   expect_error(base + "[fit]\nwarm_start = \"always\"\n", "fit.warm_start: 'always' is not one of none, nested");
-  expect_error(base + "[fit]\nspeed_weight = 0.1\n[generalise]\nschemes = [\"nearest_target\"]\n",
-               "generalise: speed weights are not supported in a generalisation study");
+  // A generalisation study takes speed weights: each weight's fits have transfers of their own.
+  const StudyConfig weighted =
+      parse_study(base + "[generalise]\nschemes = [\"nearest_target\"]\n[sweep]\nspeed_weights = [0, 0.1]\n", "g.toml");
+  EXPECT_EQ(weighted.speed_weights, (std::vector<double>{0.0, 0.1}));
+  EXPECT_EQ(weighted.generalise.size(), 1u);
   // [fit] speed_weight is the one-weight axis; the weight joins the run id unless it is 0.
   const StudyConfig one = parse_study(base + "[fit]\nspeed_weight = 0.05\n", "s.toml");
   EXPECT_EQ(one.speed_weights, std::vector<double>{0.05});

@@ -299,6 +299,57 @@ TEST_F(GeneraliseFixture, TransfersScoreTheSourceParametersOnTheHeldOutMotion) {
   }
 }
 
+TEST_F(GeneraliseFixture, SpeedWeightedFitsHaveTransfersOfTheirOwn) {
+  // [sweep] speed_weights in a generalisation study: each weight's fold fits give their own
+  // transfers, scored by the distance (J = d + w·e kept beside it), and reported as their own rows.
+  const study::StudyConfig s = study("[\"leave_one_target_out\"]", "out.h5", "[\"SA\", \"SC\"]\nspeed_weights = [0, 0.1]");
+  const auto groups = study::resolve_training_groups(s);
+  SweepOptions opt;
+  opt.threads = 2;
+  const SweepResult r = run_sweep(s, groups, opt);
+  EXPECT_EQ(r.progress.failed, 0);
+  const archive::ArchiveReader reader(s.output);
+  int transfers = 0, weighted = 0, moved = 0;
+  for (const std::string& id : reader.run_ids()) {
+    const archive::RunRecord t = reader.run(id);
+    if (t.cell.role != archive::RunRole::Transfer) continue;
+    ++transfers;
+    const archive::RunRecord source = reader.run(t.cell.transfer.source_run);
+    EXPECT_EQ(source.cell.role, archive::RunRole::Fold) << id;
+    EXPECT_EQ(t.speed_weight, source.speed_weight) << id;  // the weight's own fold fit
+    EXPECT_EQ(t.best_parameters, source.best_parameters) << id;
+    EXPECT_NEAR(t.best_distance, t.syntheses.at(0).distance, 1e-15) << id;  // d, not J
+    if (t.speed_weight == 0) continue;
+    ++weighted;
+    EXPECT_EQ(t.speed_weight, 0.1);
+    EXPECT_NE(id.find(".w0.1"), std::string::npos) << id;
+    ASSERT_TRUE(std::isfinite(t.speed_error)) << id;
+    EXPECT_NEAR(t.objective, t.best_distance + 0.1 * t.speed_error, 1e-15) << id;
+    // The distance-only fit of the same cell transferred other parameters.
+    std::string plain = id;
+    plain.erase(plain.find(".w0.1"), 5);
+    moved += reader.run(plain).best_parameters != t.best_parameters;
+  }
+  EXPECT_EQ(transfers, 2 * 2 * 6);  // SA, SC × w = 0, 0.1 × 6 held-out motions
+  EXPECT_EQ(weighted, 12);
+  EXPECT_GT(moved, 0);
+  std::vector<archive::RunSummary> summaries;
+  for (const auto& id : reader.run_ids()) summaries.push_back(reader.summary(id));
+  const Report rep = build_report(summaries, "SC");
+  std::set<std::string> rows;
+  for (const TransferStats& t : rep.transfers) {
+    rows.insert(t.model);
+    EXPECT_EQ(t.paired, 6) << t.model;
+  }
+  EXPECT_EQ(rows, (std::set<std::string>{"SA", "SA+w0.1", "SC", "SC+w0.1"}));
+  ASSERT_EQ(rep.transfer_sequence.size(), 1u);  // SA -> SC; weighted rows are compared in the speed table
+  EXPECT_EQ(rep.transfer_sequence[0].to, "SC");
+  std::set<std::string> held_out;
+  for (const SpeedFidelity& f : speed_fidelity(reader))
+    if (f.reaches != "fitted") held_out.insert(f.model);
+  EXPECT_EQ(held_out, rows);
+}
+
 TEST_F(GeneraliseFixture, AResumedStudyReadsCommittedFitsBackForItsTransfers) {
   const study::StudyConfig a = study(kAll, "a.h5");
   const auto groups = study::resolve_training_groups(a);
