@@ -8,6 +8,7 @@
 
 #include <synergy/core/arguments.hpp>
 #include <synergy/core/registry.hpp>
+#include <synergy/core/validation.hpp>
 
 namespace synergy {
 namespace {
@@ -47,10 +48,21 @@ double paper_sigmoid(double x) {
 
 ComposedModel::ComposedModel(std::string name, GainKind gain, TimeKind time, ModelBounds bounds)
     : name_(std::move(name)), gain_(gain), time_(time), bounds_(bounds) {
-  if (!(bounds_.gain_min <= bounds_.gain_max) || !(bounds_.offset_min <= bounds_.offset_max) ||
-      !(bounds_.slope_min <= bounds_.slope_max) || !(bounds_.duration_min <= bounds_.duration_max) ||
-      !(bounds_.onset_min <= bounds_.onset_max))
-    throw InputError("model '" + name_ + "': bounds must be ordered");
+  const struct {
+    const char* name;
+    double lo, hi;
+  } ranges[] = {{"gain", bounds_.gain_min, bounds_.gain_max},
+                {"offset", bounds_.offset_min, bounds_.offset_max},
+                {"slope", bounds_.slope_min, bounds_.slope_max},
+                {"duration", bounds_.duration_min, bounds_.duration_max},
+                {"onset", bounds_.onset_min, bounds_.onset_max}};
+  for (const auto& r : ranges)
+    if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi))
+      throw InputError("model '" + name_ + "': " + r.name + " bounds [" + exact_number(r.lo) + ", " +
+                       exact_number(r.hi) + "]: must be finite and ordered (min <= max)");
+  if (!(bounds_.duration_min > 0))
+    throw InputError("model '" + name_ + "': duration bounds [" + exact_number(bounds_.duration_min) + ", " +
+                     exact_number(bounds_.duration_max) + "]: the minimum must be > 0 s (a bell of duration 0)");
 }
 
 int ComposedModel::gain_count(int n) const {

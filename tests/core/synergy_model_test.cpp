@@ -199,6 +199,23 @@ TEST(SynergyModel, BellModelsCountNameAndBoundTheirParameters) {
   ModelBounds reversed;
   reversed.onset_min = 2.0;
   EXPECT_THROW(ComposedModel("R", GainKind::PerDof, TimeKind::Bell, reversed), InputError);
+  try {
+    ComposedModel("R", GainKind::PerDof, TimeKind::Bell, reversed);
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "model 'R': onset bounds [2, 1]: must be finite and ordered (min <= max)");
+  }
+  ModelBounds instant;
+  instant.duration_min = 0.0;
+  try {
+    ComposedModel("Z", GainKind::PerDof, TimeKind::MinJerk, instant);
+    ADD_FAILURE() << "a duration bound of 0 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model 'Z': duration bounds [0, 5]: the minimum must be > 0 s"),
+              std::string::npos) << e.what();
+  }
+  ModelBounds endless;
+  endless.gain_max = INFINITY;
+  EXPECT_THROW(ComposedModel("G", GainKind::PerDof, TimeKind::Constant, endless), InputError);
 }
 
 TEST(SynergyModel, BellEmbeddingsPlaceTheSmallerBellsParameters) {

@@ -268,7 +268,7 @@ TEST(StudyFile, EveryBundledStudyFileParses) {
     EXPECT_NO_THROW(read_study(e.path().string(), testing::mocap_dir().string())) << e.path();
     ++n;
   }
-  EXPECT_GE(n, 9);
+  EXPECT_GE(n, 14);  // the 14 bundled studies (datasets/studies/)
 }
 
 TEST(StudyFile, TheTwoSubjectStudySelectsTheFirst96ReachesOfS01AndS02) {
