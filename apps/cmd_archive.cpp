@@ -63,7 +63,11 @@ void list(const ListArgs& a) {
                            {"host", p.host},
                            {"start_time", p.start_time},
                            {"end_time", p.end_time},
-                           {"master_seed", p.master_seed}};
+                           {"master_seed", p.master_seed},
+                           {"ranks", p.ranks},
+                           {"hosts", p.hosts},
+                           {"data_root", p.data_root},
+                           {"data_root_origin", p.data_root_origin}};
     }
     out["motions"] = reader.motion_ids().size();
     out["runs"] = std::move(runs);

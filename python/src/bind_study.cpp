@@ -261,6 +261,8 @@ class Archive {
     d["master_seed"] = p.master_seed;
     d["ranks"] = p.ranks;
     d["hosts"] = p.hosts;
+    d["data_root"] = p.data_root;
+    d["data_root_origin"] = p.data_root_origin;
     std::vector<std::string> cpus;  // every CPU model a run records, sorted
     for (const std::string& id : reader_->run_ids()) {
       const std::string c = reader_->summary(id).cpu;

@@ -343,7 +343,8 @@ class Archive:
     def provenance(self) -> dict:
         """The archive's root attributes (docs/archive.md): program_version, git_commit, host,
         start_time, end_time, master_seed, study_file, …, with ``ranks`` and ``hosts`` (an MPI
-        sweep's rank count and every host it ran on; 0 and [] otherwise), ``cpus`` (every CPU model
+        sweep's rank count and every host it ran on; 0 and [] otherwise), ``data_root`` and
+        ``data_root_origin`` (where the study's sources were read from), ``cpus`` (every CPU model
         its runs record) and ``captures`` (path, sha256, bytes of every capture file it read). The
         keys of ``synergy archive list --json``'s provenance have the same names and values."""
         return self._a.provenance()

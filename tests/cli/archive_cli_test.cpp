@@ -60,6 +60,10 @@ TEST(CliArchive, ListShowsEveryRunWithCellStatusAndDistance) {
   EXPECT_EQ(list.at("motions"), 1);
   EXPECT_EQ(list.at("provenance").at("master_seed"), 5);
   EXPECT_TRUE(list.at("provenance").at("master_seed").is_number_integer());
+  EXPECT_EQ(list.at("provenance").at("ranks"), 0) << "not a distributed sweep";
+  EXPECT_EQ(list.at("provenance").at("hosts"), json::array());
+  EXPECT_TRUE(list.at("provenance").at("data_root").is_string());
+  EXPECT_TRUE(list.at("provenance").at("data_root_origin").is_string());
   const json& runs = list.at("runs");
   ASSERT_TRUE(runs.is_array());
   ASSERT_EQ(runs.size(), 2u) << r.out;
