@@ -27,22 +27,7 @@ OptionValues parse_format_options(const std::vector<std::string>& pairs) {
     const auto eq = p.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == p.size())
       throw UsageError("--format-option: expected KEY=VALUE, got '" + p + "'");
-    const std::string key = p.substr(0, eq), text = p.substr(eq + 1);
-    // The value's type as a study file would spell it; the format's description checks it.
-    OptionValue value = text;
-    if (text == "true" || text == "false") {
-      value = text == "true";
-    } else {
-      char* end = nullptr;
-      const long long n = std::strtoll(text.c_str(), &end, 10);
-      if (end && *end == '\0') {
-        value = static_cast<std::int64_t>(n);
-      } else {
-        const double d = std::strtod(text.c_str(), &end);
-        if (end && *end == '\0') value = d;
-      }
-    }
-    out[key] = value;
+    out[p.substr(0, eq)] = option_value_from_text(p.substr(eq + 1));
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include <synergy/core/options.hpp>
 
+#include <cstdlib>
+
 #include <synergy/core/validation.hpp>
 
 namespace synergy {
@@ -35,6 +37,16 @@ std::string option_value_text(const OptionValue& value) {
   if (const std::int64_t* n = std::get_if<std::int64_t>(&value)) return std::to_string(*n);
   if (const bool* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
   return "\"" + std::get<std::string>(value) + "\"";
+}
+
+OptionValue option_value_from_text(const std::string& text) {
+  if (text == "true" || text == "false") return text == "true";
+  char* end = nullptr;
+  const long long n = std::strtoll(text.c_str(), &end, 10);
+  if (!text.empty() && end && *end == '\0') return static_cast<std::int64_t>(n);
+  const double d = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end && *end == '\0') return d;
+  return text;
 }
 
 namespace detail {

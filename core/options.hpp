@@ -69,6 +69,9 @@ using OptionValues = std::map<std::string, OptionValue, std::less<>>;
 
 /// The value as a study file writes it: numbers exactly (shortest round trip), true/false, "name".
 std::string option_value_text(const OptionValue& value);
+/// A command-line KEY=VALUE's value typed as a study file would spell it: true/false, an integer,
+/// a number, otherwise text (a choice); the option's description then checks it.
+OptionValue option_value_from_text(const std::string& text);
 
 namespace detail {
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <synergy/core/errors.hpp>
+#include <synergy/core/options.hpp>
 #include <synergy/core/ik_optimiser.hpp>
 #include <synergy/core/registry.hpp>
 #include <synergy/core/synergy_model.hpp>
@@ -113,6 +114,21 @@ TEST(RegisteredNames, AUserIkOptimiserTakesNoBuiltInName) {
   for (const char* name : {"JT", "NJT", "SVD", "DLS", "my,ik", "my.ik"})
     EXPECT_THROW(register_ik_optimiser(name, factory), InputError) << name;
   EXPECT_NO_THROW(register_ik_optimiser("my_ik", factory));
+}
+
+// A command line's KEY=VALUE (--format-option, the recovery benchmark's searcher options) is typed
+// as a study file would spell it, and reads back as option_value_text writes it.
+TEST(OptionValueFromText, TypesValuesAsAStudyFileSpellsThem) {
+  EXPECT_EQ(option_value_from_text("true"), OptionValue{true});
+  EXPECT_EQ(option_value_from_text("false"), OptionValue{false});
+  EXPECT_EQ(option_value_from_text("12"), OptionValue{std::int64_t{12}});
+  EXPECT_EQ(option_value_from_text("-3"), OptionValue{std::int64_t{-3}});
+  EXPECT_EQ(option_value_from_text("0.5"), OptionValue{0.5});
+  EXPECT_EQ(option_value_from_text("1e3"), OptionValue{1000.0});
+  EXPECT_EQ(option_value_from_text("budget"), OptionValue{std::string("budget")});
+  EXPECT_EQ(option_value_from_text("12abc"), OptionValue{std::string("12abc")});
+  EXPECT_EQ(option_value_from_text(""), OptionValue{std::string()});
+  EXPECT_EQ(option_value_text(option_value_from_text("0.1")), "0.1");
 }
 
 }  // namespace
