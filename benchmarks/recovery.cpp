@@ -64,8 +64,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    for (const std::string& s : searchers)  // unknown names and options fail now
-      search::make_searcher(study::parse_searcher_spec(s).first, study::parse_searcher_spec(s).second);
+    for (const std::string& s : searchers) {  // unknown names and options fail now
+      const auto [name, values] = study::parse_searcher_spec(s);
+      search::make_searcher(name, values);
+    }
     std::vector<study::RecoveryPool> pools;
     const std::string source = SYNERGY_SOURCE_DIR;
     const io::DataRoot root = io::data_root_override(data_root);
@@ -132,16 +134,20 @@ int main(int argc, char** argv) {
       if (!csv) throw io::IoError(csv_path + ": write failed");
     }
 
+    // The recoveries of one (budget, model, searcher), in case order: the cases are paired.
+    const auto recoveries = [&](size_t b, const std::string& model, size_t s) {
+      std::vector<double> v;
+      for (size_t i = 0; i < tasks.size(); ++i)
+        if (tasks[i].b == b && tasks[i].s == s && cases[tasks[i].c].model == model) v.push_back(results[i].recovery);
+      return v;
+    };
     // recovery per (budget, model, searcher), in the order given
     std::printf("| budget | model | searcher | n | median %% [95%% CI] | p90 %% | worst %% |\n");
     std::printf("| --- | --- | --- | --- | --- | --- | --- |\n");
     for (size_t b = 0; b < budgets.size(); ++b)
       for (const std::string& model : options.models)
         for (size_t s = 0; s < searchers.size(); ++s) {
-          std::vector<double> v;
-          for (size_t i = 0; i < tasks.size(); ++i)
-            if (tasks[i].b == b && tasks[i].s == s && cases[tasks[i].c].model == model) v.push_back(results[i].recovery);
-          const study::RecoverySummary sum = study::summarise_recovery(v);
+          const study::RecoverySummary sum = study::summarise_recovery(recoveries(b, model, s));
           std::printf("| %lld | %s | %s | %d | %.2f [%.2f, %.2f] | %.2f | %.1f |\n", static_cast<long long>(budgets[b]),
                       model.c_str(), searchers[s].c_str(), sum.n, 100 * sum.median.estimate, 100 * sum.median.lo,
                       100 * sum.median.hi, 100 * sum.p90, 100 * sum.worst);
@@ -158,20 +164,14 @@ int main(int argc, char** argv) {
       std::printf("| --- | --- | --- | --- | --- | --- |\n");
       for (size_t b = 0; b < budgets.size(); ++b)
         for (const std::string& model : options.models) {
-          auto values = [&](size_t s) {
-            std::vector<double> v;
-            for (size_t i = 0; i < tasks.size(); ++i)
-              if (tasks[i].b == b && tasks[i].s == s && cases[tasks[i].c].model == model) v.push_back(results[i].recovery);
-            return v;
-          };
-          const std::vector<double> base = values(d);
+          const std::vector<double> base = recoveries(b, model, d);
           std::vector<size_t> others;
           std::vector<study::stats::Wilcoxon> tests;
           std::vector<double> p;
           std::vector<int> worse;
           for (size_t s = 0; s < searchers.size(); ++s) {
             if (s == d) continue;
-            const std::vector<double> v = values(s);
+            const std::vector<double> v = recoveries(b, model, s);
             others.push_back(s);
             tests.push_back(study::stats::wilcoxon_signed_rank(base, v));
             p.push_back(tests.back().p);

@@ -96,9 +96,10 @@ std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValue
   }
 }
 
-FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings) {
+FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings,
+               const OptionValues& options) {
   if (const std::string e = settings.validate(); !e.empty()) throw InputError("search settings: " + e);
-  auto s = make_searcher(searcher);
+  auto s = make_searcher(searcher, options);
   const Objective objective(problem);
   Evaluator evaluator(objective, engine.stop_flag(), engine.evaluation_counter());
   return s->fit(engine, evaluator, settings);

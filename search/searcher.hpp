@@ -86,7 +86,9 @@ SearcherEntry searcher_registration(std::string_view name);
 /// unknown name ("searcher: 'x': unknown (known: …)") or option ("anneal: initial_stepp: …").
 std::unique_ptr<Searcher> make_searcher(std::string_view name, const OptionValues& options = {});
 
-/// Convenience: builds the objective, runs `searcher` on it in `engine`.
-FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings);
+/// Convenience: builds the objective, runs `searcher` (with `options`, its [searcher.NAME] values)
+/// on it in `engine`.
+FitSummary fit(Engine& engine, const FitProblem& problem, std::string_view searcher, const SearchSettings& settings,
+               const OptionValues& options = {});
 
 }  // namespace synergy::search

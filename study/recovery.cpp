@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <limits>
 
@@ -34,16 +33,28 @@ double hand_path(const Motion& m) {
   return path;
 }
 
-double evaluate(const search::FitProblem& problem, const std::string& model, double gain) {
-  search::FitProblem p = problem;
-  p.model = model;
-  p.evaluation = search::Evaluation::Scalar;
-  const search::Objective objective(p);
-  search::Objective::Workspace ws(objective);
-  Params g(1);
-  g << gain;
-  return objective.score(ws, g) / objective.num_references();
-}
+/// SA's mean distance over a problem's training motions as a function of its one gain g (the
+/// scalar path, so the normaliser does not depend on the instruction set).
+class SaDistance {
+ public:
+  explicit SaDistance(const search::FitProblem& problem) : objective_(as_sa(problem)), ws_(objective_), g_(1) {}
+  double operator()(double gain) {
+    g_ << gain;
+    return objective_.score(ws_, g_) / objective_.num_references();
+  }
+  double lower() const { return objective_.lower()[0]; }
+  double upper() const { return objective_.upper()[0]; }
+
+ private:
+  static search::FitProblem as_sa(search::FitProblem p) {
+    p.model = "SA";
+    p.evaluation = search::Evaluation::Scalar;
+    return p;
+  }
+  search::Objective objective_;
+  search::Objective::Workspace ws_;
+  Params g_;
+};
 
 /// Active sigmoids: each sigmoid's midpoint o/s moved to a uniform time in [0, 0.8·duration], its
 /// slope s kept (o = midpoint·s, within o's bounds). Sigmoids are the parameters named o, oK with
@@ -96,17 +107,8 @@ std::string RecoveryOptions::validate() const {
 }
 
 std::pair<double, double> sa_best_distance(const search::FitProblem& problem) {
-  search::FitProblem p = problem;
-  p.model = "SA";
-  p.evaluation = search::Evaluation::Scalar;
-  const search::Objective objective(p);
-  search::Objective::Workspace ws(objective);
-  const double lo = objective.lower()[0], hi = objective.upper()[0];
-  Params g(1);
-  auto f = [&](double x) {
-    g << x;
-    return objective.score(ws, g) / objective.num_references();
-  };
+  SaDistance f(problem);
+  const double lo = f.lower(), hi = f.upper();
   constexpr int kScan = 401;
   double best = std::numeric_limits<double>::infinity();
   int best_i = 0;
@@ -197,7 +199,7 @@ std::vector<RecoveryCase> draw_recovery_cases(const std::vector<RecoveryPool>& p
         }
         if (!usable_draw) continue;
         if (model_name == "SA") {
-          c.normaliser = evaluate(c.problem, "SA", 1.0);
+          c.normaliser = SaDistance(c.problem)(1.0);
           c.sa_gain = 1.0;
         } else {
           std::tie(c.normaliser, c.sa_gain) = sa_best_distance(c.problem);
@@ -222,20 +224,7 @@ std::pair<std::string, OptionValues> parse_searcher_spec(const std::string& spec
     const size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
       throw InputError("searcher '" + spec + "': '" + item + "': expected NAME=VALUE");
-    const std::string key = item.substr(0, eq), text = item.substr(eq + 1);
-    char* tail = nullptr;
-    const long long i = std::strtoll(text.c_str(), &tail, 10);
-    if (*tail == '\0') {
-      out.second[key] = static_cast<std::int64_t>(i);
-    } else {
-      const double d = std::strtod(text.c_str(), &tail);
-      if (*tail == '\0')
-        out.second[key] = d;
-      else if (text == "true" || text == "false")
-        out.second[key] = text == "true";
-      else
-        out.second[key] = text;
-    }
+    out.second[item.substr(0, eq)] = option_value_from_text(item.substr(eq + 1));
     start = end + 1;
   }
   return out;
@@ -249,10 +238,7 @@ RecoveryResult run_recovery(const RecoveryCase& c, const std::string& searcher, 
   settings.seed = seed;
   settings.cell = static_cast<std::uint64_t>(c.index) + 1000003ull * name_hash(c.model);
   const auto [name, values] = parse_searcher_spec(searcher);
-  auto made = search::make_searcher(name, values);
-  const search::Objective objective(c.problem);
-  search::Evaluator evaluator(objective, engine.stop_flag(), engine.evaluation_counter());
-  const search::FitSummary s = made->fit(engine, evaluator, settings);
+  const search::FitSummary s = search::fit(engine, c.problem, name, settings, values);
   RecoveryResult r;
   r.searcher = searcher;
   r.budget = budget;
