@@ -35,6 +35,9 @@ int model_rank(const std::string& m) {
   return it == paper.end() ? 100 : static_cast<int>(it - paper.begin());
 }
 
+/// A model label of speed-weighted fits ("SC+w0.05"), not the distance-only fits of a model.
+bool speed_weighted(const std::string& label) { return label.find("+w") != std::string::npos; }
+
 /// Models in the paper's order, then the others by name; a speed-weighted label ("SC+w0.05")
 /// right after its model, by weight.
 bool model_less(const std::string& a, const std::string& b) {
@@ -321,7 +324,7 @@ void subject_sign_warnings(const std::map<Key, std::map<std::string, double>>& b
 void rankings(const std::map<Key, std::map<std::string, double>>& by_set, Report& rep) {
   std::map<std::pair<std::string, std::string>, std::vector<std::string>> models;
   for (const DistanceStats& s : rep.cells)
-    if (s.runs > 0 && s.model.find("+w") == std::string::npos) models[{s.ik, s.searcher}].push_back(s.model);
+    if (s.runs > 0 && !speed_weighted(s.model)) models[{s.ik, s.searcher}].push_back(s.model);
   for (const auto& [where, names] : models) {
     if (names.size() < 3) continue;
     Ranking r;
@@ -461,7 +464,7 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
     }
     std::vector<std::string> models;
     for (const auto& s : rep.cells)  // speed-weighted fits are compared in the speed table, not here
-      if (s.ik == ik && s.searcher == searcher && s.runs > 0 && s.model.find("+w") == std::string::npos)
+      if (s.ik == ik && s.searcher == searcher && s.runs > 0 && !speed_weighted(s.model))
         models.push_back(s.model);
     for (size_t i = 1; i < models.size(); ++i) {
       const std::string label = ik + " (" + searcher + "): " + models[i - 1] + " -> " + models[i];
@@ -530,7 +533,7 @@ Report build_report(const std::vector<archive::RunSummary>& runs, const std::str
       std::vector<std::string> models;
       for (const auto& [key, sets] : by_model)  // speed-weighted fits are compared in the speed table, as above
         if (std::get<1>(key) == ik && std::get<2>(key) == searcher && !sets.empty() &&
-            std::get<0>(key).find("+w") == std::string::npos)
+            !speed_weighted(std::get<0>(key)))
           models.push_back(std::get<0>(key));
       std::sort(models.begin(), models.end(), model_less);
       for (std::size_t i = 1; i < models.size(); ++i)
